@@ -1,0 +1,14 @@
+/**
+ * @file asphaltdem.h
+ * @brief Umbrella header of libasphaltdem: includes every public header.
+ */
+#ifndef ASPHALTDEM_H
+#define ASPHALTDEM_H
+#include <asphaltdem/base.h>
+#include <asphaltdem/world.h>
+#include <asphaltdem/contact.h>
+#include <asphaltdem/fixture.h>
+#include <asphaltdem/integrator.h>
+#include <asphaltdem/material.h>
+#include <asphaltdem/specimen.h>
+#endif

@@ -1,0 +1,92 @@
+/**
+ * @file fixture.h
+ * @brief Fixtures: rigid walls, boxes, moving walls and user-defined fixtures.
+ *
+ * A fixture belongs to the world it was created in. It is destroyed with the world, or
+ * earlier by adem_fixture_destroy(). Walls interact with spheres through the contact model
+ * assigned to the pair (sphere material, wall material); the wall is side 1 of the contact
+ * and never moves in response to forces (use a user fixture or a servo for that), but it
+ * accumulates the reaction force that the spheres exert on it.
+ */
+#ifndef ASPHALTDEM_FIXTURE_H
+#define ASPHALTDEM_FIXTURE_H
+
+#include <asphaltdem/base.h>
+#include <asphaltdem/world.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque fixture handle. */
+typedef struct adem_fixture adem_fixture;
+
+/** Definition of a plane wall; fill with adem_plane_def_init(). */
+typedef struct adem_plane_def {
+    uint32_t version;   /**< set by adem_plane_def_init() */
+    double point[3];    /**< a point on the plane, m; default (0, 0, 0) */
+    double normal[3];   /**< normal pointing to the side where the spheres are (normalised
+                             on creation); default (0, 0, 1) */
+    double velocity[3]; /**< prescribed velocity, m/s; default 0 */
+    int32_t material;   /**< material of the wall (selects the contact model); default 0 */
+    double half_extent[2]; /**< half sizes along two in-plane axes, m; 0 = infinite plane;
+                                default 0 0 */
+} adem_plane_def;
+
+/** Fills `def` with the defaults listed in adem_plane_def. */
+ADEM_API void adem_plane_def_init(adem_plane_def *def);
+
+/** Adds a plane wall to `world`. */
+ADEM_API adem_status adem_fixture_plane_create(adem_fixture **out, adem_world *world,
+                                               const adem_plane_def *def);
+
+/**
+ * Adds the six inward-facing planes of the box [lo, hi] (one fixture). The six walls are
+ * numbered 0..5 = -x, +x, -y, +y, -z, +z for adem_fixture_wall_force().
+ */
+ADEM_API adem_status adem_fixture_box_create(adem_fixture **out, adem_world *world,
+                                             const double lo[3], const double hi[3],
+                                             int32_t material);
+
+/**
+ * Per-step callback of a user fixture. Called once per step after the contact forces and
+ * before integration, with the world and the current time; it may read state and apply
+ * forces (adem_world_set_external_force) or move walls. Return nonzero to stop the run with
+ * ADEM_ERR_CALLBACK.
+ */
+typedef int (*adem_fixture_fn)(adem_fixture *fixture, adem_world *world, double time,
+                               double dt, void *user);
+
+/** Adds a user fixture that runs `fn(fixture, world, t, dt, user)` every step. */
+ADEM_API adem_status adem_fixture_user_create(adem_fixture **out, adem_world *world,
+                                              adem_fixture_fn fn, void *user);
+
+/** Removes the fixture from its world and frees it. NULL is a no-op. */
+ADEM_API void adem_fixture_destroy(adem_fixture *fixture);
+
+/** Sets the velocity (m/s) of a plane wall or of all six walls of a box. */
+ADEM_API adem_status adem_fixture_set_velocity(adem_fixture *fixture, const double v[3]);
+
+/** Moves a plane (or box) by `dx` (m) at once (not a velocity: no contact shear follows). */
+ADEM_API adem_status adem_fixture_translate(adem_fixture *fixture, const double dx[3]);
+
+/** Current position of the plane's point, m (wall `wall` of a box: its point). */
+ADEM_API adem_status adem_fixture_position(const adem_fixture *fixture, int wall,
+                                           double out[3]);
+
+/**
+ * Force (N) that the spheres exert on wall `wall` (0 for a plane, 0..5 for a box) in the
+ * last step.
+ */
+ADEM_API adem_status adem_fixture_wall_force(const adem_fixture *fixture, int wall,
+                                             double out[3]);
+
+/** Number of sphere contacts on wall `wall` in the last step. */
+ADEM_API adem_status adem_fixture_contact_count(const adem_fixture *fixture, int wall,
+                                                int64_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,543 @@
+/**
+ * @file specimen.h
+ * @brief Virtual asphalt-mixture specimens: gradation, irregular aggregates, mastic, air voids.
+ *
+ * A specimen is pure geometry, independent of any world: coarse aggregates (sizes above the
+ * coarse/fine split, 2.36 mm for AC13) as random convex polyhedra, each represented by
+ * overlapping pebbles (spheres inside the polyhedron) that become one rigid clump; the asphalt
+ * mastic (binder + fines) as balls of one radius on a dense lattice filling the space the
+ * aggregates leave; air voids as mastic balls deleted at random. The same definition and seed
+ * give the same specimen bit for bit, for any thread count.
+ *
+ * Pipeline:
+ * @code
+ * adem_specimen_def d; adem_specimen_def_init(&d);   // the study's AC13 slab
+ * adem_specimen *s;    adem_specimen_generate(&s, &d);
+ * adem_specimen_stats st; adem_specimen_stats_get(s, &st);  // achieved gradation, fractions
+ * adem_specimen_add_to_world(s, world, agg_material, mastic_material, &first_id);
+ * @endcode
+ *
+ * Definitions used throughout (stated once here):
+ * - **Sieve size of an aggregate**: its intermediate extent I, where L >= I >= S are the
+ *   extents of the polyhedron along its three generating axes. An aggregate of sieve size d
+ *   passes every sieve larger than d and is retained on every sieve <= d.
+ * - **Shape indices** come from the principal extents (extents of the polyhedron along the
+ *   principal axes of its inertia, sorted L >= I >= S): elongation = I / L, flatness = S / I
+ *   (both in (0, 1], 1 = equant). **Angularity index** = A / A_e, the surface area of the
+ *   polyhedron over that of the ellipsoid with the same principal-extent ratios and the same
+ *   volume (area by Thomsen's formula, within 1.1 %): 1 for a smooth ellipsoid, larger for
+ *   more angular faces and edges, independent of elongation and flatness to first order.
+ * - **Volume fractions** are of the mould volume. The aggregate fraction counts the true
+ *   polyhedra; the pebble fraction counts the pebble unions (what the world's clumps are made
+ *   of; smaller, see the volume error). Each mastic lattice site kept by the gap rule stands
+ *   for an equal share of the volume not taken by the polyhedra; the air voids are the shares
+ *   of the deleted sites, the mastic the shares of the kept ones. So aggregate + mastic + air
+ *   voids = 1 exactly, and the air void content is hit to within one share.
+ * - **Pebble-union volume error** of an aggregate: 1 - V(union of its pebbles) / V(polyhedron),
+ *   >= 0 because every pebble lies inside its polyhedron. It is measured on a grid offset by
+ *   half a spacing from the grid the cover was built on (so the cover was not fitted to it).
+ * - **Body indices** of a specimen: aggregates 0 .. n_aggregates-1 in placement order (largest
+ *   first), then mastic balls n_aggregates .. n_aggregates+n_mastic-1. adem_specimen_add_to_world
+ *   adds them in this order, so world id = first id + body index.
+ */
+#ifndef ASPHALTDEM_SPECIMEN_H
+#define ASPHALTDEM_SPECIMEN_H
+
+#include <asphaltdem/base.h>
+#include <asphaltdem/world.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque specimen handle. */
+typedef struct adem_specimen adem_specimen;
+
+/** Most sieves a gradation may have. */
+#define ADEM_SPECIMEN_MAX_SIEVES 16
+
+/** Shape of the mould the specimen is made in. Every mould's bounding box is [0, size]. */
+typedef enum adem_mould_type {
+    /** box, standard 300 x 300 x 50 mm (wheel tracking slab) */
+    ADEM_MOULD_SLAB = 0,
+    /** cylinder with its axis along z through (D/2, D/2): size = (D, D, H), standard
+     *  D = 100 mm, H = 150 mm (creep test) */
+    ADEM_MOULD_CYLINDER = 1,
+    /** box, standard 250 x 30 x 35 mm (bending beam, JTG T0715) */
+    ADEM_MOULD_BEAM = 2,
+    /** box of any size; mould_size must be given */
+    ADEM_MOULD_BOX = 3
+} adem_mould_type;
+
+/** How aggregate sizes are drawn inside one sieve class [d_lo, d_hi). */
+typedef enum adem_size_dist {
+    /** number uniform in d */
+    ADEM_SIZE_UNIFORM = 0,
+    /** number uniform in log d */
+    ADEM_SIZE_LOG_UNIFORM = 1,
+    /** mass uniform in log d, i.e. the gradation curve is a straight line between the two
+     *  sieves on the usual semi-log chart (number density ~ d^-4) */
+    ADEM_SIZE_MASS_LOG_UNIFORM = 2
+} adem_size_dist;
+
+/** Lattice of the mastic balls (both have packing density pi / sqrt(18) = 0.7405). */
+typedef enum adem_lattice { ADEM_LATTICE_FCC = 0, ADEM_LATTICE_HCP = 1 } adem_lattice;
+
+/** What generation does when random placement cannot reach the target aggregate content. */
+typedef enum adem_packing_mode {
+    /** fail with ADEM_ERR_NOT_CONVERGED naming the achieved and target fractions */
+    ADEM_PACKING_STRICT = 0,
+    /** keep the aggregates that could be placed (largest first), fill the rest with mastic,
+     *  and report the lower aggregate fraction and the shifted gradation in the stats */
+    ADEM_PACKING_ACCEPT_LOWER = 1,
+    /** place all aggregates in a mould taller by loose_height_factor and fill no mastic: the
+     *  specimen is "loose" until adem_specimen_compact() pushes the aggregates into the mould
+     *  height (gravity + platen, by the engine) and then fills the mastic and air voids */
+    ADEM_PACKING_LOOSE = 2
+} adem_packing_mode;
+
+/**
+ * Definition of a specimen; fill with adem_specimen_def_init(), which sets the study's AC13
+ * slab (DESIGN.md section 6). Percentages are by mass unless said otherwise.
+ */
+typedef struct adem_specimen_def {
+    uint32_t version; /**< set by adem_specimen_def_init(); do not touch */
+
+    /* ---- gradation */
+    int n_sieves; /**< number of sieves used, 1 .. ADEM_SPECIMEN_MAX_SIEVES; default 10 */
+    double sieve_size[ADEM_SPECIMEN_MAX_SIEVES]; /**< sieve openings, m, strictly decreasing;
+        default AC13: 16, 13.2, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075 mm */
+    double passing_pct[ADEM_SPECIMEN_MAX_SIEVES]; /**< % passing each sieve, in [0, 100],
+        non-increasing, 100 at the first sieve; default AC13: 100, 96.8, 80.5, 60.6, 40.5,
+        22.7, 16.8, 10.3, 7.4, 5.5 */
+    double coarse_limit; /**< coarse/fine split, m: must be one of sieve_size; aggregates
+        retained on it are modelled as clumps, the fines go into the mastic; default 2.36e-3 */
+    adem_size_dist size_distribution; /**< sizes within a sieve class; default
+        ADEM_SIZE_MASS_LOG_UNIFORM */
+
+    /* ---- mix design */
+    double asphalt_content_pct; /**< binder, % by mass of the mix; default 4.8 */
+    double aggregate_density;   /**< aggregate (coarse and fine), kg/m^3; default 2700 */
+    double binder_density;      /**< binder, kg/m^3; default 1030 */
+    double mastic_density;      /**< mastic (binder + fines, no air), kg/m^3; 0 = from its
+                                     composition by the mix design; default 0 */
+    double air_voids_pct;       /**< target air voids, % of the specimen volume, [0, 100);
+                                     default 4.0 */
+    double coarse_fraction;     /**< coarse-aggregate volume fraction of the specimen, in
+                                     (0, 0.74]; 0 = from the mix design (asphalt content,
+                                     densities, air voids, passing at coarse_limit); default 0 */
+
+    /* ---- mould */
+    adem_mould_type mould;      /**< default ADEM_MOULD_SLAB */
+    double mould_size[3];       /**< m; (x, y, z) extents of the box, or (D, D, H) of the
+                                     cylinder (size[1] ignored); all 0 = the mould type's
+                                     standard size; required for ADEM_MOULD_BOX; default 0 0 0 */
+
+    /* ---- aggregate shape: convex hull of random points on an ellipsoid */
+    int shape_points;           /**< points on the ellipsoid whose convex hull is one aggregate,
+                                     8 .. 256 (fewer = more angular); default 20 */
+    double elongation_mean;     /**< mean of I/L of the generating ellipsoid (truncated
+                                     normal), in (0, 1]; default 0.72 */
+    double elongation_sd;       /**< its standard deviation, >= 0; default 0.10 */
+    double elongation_min;      /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
+    double flatness_mean;       /**< mean of S/I (truncated normal), in (0, 1]; default 0.70 */
+    double flatness_sd;         /**< its standard deviation, >= 0; default 0.10 */
+    double flatness_min;        /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
+
+    /* ---- pebble cover of each polyhedron (greedy inscribed spheres on a grid) */
+    int pebble_grid;            /**< grid points along the longest extent of an aggregate on
+                                     which the cover is built (at least 6 across its thinnest
+                                     extent), 6 .. 64; default 14 */
+    int pebble_max;             /**< most pebbles per aggregate, 1 .. 1000; default 24 */
+    double pebble_min_ratio;    /**< smallest pebble radius as a fraction of the aggregate's
+                                     largest inscribed radius, (0, 1]; default 0.3 */
+    double pebble_volume_tol;   /**< the cover stops once the uncovered part of the polyhedron
+                                     (on the cover grid) is below this fraction, (0, 1);
+                                     default 0.12 */
+
+    /* ---- placement */
+    adem_packing_mode packing;  /**< default ADEM_PACKING_ACCEPT_LOWER */
+    int placement_attempts;     /**< random trials (each with a short push-out relaxation)
+                                     per aggregate before it counts as unplaceable, >= 1;
+                                     default 400 */
+    double aggregate_gap;       /**< least surface distance between pebbles of different
+                                     aggregates, m, >= 0; default 0 */
+    double loose_height_factor; /**< mould height multiplier for ADEM_PACKING_LOOSE, >= 1;
+                                     default 1.6 */
+
+    /* ---- mastic and air voids */
+    int fill_mastic;            /**< 1: fill mastic and air voids; 0: aggregates only;
+                                     default 1 */
+    double mastic_radius;       /**< radius of the mastic balls, m; the diameter must not
+                                     exceed coarse_limit; default 1e-3 */
+    adem_lattice lattice;       /**< default ADEM_LATTICE_FCC */
+    double mastic_overlap_ratio; /**< gap rule: a lattice ball is kept if its overlap with
+                                     every pebble is at most this times mastic_radius, i.e. its
+                                     centre is at least r + r_pebble - ratio r from every pebble
+                                     centre (and not inside any polyhedron), [0, 1); default
+                                     0.25 */
+    double bond_gap_ratio;      /**< two spheres (mastic-mastic or mastic-pebble) are bonded
+                                     if the gap between their surfaces is at most this times
+                                     mastic_radius, [0, 1); default 0.25 */
+
+    /* ---- run */
+    uint64_t seed;              /**< seed of every random choice; default 1 */
+    int threads;                /**< OpenMP threads for the pebble covers and the mastic fill
+                                     (0 = OpenMP's default); the result does not depend on
+                                     it; default 0 */
+    int clump_resolution;       /**< adem_clump_def.resolution used by
+                                     adem_specimen_add_to_world; default 32 */
+} adem_specimen_def;
+
+/** Fills `def` with the defaults listed in adem_specimen_def (the AC13 slab). */
+ADEM_API void adem_specimen_def_init(adem_specimen_def *def);
+
+/**
+ * Generates a specimen from `def`:
+ * 1. volume fractions from the mix design: with mix mass fractions Pb (binder) and 1 - Pb
+ *    (aggregate), the aggregate volume fraction is
+ *    (1 - Va) ((1-Pb)/rho_a) / ((1-Pb)/rho_a + Pb/rho_b), of which the coarse part is the
+ *    mass fraction retained on coarse_limit (AC13 defaults: coarse 0.5045, mastic 0.4555,
+ *    air 0.04);
+ * 2. aggregates per sieve class, largest class first, drawn until each class's mass is as
+ *    close to its target as one particle allows; each a random convex polyhedron whose
+ *    generating-axis extents are (d/e, d, d f) with e, f the drawn elongation and flatness;
+ * 3. a greedy inscribed-sphere pebble cover of each polyhedron;
+ * 4. random placement without overlap in the mould, largest first (random orientation and
+ *    position, then a short push-out relaxation; pebble-pebble and pebble-mould tests on a
+ *    spatial hash grid);
+ * 5. unless ADEM_PACKING_LOOSE or fill_mastic = 0: mastic lattice, gap rule, air voids by
+ *    random deletion, bonds.
+ *
+ * Fails with ADEM_ERR_NULL, ADEM_ERR_UNINIT (def never initialised), ADEM_ERR_INVALID (bad
+ * gradation, NaN, impossible packing fraction, mastic ball larger than the smallest aggregate,
+ * mould smaller than the largest aggregate, ...; the message names the field and value),
+ * ADEM_ERR_NOT_CONVERGED (ADEM_PACKING_STRICT or LOOSE and the aggregates did not fit),
+ * ADEM_ERR_NOMEM. `*out` is NULL on failure.
+ */
+ADEM_API adem_status adem_specimen_generate(adem_specimen **out, const adem_specimen_def *def);
+
+/** Destroys a specimen. NULL is a no-op. */
+ADEM_API void adem_specimen_destroy(adem_specimen *spec);
+
+/** Copy of the definition the specimen was generated from (`out` gets it). */
+ADEM_API adem_status adem_specimen_get_def(const adem_specimen *spec, adem_specimen_def *out);
+
+/** 1 if the specimen is loose (ADEM_PACKING_LOOSE, not yet compacted), 0 otherwise. */
+ADEM_API int adem_specimen_is_loose(const adem_specimen *spec);
+
+/**
+ * Bounding box of the specimen's mould, m (a loose specimen: the tall placement box; a
+ * section: the slab's box when its normal is a coordinate axis, else the source mould's).
+ */
+ADEM_API adem_status adem_specimen_bounds(const adem_specimen *spec, double lo[3],
+                                          double hi[3]);
+
+/* ---------------------------------------------------------------- statistics */
+
+/** What a specimen achieved against its definition. Fractions are of the mould volume. */
+typedef struct adem_specimen_stats {
+    int n_sieves;                                        /**< as in the def */
+    double sieve_size[ADEM_SPECIMEN_MAX_SIEVES];         /**< m */
+    double passing_target_pct[ADEM_SPECIMEN_MAX_SIEVES]; /**< the def's gradation, % */
+    /** achieved % passing of the whole aggregate: coarse aggregates by their sieve size,
+     *  fines from the mastic volume by the mix design (their split below coarse_limit
+     *  follows the def's curve) */
+    double passing_pct[ADEM_SPECIMEN_MAX_SIEVES];
+    /** target % passing of the coarse part only (sieves >= coarse_limit; 0 below) */
+    double coarse_passing_target_pct[ADEM_SPECIMEN_MAX_SIEVES];
+    /** achieved % passing of the coarse part only, by mass = volume of the polyhedra */
+    double coarse_passing_pct[ADEM_SPECIMEN_MAX_SIEVES];
+    double mould_volume;             /**< m^3 (a section: the slab inside the mould) */
+    double aggregate_fraction_target;/**< coarse-aggregate volume fraction aimed at */
+    double aggregate_fraction;       /**< polyhedra (a section: clipped to the slab) */
+    double pebble_fraction;          /**< pebble unions (sum of aggregate volume x (1 - error)) */
+    double mastic_fraction_target;   /**< 1 - target aggregate fraction - target air voids */
+    double mastic_fraction;          /**< kept mastic shares (see the file comment) */
+    double air_voids_target_pct;     /**< % of the specimen volume */
+    double air_voids_pct;            /**< achieved, % of the specimen volume */
+    double mastic_solid_fraction;    /**< volume of the mastic balls themselves */
+    double mastic_density;           /**< mastic (no air), kg/m^3, given or from the mix */
+    /** density to give the mastic balls' material so that their mass equals the mastic
+     *  continuum's (the balls fill only part of their shares), kg/m^3 */
+    double mastic_ball_density;
+    /** density to give the aggregates' material so that the clumps (pebble unions) weigh
+     *  what the polyhedra would, kg/m^3 */
+    double aggregate_clump_density;
+    int64_t aggregates;              /**< placed aggregates */
+    int64_t aggregates_unplaced;     /**< drawn but not placeable (ADEM_PACKING_ACCEPT_LOWER) */
+    int64_t pebbles;                 /**< all pebbles */
+    int64_t mastic_balls;            /**< mastic balls kept */
+    int64_t mastic_sites;            /**< lattice sites that passed the gap rule */
+    int64_t mastic_deleted;          /**< sites deleted as air voids */
+    int64_t bonds;                   /**< all bonds (sphere pairs) */
+    int64_t bonds_mastic_mastic;     /**< mastic-mastic bonds */
+    int64_t bonds_mastic_aggregate;  /**< mastic-pebble bonds */
+    double pebbles_per_aggregate_mean; /**< mean pebbles per aggregate */
+    int32_t pebbles_per_aggregate_min; /**< fewest */
+    int32_t pebbles_per_aggregate_max; /**< most */
+    double volume_error_mean;        /**< mean pebble-union volume error (fraction) */
+    double volume_error_max;         /**< largest one */
+    double elongation_mean;          /**< mean I/L from the principal extents */
+    double flatness_mean;            /**< mean S/I from the principal extents */
+    double angularity_mean;          /**< mean angularity index (see the file comment) */
+    /** largest overlap of two pebbles of different aggregates, m (0 after placement; contact
+     *  overlaps after compaction) */
+    double max_aggregate_overlap;
+    /** largest distance by which a pebble or mastic ball pokes out of the mould, m */
+    double max_mould_excess;
+    int64_t compaction_steps;        /**< engine steps of the last compaction (0 = none) */
+} adem_specimen_stats;
+
+/**
+ * Computes the statistics of `spec` (the overlap and excess checks are O(spheres) on a hash
+ * grid, so this is not free on a large specimen).
+ */
+ADEM_API adem_status adem_specimen_stats_get(const adem_specimen *spec,
+                                             adem_specimen_stats *out);
+
+/* ---------------------------------------------------------------- geometry accessors */
+
+/** Number of aggregates. */
+ADEM_API int64_t adem_specimen_aggregate_count(const adem_specimen *spec);
+/** Number of pebbles of all aggregates. */
+ADEM_API int64_t adem_specimen_pebble_count(const adem_specimen *spec);
+/** Number of mastic balls. */
+ADEM_API int64_t adem_specimen_mastic_count(const adem_specimen *spec);
+/** Number of bonds. */
+ADEM_API int64_t adem_specimen_bond_count(const adem_specimen *spec);
+/** Radius of the mastic balls, m. */
+ADEM_API double adem_specimen_mastic_radius(const adem_specimen *spec);
+
+/** One aggregate. */
+typedef struct adem_aggregate_info {
+    double sieve_size;     /**< m (the intermediate generating-axis extent) */
+    double volume;         /**< polyhedron volume, m^3 */
+    double volume_error;   /**< pebble-union volume error (fraction) */
+    double centroid[3];    /**< polyhedron centroid, m */
+    double extent[3];      /**< principal extents L >= I >= S, m */
+    double angularity;     /**< angularity index */
+    int64_t first_pebble;  /**< index of its first pebble in adem_specimen_get_pebbles() */
+    int32_t n_pebbles;     /**< its pebbles */
+    int32_t n_vertices;    /**< vertices of its polyhedron */
+    int32_t n_faces;       /**< triangles of its polyhedron */
+} adem_aggregate_info;
+
+/** Information on aggregate `index` (ADEM_ERR_RANGE if out of range). */
+ADEM_API adem_status adem_specimen_get_aggregate(const adem_specimen *spec, int64_t index,
+                                                 adem_aggregate_info *out);
+
+/**
+ * Polyhedron of aggregate `index`: `vertices` gets 3 n_vertices doubles (m, world frame),
+ * `faces` 3 n_faces vertex indices (0-based into this aggregate's vertices, counter-clockwise
+ * seen from outside). Either may be NULL. Capacities are in doubles and ints.
+ */
+ADEM_API adem_status adem_specimen_get_aggregate_shape(const adem_specimen *spec, int64_t index,
+                                                       double *vertices, size_t vertex_cap,
+                                                       int32_t *faces, size_t face_cap);
+
+/**
+ * Copies all pebbles, aggregate by aggregate: `pos` 3 per pebble (m), `radius` 1 per pebble
+ * (m), `aggregate` the aggregate index of each (each output may be NULL). `cap` is in pebbles;
+ * `*count` (may be NULL) gets the pebble count. ADEM_ERR_CAPACITY if cap < count (nothing is
+ * written). With all three buffers NULL only counts.
+ */
+ADEM_API adem_status adem_specimen_get_pebbles(const adem_specimen *spec, double *pos,
+                                               double *radius, int64_t *aggregate, size_t cap,
+                                               size_t *count);
+
+/**
+ * Pebble offsets: `offsets` (cap >= n_aggregates + 1) gets the index of the first pebble of
+ * every aggregate and, last, the pebble count (aggregate a owns [offsets[a], offsets[a+1])).
+ */
+ADEM_API adem_status adem_specimen_get_pebble_offsets(const adem_specimen *spec,
+                                                      int64_t *offsets, size_t cap);
+
+/** Copies the mastic ball centres (3 per ball, m); `cap` in balls; as get_pebbles. */
+ADEM_API adem_status adem_specimen_get_mastic(const adem_specimen *spec, double *pos,
+                                              size_t cap, size_t *count);
+
+/** Kind of a bond. */
+typedef enum adem_bond_type {
+    ADEM_BOND_MASTIC_MASTIC = 0,   /**< two mastic balls */
+    ADEM_BOND_MASTIC_AGGREGATE = 1 /**< an aggregate's pebble (side 0) and a mastic ball */
+} adem_bond_type;
+
+/**
+ * Copies the bonds: sphere pairs in contact or within bond_gap_ratio x mastic_radius of each
+ * other when the specimen was made (they become Burger's bonded contacts). For bond k:
+ * `body[2k]`, `body[2k+1]` are specimen body indices (side 0 < side 1, so an aggregate is
+ * always side 0); `pebble[2k + i]` is the pebble's index within its aggregate on an aggregate
+ * side and -1 on a mastic side; `type[k]` an ::adem_bond_type. Sorted by (side 0, its pebble,
+ * side 1). Each output may be NULL; `cap` is in bonds; `*count` (may be NULL) gets the bond
+ * count; ADEM_ERR_CAPACITY if cap < count.
+ */
+ADEM_API adem_status adem_specimen_get_bonds(const adem_specimen *spec, int64_t *body,
+                                             int32_t *pebble, int32_t *type, size_t cap,
+                                             size_t *count);
+
+/* ---------------------------------------------------------------- world */
+
+/**
+ * Adds the specimen to `world`: one clump per aggregate (its pebbles, material
+ * `aggregate_material`, adem_clump_def.resolution = the def's clump_resolution), in body-index
+ * order, then all mastic balls in one adem_world_add_balls() call with `mastic_material`.
+ * `*out_first_id` (may be NULL) gets the world id of body 0; the ids are consecutive, and the
+ * specimen records them (adem_specimen_get_world_ids). Give the materials the densities
+ * adem_specimen_stats reports (aggregate_clump_density, mastic_ball_density) for the mix's
+ * true masses. Fails with ADEM_ERR_RANGE for an unknown material, ADEM_ERR_STATE if the
+ * world's ids are not consecutive. The world has no removal, so a failure part-way (out of
+ * memory) leaves the bodies added so far in the world; the message says how many.
+ */
+ADEM_API adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
+                                                int32_t aggregate_material,
+                                                int32_t mastic_material,
+                                                int64_t *out_first_id);
+
+/**
+ * World ids of the specimen's bodies [first, first + count) from the last
+ * adem_specimen_add_to_world (ADEM_ERR_STATE if never added, ADEM_ERR_RANGE, ADEM_ERR_CAPACITY
+ * if cap < count).
+ */
+ADEM_API adem_status adem_specimen_get_world_ids(const adem_specimen *spec, int64_t first,
+                                                 int64_t count, int64_t *out, size_t cap);
+
+/* ---------------------------------------------------------------- compaction */
+
+/** Definition of the compaction stage; fill with adem_compact_def_init(). */
+typedef struct adem_compact_def {
+    uint32_t version;     /**< set by adem_compact_def_init() */
+    double gravity;       /**< gravity along -z, m/s^2; default 9.81 */
+    double kn;            /**< normal stiffness of the aggregate contacts (linear law), N/m;
+                               soft on purpose (compaction is quasi-static); default 2e5 */
+    double ks_ratio;      /**< ks = kn / ks_ratio; default 2.5 */
+    double friction;      /**< aggregate-aggregate Coulomb coefficient during compaction
+                               (0 packs densest); default 0.1 */
+    double wall_friction; /**< aggregate-mould coefficient; default 0 */
+    double local_damping; /**< PFC local damping; default 0.7 */
+    double platen_speed;  /**< speed of the platen going down to the mould height, m/s;
+                               default 0.2 */
+    int64_t max_steps;    /**< step budget; default 200000 */
+    int64_t settle_steps; /**< steps with the platen static at the mould height (the "static
+                               platen"), at least; default 2000 */
+    double settle_speed;  /**< then stop when no aggregate is faster than this, m/s;
+                               default 1e-3 */
+    int threads;          /**< world threads (0 = default); default 0 */
+} adem_compact_def;
+
+/** Fills `def` with the defaults listed in adem_compact_def. */
+ADEM_API void adem_compact_def_init(adem_compact_def *def);
+
+/**
+ * Compacts the aggregate skeleton of `spec` with the engine: a private world with the
+ * aggregates as clumps, gravity, the mould as walls (box: 5 planes; cylinder: 48 planes
+ * inscribed in the circle, so everything stays inside it) and a frictionless platen that comes
+ * down from the top of the placement box to the mould height at platen_speed and then stays
+ * there while the skeleton settles. The aggregates' poses are then taken from the world,
+ * the mastic is (re)filled, air voids deleted and bonds found with the specimen's def, and a
+ * loose specimen becomes a complete one. Fails with ADEM_ERR_NOT_CONVERGED if the step budget
+ * ends first (the specimen is unchanged), or with the engine's status.
+ */
+ADEM_API adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *def);
+
+/* ---------------------------------------------------------------- sections */
+
+/**
+ * Extracts the slab { x : |normal . (x - point)| <= thickness / 2 } of `src` (thickness 0 =
+ * one mastic ball diameter) into a new specimen `*out`:
+ * - aggregates are **trimmed**: an aggregate keeps the pebbles that intersect the slab, with
+ *   their true centres and radii (so its cross-section inside the slab is exact, and pebbles
+ *   may poke out of the slab faces by up to their radius); an aggregate with no such pebble
+ *   is dropped; the polyhedron is kept whole for shape statistics and is clipped to the slab
+ *   for the volume fractions;
+ * - mastic balls with centres inside the slab are kept;
+ * - bonds whose two spheres are kept are kept.
+ * The cut axis (adem_specimen_section_info) is recorded for the periodic or frictionless
+ * boundaries that a later model puts on the cut faces.
+ */
+ADEM_API adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
+                                           const double point[3], const double normal[3],
+                                           double thickness);
+
+/** Where a section was cut. */
+typedef struct adem_section_info {
+    int is_section;    /**< 1 for a section, 0 otherwise (the rest is then 0) */
+    int cut_axis;      /**< 0, 1, 2 when the normal is the x, y or z axis (up to sign), else -1 */
+    double point[3];   /**< the slab's mid-plane point, m */
+    double normal[3];  /**< unit normal of the cut */
+    double thickness;  /**< m */
+    double max_protrusion; /**< largest distance a kept pebble pokes out of the slab, m */
+} adem_section_info;
+
+/** Section information of `spec`. */
+ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec,
+                                                adem_section_info *out);
+
+/* ---------------------------------------------------------------- files */
+
+/** Schema version written into, and required from, specimen files. */
+#define ADEM_SPECIMEN_SCHEMA_VERSION 1
+
+/**
+ * Saves the specimen to an HDF5 file. Writes `path` + ".tmp" and renames it over `path`, so a
+ * crash mid-write leaves a previous file intact.
+ *
+ * Schema (version 1; n_a aggregates, n_p pebbles, n_v vertices, n_f faces, n_m mastic balls,
+ * n_b bonds; double = IEEE little-endian 64-bit, int64 and int32 little-endian):
+ * @verbatim
+ * /                         attributes:
+ *   format          string  "asphaltdem-specimen"
+ *   schema_version  int32   1
+ *   library_version string  "major.minor.patch" of the writer
+ *   loose           int32   1 = not yet compacted
+ *   lo, hi          double[3]  mould bounding box, m
+ *   unplaced        int64   aggregates that could not be placed
+ *   mastic_sites    int64   lattice sites that passed the gap rule
+ *   mastic_deleted  int64   sites deleted as air voids
+ *   share_volume    double  mould volume per site not taken by the polyhedra, m^3
+ *   compaction_steps int64
+ * /def                      group; one attribute per adem_specimen_def field, same name
+ *                           (arrays for sieve_size, passing_pct, mould_size; enums int32;
+ *                           seed uint64), except version
+ * /aggregates               group
+ *   sieve_size      double[n_a]
+ *   volume          double[n_a]     polyhedron volume, m^3
+ *   volume_error    double[n_a]
+ *   centroid        double[n_a][3]  m
+ *   extent          double[n_a][3]  principal extents L, I, S, m
+ *   angularity      double[n_a]
+ *   pebble_offset   int64[n_a + 1]  aggregate a owns pebbles [off[a], off[a+1])
+ *   vertex_offset   int64[n_a + 1]
+ *   face_offset     int64[n_a + 1]
+ *   vertices        double[n_v][3]  m
+ *   faces           int32[n_f][3]   vertex indices local to the aggregate
+ * /pebbles                  group
+ *   position        double[n_p][3]  m
+ *   radius          double[n_p]     m
+ * /mastic                   group, attribute radius (double, m)
+ *   position        double[n_m][3]  m
+ * /bonds                    group
+ *   body            int64[n_b][2]   specimen body indices
+ *   pebble          int32[n_b][2]   pebble index within the aggregate, -1 for a ball
+ *   type            int32[n_b]      adem_bond_type
+ * /section                  group, only in sections; attributes point (double[3]),
+ *                           normal (double[3]), thickness (double), cut_axis (int32),
+ *                           max_protrusion (double)
+ * @endverbatim
+ * Zero-length datasets are written with shape (0) or (0, k). Fails with ADEM_ERR_IO.
+ */
+ADEM_API adem_status adem_specimen_save(const adem_specimen *spec, const char *path);
+
+/**
+ * Loads a specimen saved by adem_specimen_save(). Fails with ADEM_ERR_IO (cannot open),
+ * ADEM_ERR_FORMAT (not an HDF5 file, truncated, missing or mis-shaped dataset, inconsistent
+ * offsets; the message names it), ADEM_ERR_VERSION (schema_version other than
+ * ADEM_SPECIMEN_SCHEMA_VERSION). `*out` is NULL on failure.
+ */
+ADEM_API adem_status adem_specimen_load(adem_specimen **out, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ASPHALTDEM_SPECIMEN_H */

@@ -1,0 +1,576 @@
+#include "broadphase/broadphase.h"
+
+#include <string.h>
+
+#include "core/omp.h"
+#include "core/pairmap.h"
+
+typedef struct bp_bucket {
+    const adem_contact_model *model;
+    size_t off, n;
+    double *state;
+} bp_bucket;
+
+typedef struct tl_pairs {
+    size_t n, cap;
+    size_t *i, *j;
+    int32_t *bk;
+    int64_t *tag;
+} tl_pairs;
+
+struct adem_broadphase {
+    int valid;
+    int64_t rebuilds;
+    bp_bucket *bk;
+    int nbk;
+    size_t np, cap_p;
+    size_t *pi, *pj;
+    double *shift; /* NULL without periodic axes */
+    int64_t *tag;
+    double *fc, *nxf, *arm, *kst, *ov;
+    size_t *gstart, *gent, cap_gs, cap_ge;
+    double *x0;
+    size_t cap_x0;
+    size_t *cell_of, *perm, *cell_start, cap_cells, cap_sph;
+    int32_t *img; /* 3 per sphere: periodic image of the sphere's position */
+    tl_pairs *tl;
+    int ntl;
+    pairmap hist;
+    int periodic_any;
+    double plen[3];
+};
+
+#define TAG_BIAS 1024
+static inline int64_t tag_pack(int a, int b, int c)
+{
+    return (int64_t)(a + TAG_BIAS) | ((int64_t)(b + TAG_BIAS) << 11) |
+           ((int64_t)(c + TAG_BIAS) << 22);
+}
+static inline void tag_unpack(int64_t t, int *a, int *b, int *c)
+{
+    *a = (int)(t & 2047) - TAG_BIAS;
+    *b = (int)((t >> 11) & 2047) - TAG_BIAS;
+    *c = (int)((t >> 22) & 2047) - TAG_BIAS;
+}
+
+adem_status bp_create(adem_broadphase **out)
+{
+    *out = adem_calloc(1, sizeof **out);
+    return *out ? ADEM_OK : ADEM_ERR_NOMEM;
+}
+
+static void free_buckets(bp_bucket *bk, int n)
+{
+    for (int b = 0; b < n; ++b) free(bk[b].state);
+    free(bk);
+}
+
+void bp_destroy(adem_broadphase *bp)
+{
+    if (!bp) return;
+    free_buckets(bp->bk, bp->nbk);
+    void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->fc, bp->nxf, bp->arm, bp->kst,
+                 bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
+                 bp->cell_start, bp->img};
+    for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
+    for (int t = 0; t < bp->ntl; ++t) {
+        free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
+    }
+    free(bp->tl);
+    pairmap_free(&bp->hist);
+    free(bp);
+}
+
+void bp_invalidate(adem_broadphase *bp) { bp->valid = 0; }
+int64_t bp_rebuilds(const adem_broadphase *bp) { return bp->rebuilds; }
+size_t bp_pairs(const adem_broadphase *bp) { return bp->np; }
+
+size_t bp_active(const adem_broadphase *bp)
+{
+    size_t n = 0;
+    for (size_t c = 0; c < bp->np; ++c) n += bp->ov[c] > 0.0;
+    return n;
+}
+
+static double max_travel2(const adem_store *s, const double *x0, int threads)
+{
+    double m = 0.0;
+    const double *x = s->x;
+    size_t n = s->ns;
+#pragma omp parallel for num_threads(threads) reduction(max : m) schedule(static)
+    for (size_t i = 0; i < n; ++i) {
+        double dx = x[3 * i] - x0[3 * i], dy = x[3 * i + 1] - x0[3 * i + 1],
+               dz = x[3 * i + 2] - x0[3 * i + 2];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 <= m)) m = d2; /* NaN propagates as "rebuild", and is caught later */
+    }
+    return m;
+}
+
+static adem_status grow_pairs(adem_broadphase *bp, size_t n, int periodic)
+{
+    if (n <= bp->cap_p && (!periodic || bp->shift)) return ADEM_OK;
+    size_t c = bp->cap_p > n ? bp->cap_p : n + n / 4 + 64;
+#define G(f, k)                                                                       \
+    do {                                                                              \
+        void *q_ = adem_realloc(bp->f, c *(k), sizeof *bp->f);                        \
+        if (!q_) return ADEM_ERR_NOMEM;                                               \
+        bp->f = q_;                                                                   \
+    } while (0)
+    G(pi, 1); G(pj, 1); G(tag, 1); G(fc, 3); G(nxf, 3); G(arm, 2); G(kst, 1); G(ov, 1);
+    if (periodic) G(shift, 3);
+#undef G
+    bp->cap_p = c;
+    return ADEM_OK;
+}
+
+static adem_status tl_push(tl_pairs *t, size_t i, size_t j, int32_t b, int64_t tag)
+{
+    if (t->n == t->cap) {
+        size_t c = t->cap ? 2 * t->cap : 1024;
+        size_t *ni = realloc(t->i, c * sizeof *ni);
+        if (ni) t->i = ni;
+        size_t *nj = realloc(t->j, c * sizeof *nj);
+        if (nj) t->j = nj;
+        int32_t *nb = realloc(t->bk, c * sizeof *nb);
+        if (nb) t->bk = nb;
+        int64_t *ng = realloc(t->tag, c * sizeof *ng);
+        if (ng) t->tag = ng;
+        if (!ni || !nj || !nb || !ng) return ADEM_ERR_NOMEM;
+        t->cap = c;
+    }
+    t->i[t->n] = i, t->j[t->n] = j, t->bk[t->n] = b, t->tag[t->n] = tag;
+    t->n++;
+    return ADEM_OK;
+}
+
+adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
+                      double extra_travel, int *rebuilt)
+{
+    *rebuilt = 0;
+    size_t ns = s->ns;
+    if (bp->valid && !s->sphere_order_changed) {
+        double half = 0.5 * cfg->skin - extra_travel;
+        if (half > 0.0 && max_travel2(s, bp->x0, cfg->threads) <= half * half) return ADEM_OK;
+    }
+    int threads = cfg->threads;
+    int nm = cfg->nmat;
+
+    /* 1. buckets: distinct models of the table in order of first appearance */
+    bp_bucket *nbk = adem_calloc((size_t)nm * nm + 1, sizeof *nbk);
+    int32_t *bk_of = adem_calloc((size_t)nm * nm + 1, sizeof *bk_of);
+    if (!nbk || !bk_of) {
+        free(nbk), free(bk_of);
+        return ADEM_ERR_NOMEM;
+    }
+    int nb = 0;
+    for (int a = 0; a < nm * nm; ++a) {
+        const adem_contact_model *m = cfg->table[a];
+        bk_of[a] = -1;
+        if (!m) continue;
+        int b = 0;
+        while (b < nb && nbk[b].model != m) ++b;
+        if (b == nb) nbk[nb++].model = m;
+        bk_of[a] = b;
+    }
+
+    /* 2. history of the old list, keyed by stable ids (before any reordering) */
+    size_t nhist = 0;
+    for (int b = 0; b < bp->nbk; ++b) {
+        size_t ss = bp->bk[b].model->ops->state_size;
+        for (size_t k = 0; k < bp->bk[b].n; ++k) {
+            const double *st = bp->bk[b].state + ss * k;
+            for (size_t q = 0; q < ss; ++q)
+                if (st[q] != 0.0) {
+                    ++nhist;
+                    break;
+                }
+        }
+    }
+    adem_status st = pairmap_reset(&bp->hist, nhist);
+    if (st) goto fail;
+    for (int b = 0; b < bp->nbk; ++b) {
+        size_t ss = bp->bk[b].model->ops->state_size;
+        for (size_t k = 0; k < bp->bk[b].n; ++k) {
+            const double *sv = bp->bk[b].state + ss * k;
+            int any = 0;
+            for (size_t q = 0; q < ss && !any; ++q) any = sv[q] != 0.0;
+            if (!any) continue;
+            size_t c = bp->bk[b].off + k;
+            pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+            pairmap_put(&bp->hist, key, ((size_t)b << 40) | k);
+        }
+    }
+
+    /* 3. grid over the spheres' bounding box (periodic axes: the period) */
+    double rmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY},
+           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < ns; ++i) {
+        if (s->r[i] > rmax) rmax = s->r[i];
+        for (int k = 0; k < 3; ++k) {
+            double xk = s->x[3 * i + k];
+            if (!isfinite(xk)) {
+                st = adem_fail(ADEM_ERR_UNSTABLE,
+                               "neighbour search: body %lld has a non-finite position",
+                               (long long)s->body[i]);
+                goto fail;
+            }
+            if (xk < lo[k]) lo[k] = xk;
+            if (xk > hi[k]) hi[k] = xk;
+        }
+    }
+    double cut = 2.0 * rmax + cfg->skin;
+    int nc[3];
+    double csz[3];
+    bp->periodic_any = 0;
+    for (int k = 0; k < 3; ++k) {
+        if (cfg->periodic[k]) {
+            lo[k] = cfg->lo[k], hi[k] = cfg->hi[k];
+            bp->plen[k] = hi[k] - lo[k];
+            bp->periodic_any = 1;
+            if (bp->plen[k] < cut) {
+                st = adem_fail(ADEM_ERR_INVALID,
+                               "periodic length %g m along axis %d is smaller than the "
+                               "neighbour cutoff 2 r_max + skin = %g m",
+                               bp->plen[k], k, cut);
+                goto fail;
+            }
+        }
+        if (ns == 0) lo[k] = 0, hi[k] = 1;
+        double len = hi[k] - lo[k];
+        nc[k] = len > cut ? (int)(len / cut) : 1;
+        if (nc[k] > 1000000) nc[k] = 1000000;
+    }
+    size_t maxcells = 8 * ns + 64;
+    while ((size_t)nc[0] * nc[1] * nc[2] > maxcells) {
+        for (int k = 0; k < 3; ++k)
+            if (nc[k] > 1 && !cfg->periodic[k]) nc[k] = (nc[k] * 4) / 5 > 0 ? (nc[k] * 4) / 5 : 1;
+        if (!(cfg->periodic[0] || cfg->periodic[1] || cfg->periodic[2])) continue;
+        /* periodic axes may be shrunk as well */
+        for (int k = 0; k < 3; ++k)
+            if (nc[k] > 1) nc[k] = (nc[k] * 4) / 5 > 0 ? (nc[k] * 4) / 5 : 1;
+    }
+    for (int k = 0; k < 3; ++k) csz[k] = (hi[k] - lo[k]) / nc[k];
+    size_t ncell = (size_t)nc[0] * nc[1] * nc[2];
+
+    if (ns + 1 > bp->cap_sph) {
+        size_t c = ns + ns / 4 + 64;
+        void *a = realloc(bp->cell_of, c * sizeof(size_t));
+        if (a) bp->cell_of = a;
+        void *b2 = realloc(bp->perm, c * sizeof(size_t));
+        if (b2) bp->perm = b2;
+        void *d = realloc(bp->img, 3 * c * sizeof(int32_t));
+        if (d) bp->img = d;
+        void *e = realloc(bp->x0, 3 * c * sizeof(double));
+        if (e) bp->x0 = e;
+        if (!a || !b2 || !d || !e) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory in the neighbour search");
+            goto fail;
+        }
+        bp->cap_sph = c;
+    }
+    if (ncell + 1 > bp->cap_cells) {
+        void *a = realloc(bp->cell_start, (ncell + 1) * sizeof(size_t));
+        if (!a) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu cells", ncell);
+            goto fail;
+        }
+        bp->cell_start = a;
+        bp->cap_cells = ncell + 1;
+    }
+    size_t *cell_of = bp->cell_of, *cstart = bp->cell_start;
+    for (size_t i = 0; i < ns; ++i) {
+        size_t ci[3];
+        for (int k = 0; k < 3; ++k) {
+            double xk = s->x[3 * i + k];
+            if (cfg->periodic[k]) {
+                double im = floor((xk - lo[k]) / bp->plen[k]);
+                xk -= im * bp->plen[k];
+            }
+            long q = (long)floor((xk - lo[k]) / csz[k]);
+            if (q < 0) q = 0;
+            if (q >= nc[k]) q = nc[k] - 1;
+            ci[k] = (size_t)q;
+        }
+        cell_of[i] = (ci[2] * nc[1] + ci[1]) * nc[0] + ci[0];
+    }
+    /* 4. counting sort by cell; reorder the store if the order changed */
+    memset(cstart, 0, (ncell + 1) * sizeof *cstart);
+    for (size_t i = 0; i < ns; ++i) cstart[cell_of[i] + 1]++;
+    for (size_t c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
+    {
+        size_t *fillp = malloc((ncell + 1) * sizeof *fillp);
+        if (!fillp) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu cells", ncell);
+            goto fail;
+        }
+        memcpy(fillp, cstart, (ncell + 1) * sizeof *fillp);
+        int identity = 1;
+        for (size_t i = 0; i < ns; ++i) {
+            size_t k = fillp[cell_of[i]]++;
+            bp->perm[k] = i;
+            identity &= k == i;
+        }
+        free(fillp);
+        if (!identity) {
+            st = store_permute(s, bp->perm);
+            if (st) goto fail;
+            for (size_t k = 0; k < ns; ++k) bp->x0[k] = (double)cell_of[bp->perm[k]];
+            for (size_t k = 0; k < ns; ++k) cell_of[k] = (size_t)bp->x0[k];
+        }
+    }
+    for (size_t i = 0; i < ns; ++i)
+        for (int k = 0; k < 3; ++k)
+            bp->img[3 * i + k] =
+                cfg->periodic[k]
+                    ? (int32_t)floor((s->x[3 * i + k] - lo[k]) / bp->plen[k])
+                    : 0;
+
+    /* 5. pair search, thread-local lists in static contiguous chunks of spheres */
+    if (bp->ntl < threads) {
+        tl_pairs *t = realloc(bp->tl, threads * sizeof *t);
+        if (!t) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for thread buffers");
+            goto fail;
+        }
+        memset(t + bp->ntl, 0, (threads - bp->ntl) * sizeof *t);
+        bp->tl = t;
+        bp->ntl = threads;
+    }
+    for (int t = 0; t < bp->ntl; ++t) bp->tl[t].n = 0;
+    int oom = 0;
+    int used_threads = 1;
+    const double skin = cfg->skin;
+#pragma omp parallel num_threads(threads) reduction(| : oom)
+    {
+        int tid = adem_omp_thread();
+#pragma omp single
+        used_threads = adem_omp_nthreads();
+        tl_pairs *tl = &bp->tl[tid];
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            size_t c = cell_of[i];
+            int cx = (int)(c % nc[0]), cy = (int)((c / nc[0]) % nc[1]),
+                cz = (int)(c / ((size_t)nc[0] * nc[1]));
+            const double *xi = s->x + 3 * i;
+            double ri = s->r[i];
+            int32_t mi = s->mat[i], gi = s->clump[i];
+            for (int oz = -1; oz <= 1; ++oz) {
+                int qz = cz + oz, sz = 0;
+                if (qz < 0 || qz >= nc[2]) {
+                    if (!cfg->periodic[2]) continue;
+                    sz = qz < 0 ? -1 : 1;
+                    qz -= sz * nc[2];
+                }
+                for (int oy = -1; oy <= 1; ++oy) {
+                    int qy = cy + oy, sy = 0;
+                    if (qy < 0 || qy >= nc[1]) {
+                        if (!cfg->periodic[1]) continue;
+                        sy = qy < 0 ? -1 : 1;
+                        qy -= sy * nc[1];
+                    }
+                    for (int ox = -1; ox <= 1; ++ox) {
+                        int qx = cx + ox, sx = 0;
+                        if (qx < 0 || qx >= nc[0]) {
+                            if (!cfg->periodic[0]) continue;
+                            sx = qx < 0 ? -1 : 1;
+                            qx -= sx * nc[0];
+                        }
+                        /* with one or two cells on a periodic axis, the same cell is met with
+                         * different image shifts: each (cell, shift) is a distinct image */
+                        size_t q = ((size_t)qz * nc[1] + qy) * nc[0] + qx;
+                        int tg[3] = {sx, sy, sz};
+                        for (size_t j = cstart[q]; j < cstart[q + 1]; ++j) {
+                            int same = j == i;
+                            if (j < i) continue;
+                            if (same && !(sx || sy || sz)) continue;
+                            if (same) continue; /* a sphere never touches its own image */
+                            if (gi >= 0 && s->clump[j] == gi) continue;
+                            int32_t b = bk_of[mi * nm + s->mat[j]];
+                            if (b < 0) continue;
+                            double d[3], d2 = 0.0;
+                            int T[3];
+                            for (int k = 0; k < 3; ++k) {
+                                T[k] = 0;
+                                d[k] = s->x[3 * j + k] - xi[k];
+                                if (cfg->periodic[k]) {
+                                    T[k] = tg[k] - bp->img[3 * j + k] + bp->img[3 * i + k];
+                                    d[k] += T[k] * bp->plen[k];
+                                }
+                                d2 += d[k] * d[k];
+                            }
+                            double rc = ri + s->r[j] + skin;
+                            if (d2 >= rc * rc) continue;
+                            size_t a1 = i, a2 = j;
+                            if (s->sid[j] < s->sid[i]) {
+                                a1 = j, a2 = i;
+                                T[0] = -T[0], T[1] = -T[1], T[2] = -T[2];
+                            }
+                            if (tl_push(tl, a1, a2, b, tag_pack(T[0], T[1], T[2]))) oom = 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (void)used_threads;
+    if (oom) {
+        st = adem_fail(ADEM_ERR_NOMEM, "out of memory building the neighbour list");
+        goto fail;
+    }
+
+    /* 6. merge per bucket in thread order (= sphere order), carry history */
+    size_t total = 0;
+    for (int t = 0; t < bp->ntl; ++t) total += bp->tl[t].n;
+    st = grow_pairs(bp, total, bp->periodic_any);
+    if (st) goto fail;
+    size_t pos = 0;
+    for (int b = 0; b < nb; ++b) {
+        nbk[b].off = pos;
+        size_t ss = nbk[b].model->ops->state_size;
+        for (int t = 0; t < bp->ntl; ++t) {
+            const tl_pairs *tl = &bp->tl[t];
+            for (size_t k = 0; k < tl->n; ++k) {
+                if (tl->bk[k] != b) continue;
+                bp->pi[pos] = tl->i[k], bp->pj[pos] = tl->j[k], bp->tag[pos] = tl->tag[k];
+                ++pos;
+            }
+        }
+        nbk[b].n = pos - nbk[b].off;
+        nbk[b].state = adem_calloc(nbk[b].n * ss + 1, sizeof(double));
+        if (!nbk[b].state) {
+            st = ADEM_ERR_NOMEM;
+            goto fail;
+        }
+        if (ss == 0 || nhist == 0) continue;
+        for (size_t k = 0; k < nbk[b].n; ++k) {
+            size_t c = nbk[b].off + k;
+            pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+            size_t v = pairmap_get(&bp->hist, key);
+            if (v == SIZE_MAX) continue;
+            int ob = (int)(v >> 40);
+            size_t ok = v & (((size_t)1 << 40) - 1);
+            if (bp->bk[ob].model != nbk[b].model) continue;
+            memcpy(nbk[b].state + ss * k, bp->bk[ob].state + ss * ok, ss * sizeof(double));
+        }
+    }
+    bp->np = pos;
+    if (bp->periodic_any)
+        for (size_t c = 0; c < pos; ++c) {
+            int T[3];
+            tag_unpack(bp->tag[c], &T[0], &T[1], &T[2]);
+            for (int k = 0; k < 3; ++k)
+                bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
+        }
+    for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0;
+    free_buckets(bp->bk, bp->nbk);
+    bp->bk = nbk;
+    bp->nbk = nb;
+    free(bk_of);
+    nbk = NULL, bk_of = NULL;
+
+    /* 7. per-sphere gather lists: entries 2c (side 1) and 2c + 1 (side 2) in contact order */
+    if (ns + 1 > bp->cap_gs) {
+        void *a = realloc(bp->gstart, (ns + 1) * sizeof(size_t));
+        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
+        bp->gstart = a;
+        bp->cap_gs = ns + 1;
+    }
+    if (2 * pos + 1 > bp->cap_ge) {
+        void *a = realloc(bp->gent, (2 * pos + 1) * sizeof(size_t));
+        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
+        bp->gent = a;
+        bp->cap_ge = 2 * pos + 1;
+    }
+    memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
+    for (size_t c = 0; c < pos; ++c) bp->gstart[bp->pi[c] + 1]++, bp->gstart[bp->pj[c] + 1]++;
+    for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
+    size_t *fillg = bp->perm; /* reuse as the fill pointers */
+    memcpy(fillg, bp->gstart, ns * sizeof(size_t));
+    for (size_t c = 0; c < pos; ++c) {
+        bp->gent[fillg[bp->pi[c]]++] = 2 * c;
+        bp->gent[fillg[bp->pj[c]]++] = 2 * c + 1;
+    }
+    memcpy(bp->x0, s->x, 3 * ns * sizeof(double));
+    s->sphere_order_changed = 0;
+    bp->valid = 1;
+    bp->rebuilds++;
+    *rebuilt = 1;
+    return ADEM_OK;
+fail:
+    if (nbk) free_buckets(nbk, nb);
+    free(bk_of);
+    return st;
+}
+
+void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads)
+{
+    pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
+                     .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
+                     .fc = bp->fc, .nxf = bp->nxf, .arm = bp->arm, .kst = bp->kst,
+                     .ov = bp->ov};
+    const size_t chunk = 512;
+    size_t ns = s->ns;
+#pragma omp parallel num_threads(threads) firstprivate(pb)
+    {
+        for (int b = 0; b < bp->nbk; ++b) {
+            const bp_bucket *B = &bp->bk[b];
+            pb.state = B->state;
+            pb.state_offset = B->off;
+            size_t nch = (B->n + chunk - 1) / chunk;
+            void (*kern)(const void *, const pair_batch *, size_t, size_t,
+                         const contact_ctx *) = B->model->ops->pair_kernel;
+            const void *par = B->model->params;
+#pragma omp for schedule(static) nowait
+            for (size_t q = 0; q < nch; ++q) {
+                size_t c0 = B->off + q * chunk, c1 = c0 + chunk;
+                if (c1 > B->off + B->n) c1 = B->off + B->n;
+                kern(par, &pb, c0, c1, ctx);
+            }
+        }
+#pragma omp barrier
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+            for (size_t e = bp->gstart[i]; e < bp->gstart[i + 1]; ++e) {
+                size_t g = bp->gent[e], c = g >> 1;
+                const double *F = bp->fc + 3 * c, *T = bp->nxf + 3 * c;
+                double a = bp->arm[g]; /* arm[2c] = side 1, arm[2c + 1] = side 2 */
+                if (g & 1) f0 += F[0], f1 += F[1], f2 += F[2];
+                else f0 -= F[0], f1 -= F[1], f2 -= F[2];
+                t0 -= a * T[0], t1 -= a * T[1], t2 -= a * T[2];
+                k += bp->kst[c];
+            }
+            double *fi = s->f + 3 * i, *ti = s->t + 3 * i;
+            fi[0] = f0, fi[1] = f1, fi[2] = f2;
+            ti[0] = t0, ti[1] = t1, ti[2] = t2;
+            s->kstiff[i] = k;
+        }
+    }
+}
+
+double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)
+{
+    double e = 0.0;
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        const law_ops *ops = B->model->ops;
+        if (!ops->energy) continue;
+        for (size_t k = 0; k < B->n; ++k) {
+            size_t c = B->off + k;
+            if (bp->ov[c] <= 0.0) continue;
+            e += ops->energy(B->model->params, s->r[bp->pi[c]], s->r[bp->pj[c]], bp->ov[c],
+                             B->state + ops->state_size * k);
+        }
+    }
+    return e;
+}
+
+void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user)
+{
+    for (size_t c = 0; c < bp->np; ++c) {
+        if (bp->ov[c] <= 0.0) continue;
+        fn(user, bp->pi[c], bp->pj[c], bp->nxf + 3 * c, bp->fc + 3 * c, bp->ov[c],
+           bp->periodic_any ? bp->shift + 3 * c : NULL);
+    }
+}

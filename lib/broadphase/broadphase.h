@@ -1,0 +1,55 @@
+/* Neighbour search and the sphere-sphere contact list.
+ *
+ * A uniform cell grid (cell >= 2 r_max + skin) finds every pair closer than r1 + r2 + skin;
+ * the list is rebuilt only when some sphere has moved more than half the skin since the last
+ * build (walls add their own travel). At each rebuild the spheres are reordered by cell (a
+ * cache-friendly order; body ids do not change), the pairs are sorted into one bucket per
+ * contact model, and each pair's history is carried over from the previous list by its key
+ * (the two stable sphere ids and the periodic image). Forces are computed per contact into
+ * contact arrays and then gathered per sphere in a fixed order, which makes the sums
+ * independent of the thread count. Positions are kept unwrapped across periodic boundaries;
+ * the image of a pair is part of the pair.
+ */
+#ifndef ADEM_BROADPHASE_H
+#define ADEM_BROADPHASE_H
+
+#include "contact/law.h"
+#include "world/store.h"
+
+typedef struct adem_broadphase adem_broadphase;
+
+typedef struct bp_config {
+    double skin;           /* m, > 0 */
+    int periodic[3];
+    double lo[3], hi[3];   /* periodic extent */
+    int threads;           /* > 0 */
+    int32_t nmat;
+    adem_contact_model *const *table; /* nmat x nmat models (NULL: no interaction) */
+} bp_config;
+
+adem_status bp_create(adem_broadphase **out);
+void bp_destroy(adem_broadphase *bp);
+
+/* Marks the list invalid (models or bodies changed): the next bp_update rebuilds. */
+void bp_invalidate(adem_broadphase *bp);
+
+/* Rebuilds the list if needed (or forced); `extra_travel` is the largest wall travel since
+ * the last build. Sets *rebuilt to 1 if it did. */
+adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
+                      double extra_travel, int *rebuilt);
+
+/* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff. */
+void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads);
+
+/* Counters. */
+int64_t bp_rebuilds(const adem_broadphase *bp);
+size_t bp_pairs(const adem_broadphase *bp);
+size_t bp_active(const adem_broadphase *bp);
+double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s);
+
+/* Visits the active contacts in list order. */
+typedef void (*bp_visit_fn)(void *user, size_t i, size_t j, const double *n_force,
+                            const double *force, double overlap, const double *shift);
+void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
+
+#endif

@@ -1,0 +1,1 @@
+adem_sources += files('broadphase.c')

@@ -1,0 +1,146 @@
+/* The contact-law interface: how a law plugs into the step without the step knowing it.
+ *
+ * A law is an ops table. The world keeps one "bucket" per assigned model; at each
+ * neighbour-list rebuild the pairs are sorted into buckets, and at each step the bucket's
+ * `pair_kernel` runs over its pairs in one tight loop (no branch on the law inside). Sphere-
+ * wall contacts are fewer and go one by one through `single`. Each contact owns
+ * `state_size` doubles of history (zero = no history; a pair whose state is all zero is not
+ * carried across rebuilds), which the law may rotate with the contact frame.
+ */
+#ifndef ADEM_LAW_H
+#define ADEM_LAW_H
+
+#include <asphaltdem/contact.h>
+
+#include "core/core.h"
+
+/* Geometry and kinematics of one contact: side 1 and side 2, n from 1 to 2. */
+typedef struct contact_geom {
+    double n[3];       /* unit normal from side 1 to side 2 */
+    double delta;      /* overlap, m (> 0 in contact) */
+    double vr[3];      /* velocity of side 2 relative to side 1 at the contact point, m/s */
+    double r1, r2;     /* radii (r1 = 0 for a wall) */
+    double inv_m1, inv_m2; /* inverse body masses (0 = infinite: wall or fixed body) */
+    int wall;          /* 1 if side 1 is a wall */
+} contact_geom;
+
+/* What the law returns for one contact. */
+typedef struct contact_out {
+    double force[3];   /* on side 2, N */
+    double kstiff;     /* k_n + k_s of the contact now (for the step estimate), N/m */
+} contact_out;
+
+/* Per-step context of the force evaluation. */
+typedef struct contact_ctx {
+    double dt;         /* s */
+    int update;        /* 0 during the initial force evaluation: history is not advanced */
+} contact_ctx;
+
+/* A bucket's pairs and the arrays the pair kernel reads and writes; c in [begin, end). */
+typedef struct pair_batch {
+    const double *x, *v, *w, *r, *inv_mb;  /* sphere arrays */
+    const size_t *pi, *pj;                 /* sphere indices of side 1 and 2 */
+    const double *shift;                   /* 3 per pair (added to x_j - x_i), or NULL */
+    double *state;                         /* state_size per pair, bucket-local index */
+    size_t state_offset;                   /* global index of the bucket's first pair */
+    double *fc;                            /* 3 per pair: force on side 2 */
+    double *nxf;                           /* 3 per pair: n x force */
+    double *arm;                           /* 2 per pair: lever arms r1 - d/2, r2 - d/2 */
+    double *kst;                           /* 1 per pair */
+    double *ov;                            /* 1 per pair: overlap */
+} pair_batch;
+
+typedef struct law_ops {
+    adem_contact_law law;
+    const char *name;
+    size_t state_size;   /* doubles per contact */
+    size_t param_size;   /* bytes of the parameter block */
+    void (*pair_kernel)(const void *params, const pair_batch *b, size_t begin, size_t end,
+                        const contact_ctx *ctx);
+    void (*single)(const void *params, const contact_geom *g, double *state,
+                   const contact_ctx *ctx, contact_out *out);
+    /* k_n + k_s of a contact between radii r1 and r2 (r1 = 0: wall), N/m */
+    double (*stiffness)(const void *params, double r1, double r2);
+    /* elastic energy stored in a contact, J */
+    double (*energy)(const void *params, double r1, double r2, double delta,
+                     const double *state);
+} law_ops;
+
+/* The handle behind adem_contact_model: a law and its parameter block. */
+struct adem_contact_model {
+    const law_ops *ops;
+    void *params;
+};
+
+/* Copies a model (for the world's tables). */
+adem_status contact_model_clone(const adem_contact_model *m, adem_contact_model **out);
+
+extern const law_ops adem_linear_ops;
+
+/* Shared geometry of a sphere pair for pair kernels: fills g and arms; returns 0 if the
+ * spheres do not overlap (g->delta then holds the negative gap). */
+static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, double *a1,
+                                double *a2)
+{
+    size_t i = b->pi[c], j = b->pj[c];
+    const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
+    double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    if (b->shift) {
+        d[0] += b->shift[3 * c], d[1] += b->shift[3 * c + 1], d[2] += b->shift[3 * c + 2];
+    }
+    double r1 = b->r[i], r2 = b->r[j], rs = r1 + r2;
+    double dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    g->r1 = r1, g->r2 = r2;
+    if (dist2 >= rs * rs) {
+        g->delta = rs - sqrt(dist2);
+        return 0;
+    }
+    double dist = sqrt(dist2), inv = 1.0 / dist;
+    double n[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+    double delta = rs - dist;
+    *a1 = r1 - 0.5 * delta;
+    *a2 = r2 - 0.5 * delta;
+    /* contact point velocities: v + w x arm, arm_1 = a1 n, arm_2 = -a2 n */
+    const double *vi = b->v + 3 * i, *vj = b->v + 3 * j;
+    const double *wi = b->w + 3 * i, *wj = b->w + 3 * j;
+    double s1 = *a1, s2 = *a2;
+    double wsum[3] = {s1 * wi[0] + s2 * wj[0], s1 * wi[1] + s2 * wj[1],
+                      s1 * wi[2] + s2 * wj[2]};
+    /* (vj - a2 wj x n) - (vi + a1 wi x n) = vj - vi - (a1 wi + a2 wj) x n */
+    g->vr[0] = vj[0] - vi[0] - (wsum[1] * n[2] - wsum[2] * n[1]);
+    g->vr[1] = vj[1] - vi[1] - (wsum[2] * n[0] - wsum[0] * n[2]);
+    g->vr[2] = vj[2] - vi[2] - (wsum[0] * n[1] - wsum[1] * n[0]);
+    g->n[0] = n[0], g->n[1] = n[1], g->n[2] = n[2];
+    g->delta = delta;
+    g->inv_m1 = b->inv_mb[i];
+    g->inv_m2 = b->inv_mb[j];
+    g->wall = 0;
+    return 1;
+}
+
+/* Stores a pair result. */
+static inline void pair_store(const pair_batch *b, size_t c, const contact_geom *g,
+                              const contact_out *o, double a1, double a2)
+{
+    double *F = b->fc + 3 * c, *T = b->nxf + 3 * c;
+    F[0] = o->force[0], F[1] = o->force[1], F[2] = o->force[2];
+    T[0] = g->n[1] * F[2] - g->n[2] * F[1];
+    T[1] = g->n[2] * F[0] - g->n[0] * F[2];
+    T[2] = g->n[0] * F[1] - g->n[1] * F[0];
+    b->arm[2 * c] = a1, b->arm[2 * c + 1] = a2;
+    b->kst[c] = o->kstiff;
+    b->ov[c] = g->delta;
+}
+
+/* Stores "no force" for a pair apart. */
+static inline void pair_store_zero(const pair_batch *b, size_t c, double delta)
+{
+    double *F = b->fc + 3 * c, *T = b->nxf + 3 * c;
+    F[0] = F[1] = F[2] = 0.0;
+    T[0] = T[1] = T[2] = 0.0;
+    b->arm[2 * c] = b->arm[2 * c + 1] = 0.0;
+    b->kst[c] = 0.0;
+    b->ov[c] = delta;
+}
+
+#endif

@@ -1,0 +1,118 @@
+/* Linear spring-dashpot law with a Coulomb-limited incremental tangential spring.
+ * State per contact: the shear force vector on side 2 (3 doubles), rotated into the current
+ * tangent plane at every step. */
+#include "contact/linear.h"
+
+#include <string.h>
+
+#include "core/vec.h"
+
+static inline void linear_stiff(const linear_params *p, double r1, double r2, double *kn,
+                                double *ks)
+{
+    if (p->mode == ADEM_STIFFNESS_CONTACT) {
+        *kn = p->kn, *ks = p->ks;
+        return;
+    }
+    /* PFC deformability: k_n = E* A / L, A = pi r_min^2, L = r1 + r2 (wall: L = r) */
+    double rmin = (r1 > 0 && r1 < r2) ? r1 : r2;
+    double L = r1 + r2;
+    *kn = p->emod * 3.14159265358979323846 * rmin * rmin / L;
+    *ks = *kn / p->kratio;
+}
+
+static inline void linear_force(const linear_params *p, const contact_geom *g, double *fs,
+                                const contact_ctx *ctx, contact_out *out)
+{
+    double kn, ks;
+    linear_stiff(p, g->r1, g->r2, &kn, &ks);
+    const double *n = g->n;
+    double vn = v3_dot(g->vr, n);
+    double fn = kn * g->delta;
+    if (p->zeta > 0.0) {
+        double im = g->inv_m1 + g->inv_m2;
+        double meff = im > 0.0 ? 1.0 / im : 0.0;
+        fn -= 2.0 * p->zeta * sqrt(meff * kn) * vn;
+    }
+    if (p->clip && fn < 0.0) fn = 0.0;
+    if (ctx->update) {
+        /* rotate the stored shear force into the new tangent plane, keeping its size */
+        double old2 = v3_dot(fs, fs);
+        if (old2 > 0.0) {
+            double fsn = v3_dot(fs, n);
+            for (int k = 0; k < 3; ++k) fs[k] -= fsn * n[k];
+            double new2 = v3_dot(fs, fs);
+            if (new2 > 0.0) {
+                double sc = sqrt(old2 / new2);
+                for (int k = 0; k < 3; ++k) fs[k] *= sc;
+            }
+        }
+        double dt = ctx->dt;
+        for (int k = 0; k < 3; ++k) fs[k] -= ks * (g->vr[k] - vn * n[k]) * dt;
+        double cap = p->mu * fabs(fn);
+        double fs2 = v3_dot(fs, fs);
+        if (fs2 > cap * cap) {
+            double sc = cap / sqrt(fs2);
+            for (int k = 0; k < 3; ++k) fs[k] *= sc;
+        }
+    }
+    for (int k = 0; k < 3; ++k) out->force[k] = fn * n[k] + fs[k];
+    out->kstiff = kn + ks;
+}
+
+static void linear_pair_kernel(const void *params, const pair_batch *b, size_t begin,
+                               size_t end, const contact_ctx *ctx)
+{
+    const linear_params *p = params;
+    for (size_t c = begin; c < end; ++c) {
+        contact_geom g;
+        double a1 = 0, a2 = 0;
+        double *fs = b->state + 3 * (c - b->state_offset);
+        if (!pair_geometry(b, c, &g, &a1, &a2)) {
+            fs[0] = fs[1] = fs[2] = 0.0; /* separated: the tangential spring is released */
+            pair_store_zero(b, c, g.delta);
+            continue;
+        }
+        contact_out o;
+        linear_force(p, &g, fs, ctx, &o);
+        pair_store(b, c, &g, &o, a1, a2);
+    }
+}
+
+static void linear_single(const void *params, const contact_geom *g, double *state,
+                          const contact_ctx *ctx, contact_out *out)
+{
+    if (g->delta <= 0.0) {
+        state[0] = state[1] = state[2] = 0.0;
+        memset(out, 0, sizeof *out);
+        return;
+    }
+    linear_force(params, g, state, ctx, out);
+}
+
+static double linear_stiffness(const void *params, double r1, double r2)
+{
+    double kn, ks;
+    linear_stiff(params, r1, r2, &kn, &ks);
+    return kn + ks;
+}
+
+static double linear_energy(const void *params, double r1, double r2, double delta,
+                            const double *state)
+{
+    if (delta <= 0.0) return 0.0;
+    double kn, ks;
+    linear_stiff(params, r1, r2, &kn, &ks);
+    return 0.5 * kn * delta * delta + (ks > 0 ? 0.5 * v3_dot(state, state) / ks : 0.0);
+}
+
+const law_ops adem_linear_ops = {
+    .law = ADEM_LAW_LINEAR,
+    .name = "linear",
+    .state_size = 3,
+    .param_size = sizeof(linear_params),
+    .pair_kernel = linear_pair_kernel,
+    .single = linear_single,
+    .stiffness = linear_stiffness,
+    .energy = linear_energy,
+};

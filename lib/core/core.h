@@ -1,0 +1,70 @@
+/* Private helpers shared by all modules: error reporting, allocation, validation. */
+#ifndef ADEM_CORE_H
+#define ADEM_CORE_H
+
+#include <asphaltdem/base.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+
+#if defined(__GNUC__) || defined(__clang__)
+#define ADEM_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define ADEM_PRINTF(a, b)
+#endif
+
+/* Records the message for adem_last_error() and returns status, so that callers can write
+ * `return adem_fail(ADEM_ERR_INVALID, "%s: radius %g m must be > 0", __func__, r);` */
+adem_status adem_fail(adem_status status, const char *fmt, ...) ADEM_PRINTF(2, 3);
+
+/* Allocation that reports ADEM_ERR_NOMEM through adem_fail; returns NULL on failure. */
+void *adem_calloc(size_t n, size_t size);
+void *adem_realloc(void *p, size_t n, size_t size);
+
+/* Grows *p (element size `size`) to hold at least `need` elements; capacity in *cap. */
+adem_status adem_grow(void **p, size_t *cap, size_t need, size_t size);
+
+/* Common validation, each failing with a message that names the function and the value. */
+#define ADEM_CHECK_NULL(ptr)                                                          \
+    do {                                                                              \
+        if (!(ptr)) return adem_fail(ADEM_ERR_NULL, "%s: argument '%s' is NULL",      \
+                                     __func__, #ptr);                                 \
+    } while (0)
+
+#define ADEM_CHECK_DEF(def)                                                           \
+    do {                                                                              \
+        if ((def)->version != ADEM_DEF_VERSION)                                       \
+            return adem_fail(ADEM_ERR_UNINIT,                                         \
+                             "%s: '%s' was not initialised by its _def_init "        \
+                             "(version field 0x%x)", __func__, #def,                  \
+                             (unsigned)(def)->version);                               \
+    } while (0)
+
+/* Finite and > 0. */
+static inline bool adem_pos(double x) { return isfinite(x) && x > 0.0; }
+/* Finite and >= 0. */
+static inline bool adem_nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+#define ADEM_CHECK_POS(x, unit)                                                       \
+    do {                                                                              \
+        if (!adem_pos(x)) return adem_fail(ADEM_ERR_INVALID,                          \
+                                "%s: %s = %g %s must be finite and > 0", __func__,    \
+                                #x, (double)(x), unit);                               \
+    } while (0)
+
+#define ADEM_CHECK_NONNEG(x, unit)                                                    \
+    do {                                                                              \
+        if (!adem_nonneg(x)) return adem_fail(ADEM_ERR_INVALID,                       \
+                                "%s: %s = %g %s must be finite and >= 0", __func__,   \
+                                #x, (double)(x), unit);                               \
+    } while (0)
+
+#define ADEM_CHECK_FINITE3(v, unit)                                                   \
+    do {                                                                              \
+        for (int k_ = 0; k_ < 3; ++k_)                                                \
+            if (!isfinite((v)[k_])) return adem_fail(ADEM_ERR_INVALID,                \
+                                "%s: %s[%d] = %g %s must be finite", __func__, #v,    \
+                                k_, (double)(v)[k_], unit);                           \
+    } while (0)
+
+#endif

@@ -1,0 +1,1 @@
+adem_sources += files('status.c', 'pairmap.c')

@@ -1,0 +1,157 @@
+#include <asphaltdem/integrator.h>
+
+#include <string.h>
+
+#include "core/core.h"
+#include "world/world_link.h"
+
+struct adem_integrator {
+    adem_world *world;
+    adem_integrator_def def;
+    double dt;        /* current step (auto or fixed) */
+    int64_t since_estimate;
+};
+
+void adem_integrator_def_init(adem_integrator_def *def)
+{
+    if (!def) return;
+    memset(def, 0, sizeof *def);
+    def->version = ADEM_DEF_VERSION;
+    def->safety = 0.2;
+    def->max_speed = 1e3;
+}
+
+adem_status adem_integrator_create(adem_integrator **out, adem_world *world,
+                                   const adem_integrator_def *def)
+{
+    ADEM_CHECK_NULL(out);
+    *out = NULL;
+    ADEM_CHECK_NULL(world);
+    ADEM_CHECK_NULL(def);
+    ADEM_CHECK_DEF(def);
+    ADEM_CHECK_NONNEG(def->dt, "s");
+    if (!(isfinite(def->safety) && def->safety > 0.0 && def->safety <= 1.0))
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->safety = %g must be in (0, 1]", __func__,
+                         def->safety);
+    if (!(isfinite(def->local_damping) && def->local_damping >= 0.0 && def->local_damping < 1.0))
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->local_damping = %g must be in [0, 1)",
+                         __func__, def->local_damping);
+    if (def->density_scaling != 0 && def->density_scaling != 1)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->density_scaling = %d must be 0 or 1",
+                         __func__, def->density_scaling);
+    if (def->density_scaling && def->dt == 0.0)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: density scaling needs a given time step (def->dt = 0)", __func__);
+    if (def->auto_dt_interval < 0)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->auto_dt_interval = %d must be >= 0",
+                         __func__, def->auto_dt_interval);
+    ADEM_CHECK_POS(def->max_speed, "m/s");
+    adem_integrator *it = adem_calloc(1, sizeof *it);
+    if (!it) return ADEM_ERR_NOMEM;
+    it->world = world;
+    it->def = *def;
+    it->dt = def->dt;
+    *out = it;
+    return ADEM_OK;
+}
+
+void adem_integrator_destroy(adem_integrator *it) { free(it); }
+
+static step_params params_of(const adem_integrator *it)
+{
+    step_params p = {.dt = it->dt, .alpha = it->def.local_damping,
+                     .density_scaling = it->def.density_scaling, .safety = it->def.safety,
+                     .max_speed = it->def.max_speed};
+    return p;
+}
+
+static adem_status estimate(adem_integrator *it)
+{
+    step_params p = params_of(it);
+    if (p.dt == 0.0) p.dt = 1e-300; /* unused by the set-up without density scaling */
+    adem_status st = world_setup_forces_p(it->world, &p);
+    if (st) return st;
+    double dc = world_critical_dt(it->world);
+    if (!isfinite(dc))
+        return adem_fail(ADEM_ERR_STATE,
+                         "automatic time step: no body can meet a contact (no contact model "
+                         "assigned to its material), give dt explicitly");
+    it->dt = it->def.safety * dc;
+    it->since_estimate = 0;
+    return ADEM_OK;
+}
+
+adem_status adem_integrator_critical_dt(adem_integrator *it, double *out)
+{
+    ADEM_CHECK_NULL(it);
+    ADEM_CHECK_NULL(out);
+    step_params p = params_of(it);
+    if (p.dt == 0.0) p.dt = 1e-300;
+    if (!world_forces_valid(it->world)) {
+        adem_status st = world_setup_forces_p(it->world, &p);
+        if (st) return st;
+    }
+    *out = world_critical_dt(it->world);
+    return ADEM_OK;
+}
+
+double adem_integrator_dt(const adem_integrator *it) { return it ? it->dt : 0.0; }
+
+adem_status adem_integrator_set_dt(adem_integrator *it, double dt)
+{
+    ADEM_CHECK_NULL(it);
+    ADEM_CHECK_NONNEG(dt, "s");
+    if (it->def.density_scaling && dt == 0.0)
+        return adem_fail(ADEM_ERR_INVALID, "%s: density scaling needs a given time step", __func__);
+    it->def.dt = dt;
+    it->dt = dt;
+    return ADEM_OK;
+}
+
+static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_step_fn fn,
+                       void *user)
+{
+    adem_world *w = it->world;
+    for (int64_t k = 0; nsteps < 0 || k < nsteps; ++k) {
+        adem_status st;
+        if (it->def.dt == 0.0 &&
+            (it->dt == 0.0 ||
+             (it->def.auto_dt_interval > 0 && it->since_estimate >= it->def.auto_dt_interval))) {
+            if ((st = estimate(it))) return st;
+        }
+        step_params p = params_of(it);
+        if (nsteps < 0) {
+            double left = t_end - world_time(w);
+            if (left <= 1e-12 * (fabs(t_end) + p.dt)) break;
+            if (p.dt > left) p.dt = left;
+        }
+        if ((st = world_step(w, &p))) return st;
+        it->since_estimate++;
+        if (fn && fn(w, world_steps(w), world_time(w), user))
+            return adem_fail(ADEM_ERR_CALLBACK, "the step callback stopped the run at step %lld",
+                             (long long)world_steps(w));
+    }
+    return ADEM_OK;
+}
+
+adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nsteps, adem_step_fn fn,
+                                      void *user)
+{
+    ADEM_CHECK_NULL(it);
+    if (nsteps < 0)
+        return adem_fail(ADEM_ERR_INVALID, "%s: nsteps = %lld must be >= 0", __func__,
+                         (long long)nsteps);
+    return run(it, nsteps, 0.0, fn, user);
+}
+
+adem_status adem_integrator_run_until(adem_integrator *it, double t_end, adem_step_fn fn,
+                                      void *user)
+{
+    ADEM_CHECK_NULL(it);
+    if (!isfinite(t_end))
+        return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s must be finite", __func__, t_end);
+    if (t_end < world_time(it->world))
+        return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s is before the world's time %g s",
+                         __func__, t_end, world_time(it->world));
+    return run(it, -1, t_end, fn, user);
+}

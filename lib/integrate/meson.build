@@ -1,0 +1,1 @@
+adem_sources += files('motion.c', 'integrator.c')

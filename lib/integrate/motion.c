@@ -1,0 +1,301 @@
+#include "integrate/motion.h"
+
+#include <string.h>
+
+#include "core/vec.h"
+
+void motion_ws_free(motion_ws *ws)
+{
+    free(ws->im), free(ws->ii), free(ws->cim), free(ws->cis);
+    memset(ws, 0, sizeof *ws);
+}
+
+static inline double damp(double f, double v, double alpha)
+{
+    /* PFC local damping: F - alpha |F| sign(v) */
+    return v > 0.0 ? f - alpha * fabs(f) : (v < 0.0 ? f + alpha * fabs(f) : f);
+}
+
+static double kfloor_of(const motion_params *p, int32_t mat, double r)
+{
+    return p->kfloor ? p->kfloor(p->kfloor_ctx, mat, r) : 0.0;
+}
+
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p)
+{
+    size_t ns = s->ns, nc = s->nc;
+    if (ns > ws->cap_s) {
+        size_t c = ns + ns / 4 + 16;
+        double *a = realloc(ws->im, c * sizeof *a);
+        if (a) ws->im = a;
+        double *b = realloc(ws->ii, c * sizeof *b);
+        if (b) ws->ii = b;
+        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        ws->cap_s = c;
+    }
+    if (nc > ws->cap_c) {
+        size_t c = nc + nc / 4 + 16;
+        double *a = realloc(ws->cim, c * sizeof *a);
+        if (a) ws->cim = a;
+        double *b = realloc(ws->cis, c * sizeof *b);
+        if (b) ws->cis = b;
+        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
+        ws->cap_c = c;
+    }
+    const double g0 = p->gravity[0], g1 = p->gravity[1], g2 = p->gravity[2];
+    const double alpha = p->alpha;
+    const double *ext = s->bext;
+    const int scale = p->density_scaling;
+    const double tau2 = scale ? (p->dt / p->safety) * (p->dt / p->safety) : 0.0;
+#pragma omp parallel num_threads(p->threads)
+    {
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            double *f = s->f + 3 * i, *t = s->t + 3 * i;
+            const double *v = s->v + 3 * i, *w = s->w + 3 * i;
+            double m = s->m_dyn[i];
+            if (s->clump[i] >= 0) { /* pebbles: summed into their clump below */
+                ws->im[i] = ws->ii[i] = 0.0;
+                continue;
+            }
+            f[0] += m * g0, f[1] += m * g1, f[2] += m * g2;
+            if (ext && m > 0.0) {
+                const double *e = ext + 6 * s->body[i];
+                for (int k = 0; k < 3; ++k) f[k] += e[k], t[k] += e[3 + k];
+            }
+            if (alpha > 0.0)
+                for (int k = 0; k < 3; ++k) {
+                    f[k] = damp(f[k], v[k], alpha);
+                    t[k] = damp(t[k], w[k], alpha);
+                }
+            if (scale && m > 0.0) {
+                double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], s->r[i]);
+                if (K < kf) K = kf;
+                double ms = K * tau2, r = s->r[i];
+                ws->im[i] = 1.0 / ms;
+                ws->ii[i] = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
+            } else {
+                ws->im[i] = s->inv_m[i];
+                ws->ii[i] = s->inv_i[i];
+            }
+        }
+#pragma omp for schedule(static)
+        for (size_t c = 0; c < nc; ++c) {
+            double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, K = 0.0;
+            const double *X = s->cx + 3 * c;
+            for (size_t q = s->peb_start[c]; q < s->peb_start[c + 1]; ++q) {
+                size_t i = s->peb_idx[q];
+                const double *fp = s->f + 3 * i;
+                double a[3] = {s->x[3 * i] - X[0], s->x[3 * i + 1] - X[1], s->x[3 * i + 2] - X[2]};
+                double axf[3];
+                v3_cross(a, fp, axf);
+                for (int k = 0; k < 3; ++k) {
+                    F[k] += fp[k];
+                    T[k] += s->t[3 * i + k] + axf[k];
+                }
+                K += s->kstiff[i];
+            }
+            double M = s->cm[c];
+            if (!s->cfixed[c]) {
+                F[0] += M * g0, F[1] += M * g1, F[2] += M * g2;
+                if (ext) {
+                    const double *e = ext + 6 * s->cbody[c];
+                    for (int k = 0; k < 3; ++k) F[k] += e[k], T[k] += e[3 + k];
+                }
+                if (alpha > 0.0)
+                    for (int k = 0; k < 3; ++k) {
+                        F[k] = damp(F[k], s->cv[3 * c + k], alpha);
+                        T[k] = damp(T[k], s->cw[3 * c + k], alpha);
+                    }
+            }
+            for (int k = 0; k < 3; ++k) s->cf[3 * c + k] = F[k], s->ct[3 * c + k] = T[k];
+            if (s->cfixed[c]) {
+                ws->cim[c] = 0.0;
+                ws->cis[c] = 1.0;
+            } else if (scale) {
+                size_t i0 = s->peb_idx[s->peb_start[c]];
+                double kf = kfloor_of(p, s->mat[i0], s->r[i0]);
+                if (K < kf) K = kf;
+                double ms = K * tau2;
+                double imin = s->cI[3 * c];
+                if (s->cI[3 * c + 1] < imin) imin = s->cI[3 * c + 1];
+                if (s->cI[3 * c + 2] < imin) imin = s->cI[3 * c + 2];
+                double is = K * s->crad[c] * s->crad[c] * tau2; /* wanted smallest inertia */
+                ws->cim[c] = 1.0 / ms;
+                ws->cis[c] = is / imin; /* inertia scale: all moments times this factor */
+            } else {
+                ws->cim[c] = 1.0 / M;
+                ws->cis[c] = 1.0;
+            }
+        }
+    }
+    /* total force on balls for reporting */
+    for (size_t b = 0; b < s->nb; ++b)
+        if (s->bkind[b] == 0) {
+            size_t i = s->bidx[b];
+            for (int k = 0; k < 3; ++k) s->bforce[3 * b + k] = s->f[3 * i + k];
+        }
+    ws->scaled = scale;
+    return ADEM_OK;
+}
+
+/* One exact rotation of the body about principal axis k by the angle h Lb[k] / I[k]. */
+static inline void rot_axis(double *q, double *Lb, const double *I, int k, double h)
+{
+    double phi = h * Lb[k] / I[k];
+    int i = (k + 1) % 3, j = (k + 2) % 3;
+    double c = cos(phi), sn = sin(phi);
+    double li = Lb[i], lj = Lb[j];
+    Lb[i] = c * li + sn * lj;
+    Lb[j] = -sn * li + c * lj;
+    double dq[4] = {cos(0.5 * phi), 0, 0, 0};
+    dq[1 + k] = sin(0.5 * phi);
+    double nq[4];
+    quat_mul(q, dq, nq);
+    for (int m = 0; m < 4; ++m) q[m] = nq[m];
+}
+
+void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p)
+{
+    const double dt = p->dt, hdt = 0.5 * dt;
+    size_t ns = s->ns, nc = s->nc;
+#pragma omp parallel num_threads(p->threads)
+    {
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            double im = ws->im[i], ii = ws->ii[i];
+            double *x = s->x + 3 * i, *v = s->v + 3 * i, *w = s->w + 3 * i;
+            const double *f = s->f + 3 * i, *t = s->t + 3 * i;
+            for (int k = 0; k < 3; ++k) {
+                v[k] += hdt * f[k] * im;
+                w[k] += hdt * t[k] * ii;
+                x[k] += dt * v[k];
+            }
+        }
+#pragma omp for schedule(static)
+        for (size_t c = 0; c < nc; ++c) {
+            double *X = s->cx + 3 * c, *V = s->cv + 3 * c, *L = s->cL + 3 * c;
+            const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
+            double im = ws->cim[c];
+            for (int k = 0; k < 3; ++k) {
+                V[k] += hdt * F[k] * im;
+                X[k] += dt * V[k];
+            }
+            if (!s->cfixed[c]) {
+                for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
+                double I[3];
+                for (int k = 0; k < 3; ++k) I[k] = s->cI[3 * c + k] * ws->cis[c];
+                double *q = s->cq + 4 * c, R[9], Lb[3];
+                quat_to_mat(q, R);
+                mat_tvec(R, L, Lb);
+                /* symmetric splitting of the free rotation: x/2 y/2 z y/2 x/2 */
+                rot_axis(q, Lb, I, 0, hdt);
+                rot_axis(q, Lb, I, 1, hdt);
+                rot_axis(q, Lb, I, 2, dt);
+                rot_axis(q, Lb, I, 1, hdt);
+                rot_axis(q, Lb, I, 0, hdt);
+                quat_normalize(q);
+                /* angular velocity from the (unchanged) world angular momentum */
+                quat_to_mat(q, R);
+                mat_tvec(R, L, Lb);
+                for (int k = 0; k < 3; ++k) Lb[k] /= I[k];
+                mat_vec(R, Lb, s->cw + 3 * c);
+            }
+            store_clump_update_pebbles(s, c);
+        }
+    }
+}
+
+adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+                               int64_t step)
+{
+    const double hdt = 0.5 * p->dt;
+    const double vmax2 = p->max_speed * p->max_speed;
+    size_t ns = s->ns, nc = s->nc;
+    int bad = 0;
+#pragma omp parallel num_threads(p->threads) reduction(| : bad)
+    {
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            double im = ws->im[i], ii = ws->ii[i];
+            double *v = s->v + 3 * i, *w = s->w + 3 * i;
+            const double *f = s->f + 3 * i, *t = s->t + 3 * i;
+            for (int k = 0; k < 3; ++k) {
+                v[k] += hdt * f[k] * im;
+                w[k] += hdt * t[k] * ii;
+            }
+            double v2 = v3_dot(v, v);
+            if (!(v2 <= vmax2) || !isfinite(v3_dot(w, w))) bad = 1;
+        }
+#pragma omp for schedule(static)
+        for (size_t c = 0; c < nc; ++c) {
+            double *V = s->cv + 3 * c, *L = s->cL + 3 * c;
+            const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
+            double im = ws->cim[c];
+            for (int k = 0; k < 3; ++k) V[k] += hdt * F[k] * im;
+            if (!s->cfixed[c]) {
+                for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
+                double R[9], Lb[3];
+                quat_to_mat(s->cq + 4 * c, R);
+                mat_tvec(R, L, Lb);
+                for (int k = 0; k < 3; ++k) Lb[k] /= s->cI[3 * c + k] * ws->cis[c];
+                mat_vec(R, Lb, s->cw + 3 * c);
+            }
+            if (!(v3_dot(V, V) <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
+            /* pebble velocities follow (used by the next contact evaluation) */
+            store_clump_update_pebbles(s, c);
+        }
+    }
+    if (!bad) return ADEM_OK;
+    /* find the first body (lowest id) that diverged and say what */
+    for (size_t b = 0; b < s->nb; ++b) {
+        size_t k = s->bidx[b];
+        const double *v = s->bkind[b] ? s->cv + 3 * k : s->v + 3 * k;
+        const double *x = s->bkind[b] ? s->cx + 3 * k : s->x + 3 * k;
+        const double *f = s->bkind[b] ? s->cf + 3 * k : s->f + 3 * k;
+        double sp = v3_norm(v);
+        if (!isfinite(v3_dot(f, f)))
+            return adem_fail(ADEM_ERR_UNSTABLE,
+                             "step %lld: the force on body %zu is not finite (position %g %g %g m): "
+                             "reduce the time step",
+                             (long long)step, b, x[0], x[1], x[2]);
+        if (!(sp <= p->max_speed))
+            return adem_fail(ADEM_ERR_UNSTABLE,
+                             "step %lld: body %zu moves at %g m/s > max_speed %g m/s "
+                             "(position %g %g %g m): the time step %g s is probably above the "
+                             "critical step",
+                             (long long)step, b, sp, p->max_speed, x[0], x[1], x[2], p->dt);
+    }
+    return adem_fail(ADEM_ERR_UNSTABLE, "step %lld: a non-finite angular velocity appeared",
+                     (long long)step);
+}
+
+double motion_critical_dt(const adem_store *s, const motion_params *p)
+{
+    double best = INFINITY;
+    for (size_t b = 0; b < s->nb; ++b) {
+        size_t k = s->bidx[b];
+        if (s->bfixed[b]) continue;
+        double m, K = 0.0, kf, rr, Imin;
+        if (s->bkind[b] == 0) {
+            m = 1.0 / s->inv_mb[k];
+            K = s->kstiff[k];
+            kf = kfloor_of(p, s->mat[k], s->r[k]);
+            rr = s->r[k];
+            Imin = 0.4 * m * rr * rr;
+        } else {
+            m = s->cm[k];
+            for (size_t q = s->peb_start[k]; q < s->peb_start[k + 1]; ++q) K += s->kstiff[s->peb_idx[q]];
+            size_t i0 = s->peb_idx[s->peb_start[k]];
+            kf = kfloor_of(p, s->mat[i0], s->r[i0]);
+            rr = s->crad[k];
+            Imin = s->cI[3 * k];
+        }
+        if (K < kf) K = kf;
+        if (!(K > 0.0)) continue;
+        double dt_t = sqrt(m / K), dt_r = sqrt(Imin / (K * rr * rr));
+        if (dt_t < best) best = dt_t;
+        if (dt_r < best) best = dt_r;
+    }
+    return best;
+}

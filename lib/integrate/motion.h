@@ -1,0 +1,45 @@
+/* Kernels of the explicit integrator over the particle store: velocity-Verlet kicks and
+ * drifts, force completion (gravity, external loads, clump sums, local damping, density
+ * scaling), the clump rotation and the stability check. */
+#ifndef ADEM_MOTION_H
+#define ADEM_MOTION_H
+
+#include "world/store.h"
+
+typedef struct motion_ws {
+    size_t cap_s, cap_c;
+    double *im, *ii;   /* per sphere: inverse (possibly scaled) mass and inertia */
+    double *cim, *cis; /* per clump: inverse scaled mass, inertia scale factor */
+    int scaled;
+} motion_ws;
+
+typedef struct motion_params {
+    double dt;
+    double alpha;      /* local damping */
+    int density_scaling;
+    double safety;
+    double max_speed;
+    const double *gravity;
+    double (*kfloor)(const void *ctx, int32_t mat, double r); /* stiffness floor */
+    const void *kfloor_ctx;
+    int threads;
+} motion_params;
+
+void motion_ws_free(motion_ws *ws);
+
+/* Completes the forces after the contact evaluation: f and t of balls become the total
+ * (damped) force and torque; cf and ct of clumps likewise; sets the inverse masses used by
+ * the kicks (scaled under density scaling). */
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p);
+
+/* First half kick and drift (balls and clumps, pebbles follow their clumps). */
+void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p);
+
+/* Second half kick; returns ADEM_ERR_UNSTABLE (with the message) if a body diverged. */
+adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+                               int64_t step);
+
+/* Critical step estimate (see adem_integrator_critical_dt). */
+double motion_critical_dt(const adem_store *s, const motion_params *p);
+
+#endif

@@ -1,0 +1,102 @@
+/* Private state of the specimen module, shared by its files. */
+#ifndef ADEM_SPECIMEN_IMPL_H
+#define ADEM_SPECIMEN_IMPL_H
+
+#include <asphaltdem/specimen.h>
+
+#include "core/core.h"
+
+/* Mix design and mould derived from a validated definition. */
+typedef struct adem_spc_design {
+    double mould_size[3];    /* resolved extents, m */
+    double mould_volume;     /* m^3 */
+    int cylinder;            /* 1 for ADEM_MOULD_CYLINDER */
+    int coarse_index;        /* index of coarse_limit among the sieves */
+    double coarse_fraction;  /* target coarse-aggregate volume fraction */
+    double air_fraction;     /* target air voids, fraction */
+    double mastic_fraction;  /* 1 - coarse - air */
+    double mastic_density;   /* kg/m^3 */
+    double fines_mass_ratio; /* fines / (fines + binder) by mass in the mastic */
+    int n_class;             /* non-empty coarse sieve classes, largest first */
+    double class_lo[ADEM_SPECIMEN_MAX_SIEVES], class_hi[ADEM_SPECIMEN_MAX_SIEVES];
+    double class_frac[ADEM_SPECIMEN_MAX_SIEVES]; /* mass fraction of the coarse part */
+    double d_max;            /* upper sieve of the largest non-empty class, m */
+} adem_spc_design;
+
+/* One aggregate while a specimen is being generated: shape in its local frame (centroid at
+ * the origin), then its pose. */
+typedef struct adem_spc_agg {
+    double size;        /* sieve size, m */
+    int nv, nf, np;
+    double *v;          /* 3 nv, local */
+    int32_t *f;         /* 3 nf */
+    double *pp, *pr;    /* pebbles: 3 np local centres, np radii */
+    double volume;      /* m^3 */
+    double err;         /* pebble-union volume error */
+    double extent[3];   /* principal extents, descending */
+    double angularity;
+    double bound;       /* bounding radius of the pebbles about the centroid */
+    double R[9], t[3];  /* pose: x_world = R x_local + t */
+    int placed;
+} adem_spc_agg;
+
+struct adem_specimen {
+    adem_specimen_def def; /* as given, with mould_size resolved */
+    adem_spc_design design;
+    double lo[3], hi[3];   /* mould (or loose placement) box */
+    int loose;
+    int64_t unplaced;
+    int64_t compaction_steps;
+
+    int64_t n_agg, n_peb, n_vert, n_face;
+    double *agg_size, *agg_volume, *agg_err, *agg_centroid, *agg_extent, *agg_angularity;
+    int64_t *peb_off, *vert_off, *face_off; /* n_agg + 1 each */
+    double *peb_pos, *peb_rad, *vert;
+    int32_t *face;
+
+    int64_t n_mastic;
+    double *mastic_pos;
+    int64_t mastic_sites, mastic_deleted;
+    double share_volume;
+
+    int64_t n_bond;
+    int64_t *bond_body;  /* 2 per bond */
+    int32_t *bond_peb;   /* 2 per bond */
+    int32_t *bond_type;  /* 1 per bond */
+
+    int is_section, cut_axis;
+    double sec_point[3], sec_normal[3], sec_thickness, sec_protrusion;
+
+    int in_world;
+    int64_t world_first;
+};
+
+/* gradation.c */
+adem_status adem_spc_validate(const adem_specimen_def *def, adem_spc_design *out);
+adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design *ds,
+                            adem_spc_agg **out, int64_t *n_out);
+
+/* shape.c */
+adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, double size,
+                                uint64_t index);
+adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def);
+void adem_spc_agg_free(adem_spc_agg *a);
+
+/* pack.c: places aggs (sorted largest first) in [lo, hi] (a cylinder if ds->cylinder). */
+adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_def *def,
+                           const adem_spc_design *ds, const double lo[3], const double hi[3],
+                           int64_t *n_placed);
+
+/* mastic.c: fills mastic, deletes air voids, finds bonds (replacing any previous ones). */
+adem_status adem_spc_fill_mastic(adem_specimen *s);
+
+/* specimen.c */
+adem_specimen *adem_spc_alloc(void);
+adem_status adem_spc_alloc_aggregates(adem_specimen *s, int64_t n_agg, int64_t n_peb,
+                                      int64_t n_vert, int64_t n_face);
+void adem_spc_free_mastic(adem_specimen *s);
+/* Closed triangle mesh of the mould box or cylinder (a prism of nside sides). */
+adem_status adem_spc_mould_mesh(const adem_specimen *s, int nside, double **v, int32_t **f,
+                                int *nf);
+
+#endif

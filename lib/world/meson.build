@@ -1,0 +1,1 @@
+adem_sources += files('store.c', 'world.c', 'clump_mass.c', 'step.c')

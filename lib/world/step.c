@@ -1,0 +1,129 @@
+/* The step loop: contact detection -> contact forces -> fixtures -> integration. */
+#include "world/world_priv.h"
+
+#include "integrate/motion.h"
+#include "world/world_link.h"
+
+static double kfloor_cb(const void *ctx, int32_t mat, double r)
+{
+    return world_max_stiffness(ctx, mat, r);
+}
+
+static void fill_motion(const adem_world *w, const step_params *p, motion_params *mp)
+{
+    mp->dt = p->dt;
+    mp->alpha = p->alpha;
+    mp->density_scaling = p->density_scaling;
+    mp->safety = p->safety > 0 ? p->safety : 1.0;
+    mp->max_speed = p->max_speed > 0 ? p->max_speed : 1e300;
+    mp->gravity = w->def.gravity;
+    mp->kfloor = kfloor_cb;
+    mp->kfloor_ctx = w;
+    mp->threads = world_threads(w);
+}
+
+static adem_status resolve_skin(adem_world *w)
+{
+    if (w->skin > 0) return ADEM_OK;
+    if (w->def.skin > 0) {
+        w->skin = w->def.skin;
+        return ADEM_OK;
+    }
+    double rmin = INFINITY;
+    for (size_t i = 0; i < w->s.ns; ++i)
+        if (w->s.r[i] < rmin) rmin = w->s.r[i];
+    w->skin = isfinite(rmin) ? 0.2 * rmin : 1e-3;
+    return ADEM_OK;
+}
+
+static adem_status update_lists(adem_world *w, double wall_travel)
+{
+    resolve_skin(w);
+    bp_config cfg = {.skin = w->skin, .threads = world_threads(w), .nmat = w->capmat,
+                     .table = w->table};
+    static adem_contact_model *const empty[1] = {NULL};
+    if (!w->table) cfg.table = empty, cfg.nmat = 1;
+    for (int d = 0; d < 3; ++d) {
+        cfg.periodic[d] = w->def.periodic[d];
+        cfg.lo[d] = w->def.lo[d];
+        cfg.hi[d] = w->def.hi[d];
+    }
+    int rebuilt = 0;
+    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, &rebuilt);
+    if (st) return st;
+    if (rebuilt) st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
+    return st;
+}
+
+/* The motion workspace lives with the world (scaled masses of the current step). */
+static motion_ws *world_ws(adem_world *w) { return &w->ws; }
+
+static adem_status eval_forces(adem_world *w, const step_params *p, int update)
+{
+    contact_ctx ctx = {.dt = p->dt, .update = update};
+    int threads = world_threads(w);
+    bp_forces(w->bp, &w->s, &ctx, threads);
+    fs_forces(w->fs, &w->s, &ctx, threads);
+    return ADEM_OK;
+}
+
+adem_status world_setup_forces_p(adem_world *w, const step_params *p)
+{
+    adem_status st = update_lists(w, 0.0);
+    if (st) return st;
+    eval_forces(w, p, 0);
+    motion_params mp;
+    fill_motion(w, p, &mp);
+    st = motion_finish_forces(&w->s, world_ws(w), &mp);
+    if (st) return st;
+    w->forces_valid = 1;
+    return ADEM_OK;
+}
+
+adem_status world_setup_forces(adem_world *w)
+{
+    step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 0.0, .safety = 1.0};
+    return world_setup_forces_p(w, &p);
+}
+
+adem_status world_step(adem_world *w, const step_params *p)
+{
+    if (w->unstable)
+        return adem_fail(ADEM_ERR_STATE,
+                         "the world became unstable at step %lld; set its state again before "
+                         "running on", (long long)w->steps);
+    adem_status st;
+    if (!w->forces_valid && (st = world_setup_forces_p(w, p))) return st;
+    motion_params mp;
+    fill_motion(w, p, &mp);
+    motion_ws *ws = world_ws(w);
+    if (ws->scaled != p->density_scaling) {
+        /* the kicks need the masses of this mode: redo the completion of the forces */
+        if ((st = world_setup_forces_p(w, p))) return st;
+    }
+    motion_first_half(&w->s, ws, &mp);
+    double travel = fs_move(w->fs, p->dt);
+    if ((st = update_lists(w, travel))) {
+        w->unstable = st == ADEM_ERR_UNSTABLE;
+        return st;
+    }
+    eval_forces(w, p, 1);
+    if (fs_run_user(w->fs, w, w->time + p->dt, p->dt))
+        return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at step %lld",
+                         (long long)w->steps + 1);
+    if ((st = motion_finish_forces(&w->s, ws, &mp))) return st;
+    st = motion_second_half(&w->s, ws, &mp, w->steps + 1);
+    w->steps++;
+    w->time += p->dt;
+    w->dt_last = p->dt;
+    if (st) w->unstable = 1;
+    return st;
+}
+
+double world_critical_dt(adem_world *w)
+{
+    step_params p = {.dt = 0.0, .safety = 1.0};
+    motion_params mp;
+    fill_motion(w, &p, &mp);
+    return motion_critical_dt(&w->s, &mp);
+}

@@ -1,0 +1,39 @@
+/* Functions of the world that other modules call (the world struct stays private). */
+#ifndef ADEM_WORLD_LINK_H
+#define ADEM_WORLD_LINK_H
+
+#include <asphaltdem/world.h>
+
+#include "fixture/fixture_set.h"
+#include "world/store.h"
+
+struct fixture_set *world_fixtures(adem_world *w);
+adem_store *world_store(adem_world *w);
+int world_threads(const adem_world *w);
+int32_t world_nmat(const adem_world *w);
+/* Model table (nmat x nmat). */
+adem_contact_model *const *world_table(const adem_world *w);
+/* Marks contact lists invalid (bodies or walls added, moved, or models changed). */
+void world_invalidate(adem_world *w);
+/* Largest contact-law stiffness a sphere of material `mat` and radius r can meet (N/m). */
+double world_max_stiffness(const adem_world *w, int32_t mat, double r);
+
+/* One time step of length dt. Returns ADEM_ERR_UNSTABLE or ADEM_ERR_CALLBACK on failure. */
+typedef struct step_params {
+    double dt;
+    double alpha;          /* local damping */
+    int density_scaling;
+    double safety;
+    double max_speed;
+} step_params;
+adem_status world_step(adem_world *w, const step_params *p);
+/* Evaluates the forces of the current state without advancing history (run set-up). */
+adem_status world_setup_forces(adem_world *w);
+int world_forces_valid(const adem_world *w);
+/* Critical-step estimate of the current state (forces must be valid), s. */
+double world_critical_dt(adem_world *w);
+adem_status world_setup_forces_p(adem_world *w, const step_params *p);
+double world_time(const adem_world *w);
+int64_t world_steps(const adem_world *w);
+
+#endif

@@ -1,0 +1,37 @@
+/* The world struct: private to lib/world/. */
+#ifndef ADEM_WORLD_PRIV_H
+#define ADEM_WORLD_PRIV_H
+
+#include <asphaltdem/contact.h>
+
+#include "broadphase/broadphase.h"
+#include "fixture/fixture_set.h"
+#include "integrate/motion.h"
+#include "world/store.h"
+
+typedef struct material_rec {
+    double density;
+    char name[64];
+} material_rec;
+
+struct adem_world {
+    adem_world_def def;
+    adem_store s;
+    material_rec *mats;
+    int32_t nmat, capmat;
+    adem_contact_model **table; /* capmat x capmat, row-major over [0, nmat) */
+    adem_broadphase *bp;
+    fixture_set *fs;
+    double skin;               /* resolved skin */
+    int64_t steps;
+    double time, dt_last;
+    int forces_valid;
+    int unstable;
+    motion_ws ws;              /* masses used by the kicks of the current step */
+};
+
+/* Mass properties of the union of spheres (clump_mass.c). */
+adem_status clump_mass_props(size_t n, const double *pos, const double *rad, int resolution,
+                             double *volume, double centre[3], double inertia[9]);
+
+#endif

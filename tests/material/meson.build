@@ -1,0 +1,2 @@
+test_sources += files('test_material.c')
+check_suites += [['material', 'validation', 300]]

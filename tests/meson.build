@@ -1,0 +1,45 @@
+# Check test suites. Each tests/<area>/meson.build appends
+#   test_sources += files('test_<module>.c')
+#   check_suites += [['<module>', '<group>', <timeout s>]]   # group: unit|validation|stress
+# where test_<module>.c exports `Suite *<module>_suite(void)`. One runner runs them all;
+# meson runs each suite as its own test (`meson test --suite unit`, ...).
+check_dep = dependency('check')
+test_sources = []
+check_suites = []
+fs = import('fs')
+foreach area : ['core', 'world', 'contact', 'integrate', 'fixture', 'material', 'specimen']
+  if fs.exists(area / 'meson.build') and fs.exists(area / ('test_' + area + '.c'))
+    subdir(area)
+  endif
+endforeach
+
+decls = ''
+table = ''
+foreach s : check_suites
+  decls += 'Suite *@0@_suite(void);\n'.format(s[0])
+  table += '    {"@0@", @0@_suite},\n'.format(s[0])
+endforeach
+suites_conf = configuration_data()
+suites_conf.set('DECLS', decls)
+suites_conf.set('TABLE', table)
+suites_h = configure_file(input : 'suites.h.in', output : 'suites.h', configuration : suites_conf)
+
+test_runner = executable('adem-tests', ['runner.c', 'testutil.c', suites_h] + test_sources,
+  include_directories : [inc, include_directories('.')],
+  link_with : adem_lib.get_static_lib(),
+  dependencies : [check_dep, m_dep, omp_dep, sundials_dep, hdf5_dep])
+
+foreach s : check_suites
+  test(s[0], test_runner, args : [s[0]], suite : s[1], timeout : s[2],
+       env : ['CK_DEFAULT_TIMEOUT=' + s[2].to_string()])
+endforeach
+
+if fs.exists('headers/meson.build')
+  subdir('headers')
+endif
+if fs.exists('python/meson.build')
+  subdir('python')
+endif
+if fs.exists('bench/meson.build')
+  subdir('bench')
+endif
