@@ -31,7 +31,8 @@ test_runner = executable('adem-tests', ['runner.c', 'testutil.c', suites_h] + te
 
 foreach s : check_suites
   test(s[0], test_runner, args : [s[0]], suite : s[1], timeout : s[2],
-       env : ['CK_DEFAULT_TIMEOUT=' + s[2].to_string()])
+       env : ['CK_DEFAULT_TIMEOUT=' + s[2].to_string(),
+              'ADEM_SOURCE_ROOT=' + meson.project_source_root()])
 endforeach
 
 if fs.exists('headers/meson.build')

@@ -89,6 +89,86 @@ ADEM_API adem_status adem_world_set_contact_model(adem_world *world, int32_t mat
                                                   int32_t mat_b,
                                                   const adem_contact_model *model);
 
+
+/* ---------------------------------------------------------------- Burger's law */
+
+/** Which Burger's contacts carry tension. */
+typedef enum adem_tension_mode {
+    /** bonds (contacts marked by adem_world_bond_contacts) carry tension and compression;
+     *  other contacts act in compression only (the study's choice); default */
+    ADEM_TENSION_BONDED = 0,
+    /** every contact carries tension while it exists (it ends when the spheres separate
+     *  beyond the neighbour cutoff) */
+    ADEM_TENSION_ALL = 1,
+    /** compression only, bonds included */
+    ADEM_TENSION_NONE = 2
+} adem_tension_mode;
+
+/** How the Kelvin element is advanced over a step. */
+typedef enum adem_kelvin_update {
+    /** trapezoidal rule (DESIGN.md section 5), second order, unconditionally stable */
+    ADEM_KELVIN_TRAPEZOIDAL = 0,
+    /** exact solution of the Kelvin element for a force varying linearly over the step */
+    ADEM_KELVIN_EXPONENTIAL = 1
+} adem_kelvin_update;
+
+/**
+ * Definition of a Burger's contact model: a Kelvin element (K_k || C_k) in series with a
+ * Maxwell element (K_m, C_m), in the normal direction and, with its own parameters, for the
+ * shear vector, plus a Coulomb slider in shear. Fill with adem_burgers_def_init().
+ *
+ * Per contact the law keeps the normal force F_n, the Kelvin displacement u_kn, the shear
+ * force vector F_s and the Kelvin shear displacement u_ks (both rotated into the current
+ * tangent plane) and the overlap of the last step; each step advances them with the
+ * increment of the overlap (normal) and of the tangential displacement v_t dt (shear).
+ * Limits: C_m = INFINITY removes the Maxwell dashpot, K_k = INFINITY removes the Kelvin
+ * element (Maxwell alone), C_k = 0 makes the Kelvin element a plain spring.
+ * Where a contact may not carry tension (tension_mode), a negative normal force is set to
+ * zero and the shear force to zero with it while the internal displacements go on; an
+ * unbonded contact is forgotten when its overlap becomes negative. The Coulomb limit
+ * |F_s| <= mu F_n applies to unbonded contacts (and broken bonds); it caps F_s and leaves
+ * u_ks. A bond breaks when its tension exceeds tensile_strength or its shear force exceeds
+ * shear_strength (0 = unbreakable); it then acts as an unbonded contact.
+ */
+typedef struct adem_burgers_def {
+    uint32_t version;     /**< set by adem_burgers_def_init() */
+    double K_mn;          /**< Maxwell normal spring, N/m; default 1e5 */
+    double C_mn;          /**< Maxwell normal dashpot, N s/m; default 1e7 */
+    double K_kn;          /**< Kelvin normal spring, N/m; default 2.4e4 */
+    double C_kn;          /**< Kelvin normal dashpot, N s/m; default 3.6e5 */
+    double K_ms;          /**< Maxwell shear spring, N/m; default K_mn / 2.7 */
+    double C_ms;          /**< Maxwell shear dashpot, N s/m; default C_mn / 2.7 */
+    double K_ks;          /**< Kelvin shear spring, N/m; default K_kn / 2.7 */
+    double C_ks;          /**< Kelvin shear dashpot, N s/m; default C_kn / 2.7 */
+    double friction;      /**< Coulomb coefficient of unbonded contacts; default 0.5 */
+    adem_tension_mode tension_mode;   /**< default ADEM_TENSION_BONDED */
+    double tensile_strength; /**< N; 0 = bonds never break in tension; default 0 */
+    double shear_strength;   /**< N; 0 = bonds never break in shear; default 0 */
+    adem_kelvin_update kelvin_update; /**< default ADEM_KELVIN_TRAPEZOIDAL */
+} adem_burgers_def;
+
+/** Fills `def` with the defaults listed in adem_burgers_def. */
+ADEM_API void adem_burgers_def_init(adem_burgers_def *def);
+
+/** Creates a Burger's contact model. Fails on non-positive springs (other than the
+ *  INFINITY limits), negative dashpots or friction, negative strengths. */
+ADEM_API adem_status adem_contact_model_burgers_create(adem_contact_model **out,
+                                                       const adem_burgers_def *def);
+
+/**
+ * Marks as bonds the current sphere-sphere pairs of materials (mat_a, mat_b) whose gap
+ * |x2 - x1| - r1 - r2 is at most `gap` (m, >= 0; pairs that overlap are included): their
+ * contact model must be a Burger's model; the bond starts unloaded at the present distance.
+ * A bond stays in the contact list however far its spheres move apart. `*out_count` (may be
+ * NULL) gets the number of new bonds. Pebbles of one clump are never bonded to each other.
+ */
+ADEM_API adem_status adem_world_bond_contacts(adem_world *world, int32_t mat_a, int32_t mat_b,
+                                              double gap, int64_t *out_count);
+
+/** Numbers of intact and of broken bonds. */
+ADEM_API adem_status adem_world_bond_counts(const adem_world *world, int64_t *out_intact,
+                                            int64_t *out_broken);
+
 #ifdef __cplusplus
 }
 #endif

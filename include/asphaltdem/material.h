@@ -264,7 +264,7 @@ typedef struct adem_burgers_fit_def {
 /** Fills def with the defaults above and version = ADEM_DEF_VERSION. NULL is a no-op. */
 ADEM_API void adem_burgers_fit_def_init(adem_burgers_fit_def *def);
 
-/** Result of adem_burgers_fit(). */
+/** Result of adem_burgers_fit() (output only: no defaults). */
 typedef struct adem_burgers_fit_result {
     adem_burgers_params params;    /**< fitted parameters, Pa and Pa s */
     adem_burgers_params std_error; /**< standard errors, Pa and Pa s: p_j sqrt(C_jj) with C
@@ -355,7 +355,11 @@ typedef struct adem_creep_csv_def {
 /** Fills def with the defaults above and version = ADEM_DEF_VERSION. NULL is a no-op. */
 ADEM_API void adem_creep_csv_def_init(adem_creep_csv_def *def);
 
-/** Creep data read from a file; the arrays belong to the caller (adem_creep_data_free()). */
+/**
+ * Creep data read from a file (output only: no defaults); the arrays belong to the caller
+ * (adem_creep_data_free()). To fit with the measured stress instead of a nominal history,
+ * make the history from the records: adem_stress_history_create(&h, d.t, d.stress, d.n).
+ */
 typedef struct adem_creep_data {
     size_t n;       /**< number of records */
     double *t;      /**< n times, s, strictly increasing */
@@ -402,7 +406,8 @@ ADEM_API void adem_creep_data_free(adem_creep_data *data);
 /* Macro -> micro conversion (Liu, Dai & You 2009)                                          */
 /* ---------------------------------------------------------------------------------------- */
 
-/** Burger's contact parameters (normal n and shear s; Maxwell m and Kelvin k). */
+/** Burger's contact parameters (normal n and shear s; Maxwell m and Kelvin k); output of the
+ *  conversions below, no defaults. */
 typedef struct adem_burgers_micro {
     double K_mn; /**< Maxwell normal spring, N/m */
     double C_mn; /**< Maxwell normal dashpot, N s/m */

@@ -188,7 +188,18 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         }
     }
     adem_status st = pairmap_reset(&bp->hist, nhist);
+    uint8_t *matched = NULL;
+    size_t *pers = NULL, npers = 0; /* old global indices of intact bonds */
+    int64_t *pers_sid = NULL;       /* their stable ids (2 each), taken before the reorder */
+    int64_t *sid_to_idx = NULL;
     if (st) goto fail;
+    matched = calloc(bp->np + 1, 1);
+    pers = malloc((nhist + 1) * sizeof *pers);
+    pers_sid = malloc((2 * nhist + 1) * sizeof *pers_sid);
+    if (!matched || !pers || !pers_sid) {
+        st = adem_fail(ADEM_ERR_NOMEM, "out of memory for the contact history");
+        goto fail;
+    }
     for (int b = 0; b < bp->nbk; ++b) {
         size_t ss = bp->bk[b].model->ops->state_size;
         for (size_t k = 0; k < bp->bk[b].n; ++k) {
@@ -199,6 +210,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             size_t c = bp->bk[b].off + k;
             pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
             pairmap_put(&bp->hist, key, ((size_t)b << 40) | k);
+            const law_ops *ops = bp->bk[b].model->ops;
+            if (ops->bond_state && ops->bond_state(sv) == 1) {
+                pers[npers] = c;
+                pers_sid[2 * npers] = key.a, pers_sid[2 * npers + 1] = key.b;
+                ++npers;
+            }
         }
     }
 
@@ -420,10 +437,19 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     }
 
     /* 6. merge per bucket in thread order (= sphere order), carry history */
-    size_t total = 0;
+    size_t total = npers;
     for (int t = 0; t < bp->ntl; ++t) total += bp->tl[t].n;
     st = grow_pairs(bp, total, bp->periodic_any);
     if (st) goto fail;
+    if (npers) {
+        sid_to_idx = malloc(((size_t)s->next_sid + 1) * sizeof *sid_to_idx);
+        if (!sid_to_idx) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for the bond list");
+            goto fail;
+        }
+        for (int64_t q = 0; q < s->next_sid; ++q) sid_to_idx[q] = -1;
+        for (size_t i = 0; i < ns; ++i) sid_to_idx[s->sid[i]] = (int64_t)i;
+    }
     size_t pos = 0;
     for (int b = 0; b < nb; ++b) {
         nbk[b].off = pos;
@@ -436,6 +462,19 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 ++pos;
             }
         }
+        size_t nfound = pos - nbk[b].off;
+        /* intact bonds stay in the list however far apart: re-add those not found */
+        size_t pers0 = pos;
+        for (size_t q = 0; q < npers; ++q) {
+            size_t c = pers[q];
+            int ob = 0;
+            while (ob < bp->nbk && !(c >= bp->bk[ob].off && c < bp->bk[ob].off + bp->bk[ob].n)) ++ob;
+            if (ob == bp->nbk || bp->bk[ob].model != nbk[b].model) continue;
+            int64_t i1 = sid_to_idx[pers_sid[2 * q]], i2 = sid_to_idx[pers_sid[2 * q + 1]];
+            if (i1 < 0 || i2 < 0) continue;
+            bp->pi[pos] = (size_t)i1, bp->pj[pos] = (size_t)i2, bp->tag[pos] = bp->tag[c];
+            ++pos;
+        }
         nbk[b].n = pos - nbk[b].off;
         nbk[b].state = adem_calloc(nbk[b].n * ss + 1, sizeof(double));
         if (!nbk[b].state) {
@@ -443,6 +482,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             goto fail;
         }
         if (ss == 0 || nhist == 0) continue;
+        size_t kept = pers0;
         for (size_t k = 0; k < nbk[b].n; ++k) {
             size_t c = nbk[b].off + k;
             pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
@@ -451,8 +491,24 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             int ob = (int)(v >> 40);
             size_t ok = v & (((size_t)1 << 40) - 1);
             if (bp->bk[ob].model != nbk[b].model) continue;
+            size_t oc = bp->bk[ob].off + ok;
+            if (k >= nfound && matched[oc]) continue; /* found by the search already */
+            matched[oc] = 1;
             memcpy(nbk[b].state + ss * k, bp->bk[ob].state + ss * ok, ss * sizeof(double));
+            if (k >= nfound) {
+                /* compact: keep this re-added bond */
+                if (kept != c) {
+                    size_t dst = kept;
+                    bp->pi[dst] = bp->pi[c], bp->pj[dst] = bp->pj[c], bp->tag[dst] = bp->tag[c];
+                    memcpy(nbk[b].state + ss * (dst - nbk[b].off), nbk[b].state + ss * k,
+                           ss * sizeof(double));
+                }
+                ++kept;
+            }
         }
+        /* re-added bonds that the search had found are dropped (they were duplicates) */
+        pos = kept;
+        nbk[b].n = pos - nbk[b].off;
     }
     bp->np = pos;
     if (bp->periodic_any)
@@ -466,7 +522,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     free_buckets(bp->bk, bp->nbk);
     bp->bk = nbk;
     bp->nbk = nb;
-    free(bk_of);
+    free(bk_of), free(matched), free(pers), free(pers_sid), free(sid_to_idx);
     nbk = NULL, bk_of = NULL;
 
     /* 7. per-sphere gather lists: entries 2c (side 1) and 2c + 1 (side 2) in contact order */
@@ -499,7 +555,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     return ADEM_OK;
 fail:
     if (nbk) free_buckets(nbk, nb);
-    free(bk_of);
+    free(bk_of), free(matched), free(pers), free(pers_sid), free(sid_to_idx);
     return st;
 }
 
@@ -573,4 +629,53 @@ void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user)
         fn(user, bp->pi[c], bp->pj[c], bp->nxf + 3 * c, bp->fc + 3 * c, bp->ov[c],
            bp->periodic_any ? bp->shift + 3 * c : NULL);
     }
+}
+
+adem_status bp_bond(adem_broadphase *bp, const adem_store *s, int32_t ma, int32_t mb,
+                    double gap, int64_t *count)
+{
+    int64_t n = 0;
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        const law_ops *ops = B->model->ops;
+        for (size_t k = 0; k < B->n; ++k) {
+            size_t c = B->off + k, i = bp->pi[c], j = bp->pj[c];
+            int32_t m1 = s->mat[i], m2 = s->mat[j];
+            if (!((m1 == ma && m2 == mb) || (m1 == mb && m2 == ma))) continue;
+            double d2 = 0.0;
+            for (int q = 0; q < 3; ++q) {
+                double d = s->x[3 * j + q] - s->x[3 * i + q] +
+                           (bp->periodic_any ? bp->shift[3 * c + q] : 0.0);
+                d2 += d * d;
+            }
+            double g = sqrt(d2) - s->r[i] - s->r[j];
+            if (g > gap) continue;
+            if (!ops->bond)
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "adem_world_bond_contacts: materials (%d, %d) use the %s law, "
+                                 "which has no bonds (use a Burger's model)",
+                                 (int)ma, (int)mb, ops->name);
+            double *st = B->state + ops->state_size * k;
+            if (ops->bond_state(st) != 0) continue;
+            ops->bond(B->model->params, st, -g);
+            ++n;
+        }
+    }
+    if (count) *count = n;
+    return ADEM_OK;
+}
+
+void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken)
+{
+    int64_t a = 0, z = 0;
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        const law_ops *ops = B->model->ops;
+        if (!ops->bond_state) continue;
+        for (size_t k = 0; k < B->n; ++k) {
+            int v = ops->bond_state(B->state + ops->state_size * k);
+            a += v == 1, z += v == 2;
+        }
+    }
+    *intact = a, *broken = z;
 }

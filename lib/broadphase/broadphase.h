@@ -52,4 +52,9 @@ typedef void (*bp_visit_fn)(void *user, size_t i, size_t j, const double *n_forc
                             const double *force, double overlap, const double *shift);
 void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
 
+/* Marks the listed pairs of materials (ma, mb) with gap <= `gap` as bonds. */
+adem_status bp_bond(adem_broadphase *bp, const adem_store *s, int32_t ma, int32_t mb,
+                    double gap, int64_t *count);
+void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken);
+
 #endif

@@ -64,6 +64,10 @@ typedef struct law_ops {
     /* elastic energy stored in a contact, J */
     double (*energy)(const void *params, double r1, double r2, double delta,
                      const double *state);
+    /* optional (NULL for laws without bonds): makes a fresh state a bond at overlap delta */
+    void (*bond)(const void *params, double *state, double delta);
+    /* optional: 0 no bond, 1 intact bond (the pair stays in the list), 2 broken bond */
+    int (*bond_state)(const double *state);
 } law_ops;
 
 /* The handle behind adem_contact_model: a law and its parameter block. */
@@ -76,11 +80,13 @@ struct adem_contact_model {
 adem_status contact_model_clone(const adem_contact_model *m, adem_contact_model **out);
 
 extern const law_ops adem_linear_ops;
+extern const law_ops adem_burgers_ops;
 
 /* Shared geometry of a sphere pair for pair kernels: fills g and arms; returns 0 if the
- * spheres do not overlap (g->delta then holds the negative gap). */
-static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, double *a1,
-                                double *a2)
+ * spheres do not overlap (g->delta then holds the negative gap and, unless `always`, the
+ * rest of g is not filled). */
+static inline int pair_geometry_ex(const pair_batch *b, size_t c, contact_geom *g, double *a1,
+                                   double *a2, int always)
 {
     size_t i = b->pi[c], j = b->pj[c];
     const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
@@ -91,7 +97,8 @@ static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, 
     double r1 = b->r[i], r2 = b->r[j], rs = r1 + r2;
     double dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     g->r1 = r1, g->r2 = r2;
-    if (dist2 >= rs * rs) {
+    int touching = dist2 < rs * rs;
+    if (!touching && !always) {
         g->delta = rs - sqrt(dist2);
         return 0;
     }
@@ -115,7 +122,13 @@ static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, 
     g->inv_m1 = b->inv_mb[i];
     g->inv_m2 = b->inv_mb[j];
     g->wall = 0;
-    return 1;
+    return touching;
+}
+
+static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, double *a1,
+                                double *a2)
+{
+    return pair_geometry_ex(b, c, g, a1, a2, 0);
 }
 
 /* Stores a pair result. */

@@ -1,1 +1,1 @@
-adem_sources += files('model.c', 'linear.c')
+adem_sources += files('model.c', 'linear.c', 'burgers.c')

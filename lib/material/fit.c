@@ -345,7 +345,7 @@ adem_status adem_burgers_fit(adem_burgers_fit_result *out, const adem_stress_his
         return st;
 
     /* One block: weights, residual and Jacobian (current and trial), model and sensitivity. */
-    double *buf = adem_calloc(n * 16, sizeof *buf);
+    double *buf = adem_calloc(n, 16 * sizeof *buf);
     if (!buf) return ADEM_ERR_NOMEM;
     double *w = buf, *r = buf + n, *J = buf + 2 * n, *r_new = buf + 6 * n, *J_new = buf + 7 * n;
     fit_problem fp = {history, t, strain, w, n, &def->solver, buf + 11 * n, NULL};

@@ -6,6 +6,14 @@
 
 #include "core/core.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+/* Threads for a parallel loop of the module (0 in the def = OpenMP's default). */
+#define ADEM_SPC_THREADS(def) ((def)->threads > 0 ? (def)->threads : omp_get_max_threads())
+#else
+#define ADEM_SPC_THREADS(def) 1
+#endif
+
 /* Mix design and mould derived from a validated definition. */
 typedef struct adem_spc_design {
     double mould_size[3];    /* resolved extents, m */
@@ -89,6 +97,8 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
 
 /* mastic.c: fills mastic, deletes air voids, finds bonds (replacing any previous ones). */
 adem_status adem_spc_fill_mastic(adem_specimen *s);
+/* Largest overlap of two pebbles of different aggregates, m. */
+adem_status adem_spc_max_overlap(const adem_specimen *s, double *out);
 
 /* specimen.c */
 adem_specimen *adem_spc_alloc(void);

@@ -761,3 +761,40 @@ adem_status adem_world_get_contacts(const adem_world *w, adem_contact_info *out,
                          vc.n);
     return ADEM_OK;
 }
+
+/* ------------------------------------------------------------- bonds */
+
+adem_status adem_world_bond_contacts(adem_world *w, int32_t ma, int32_t mb, double gap,
+                                     int64_t *out_count)
+{
+    ADEM_CHECK_NULL(w);
+    if (ma < 0 || ma >= w->nmat || mb < 0 || mb >= w->nmat)
+        return adem_fail(ADEM_ERR_RANGE, "%s: material pair (%d, %d) not defined (%d materials)",
+                         __func__, (int)ma, (int)mb, (int)w->nmat);
+    ADEM_CHECK_NONNEG(gap, "m");
+    const adem_contact_model *m = w->table[ma * w->capmat + mb];
+    if (!m)
+        return adem_fail(ADEM_ERR_STATE, "%s: no contact model assigned to materials (%d, %d)",
+                         __func__, (int)ma, (int)mb);
+    /* the neighbour list must exist and reach as far as the gap */
+    step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 1e-300, .safety = 1.0};
+    adem_status st = world_setup_forces_p(w, &p);
+    if (st) return st;
+    if (gap > w->skin)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: gap = %g m exceeds the neighbour skin %g m (set adem_world_def.skin "
+                         ">= gap)", __func__, gap, w->skin);
+    st = bp_bond(w->bp, &w->s, ma, mb, gap, out_count);
+    w->forces_valid = 0;
+    return st;
+}
+
+adem_status adem_world_bond_counts(const adem_world *w, int64_t *out_intact, int64_t *out_broken)
+{
+    ADEM_CHECK_NULL(w);
+    int64_t a, b;
+    bp_bond_counts(w->bp, &a, &b);
+    if (out_intact) *out_intact = a;
+    if (out_broken) *out_broken = b;
+    return ADEM_OK;
+}

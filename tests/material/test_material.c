@@ -726,6 +726,11 @@ START_TEST(test_bad_input)
                       "def->sigma_peak = nan Pa");
     adem_stress_history_destroy(NULL);
     ck_assert_uint_eq(adem_stress_history_count(NULL), 0);
+    /* The _def_init functions accept NULL. */
+    adem_cyclic_load_def_init(NULL);
+    adem_burgers_solver_def_init(NULL);
+    adem_burgers_fit_def_init(NULL);
+    adem_creep_csv_def_init(NULL);
 
     ADEM_OK_OR_FAIL(adem_stress_history_ramp_hold(&h, 1e5, 1.0));
     double kt[2], sg;
@@ -888,6 +893,8 @@ START_TEST(test_bad_input)
                       "mastic->C_ks = -2 N s/m");
 }
 END_TEST
+
+Suite *material_suite(void); /* called by tests/runner.c through the generated suites.h */
 
 Suite *material_suite(void)
 {

@@ -1,0 +1,148 @@
+"""ctypes mirrors of the public C structs, field for field in header order.
+
+Enums are C ``int`` (``c_int``), ``size_t`` is ``c_size_t``. Every definition struct starts with
+its ``uint32_t version``; fill it with the C ``*_def_init`` function (never by hand), so that
+the defaults live in one place, the C library. tests/python/test_layout.py compares these
+layouts with the C compiler's ``offsetof``/``sizeof``.
+"""
+
+import ctypes
+
+_u32, _i32, _i64, _i, _d, _sz = (ctypes.c_uint32, ctypes.c_int32, ctypes.c_int64, ctypes.c_int,
+                                 ctypes.c_double, ctypes.c_size_t)
+_cd_p = ctypes.POINTER(ctypes.c_double)
+
+
+class _Struct(ctypes.Structure):
+    def as_dict(self):
+        """Fields as Python values (arrays as tuples, nested structs as dicts)."""
+        out = {}
+        for name, _t in self._fields_:
+            v = getattr(self, name)
+            if isinstance(v, ctypes.Array):
+                v = tuple(tuple(x) if isinstance(x, ctypes.Array) else x for x in v)
+            elif isinstance(v, _Struct):
+                v = v.as_dict()
+            out[name] = v
+        return out
+
+    def __repr__(self):
+        return "%s(%s)" % (type(self).__name__,
+                           ", ".join("%s=%r" % kv for kv in self.as_dict().items()))
+
+
+# ---------------------------------------------------------------- world.h
+
+class WorldDef(_Struct):
+    _fields_ = [("version", _u32), ("gravity", _d * 3), ("lo", _d * 3), ("hi", _d * 3),
+                ("periodic", _i * 3), ("threads", _i), ("skin", _d)]
+
+
+class MaterialDef(_Struct):
+    _fields_ = [("version", _u32), ("density", _d), ("name", ctypes.c_char_p)]
+
+
+class ClumpDef(_Struct):
+    _fields_ = [("version", _u32), ("material", _i32), ("n_pebbles", _sz),
+                ("pebble_pos", _cd_p), ("pebble_radius", _cd_p), ("resolution", _i)]
+
+
+class MassProps(_Struct):
+    _fields_ = [("mass", _d), ("volume", _d), ("centre", _d * 3), ("inertia", _d * 3),
+                ("orientation", _d * 4)]
+
+
+class WorldStats(_Struct):
+    _fields_ = [("steps", _i64), ("time", _d), ("bodies", _i64), ("spheres", _i64),
+                ("contacts", _i64), ("wall_contacts", _i64), ("neighbour_pairs", _i64),
+                ("rebuilds", _i64), ("ke_trans", _d), ("ke_rot", _d), ("pe_gravity", _d),
+                ("pe_elastic", _d), ("dt_last", _d)]
+
+
+class ContactInfo(_Struct):
+    _fields_ = [("body", _i64 * 2), ("material", _i32 * 2), ("point", _d * 3),
+                ("normal", _d * 3), ("force", _d * 3), ("overlap", _d)]
+
+
+# ---------------------------------------------------------------- contact.h
+
+class LinearDef(_Struct):
+    _fields_ = [("version", _u32), ("stiffness_mode", _i), ("kn", _d), ("ks", _d),
+                ("emod", _d), ("kratio", _d), ("friction", _d), ("damping_mode", _i),
+                ("damping", _d), ("clip_attraction", _i)]
+
+
+# ---------------------------------------------------------------- fixture.h
+
+class PlaneDef(_Struct):
+    _fields_ = [("version", _u32), ("point", _d * 3), ("normal", _d * 3),
+                ("velocity", _d * 3), ("material", _i32), ("half_extent", _d * 2)]
+
+
+# ---------------------------------------------------------------- integrator.h
+
+class IntegratorDef(_Struct):
+    _fields_ = [("version", _u32), ("dt", _d), ("safety", _d), ("auto_dt_interval", _i),
+                ("local_damping", _d), ("density_scaling", _i), ("max_speed", _d)]
+
+
+# ---------------------------------------------------------------- material.h
+
+class BurgersParams(_Struct):
+    """Macro Burger's parameters: E1 (Pa), eta1 (Pa s), E2 (Pa), eta2 (Pa s)."""
+    _fields_ = [("E1", _d), ("eta1", _d), ("E2", _d), ("eta2", _d)]
+
+    def __iter__(self):
+        return iter((self.E1, self.eta1, self.E2, self.eta2))
+
+
+class CyclicLoadDef(_Struct):
+    _fields_ = [("version", _u32), ("shape", _i), ("sigma_peak", _d), ("sigma_rest", _d),
+                ("t_pulse", _d), ("t_rest", _d), ("n_cycles", _sz), ("n_segments", _sz),
+                ("t_edge", _d)]
+
+
+class BurgersSolverDef(_Struct):
+    _fields_ = [("version", _u32), ("rtol", _d), ("atol", _d), ("max_steps", ctypes.c_long)]
+
+
+class BurgersFitDef(_Struct):
+    _fields_ = [("version", _u32), ("initial", BurgersParams), ("weighting", _i),
+                ("relative_floor", _d), ("max_iter", _i), ("xtol", _d), ("ftol", _d),
+                ("gtol", _d), ("max_condition", _d), ("solver", BurgersSolverDef)]
+
+
+class BurgersFitResult(_Struct):
+    _fields_ = [("params", BurgersParams), ("std_error", BurgersParams),
+                ("log_cov", (_d * 4) * 4), ("initial", BurgersParams), ("rms", _d),
+                ("rms_weighted", _d), ("r2", _d), ("condition", _d), ("iterations", _i),
+                ("converged", _i), ("n", _sz)]
+
+
+class CreepCsvDef(_Struct):
+    _fields_ = [("version", _u32), ("delimiter", ctypes.c_char), ("time_column", _i),
+                ("strain_column", _i), ("stress_column", _i), ("strain_kind", _i),
+                ("height", _d), ("stress_unit", _i)]
+
+
+class CreepData(_Struct):
+    _fields_ = [("n", _sz), ("t", _cd_p), ("strain", _cd_p), ("stress", _cd_p)]
+
+
+class BurgersMicro(_Struct):
+    """Burger's contact parameters: Maxwell (m) and Kelvin (k), normal (n) and shear (s)."""
+    _fields_ = [("K_mn", _d), ("C_mn", _d), ("K_kn", _d), ("C_kn", _d), ("K_ms", _d),
+                ("C_ms", _d), ("K_ks", _d), ("C_ks", _d)]
+
+
+# The C name of every mirrored struct, for the layout test.
+C_NAMES = {
+    WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
+    MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
+    ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def", PlaneDef: "adem_plane_def",
+    IntegratorDef: "adem_integrator_def", BurgersParams: "adem_burgers_params",
+    CyclicLoadDef: "adem_cyclic_load_def", BurgersSolverDef: "adem_burgers_solver_def",
+    BurgersFitDef: "adem_burgers_fit_def", BurgersFitResult: "adem_burgers_fit_result",
+    CreepCsvDef: "adem_creep_csv_def", CreepData: "adem_creep_data",
+    BurgersMicro: "adem_burgers_micro",
+}

@@ -1,0 +1,236 @@
+#include "specimen/specimen_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "specimen/rng.h"
+
+/* Uniform hash grid over the mould; a pebble is entered in every cell its bounding box
+ * touches, so a query looks only at the cells of its own box. */
+typedef struct place_grid {
+    double lo[3], h;
+    int n[3];
+    int32_t *head;
+    int32_t *next, *item;
+    size_t n_ent, cap_ent;
+    double *pos, *rad;
+    int32_t *owner;
+    size_t n_peb;
+    uint32_t *stamp;
+    uint32_t cur;
+} place_grid;
+
+static void cell_range(const place_grid *g, const double *x, double r, int lo[3], int hi[3])
+{
+    for (int k = 0; k < 3; ++k) {
+        double a = (x[k] - r - g->lo[k]) / g->h, b = (x[k] + r - g->lo[k]) / g->h;
+        int ia = (int)floor(a), ib = (int)floor(b);
+        lo[k] = ia < 0 ? 0 : ia >= g->n[k] ? g->n[k] - 1 : ia;
+        hi[k] = ib < 0 ? 0 : ib >= g->n[k] ? g->n[k] - 1 : ib;
+    }
+}
+
+static adem_status grid_insert(place_grid *g, const double *x, double r, int32_t owner)
+{
+    size_t id = g->n_peb++;
+    memcpy(g->pos + 3 * id, x, 3 * sizeof *x);
+    g->rad[id] = r;
+    g->owner[id] = owner;
+    int lo[3], hi[3];
+    cell_range(g, x, r, lo, hi);
+    size_t need = g->n_ent + (size_t)(hi[0] - lo[0] + 1) * (size_t)(hi[1] - lo[1] + 1) *
+                                 (size_t)(hi[2] - lo[2] + 1);
+    if (need > (size_t)INT32_MAX)
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: placement grid overflow");
+    if (need > g->cap_ent) {
+        size_t cap = g->cap_ent;
+        if (adem_grow((void **)&g->next, &cap, need, sizeof *g->next)) return ADEM_ERR_NOMEM;
+        cap = g->cap_ent;
+        if (adem_grow((void **)&g->item, &cap, need, sizeof *g->item)) return ADEM_ERR_NOMEM;
+        g->cap_ent = cap;
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int xx = lo[0]; xx <= hi[0]; ++xx) {
+                size_t c = ((size_t)z * g->n[1] + y) * g->n[0] + xx;
+                g->item[g->n_ent] = (int32_t)id;
+                g->next[g->n_ent] = g->head[c];
+                g->head[c] = (int32_t)g->n_ent;
+                ++g->n_ent;
+            }
+    return ADEM_OK;
+}
+
+typedef struct candidate {
+    int np;
+    const double *r;
+    double *q;       /* 3 np rotated offsets */
+    double t[3];
+    double push[3];
+    int pairs;
+} candidate;
+
+/* Overlaps of the candidate at its pose with placed pebbles and the cylinder wall: the number
+ * of overlapping pairs, and the push that would separate each pair, summed. */
+static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const double *cyl)
+{
+    c->pairs = 0;
+    c->push[0] = c->push[1] = c->push[2] = 0;
+    for (int k = 0; k < c->np; ++k) {
+        double x[3] = {c->t[0] + c->q[3 * k], c->t[1] + c->q[3 * k + 1],
+                       c->t[2] + c->q[3 * k + 2]};
+        double r = c->r[k];
+        if (cylinder) {
+            double dx = x[0] - cyl[0], dy = x[1] - cyl[1];
+            double rho = sqrt(dx * dx + dy * dy), ex = rho + r - cyl[2];
+            if (ex > 0) {
+                ++c->pairs;
+                if (rho > 0) c->push[0] -= ex * dx / rho, c->push[1] -= ex * dy / rho;
+            }
+        }
+        if (++g->cur == 0) {
+            memset(g->stamp, 0, g->n_peb * sizeof *g->stamp);
+            g->cur = 1;
+        }
+        int lo[3], hi[3];
+        cell_range(g, x, r + gap, lo, hi);
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int xx = lo[0]; xx <= hi[0]; ++xx) {
+                    size_t cell = ((size_t)z * g->n[1] + y) * g->n[0] + xx;
+                    for (int32_t e = g->head[cell]; e >= 0; e = g->next[e]) {
+                        int32_t j = g->item[e];
+                        if (g->stamp[j] == g->cur) continue;
+                        g->stamp[j] = g->cur;
+                        const double *p = g->pos + 3 * j;
+                        double d[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+                        double s = r + g->rad[j] + gap;
+                        double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        if (d2 >= s * s) continue;
+                        double dist = sqrt(d2), pen = s - dist;
+                        ++c->pairs;
+                        if (dist > 0)
+                            for (int i = 0; i < 3; ++i) c->push[i] += pen * d[i] / dist;
+                    }
+                }
+    }
+    return c->pairs;
+}
+
+adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_def *def,
+                           const adem_spc_design *ds, const double lo[3], const double hi[3],
+                           int64_t *n_placed)
+{
+    *n_placed = 0;
+    if (n == 0) return ADEM_OK;
+    size_t total_peb = 0;
+    double rsum = 0;
+    int max_np = 0;
+    for (int64_t i = 0; i < n; ++i) {
+        total_peb += (size_t)aggs[i].np;
+        max_np = aggs[i].np > max_np ? aggs[i].np : max_np;
+        for (int k = 0; k < aggs[i].np; ++k) rsum += aggs[i].pr[k];
+    }
+    place_grid g;
+    memset(&g, 0, sizeof g);
+    double span = 0;
+    for (int k = 0; k < 3; ++k) {
+        g.lo[k] = lo[k];
+        span = hi[k] - lo[k] > span ? hi[k] - lo[k] : span;
+    }
+    /* Cells about one mean pebble diameter: most pebbles touch a few cells. */
+    g.h = 2.0 * rsum / (double)total_peb;
+    if (g.h < span / 2048) g.h = span / 2048;
+    for (;;) {
+        double cells = 1;
+        for (int k = 0; k < 3; ++k) cells *= ceil((hi[k] - lo[k]) / g.h) + 1;
+        if (cells <= 3e7) break;
+        g.h *= 1.25;
+    }
+    size_t ncell = 1;
+    for (int k = 0; k < 3; ++k) {
+        g.n[k] = (int)ceil((hi[k] - lo[k]) / g.h);
+        if (g.n[k] < 1) g.n[k] = 1;
+        ncell *= (size_t)g.n[k];
+    }
+    adem_status st = ADEM_OK;
+    g.head = malloc(ncell * sizeof *g.head);
+    g.pos = malloc(total_peb * 3 * sizeof *g.pos);
+    g.rad = malloc(total_peb * sizeof *g.rad);
+    g.owner = malloc(total_peb * sizeof *g.owner);
+    g.stamp = calloc(total_peb, sizeof *g.stamp);
+    double *q = malloc((size_t)max_np * 3 * sizeof *q);
+    if (!g.head || !g.pos || !g.rad || !g.owner || !g.stamp || !q) {
+        st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
+        goto done;
+    }
+    for (size_t c = 0; c < ncell; ++c) g.head[c] = -1;
+
+    adem_spc_rng rng;
+    adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_PLACE);
+    double cyl[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (hi[0] - lo[0])};
+    const double gap = def->aggregate_gap;
+    const int relax = 8;
+    int64_t placed = 0;
+    for (int64_t i = 0; i < n; ++i) {
+        adem_spc_agg *a = &aggs[i];
+        candidate c = {.np = a->np, .r = a->pr, .q = q};
+        double tiny = 1e-9 * a->size;
+        a->placed = 0;
+        for (int attempt = 0; attempt < def->placement_attempts && !a->placed; ++attempt) {
+            adem_spc_rotation(&rng, a->R);
+            double bmin[3] = {1e300, 1e300, 1e300}, bmax[3] = {-1e300, -1e300, -1e300};
+            for (int k = 0; k < a->np; ++k) {
+                const double *p = a->pp + 3 * k;
+                for (int j = 0; j < 3; ++j) {
+                    double x = a->R[3 * j] * p[0] + a->R[3 * j + 1] * p[1] + a->R[3 * j + 2] * p[2];
+                    q[3 * k + j] = x;
+                    bmin[j] = fmin(bmin[j], x - a->pr[k]);
+                    bmax[j] = fmax(bmax[j], x + a->pr[k]);
+                }
+            }
+            double tlo[3], thi[3];
+            int fits = 1;
+            for (int j = 0; j < 3; ++j) {
+                tlo[j] = lo[j] - bmin[j];
+                thi[j] = hi[j] - bmax[j];
+                fits &= tlo[j] <= thi[j];
+            }
+            if (!fits) continue;
+            for (int j = 0; j < 3; ++j) c.t[j] = tlo[j] + adem_spc_uniform(&rng) * (thi[j] - tlo[j]);
+            for (int it = 0; it <= relax; ++it) {
+                if (evaluate(&g, &c, gap, ds->cylinder, cyl) == 0) {
+                    a->placed = 1;
+                    break;
+                }
+                if (it == relax) break;
+                double s = 1.05 / c.pairs;
+                for (int j = 0; j < 3; ++j) {
+                    double step = c.push[j] * s;
+                    step += step > 0 ? tiny : step < 0 ? -tiny : 0;
+                    double t = c.t[j] + step;
+                    c.t[j] = t < tlo[j] ? tlo[j] : t > thi[j] ? thi[j] : t;
+                }
+            }
+        }
+        if (!a->placed) continue;
+        memcpy(a->t, c.t, sizeof c.t);
+        for (int k = 0; k < a->np; ++k) {
+            double x[3] = {c.t[0] + q[3 * k], c.t[1] + q[3 * k + 1], c.t[2] + q[3 * k + 2]};
+            st = grid_insert(&g, x, a->pr[k], (int32_t)i);
+            if (st) goto done;
+        }
+        ++placed;
+    }
+    *n_placed = placed;
+done:
+    free(g.head);
+    free(g.next);
+    free(g.item);
+    free(g.pos);
+    free(g.rad);
+    free(g.owner);
+    free(g.stamp);
+    free(q);
+    return st;
+}

@@ -1,0 +1,335 @@
+#include "specimen/specimen_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "specimen/geom.h"
+#include "specimen/rng.h"
+
+void adem_spc_agg_free(adem_spc_agg *a)
+{
+    if (!a) return;
+    free(a->v);
+    free(a->f);
+    free(a->pp);
+    free(a->pr);
+    a->v = a->pp = a->pr = NULL;
+    a->f = NULL;
+}
+
+/* Normal deviate truncated to [lo, hi] by rejection; the mean lies in [lo, hi], so at least
+ * a sixth of the draws are accepted for any sd; the clamp after many tries only guards
+ * against a pathological sd. */
+static double truncated_normal(adem_spc_rng *rng, double mean, double sd, double lo, double hi)
+{
+    if (sd <= 0) return mean;
+    for (int i = 0; i < 1000; ++i) {
+        double x = mean + sd * adem_spc_normal(rng);
+        if (x >= lo && x <= hi) return x;
+    }
+    return mean;
+}
+
+adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, double size,
+                                uint64_t index)
+{
+    memset(a, 0, sizeof *a);
+    adem_spc_rng rng;
+    adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_SHAPE + index);
+    double e = truncated_normal(&rng, def->elongation_mean, def->elongation_sd,
+                                def->elongation_min, 1.0);
+    double fl = truncated_normal(&rng, def->flatness_mean, def->flatness_sd, def->flatness_min,
+                                 1.0);
+    int n = def->shape_points;
+    double pts[3 * 256];
+    int32_t faces[3 * 2 * 256];
+    int nf = -1;
+    for (int attempt = 0; attempt < 16 && nf < 4; ++attempt) {
+        for (int i = 0; i < n; ++i) {
+            double u[3];
+            adem_spc_unit_vector(&rng, u);
+            pts[3 * i] = 0.5 / e * u[0];
+            pts[3 * i + 1] = 0.5 * u[1];
+            pts[3 * i + 2] = 0.5 * fl * u[2];
+        }
+        nf = adem_spc_hull(pts, n, faces, 1e-9);
+    }
+    if (nf < 4)
+        return adem_fail(ADEM_ERR_INVALID, "adem_specimen_generate: no convex hull for "
+                         "aggregate %llu", (unsigned long long)index);
+    int map[256], nv = 0;
+    for (int i = 0; i < n; ++i) map[i] = -1;
+    for (int k = 0; k < 3 * nf; ++k)
+        if (map[faces[k]] < 0) map[faces[k]] = nv++;
+    a->v = malloc((size_t)nv * 3 * sizeof *a->v);
+    a->f = malloc((size_t)nf * 3 * sizeof *a->f);
+    if (!a->v || !a->f) {
+        adem_spc_agg_free(a);
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (shape)");
+    }
+    for (int i = 0; i < n; ++i)
+        if (map[i] >= 0) memcpy(a->v + 3 * map[i], pts + 3 * i, 3 * sizeof *pts);
+    for (int k = 0; k < 3 * nf; ++k) a->f[k] = map[faces[k]];
+    a->nv = nv;
+    a->nf = nf;
+    /* Scale each generating axis so that the extents are exactly (d/e, d, d f). */
+    double target[3] = {size / e, size, size * fl};
+    for (int k = 0; k < 3; ++k) {
+        double lo = a->v[k], hi = a->v[k];
+        for (int i = 1; i < nv; ++i) {
+            double x = a->v[3 * i + k];
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+        }
+        double s = target[k] / (hi - lo), mid = 0.5 * (lo + hi);
+        for (int i = 0; i < nv; ++i) a->v[3 * i + k] = (a->v[3 * i + k] - mid) * s;
+    }
+    double vol, c[3], S[9];
+    adem_spc_mesh_mass(a->v, a->f, nf, &vol, c, S);
+    for (int i = 0; i < nv; ++i)
+        for (int k = 0; k < 3; ++k) a->v[3 * i + k] -= c[k];
+    double w[3], V[9];
+    adem_spc_sym3_eigen(S, w, V);
+    double ext[3];
+    for (int j = 0; j < 3; ++j) {
+        double lo = 1e300, hi = -1e300;
+        for (int i = 0; i < nv; ++i) {
+            double p = a->v[3 * i] * V[j] + a->v[3 * i + 1] * V[3 + j] + a->v[3 * i + 2] * V[6 + j];
+            lo = p < lo ? p : lo;
+            hi = p > hi ? p : hi;
+        }
+        ext[j] = hi - lo;
+    }
+    /* Largest second moment = longest axis; sort descending. */
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            if (ext[j] > ext[i]) {
+                double t = ext[i];
+                ext[i] = ext[j];
+                ext[j] = t;
+            }
+    memcpy(a->extent, ext, sizeof ext);
+    double area = adem_spc_mesh_area(a->v, a->f, nf);
+    double k3 = vol / (ADEM_SPC_PI / 6.0 * ext[0] * ext[1] * ext[2]);
+    double k = cbrt(k3);
+    a->angularity =
+        area / adem_spc_ellipsoid_area(0.5 * k * ext[0], 0.5 * k * ext[1], 0.5 * k * ext[2]);
+    a->volume = vol;
+    a->size = size;
+    return ADEM_OK;
+}
+
+typedef struct heap_item {
+    double key;
+    int32_t idx;
+} heap_item;
+
+static int heap_before(const heap_item *a, const heap_item *b)
+{
+    return a->key > b->key || (a->key == b->key && a->idx < b->idx);
+}
+
+static void heap_push(heap_item *h, int *n, heap_item it)
+{
+    int i = (*n)++;
+    h[i] = it;
+    while (i > 0) {
+        int p = (i - 1) / 2;
+        if (!heap_before(&h[i], &h[p])) break;
+        heap_item t = h[i];
+        h[i] = h[p];
+        h[p] = t;
+        i = p;
+    }
+}
+
+static heap_item heap_pop(heap_item *h, int *n)
+{
+    heap_item top = h[0];
+    h[0] = h[--(*n)];
+    int i = 0;
+    for (;;) {
+        int l = 2 * i + 1, r = l + 1, m = i;
+        if (l < *n && heap_before(&h[l], &h[m])) m = l;
+        if (r < *n && heap_before(&h[r], &h[m])) m = r;
+        if (m == i) break;
+        heap_item t = h[i];
+        h[i] = h[m];
+        h[m] = t;
+        i = m;
+    }
+    return top;
+}
+
+typedef struct cover_grid {
+    int n[3];
+    double o[3], h;
+    double *rin;
+    unsigned char *covered;
+} cover_grid;
+
+/* Counts (mark = 0) or marks (mark = 1) the uncovered inside grid points within r of point c. */
+static int sphere_pass(cover_grid *g, int c, double r, int mark)
+{
+    int ci[3] = {c % g->n[0], (c / g->n[0]) % g->n[1], c / (g->n[0] * g->n[1])};
+    int span = (int)floor(r / g->h + 1e-9);
+    double r2 = r * r * (1 + 1e-12);
+    int count = 0;
+    int lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = ci[k] - span < 0 ? 0 : ci[k] - span;
+        hi[k] = ci[k] + span >= g->n[k] ? g->n[k] - 1 : ci[k] + span;
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z) {
+        double dz = (z - ci[2]) * g->h;
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+            double dy = (y - ci[1]) * g->h;
+            double dyz = dy * dy + dz * dz;
+            if (dyz > r2) continue;
+            int row = (z * g->n[1] + y) * g->n[0];
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+                int i = row + x;
+                if (g->covered[i] || g->rin[i] <= 0) continue;
+                double dx = (x - ci[0]) * g->h;
+                if (dx * dx + dyz > r2) continue;
+                ++count;
+                if (mark) g->covered[i] = 1;
+            }
+        }
+    }
+    return count;
+}
+
+adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
+{
+    double *planes = malloc((size_t)a->nf * 4 * sizeof *planes);
+    if (!planes) return ADEM_ERR_NOMEM;
+    adem_spc_mesh_planes(a->v, a->f, a->nf, planes);
+    double bmin[3], bmax[3], ext[3];
+    for (int k = 0; k < 3; ++k) bmin[k] = bmax[k] = a->v[k];
+    for (int i = 1; i < a->nv; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double x = a->v[3 * i + k];
+            bmin[k] = x < bmin[k] ? x : bmin[k];
+            bmax[k] = x > bmax[k] ? x : bmax[k];
+        }
+    double lmax = 0, lmin = 1e300;
+    for (int k = 0; k < 3; ++k) {
+        ext[k] = bmax[k] - bmin[k];
+        lmax = ext[k] > lmax ? ext[k] : lmax;
+        lmin = ext[k] < lmin ? ext[k] : lmin;
+    }
+    cover_grid g;
+    g.h = fmin(lmax / def->pebble_grid, lmin / 6.0);
+    int npts = 1;
+    for (int k = 0; k < 3; ++k) {
+        g.n[k] = (int)ceil(ext[k] / g.h - 1e-9);
+        if (g.n[k] < 1) g.n[k] = 1;
+        g.o[k] = bmin[k] + 0.5 * (ext[k] - (g.n[k] - 1) * g.h);
+        npts *= g.n[k];
+    }
+    g.rin = malloc((size_t)npts * sizeof *g.rin);
+    g.covered = calloc((size_t)npts, 1);
+    heap_item *heap = malloc((size_t)npts * sizeof *heap);
+    int cap_p = def->pebble_max;
+    a->pp = malloc((size_t)cap_p * 3 * sizeof *a->pp);
+    a->pr = malloc((size_t)cap_p * sizeof *a->pr);
+    adem_status st = ADEM_OK;
+    if (!g.rin || !g.covered || !heap || !a->pp || !a->pr) {
+        st = ADEM_ERR_NOMEM;
+        goto done;
+    }
+    int n_inside = 0;
+    double rmax = 0;
+    for (int i = 0; i < npts; ++i) {
+        double x[3] = {g.o[0] + (i % g.n[0]) * g.h, g.o[1] + ((i / g.n[0]) % g.n[1]) * g.h,
+                       g.o[2] + (i / (g.n[0] * g.n[1])) * g.h};
+        double r = 1e300;
+        for (int f = 0; f < a->nf; ++f) {
+            const double *p = planes + 4 * f;
+            double d = p[3] - (p[0] * x[0] + p[1] * x[1] + p[2] * x[2]);
+            r = d < r ? d : r;
+        }
+        g.rin[i] = r;
+        if (r > 0) {
+            ++n_inside;
+            rmax = r > rmax ? r : rmax;
+        }
+    }
+    double rmin = def->pebble_min_ratio * rmax;
+    int nh = 0;
+    const double cell_upper = 4.0 / 3.0 * ADEM_SPC_PI / (g.h * g.h * g.h);
+    for (int i = 0; i < npts; ++i) {
+        if (g.rin[i] <= 0 || g.rin[i] < rmin) continue;
+        double re = g.rin[i] + 0.8660254037844386 * g.h;
+        double ub = cell_upper * re * re * re;
+        heap_push(heap, &nh, (heap_item){ub < n_inside ? ub : n_inside, i});
+    }
+    int uncovered = n_inside, np = 0;
+    double stop = def->pebble_volume_tol * n_inside;
+    while (np < cap_p && uncovered > stop && nh > 0) {
+        heap_item it = heap_pop(heap, &nh);
+        int gain = sphere_pass(&g, it.idx, g.rin[it.idx], 0);
+        if (gain == 0) continue;
+        if (nh > 0 && gain < heap[0].key) {
+            heap_push(heap, &nh, (heap_item){(double)gain, it.idx});
+            continue;
+        }
+        uncovered -= sphere_pass(&g, it.idx, g.rin[it.idx], 1);
+        int i = it.idx;
+        a->pp[3 * np] = g.o[0] + (i % g.n[0]) * g.h;
+        a->pp[3 * np + 1] = g.o[1] + ((i / g.n[0]) % g.n[1]) * g.h;
+        a->pp[3 * np + 2] = g.o[2] + (i / (g.n[0] * g.n[1])) * g.h;
+        a->pr[np] = g.rin[i];
+        ++np;
+    }
+    if (np == 0) { /* degenerate cover grid: one sphere at the deepest point */
+        int best = 0;
+        for (int i = 1; i < npts; ++i)
+            if (g.rin[i] > g.rin[best]) best = i;
+        a->pp[0] = g.o[0] + (best % g.n[0]) * g.h;
+        a->pp[1] = g.o[1] + ((best / g.n[0]) % g.n[1]) * g.h;
+        a->pp[2] = g.o[2] + (best / (g.n[0] * g.n[1])) * g.h;
+        a->pr[0] = g.rin[best] > 0 ? g.rin[best] : 0.25 * lmin;
+        np = 1;
+    }
+    a->np = np;
+    /* Volume error on the grid offset by half a spacing (not the one the cover was fitted
+     * to), one extra layer so that it spans the whole box. */
+    long n_in = 0, n_u = 0;
+    for (int z = -1; z < g.n[2]; ++z)
+        for (int y = -1; y < g.n[1]; ++y)
+            for (int x = -1; x < g.n[0]; ++x) {
+                double p[3] = {g.o[0] + (x + 0.5) * g.h, g.o[1] + (y + 0.5) * g.h,
+                               g.o[2] + (z + 0.5) * g.h};
+                int in = 1;
+                for (int f = 0; f < a->nf && in; ++f) {
+                    const double *q = planes + 4 * f;
+                    in = q[0] * p[0] + q[1] * p[1] + q[2] * p[2] < q[3];
+                }
+                if (!in) continue;
+                ++n_in;
+                for (int k = 0; k < np; ++k) {
+                    double dx = p[0] - a->pp[3 * k], dy = p[1] - a->pp[3 * k + 1],
+                           dz = p[2] - a->pp[3 * k + 2];
+                    if (dx * dx + dy * dy + dz * dz <= a->pr[k] * a->pr[k]) {
+                        ++n_u;
+                        break;
+                    }
+                }
+            }
+    a->err = n_in > 0 ? 1.0 - (double)n_u / (double)n_in : 0.0;
+    double bound = 0;
+    for (int k = 0; k < np; ++k) {
+        double d = sqrt(a->pp[3 * k] * a->pp[3 * k] + a->pp[3 * k + 1] * a->pp[3 * k + 1] +
+                        a->pp[3 * k + 2] * a->pp[3 * k + 2]) + a->pr[k];
+        bound = d > bound ? d : bound;
+    }
+    a->bound = bound;
+done:
+    free(planes);
+    free(g.rin);
+    free(g.covered);
+    free(heap);
+    return st;
+}

@@ -1,0 +1,27 @@
+# adem-bench: libasphaltdem on the peer benchmark scenes (shared/peers, beside the source tree).
+#   meson test -C BUILD --benchmark            (all registered benchmarks)
+#   meson test -C BUILD --benchmark bench-dense-10k
+# and tests/bench/compare_lammps.sh for the side-by-side run with LAMMPS.
+bench_fs = import('fs')
+bench_inputs = meson.project_source_root() / '..' / 'shared' / 'peers' / 'inputs'
+
+adem_bench = executable('adem-bench', 'adem_bench.c',
+  c_args : ['-DADEM_BENCH_INPUTS="' + bench_inputs + '"'],
+  include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(),
+  dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+
+# name, scene, N, threads, timeout (s); step counts are the peers' defaults
+foreach b : [['bench-settle-10k', 'settle', '10000', '1', 300],
+             ['bench-dense-10k', 'dense', '10000', '1', 300],
+             ['bench-settle-10k-2t', 'settle', '10000', '2', 300],
+             ['bench-dense-10k-2t', 'dense', '10000', '2', 300],
+             ['bench-settle-100k', 'settle', '100000', '1', 600],
+             ['bench-dense-100k', 'dense', '100000', '1', 600]]
+  letter = b[1] == 'settle' ? 'A' : 'B'
+  if bench_fs.exists(bench_inputs / (letter + '_' + b[2] + '.xyz'))
+    benchmark(b[0], adem_bench,
+      args : ['--scene', b[1], '--n', b[2], '--threads', b[3], '--inputs', bench_inputs],
+      timeout : b[4], suite : 'bench')
+  endif
+endforeach
