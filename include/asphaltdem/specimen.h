@@ -33,9 +33,15 @@
  *   for an equal share of the volume not taken by the polyhedra; the air voids are the shares
  *   of the deleted sites, the mastic the shares of the kept ones. So aggregate + mastic + air
  *   voids = 1 exactly, and the air void content is hit to within one share.
- * - **Pebble-union volume error** of an aggregate: 1 - V(union of its pebbles) / V(polyhedron),
- *   >= 0 because every pebble lies inside its polyhedron. It is measured on a grid offset by
- *   half a spacing from the grid the cover was built on (so the cover was not fitted to it).
+ * - **Pebble-union volume error** of an aggregate: 1 - V(union of its pebbles) / V(polyhedron);
+ *   **shape error**: V(polyhedron XOR union) / V(polyhedron), the part of the aggregate the
+ *   pebbles miss plus the part they add. Both are measured on a grid offset by half a spacing
+ *   from the grid the cover was built on (so the cover was not fitted to it). With
+ *   ADEM_PEBBLE_INSCRIBED every pebble lies inside the polyhedron, the volume error is >= 0
+ *   and equals the shape error (about 0.25-0.3 for 24 pebbles on angular shapes: spheres
+ *   cannot fill edges and corners); with ADEM_PEBBLE_VOLUME_MATCHED (the default) the same
+ *   cover is then grown by one common distance so that the volumes agree (volume error about
+ *   0, within the grid's resolution), at the price of pebbles poking out of the faces.
  * - **Body indices** of a specimen: aggregates 0 .. n_aggregates-1 in placement order (largest
  *   first), then mastic balls n_aggregates .. n_aggregates+n_mastic-1. adem_specimen_add_to_world
  *   adds them in this order, so world id = first id + body index.
@@ -82,6 +88,19 @@ typedef enum adem_size_dist {
 
 /** Lattice of the mastic balls (both have packing density pi / sqrt(18) = 0.7405). */
 typedef enum adem_lattice { ADEM_LATTICE_FCC = 0, ADEM_LATTICE_HCP = 1 } adem_lattice;
+
+/** How the pebbles of an aggregate relate to its polyhedron. */
+typedef enum adem_pebble_fit {
+    /** greedy cover by inscribed spheres only: the union lies inside the polyhedron and is
+     *  smaller than it by the volume error (PFC's bubble-pack templates behave alike; the
+     *  masses are then put right by adem_specimen_stats.aggregate_clump_density) */
+    ADEM_PEBBLE_INSCRIBED = 0,
+    /** the inscribed cover with every radius grown by one common distance (at most 0.3 x the
+     *  largest inscribed radius) chosen so that the union has the polyhedron's volume: the
+     *  clumps have the aggregates' true volumes, and the aggregate skeleton its true volume
+     *  fraction */
+    ADEM_PEBBLE_VOLUME_MATCHED = 1
+} adem_pebble_fit;
 
 /** What generation does when random placement cannot reach the target aggregate content. */
 typedef enum adem_packing_mode {
@@ -154,6 +173,7 @@ typedef struct adem_specimen_def {
     double pebble_volume_tol;   /**< the cover stops once the uncovered part of the polyhedron
                                      (on the cover grid) is below this fraction, (0, 1);
                                      default 0.12 */
+    adem_pebble_fit pebble_fit; /**< default ADEM_PEBBLE_VOLUME_MATCHED */
 
     /* ---- placement */
     adem_packing_mode packing;  /**< default ADEM_PACKING_ACCEPT_LOWER */
@@ -278,6 +298,8 @@ typedef struct adem_specimen_stats {
     int32_t pebbles_per_aggregate_max; /**< most */
     double volume_error_mean;        /**< mean pebble-union volume error (fraction) */
     double volume_error_max;         /**< largest one */
+    double shape_error_mean;         /**< mean shape error (fraction) */
+    double shape_error_max;          /**< largest one */
     double elongation_mean;          /**< mean I/L from the principal extents */
     double flatness_mean;            /**< mean S/I from the principal extents */
     double angularity_mean;          /**< mean angularity index (see the file comment) */
@@ -314,6 +336,7 @@ typedef struct adem_aggregate_info {
     double sieve_size;     /**< m (the intermediate generating-axis extent) */
     double volume;         /**< polyhedron volume, m^3 */
     double volume_error;   /**< pebble-union volume error (fraction) */
+    double shape_error;    /**< shape error (fraction) */
     double centroid[3];    /**< polyhedron centroid, m */
     double extent[3];      /**< principal extents L >= I >= S, m */
     double angularity;     /**< angularity index */
@@ -503,6 +526,7 @@ ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec,
  *   sieve_size      double[n_a]
  *   volume          double[n_a]     polyhedron volume, m^3
  *   volume_error    double[n_a]
+ *   shape_error     double[n_a]
  *   centroid        double[n_a][3]  m
  *   extent          double[n_a][3]  principal extents L, I, S, m
  *   angularity      double[n_a]

@@ -1,1 +1,2 @@
 # sources of lib/analysis
+adem_sources += files('creep_test.c')

@@ -27,7 +27,7 @@ struct adem_broadphase {
     size_t *pi, *pj;
     double *shift; /* NULL without periodic axes */
     int64_t *tag;
-    double *fc, *nxf, *arm, *kst, *ov;
+    double *out, *kst, *ov, *pc; /* out: PAIR_OUT doubles per pair, 64-byte aligned */
     size_t *gstart, *gent, cap_gs, cap_ge;
     double *x0;
     size_t cap_x0;
@@ -69,7 +69,7 @@ void bp_destroy(adem_broadphase *bp)
 {
     if (!bp) return;
     free_buckets(bp->bk, bp->nbk);
-    void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->fc, bp->nxf, bp->arm, bp->kst,
+    void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
                  bp->cell_start, bp->img};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
@@ -88,7 +88,7 @@ size_t bp_pairs(const adem_broadphase *bp) { return bp->np; }
 size_t bp_active(const adem_broadphase *bp)
 {
     size_t n = 0;
-    for (size_t c = 0; c < bp->np; ++c) n += bp->ov[c] > 0.0;
+    for (size_t c = 0; c < bp->np; ++c) n += bp->kst[c] > 0.0;
     return n;
 }
 
@@ -117,7 +117,15 @@ static adem_status grow_pairs(adem_broadphase *bp, size_t n, int periodic)
         if (!q_) return ADEM_ERR_NOMEM;                                               \
         bp->f = q_;                                                                   \
     } while (0)
-    G(pi, 1); G(pj, 1); G(tag, 1); G(fc, 3); G(nxf, 3); G(arm, 2); G(kst, 1); G(ov, 1);
+    G(pi, 1); G(pj, 1); G(tag, 1); G(kst, 1); G(ov, 1); G(pc, 1);
+    {
+        /* one cache line per pair: aligned so that a pair never straddles two lines */
+        double *o = NULL;
+        if (posix_memalign((void **)&o, 64, c * PAIR_OUT * sizeof(double)))
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu contact pairs", c);
+        free(bp->out);
+        bp->out = o;
+    }
     if (periodic) G(shift, 3);
 #undef G
     bp->cap_p = c;
@@ -518,7 +526,15 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             for (int k = 0; k < 3; ++k)
                 bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
         }
-    for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0;
+    for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0, bp->kst[c] = 0.0;
+    for (int b = 0; b < nb; ++b) {
+        const adem_contact_model *m = nbk[b].model;
+        double (*pcf)(const void *, double, double, double, double) = m->ops->pair_const;
+        for (size_t c = nbk[b].off; c < nbk[b].off + nbk[b].n; ++c)
+            bp->pc[c] = pcf ? pcf(m->params, s->r[bp->pi[c]], s->r[bp->pj[c]],
+                                  s->inv_mb[bp->pi[c]], s->inv_mb[bp->pj[c]])
+                            : 0.0;
+    }
     free_buckets(bp->bk, bp->nbk);
     bp->bk = nbk;
     bp->nbk = nb;
@@ -563,10 +579,11 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
-                     .fc = bp->fc, .nxf = bp->nxf, .arm = bp->arm, .kst = bp->kst,
+                     .out = bp->out, .kst = bp->kst, .pc = bp->pc,
                      .ov = bp->ov};
     const size_t chunk = 512;
     size_t ns = s->ns;
+    const int want_k = ctx->want_stiffness;
 #pragma omp parallel num_threads(threads) firstprivate(pb)
     {
         for (int b = 0; b < bp->nbk; ++b) {
@@ -587,20 +604,24 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
 #pragma omp barrier
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
-            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
-            for (size_t e = bp->gstart[i]; e < bp->gstart[i + 1]; ++e) {
+            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
+            const size_t e0 = bp->gstart[i], e1 = bp->gstart[i + 1];
+            for (size_t e = e0; e < e1; ++e) {
                 size_t g = bp->gent[e], c = g >> 1;
-                const double *F = bp->fc + 3 * c, *T = bp->nxf + 3 * c;
-                double a = bp->arm[g]; /* arm[2c] = side 1, arm[2c + 1] = side 2 */
-                if (g & 1) f0 += F[0], f1 += F[1], f2 += F[2];
-                else f0 -= F[0], f1 -= F[1], f2 -= F[2];
+                const double *F = bp->out + PAIR_OUT * c, *T = F + 3;
+                double a = F[6 + (g & 1)]; /* lever arm of this side */
+                double sg = (g & 1) ? 1.0 : -1.0;
+                f0 += sg * F[0], f1 += sg * F[1], f2 += sg * F[2];
                 t0 -= a * T[0], t1 -= a * T[1], t2 -= a * T[2];
-                k += bp->kst[c];
             }
             double *fi = s->f + 3 * i, *ti = s->t + 3 * i;
             fi[0] = f0, fi[1] = f1, fi[2] = f2;
             ti[0] = t0, ti[1] = t1, ti[2] = t2;
-            s->kstiff[i] = k;
+            if (want_k) {
+                double k = 0.0;
+                for (size_t e = e0; e < e1; ++e) k += bp->kst[bp->gent[e] >> 1];
+                s->kstiff[i] = k;
+            }
         }
     }
 }
@@ -614,7 +635,7 @@ double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)
         if (!ops->energy) continue;
         for (size_t k = 0; k < B->n; ++k) {
             size_t c = B->off + k;
-            if (bp->ov[c] <= 0.0) continue;
+            if (!(bp->kst[c] > 0.0)) continue;
             e += ops->energy(B->model->params, s->r[bp->pi[c]], s->r[bp->pj[c]], bp->ov[c],
                              B->state + ops->state_size * k);
         }
@@ -625,8 +646,8 @@ double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)
 void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user)
 {
     for (size_t c = 0; c < bp->np; ++c) {
-        if (bp->ov[c] <= 0.0) continue;
-        fn(user, bp->pi[c], bp->pj[c], bp->nxf + 3 * c, bp->fc + 3 * c, bp->ov[c],
+        if (!(bp->kst[c] > 0.0)) continue;
+        fn(user, bp->pi[c], bp->pj[c], bp->out + PAIR_OUT * c + 3, bp->out + PAIR_OUT * c, bp->ov[c],
            bp->periodic_any ? bp->shift + 3 * c : NULL);
     }
 }

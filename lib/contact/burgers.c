@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "core/vec.h"
+#include "contact/rotate.h"
 
 enum { BG_FLAGS, BG_UPREV, BG_FN, BG_UKN, BG_FS, BG_UKS = BG_FS + 3, BG_STATE = BG_UKS + 3 };
 enum { BG_BONDED = 1, BG_BROKEN = 2 };
@@ -54,19 +55,6 @@ static inline double advance(const bg_coef *c, double du, double *F, double *uk)
     *uk = c->E * *uk + c->a * F1 + c->b * F0;
     *F = F1;
     return F1;
-}
-
-static inline void rotate_into_plane(double *v, const double *n)
-{
-    double old2 = v3_dot(v, v);
-    if (old2 == 0.0) return;
-    double vn = v3_dot(v, n);
-    for (int k = 0; k < 3; ++k) v[k] -= vn * n[k];
-    double new2 = v3_dot(v, v);
-    if (new2 > 0.0) {
-        double sc = sqrt(old2 / new2);
-        for (int k = 0; k < 3; ++k) v[k] *= sc;
-    }
 }
 
 static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg_coef *cs,
@@ -119,9 +107,13 @@ static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg
     out->kstiff = 1.0 / cn->cf1 + 1.0 / cs->cf1;
 }
 
-static void bg_pair_kernel(const void *params, const pair_batch *b, size_t begin, size_t end,
+static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t begin, size_t end,
                            const contact_ctx *ctx)
 {
+    /* a local copy: stores through out/state cannot alias it, so its pointers stay in
+     * registers across the loop */
+    const pair_batch bl = *b_in;
+    const pair_batch *b = &bl;
     const burgers_params *p = params;
     bg_coef cn, cs;
     coef(&p->n, ctx->dt, p->exact, &cn);

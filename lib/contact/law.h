@@ -34,7 +34,11 @@ typedef struct contact_out {
 typedef struct contact_ctx {
     double dt;         /* s */
     int update;        /* 0 during the initial force evaluation: history is not advanced */
+    int want_stiffness;/* 1: sum the contact stiffnesses per sphere (step estimate, scaling) */
 } contact_ctx;
+
+/* Doubles per pair in pair_batch.out. */
+#define PAIR_OUT 8
 
 /* A bucket's pairs and the arrays the pair kernel reads and writes; c in [begin, end). */
 typedef struct pair_batch {
@@ -43,11 +47,12 @@ typedef struct pair_batch {
     const double *shift;                   /* 3 per pair (added to x_j - x_i), or NULL */
     double *state;                         /* state_size per pair, bucket-local index */
     size_t state_offset;                   /* global index of the bucket's first pair */
-    double *fc;                            /* 3 per pair: force on side 2 */
-    double *nxf;                           /* 3 per pair: n x force */
-    double *arm;                           /* 2 per pair: lever arms r1 - d/2, r2 - d/2 */
-    double *kst;                           /* 1 per pair */
-    double *ov;                            /* 1 per pair: overlap */
+    double *out;                           /* PAIR_OUT per pair (one cache line): force on
+                                              side 2 [0..2], n x force [3..5], lever arms
+                                              r1 - d/2 [6] and r2 - d/2 [7] */
+    double *kst;                           /* 1 per pair: stiffness, > 0 iff the pair acts */
+    double *ov;                            /* 1 per pair: overlap if > 0; < 0 when apart */
+    const double *pc;                      /* 1 per pair: the law's pair constant */
 } pair_batch;
 
 typedef struct law_ops {
@@ -64,6 +69,9 @@ typedef struct law_ops {
     /* elastic energy stored in a contact, J */
     double (*energy)(const void *params, double r1, double r2, double delta,
                      const double *state);
+    /* optional: a constant of the pair computed at each rebuild (e.g. the damping
+     * coefficient), from the radii and inverse body masses */
+    double (*pair_const)(const void *params, double r1, double r2, double im1, double im2);
     /* optional (NULL for laws without bonds): makes a fresh state a bond at overlap delta */
     void (*bond)(const void *params, double *state, double delta);
     /* optional: 0 no bond, 1 intact bond (the pair stays in the list), 2 broken bond */
@@ -99,7 +107,7 @@ static inline int pair_geometry_ex(const pair_batch *b, size_t c, contact_geom *
     g->r1 = r1, g->r2 = r2;
     int touching = dist2 < rs * rs;
     if (!touching && !always) {
-        g->delta = rs - sqrt(dist2);
+        g->delta = -1.0; /* apart; the gap itself is not needed (saves a square root) */
         return 0;
     }
     double dist = sqrt(dist2), inv = 1.0 / dist;
@@ -135,23 +143,21 @@ static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, 
 static inline void pair_store(const pair_batch *b, size_t c, const contact_geom *g,
                               const contact_out *o, double a1, double a2)
 {
-    double *F = b->fc + 3 * c, *T = b->nxf + 3 * c;
+    double *F = b->out + PAIR_OUT * c, *T = F + 3;
     F[0] = o->force[0], F[1] = o->force[1], F[2] = o->force[2];
     T[0] = g->n[1] * F[2] - g->n[2] * F[1];
     T[1] = g->n[2] * F[0] - g->n[0] * F[2];
     T[2] = g->n[0] * F[1] - g->n[1] * F[0];
-    b->arm[2 * c] = a1, b->arm[2 * c + 1] = a2;
+    F[6] = a1, F[7] = a2;
     b->kst[c] = o->kstiff;
     b->ov[c] = g->delta;
 }
 
-/* Stores "no force" for a pair apart. */
+/* Stores "no force" for a pair apart (kst = 0 marks it inactive). */
 static inline void pair_store_zero(const pair_batch *b, size_t c, double delta)
 {
-    double *F = b->fc + 3 * c, *T = b->nxf + 3 * c;
-    F[0] = F[1] = F[2] = 0.0;
-    T[0] = T[1] = T[2] = 0.0;
-    b->arm[2 * c] = b->arm[2 * c + 1] = 0.0;
+    double *F = b->out + PAIR_OUT * c;
+    for (int k = 0; k < PAIR_OUT; ++k) F[k] = 0.0;
     b->kst[c] = 0.0;
     b->ov[c] = delta;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/vec.h"
+#include "contact/rotate.h"
 
 static inline void linear_stiff(const linear_params *p, double r1, double r2, double *kn,
                                 double *ks)
@@ -21,32 +22,25 @@ static inline void linear_stiff(const linear_params *p, double r1, double r2, do
     *ks = *kn / p->kratio;
 }
 
-static inline void linear_force(const linear_params *p, const contact_geom *g, double *fs,
-                                const contact_ctx *ctx, contact_out *out)
+/* c_n = 2 zeta sqrt(m_eff k_n), m_eff = 1 / (1/m1 + 1/m2) */
+static inline double linear_cn(const linear_params *p, double kn, double im1, double im2)
+{
+    double im = im1 + im2;
+    return (p->zeta > 0.0 && im > 0.0) ? 2.0 * p->zeta * sqrt(kn / im) : 0.0;
+}
+
+static inline void linear_force(const linear_params *p, const contact_geom *g, double cn,
+                                double *fs, const contact_ctx *ctx, contact_out *out)
 {
     double kn, ks;
     linear_stiff(p, g->r1, g->r2, &kn, &ks);
     const double *n = g->n;
     double vn = v3_dot(g->vr, n);
-    double fn = kn * g->delta;
-    if (p->zeta > 0.0) {
-        double im = g->inv_m1 + g->inv_m2;
-        double meff = im > 0.0 ? 1.0 / im : 0.0;
-        fn -= 2.0 * p->zeta * sqrt(meff * kn) * vn;
-    }
+    double fn = kn * g->delta - cn * vn;
     if (p->clip && fn < 0.0) fn = 0.0;
     if (ctx->update) {
         /* rotate the stored shear force into the new tangent plane, keeping its size */
-        double old2 = v3_dot(fs, fs);
-        if (old2 > 0.0) {
-            double fsn = v3_dot(fs, n);
-            for (int k = 0; k < 3; ++k) fs[k] -= fsn * n[k];
-            double new2 = v3_dot(fs, fs);
-            if (new2 > 0.0) {
-                double sc = sqrt(old2 / new2);
-                for (int k = 0; k < 3; ++k) fs[k] *= sc;
-            }
-        }
+        rotate_into_plane(fs, n);
         double dt = ctx->dt;
         for (int k = 0; k < 3; ++k) fs[k] -= ks * (g->vr[k] - vn * n[k]) * dt;
         double cap = p->mu * fabs(fn);
@@ -60,9 +54,13 @@ static inline void linear_force(const linear_params *p, const contact_geom *g, d
     out->kstiff = kn + ks;
 }
 
-static void linear_pair_kernel(const void *params, const pair_batch *b, size_t begin,
+static void linear_pair_kernel(const void *params, const pair_batch *b_in, size_t begin,
                                size_t end, const contact_ctx *ctx)
 {
+    /* a local copy: stores through out/state cannot alias it, so its pointers stay in
+     * registers across the loop */
+    const pair_batch bl = *b_in;
+    const pair_batch *b = &bl;
     const linear_params *p = params;
     for (size_t c = begin; c < end; ++c) {
         contact_geom g;
@@ -74,7 +72,7 @@ static void linear_pair_kernel(const void *params, const pair_batch *b, size_t b
             continue;
         }
         contact_out o;
-        linear_force(p, &g, fs, ctx, &o);
+        linear_force(p, &g, b->pc[c], fs, ctx, &o);
         pair_store(b, c, &g, &o, a1, a2);
     }
 }
@@ -87,7 +85,18 @@ static void linear_single(const void *params, const contact_geom *g, double *sta
         memset(out, 0, sizeof *out);
         return;
     }
-    linear_force(params, g, state, ctx, out);
+    const linear_params *p = params;
+    double kn, ks;
+    linear_stiff(p, g->r1, g->r2, &kn, &ks);
+    linear_force(p, g, linear_cn(p, kn, g->inv_m1, g->inv_m2), state, ctx, out);
+}
+
+static double linear_pair_const(const void *params, double r1, double r2, double im1,
+                                double im2)
+{
+    double kn, ks;
+    linear_stiff(params, r1, r2, &kn, &ks);
+    return linear_cn(params, kn, im1, im2);
 }
 
 static double linear_stiffness(const void *params, double r1, double r2)
@@ -115,4 +124,5 @@ const law_ops adem_linear_ops = {
     .single = linear_single,
     .stiffness = linear_stiffness,
     .energy = linear_energy,
+    .pair_const = linear_pair_const,
 };

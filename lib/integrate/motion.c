@@ -161,15 +161,17 @@ void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *
     size_t ns = s->ns, nc = s->nc;
 #pragma omp parallel num_threads(p->threads)
     {
+        double *restrict Xs = s->x, *restrict Vs = s->v, *restrict Ws = s->w;
+        const double *restrict Fo = s->f, *restrict To = s->t;
+        const double *restrict IM = ws->im, *restrict II = ws->ii;
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
-            double im = ws->im[i], ii = ws->ii[i];
-            double *x = s->x + 3 * i, *v = s->v + 3 * i, *w = s->w + 3 * i;
-            const double *f = s->f + 3 * i, *t = s->t + 3 * i;
+            double im = IM[i], ii = II[i];
             for (int k = 0; k < 3; ++k) {
-                v[k] += hdt * f[k] * im;
-                w[k] += hdt * t[k] * ii;
-                x[k] += dt * v[k];
+                double vk = Vs[3 * i + k] + hdt * Fo[3 * i + k] * im;
+                Vs[3 * i + k] = vk;
+                Ws[3 * i + k] += hdt * To[3 * i + k] * ii;
+                Xs[3 * i + k] += dt * vk;
             }
         }
 #pragma omp for schedule(static)
@@ -215,17 +217,20 @@ adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_
     int bad = 0;
 #pragma omp parallel num_threads(p->threads) reduction(| : bad)
     {
+        double *restrict Vs = s->v, *restrict Ws = s->w;
+        const double *restrict Fo = s->f, *restrict To = s->t;
+        const double *restrict IM = ws->im, *restrict II = ws->ii;
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
-            double im = ws->im[i], ii = ws->ii[i];
-            double *v = s->v + 3 * i, *w = s->w + 3 * i;
-            const double *f = s->f + 3 * i, *t = s->t + 3 * i;
+            double im = IM[i], ii = II[i], v2 = 0.0, w2 = 0.0;
             for (int k = 0; k < 3; ++k) {
-                v[k] += hdt * f[k] * im;
-                w[k] += hdt * t[k] * ii;
+                double vk = Vs[3 * i + k] + hdt * Fo[3 * i + k] * im;
+                double wk = Ws[3 * i + k] + hdt * To[3 * i + k] * ii;
+                Vs[3 * i + k] = vk, Ws[3 * i + k] = wk;
+                v2 += vk * vk, w2 += wk * wk;
             }
-            double v2 = v3_dot(v, v);
-            if (!(v2 <= vmax2) || !isfinite(v3_dot(w, w))) bad = 1;
+            /* NaN fails both comparisons */
+            bad |= !(v2 <= vmax2) | !(w2 < INFINITY);
         }
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {

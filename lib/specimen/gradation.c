@@ -194,6 +194,10 @@ adem_status adem_spc_validate(const adem_specimen_def *def, adem_spc_design *ds)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->pebble_volume_tol = %g must be in (0, 1)",
                          fn, def->pebble_volume_tol);
 
+    if ((int)def->pebble_fit < 0 || (int)def->pebble_fit > 1)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->pebble_fit = %d is not an adem_pebble_fit",
+                         fn, (int)def->pebble_fit);
+
     /* Placement. */
     if ((int)def->packing < 0 || (int)def->packing > 2)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->packing = %d is not an adem_packing_mode",

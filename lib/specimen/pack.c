@@ -1,5 +1,6 @@
 #include "specimen/specimen_impl.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,6 +62,88 @@ static adem_status grid_insert(place_grid *g, const double *x, double r, int32_t
     return ADEM_OK;
 }
 
+/* Clearance field on voxels: for each voxel centre, the distance to the nearest placed pebble
+ * surface or mould wall, kept exact up to a cap that shrinks as smaller aggregates come (a
+ * value above the cap only needs to stay above the cap). Trial positions are drawn among
+ * voxels with enough clearance for the aggregate's largest pebble, so that trials do not fall
+ * into occupied space once the mould fills up. */
+typedef struct clear_field {
+    double lo[3], h;
+    int n[3];
+    size_t nv;
+    float *d;
+} clear_field;
+
+#define FIELDH (getenv("FIELDH") ? atof(getenv("FIELDH")) : 0.5)
+static adem_status field_init(clear_field *f, const double lo[3], const double hi[3],
+                              double hmin, int cylinder, double cap)
+{
+    double vol = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    f->h = fmax(hmin, cbrt(vol / 4e6));
+    f->nv = 1;
+    for (int k = 0; k < 3; ++k) {
+        f->lo[k] = lo[k];
+        f->n[k] = (int)ceil((hi[k] - lo[k]) / f->h);
+        if (f->n[k] < 1) f->n[k] = 1;
+        f->nv *= (size_t)f->n[k];
+    }
+    f->d = malloc(f->nv * sizeof *f->d);
+    if (!f->d) return ADEM_ERR_NOMEM;
+    double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 0.5 * (hi[0] - lo[0]);
+    for (int z = 0; z < f->n[2]; ++z)
+        for (int y = 0; y < f->n[1]; ++y)
+            for (int x = 0; x < f->n[0]; ++x) {
+                double p[3] = {lo[0] + (x + 0.5) * f->h, lo[1] + (y + 0.5) * f->h,
+                               lo[2] + (z + 0.5) * f->h};
+                double d = fmin(p[2] - lo[2], hi[2] - p[2]);
+                if (cylinder) d = fmin(d, R - sqrt((p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy)));
+                else
+                    for (int k = 0; k < 2; ++k) d = fmin(d, fmin(p[k] - lo[k], hi[k] - p[k]));
+                f->d[((size_t)z * f->n[1] + y) * f->n[0] + x] = (float)fmin(d, cap);
+            }
+    return ADEM_OK;
+}
+
+static void field_insert(clear_field *f, const double *c, double r, double cap)
+{
+    int lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        int a = (int)floor((c[k] - r - cap - f->lo[k]) / f->h);
+        int b = (int)floor((c[k] + r + cap - f->lo[k]) / f->h);
+        lo[k] = a < 0 ? 0 : a;
+        hi[k] = b >= f->n[k] ? f->n[k] - 1 : b;
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z) {
+        double dz = f->lo[2] + (z + 0.5) * f->h - c[2];
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+            double dy = f->lo[1] + (y + 0.5) * f->h - c[1];
+            float *row = f->d + ((size_t)z * f->n[1] + y) * f->n[0];
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+                double dx = f->lo[0] + (x + 0.5) * f->h - c[0];
+                float d = (float)(sqrt(dx * dx + dy * dy + dz * dz) - r);
+                if (d < row[x]) row[x] = d;
+            }
+        }
+    }
+}
+
+/* A voxel centre with clearance >= need, or 0 if none was found in `tries` draws. */
+static int field_sample(const clear_field *f, adem_spc_rng *rng, double need, int tries,
+                        double out[3])
+{
+    for (int i = 0; i < tries; ++i) {
+        size_t v = (size_t)adem_spc_below(rng, f->nv);
+        if (f->d[v] < need) continue;
+        size_t x = v % (size_t)f->n[0], y = (v / (size_t)f->n[0]) % (size_t)f->n[1],
+               z = v / ((size_t)f->n[0] * f->n[1]);
+        out[0] = f->lo[0] + (x + 0.5) * f->h;
+        out[1] = f->lo[1] + (y + 0.5) * f->h;
+        out[2] = f->lo[2] + (z + 0.5) * f->h;
+        return 1;
+    }
+    return 0;
+}
+
 typedef struct candidate {
     int np;
     const double *r;
@@ -68,6 +151,7 @@ typedef struct candidate {
     double t[3];
     double push[3];
     int pairs;
+    double pen; /* summed penetration, m */
 } candidate;
 
 /* Overlaps of the candidate at its pose with placed pebbles and the cylinder wall: the number
@@ -75,6 +159,7 @@ typedef struct candidate {
 static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const double *cyl)
 {
     c->pairs = 0;
+    c->pen = 0;
     c->push[0] = c->push[1] = c->push[2] = 0;
     for (int k = 0; k < c->np; ++k) {
         double x[3] = {c->t[0] + c->q[3 * k], c->t[1] + c->q[3 * k + 1],
@@ -85,6 +170,7 @@ static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const
             double rho = sqrt(dx * dx + dy * dy), ex = rho + r - cyl[2];
             if (ex > 0) {
                 ++c->pairs;
+                c->pen += ex;
                 if (rho > 0) c->push[0] -= ex * dx / rho, c->push[1] -= ex * dy / rho;
             }
         }
@@ -109,6 +195,7 @@ static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const
                         if (d2 >= s * s) continue;
                         double dist = sqrt(d2), pen = s - dist;
                         ++c->pairs;
+                        c->pen += pen;
                         if (dist > 0)
                             for (int i = 0; i < 3; ++i) c->push[i] += pen * d[i] / dist;
                     }
@@ -154,30 +241,49 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
         ncell *= (size_t)g.n[k];
     }
     adem_status st = ADEM_OK;
+    const double gap = def->aggregate_gap;
     g.head = malloc(ncell * sizeof *g.head);
     g.pos = malloc(total_peb * 3 * sizeof *g.pos);
     g.rad = malloc(total_peb * sizeof *g.rad);
     g.owner = malloc(total_peb * sizeof *g.owner);
     g.stamp = calloc(total_peb, sizeof *g.stamp);
     double *q = malloc((size_t)max_np * 3 * sizeof *q);
-    if (!g.head || !g.pos || !g.rad || !g.owner || !g.stamp || !q) {
+    double *rbig = malloc(((size_t)n + 1) * sizeof *rbig);
+    clear_field field = {0};
+    if (!g.head || !g.pos || !g.rad || !g.owner || !g.stamp || !q || !rbig) {
         st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
         goto done;
     }
     for (size_t c = 0; c < ncell; ++c) g.head[c] = -1;
+    /* rbig[i]: the largest pebble radius of aggregates i.. (the field's cap from then on). */
+    rbig[n] = 0;
+    double rmin_all = 1e300;
+    for (int64_t i = n - 1; i >= 0; --i) {
+        double m = 0;
+        for (int k = 0; k < aggs[i].np; ++k) m = fmax(m, aggs[i].pr[k]);
+        rmin_all = fmin(rmin_all, m);
+        rbig[i] = fmax(m, rbig[i + 1]);
+    }
+    if (field_init(&field, lo, hi, FIELDH * rmin_all, ds->cylinder, rbig[0] + gap)) {
+        st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
+        goto done;
+    }
 
     adem_spc_rng rng;
     adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_PLACE);
     double cyl[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (hi[0] - lo[0])};
-    const double gap = def->aggregate_gap;
-    const int relax = 8;
+    const int relax = getenv("RELAX") ? atoi(getenv("RELAX")) : 8;
+    const double deep = getenv("DEEP") ? atof(getenv("DEEP")) : 1e30;
+    const int stag = getenv("STAG") ? atoi(getenv("STAG")) : 1000;
     int64_t placed = 0;
+    long long dbg_att = 0, dbg_eval = 0, dbg_it[10] = {0}; int64_t dbg_fail_first = -1;
     for (int64_t i = 0; i < n; ++i) {
         adem_spc_agg *a = &aggs[i];
         candidate c = {.np = a->np, .r = a->pr, .q = q};
         double tiny = 1e-9 * a->size;
         a->placed = 0;
         for (int attempt = 0; attempt < def->placement_attempts && !a->placed; ++attempt) {
+            ++dbg_att;
             adem_spc_rotation(&rng, a->R);
             double bmin[3] = {1e300, 1e300, 1e300}, bmax[3] = {-1e300, -1e300, -1e300};
             for (int k = 0; k < a->np; ++k) {
@@ -197,13 +303,28 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                 fits &= tlo[j] <= thi[j];
             }
             if (!fits) continue;
-            for (int j = 0; j < 3; ++j) c.t[j] = tlo[j] + adem_spc_uniform(&rng) * (thi[j] - tlo[j]);
+            double core[3];
+            if (field_sample(&field, &rng, a->pr[0] + gap, 4096, core)) {
+                /* pebble 0 is the cover's first and largest: put it where it fits */
+                for (int j = 0; j < 3; ++j) {
+                    double t = core[j] - q[j] + (adem_spc_uniform(&rng) - 0.5) * field.h;
+                    c.t[j] = t < tlo[j] ? tlo[j] : t > thi[j] ? thi[j] : t;
+                }
+            } else
+                for (int j = 0; j < 3; ++j)
+                    c.t[j] = tlo[j] + adem_spc_uniform(&rng) * (thi[j] - tlo[j]);
+            double best_pen = 1e300;
+            int since = 0;
             for (int it = 0; it <= relax; ++it) {
+                ++dbg_eval;
                 if (evaluate(&g, &c, gap, ds->cylinder, cyl) == 0) {
-                    a->placed = 1;
+                    a->placed = 1; dbg_it[it < 9 ? it : 9]++;
                     break;
                 }
                 if (it == relax) break;
+                if (it == 0 && c.pen > deep * a->bound) break;
+                if (c.pen < best_pen) best_pen = c.pen, since = 0;
+                else if (++since >= stag) break;
                 double s = 1.05 / c.pairs;
                 for (int j = 0; j < 3; ++j) {
                     double step = c.push[j] * s;
@@ -213,16 +334,18 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                 }
             }
         }
-        if (!a->placed) continue;
+        if (!a->placed) { if (dbg_fail_first < 0) dbg_fail_first = i; continue; }
         memcpy(a->t, c.t, sizeof c.t);
         for (int k = 0; k < a->np; ++k) {
             double x[3] = {c.t[0] + q[3 * k], c.t[1] + q[3 * k + 1], c.t[2] + q[3 * k + 2]};
             st = grid_insert(&g, x, a->pr[k], (int32_t)i);
             if (st) goto done;
+            field_insert(&field, x, a->pr[k], rbig[i + 1] + gap + field.h);
         }
         ++placed;
     }
     *n_placed = placed;
+    fprintf(stderr, "place: n %lld placed %lld attempts %lld evals %lld first_fail %lld its:", (long long)n, (long long)placed, dbg_att, dbg_eval, (long long)dbg_fail_first); for (int k = 0; k < 10; ++k) fprintf(stderr, " %lld", dbg_it[k]); fprintf(stderr, "\n");
 done:
     free(g.head);
     free(g.next);
@@ -232,5 +355,7 @@ done:
     free(g.owner);
     free(g.stamp);
     free(q);
+    free(rbig);
+    free(field.d);
     return st;
 }

@@ -119,6 +119,12 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
     return ADEM_OK;
 }
 
+static int cmp_double(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+    return (a > b) - (a < b);
+}
+
 typedef struct heap_item {
     double key;
     int32_t idx;
@@ -294,31 +300,90 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
         np = 1;
     }
     a->np = np;
-    /* Volume error on the grid offset by half a spacing (not the one the cover was fitted
-     * to), one extra layer so that it spans the whole box. */
-    long n_in = 0, n_u = 0;
-    for (int z = -1; z < g.n[2]; ++z)
-        for (int y = -1; y < g.n[1]; ++y)
-            for (int x = -1; x < g.n[0]; ++x) {
-                double p[3] = {g.o[0] + (x + 0.5) * g.h, g.o[1] + (y + 0.5) * g.h,
-                               g.o[2] + (z + 0.5) * g.h};
-                int in = 1;
-                for (int f = 0; f < a->nf && in; ++f) {
-                    const double *q = planes + 4 * f;
-                    in = q[0] * p[0] + q[1] * p[1] + q[2] * p[2] < q[3];
-                }
-                if (!in) continue;
-                ++n_in;
-                for (int k = 0; k < np; ++k) {
-                    double dx = p[0] - a->pp[3 * k], dy = p[1] - a->pp[3 * k + 1],
-                           dz = p[2] - a->pp[3 * k + 2];
-                    if (dx * dx + dy * dy + dz * dz <= a->pr[k] * a->pr[k]) {
-                        ++n_u;
-                        break;
-                    }
-                }
-            }
+    /* Volume and shape errors on the grid offset by half a spacing (not the one the cover
+     * was fitted to), widened by the largest inflation allowed. s = signed distance to the
+     * union of the pebbles: a point is covered by the pebbles inflated by delta iff
+     * s <= delta. */
+    const int fit = def->pebble_fit == ADEM_PEBBLE_VOLUME_MATCHED;
+    const double margin = fit ? 0.3 * rmax : 0.0;
+    const int mc = (int)ceil(margin / g.h);
+    int en[3];
+    size_t ne = 1;
+    for (int k = 0; k < 3; ++k) {
+        en[k] = g.n[k] + 1 + 2 * mc;
+        ne *= (size_t)en[k];
+    }
+    double *sd = malloc(ne * sizeof *sd);
+    unsigned char *ins = malloc(ne);
+    if (!sd || !ins) {
+        free(sd);
+        free(ins);
+        st = ADEM_ERR_NOMEM;
+        goto done;
+    }
+    size_t n_in = 0;
+    for (size_t i = 0; i < ne; ++i) {
+        int x = (int)(i % (size_t)en[0]) - 1 - mc, y = (int)((i / (size_t)en[0]) % (size_t)en[1]) - 1 - mc,
+            z = (int)(i / ((size_t)en[0] * en[1])) - 1 - mc;
+        double p[3] = {g.o[0] + (x + 0.5) * g.h, g.o[1] + (y + 0.5) * g.h, g.o[2] + (z + 0.5) * g.h};
+        int in = 1;
+        for (int f = 0; f < a->nf && in; ++f) {
+            const double *q = planes + 4 * f;
+            in = q[0] * p[0] + q[1] * p[1] + q[2] * p[2] < q[3];
+        }
+        ins[i] = (unsigned char)in;
+        n_in += (size_t)in;
+        double best = 1e300;
+        for (int k = 0; k < np; ++k) {
+            double dx = p[0] - a->pp[3 * k], dy = p[1] - a->pp[3 * k + 1],
+                   dz = p[2] - a->pp[3 * k + 2];
+            double dd = dx * dx + dy * dy + dz * dz, lim = a->pr[k] + margin;
+            if (dd >= lim * lim && best < 1e300) continue;
+            double t = sqrt(dd) - a->pr[k];
+            best = t < best ? t : best;
+        }
+        sd[i] = best;
+    }
+    double delta = 0;
+    if (fit && n_in > 0) {
+        /* The n_in-th smallest distance: inflating by it covers as many grid points as the
+         * polyhedron holds, i.e. matches the volumes. */
+        double *sorted = malloc(ne * sizeof *sorted);
+        if (!sorted) {
+            free(sd);
+            free(ins);
+            st = ADEM_ERR_NOMEM;
+            goto done;
+        }
+        memcpy(sorted, sd, ne * sizeof *sorted);
+        qsort(sorted, ne, sizeof *sorted, cmp_double);
+        delta = sorted[n_in - 1];
+        free(sorted);
+        delta = delta < 0 ? 0 : delta > margin ? margin : delta;
+        for (int k = 0; k < np; ++k) a->pr[k] += delta;
+    }
+    size_t n_u = 0, n_x = 0;
+    for (size_t i = 0; i < ne; ++i) {
+        int cov = sd[i] <= delta;
+        n_u += (size_t)cov;
+        n_x += (size_t)(cov != ins[i]);
+    }
+    free(sd);
+    free(ins);
     a->err = n_in > 0 ? 1.0 - (double)n_u / (double)n_in : 0.0;
+    a->shape_err = n_in > 0 ? (double)n_x / (double)n_in : 0.0;
+    /* Largest pebble first (placement puts it where it fits, and tests it first). */
+    for (int k = 1; k < np; ++k) {
+        double r = a->pr[k], p[3] = {a->pp[3 * k], a->pp[3 * k + 1], a->pp[3 * k + 2]};
+        int j = k;
+        while (j > 0 && a->pr[j - 1] < r) {
+            a->pr[j] = a->pr[j - 1];
+            memcpy(a->pp + 3 * j, a->pp + 3 * (j - 1), 3 * sizeof *p);
+            --j;
+        }
+        a->pr[j] = r;
+        memcpy(a->pp + 3 * j, p, sizeof p);
+    }
     double bound = 0;
     for (int k = 0; k < np; ++k) {
         double d = sqrt(a->pp[3 * k] * a->pp[3 * k] + a->pp[3 * k + 1] * a->pp[3 * k + 1] +

@@ -41,6 +41,7 @@ typedef struct adem_spc_agg {
     double *pp, *pr;    /* pebbles: 3 np local centres, np radii */
     double volume;      /* m^3 */
     double err;         /* pebble-union volume error */
+    double shape_err;   /* volume of the symmetric difference / polyhedron volume */
     double extent[3];   /* principal extents, descending */
     double angularity;
     double bound;       /* bounding radius of the pebbles about the centroid */
@@ -57,7 +58,7 @@ struct adem_specimen {
     int64_t compaction_steps;
 
     int64_t n_agg, n_peb, n_vert, n_face;
-    double *agg_size, *agg_volume, *agg_err, *agg_centroid, *agg_extent, *agg_angularity;
+    double *agg_size, *agg_volume, *agg_err, *agg_shape_err, *agg_centroid, *agg_extent, *agg_angularity;
     int64_t *peb_off, *vert_off, *face_off; /* n_agg + 1 each */
     double *peb_pos, *peb_rad, *vert;
     int32_t *face;

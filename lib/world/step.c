@@ -60,7 +60,8 @@ static motion_ws *world_ws(adem_world *w) { return &w->ws; }
 
 static adem_status eval_forces(adem_world *w, const step_params *p, int update)
 {
-    contact_ctx ctx = {.dt = p->dt, .update = update};
+    contact_ctx ctx = {.dt = p->dt, .update = update,
+                       .want_stiffness = !update || p->density_scaling};
     int threads = world_threads(w);
     bp_forces(w->bp, &w->s, &ctx, threads);
     fs_forces(w->fs, &w->s, &ctx, threads);

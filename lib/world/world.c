@@ -327,7 +327,7 @@ static void sym_eig3(const double *A, double *ev, double *V)
     /* right-handed */
     double c[3] = {V[1] * V[5] - V[2] * V[4], V[2] * V[3] - V[0] * V[5],
                    V[0] * V[4] - V[1] * V[3]};
-    if (c[0] * V[2] + c[1] * V[5] + c[2] * V[8] < 0)
+    if (c[0] * V[6] + c[1] * V[7] + c[2] * V[8] < 0) /* det V = (row0 x row1) . row2 */
         for (int k = 0; k < 3; ++k) V[3 * k + 2] = -V[3 * k + 2];
 }
 
@@ -649,6 +649,7 @@ adem_status adem_world_set_fixed(adem_world *w, int64_t id, int fixed)
         s->inv_i[k] = fixed ? 0.0 : 1.0 / (0.4 * m * r * r);
         s->inv_mb[k] = fixed ? 0.0 : 1.0 / m;
     }
+    world_invalidate(w); /* pair constants (damping) depend on the masses */
     return ADEM_OK;
 }
 

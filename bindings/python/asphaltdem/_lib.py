@@ -203,6 +203,10 @@ _PROTOS = {
     "adem_contact_model_destroy": (None, [_vp]),
     "adem_contact_model_law": (_i, [_vp]),
     "adem_world_set_contact_model": (_i, [_vp, _i32, _i32, _vp]),
+    "adem_burgers_def_init": (None, [_ptr(S.BurgersDef)]),
+    "adem_contact_model_burgers_create": (_i, [c_void_pp, _ptr(S.BurgersDef)]),
+    "adem_world_bond_contacts": (_i, [_vp, _i32, _i32, _d, c_int64_p]),
+    "adem_world_bond_counts": (_i, [_vp, c_int64_p, c_int64_p]),
     # fixture.h
     "adem_plane_def_init": (None, [_ptr(S.PlaneDef)]),
     "adem_fixture_plane_create": (_i, [c_void_pp, _vp, _ptr(S.PlaneDef)]),

@@ -72,6 +72,13 @@ class LinearDef(_Struct):
                 ("damping", _d), ("clip_attraction", _i)]
 
 
+class BurgersDef(_Struct):
+    _fields_ = [("version", _u32), ("K_mn", _d), ("C_mn", _d), ("K_kn", _d), ("C_kn", _d),
+                ("K_ms", _d), ("C_ms", _d), ("K_ks", _d), ("C_ks", _d), ("friction", _d),
+                ("tension_mode", _i), ("tensile_strength", _d), ("shear_strength", _d),
+                ("kelvin_update", _i)]
+
+
 # ---------------------------------------------------------------- fixture.h
 
 class PlaneDef(_Struct):
@@ -139,7 +146,8 @@ class BurgersMicro(_Struct):
 C_NAMES = {
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
-    ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def", PlaneDef: "adem_plane_def",
+    ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
+    BurgersDef: "adem_burgers_def", PlaneDef: "adem_plane_def",
     IntegratorDef: "adem_integrator_def", BurgersParams: "adem_burgers_params",
     CyclicLoadDef: "adem_cyclic_load_def", BurgersSolverDef: "adem_burgers_solver_def",
     BurgersFitDef: "adem_burgers_fit_def", BurgersFitResult: "adem_burgers_fit_result",

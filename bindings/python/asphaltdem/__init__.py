@@ -1,0 +1,35 @@
+"""Python bindings (ctypes) of libasphaltdem, a discrete-element library for asphalt mixtures.
+
+The C headers (include/asphaltdem/*.h) are the reference; this package mirrors them:
+
+- World (world.h): materials, balls, clumps, state by id as numpy arrays, stats, contacts;
+- LinearModel, BurgersModel (contact.h), assigned with World.set_contact_model();
+- Plane, Box, UserFixture (fixture.h), owned by their world;
+- Integrator (integrator.h): run_steps(), run_until() with optional Python callbacks;
+- asphaltdem.material (material.h): the macro Burger's model, when the library has it.
+
+Every failing C call raises asphaltdem.Error (a RuntimeError) with .status, .name and the
+library's message. Units are SI throughout. The library is found through ASPHALTDEM_LIBRARY,
+next to the package, or on the system search path (see asphaltdem._lib); a library of another
+major version is refused at import.
+"""
+
+from ._lib import (EXPECTED_MAJOR, ClosedError, Error, check_major, has_material,
+                   material_missing, status_name, status_str)
+from ._lib import path as library_path
+from ._lib import version as library_version
+from ._lib import version_number as library_version_number
+from .contact import BurgersModel, ContactModel, LinearModel
+from .fixture import Box, Fixture, Plane, UserFixture
+from .integrator import Integrator
+from .world import CONTACT_DTYPE, FIELDS, World
+
+__version__ = library_version
+
+if has_material:
+    from . import material  # noqa: F401
+
+__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel", "EXPECTED_MAJOR", "Error",
+           "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "UserFixture", "World",
+           "check_major", "has_material", "library_path", "library_version",
+           "library_version_number", "status_name", "status_str"]

@@ -1,0 +1,337 @@
+/**
+ * @file experiment.h
+ * @brief Laboratory experiments built on the public API: the stress servo platen and the
+ *        virtual uniaxial creep test of the mastic, with the calibration of its contact
+ *        parameters on the DEM specimen itself.
+ *
+ * Everything here composes world.h, contact.h, fixture.h, integrator.h and material.h; it
+ * uses no engine internals, so it is also a worked example of a user-written protocol.
+ */
+#ifndef ASPHALTDEM_EXPERIMENT_H
+#define ASPHALTDEM_EXPERIMENT_H
+
+#include <asphaltdem/base.h>
+#include <asphaltdem/fixture.h>
+#include <asphaltdem/material.h>
+#include <asphaltdem/world.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------------------- */
+/* Stress servo platen                                                                      */
+/* ---------------------------------------------------------------------------------------- */
+
+/** What the servo holds. */
+typedef enum adem_servo_mode {
+    ADEM_SERVO_STRESS = 0, /**< target is a stress, Pa: force = stress x area */
+    ADEM_SERVO_FORCE = 1   /**< target is a force, N */
+} adem_servo_mode;
+
+/**
+ * Definition of a servo-controlled plane wall; fill with adem_servo_def_init().
+ *
+ * The measured force is the compressive force of the spheres on the wall,
+ * F_m = -F_wall . n (> 0 when the spheres push the wall back; n points into the spheres).
+ * Every `interval` steps the wall velocity is set, PFC style, to
+ *
+ *     v = G (F_t - F_m) n,   clipped to |v| <= max_velocity,
+ *
+ * so the wall advances into the spheres while the force is below the target F_t and backs
+ * off above it. The automatic gain (gain = 0) is G = relax / (k N_c interval dt) with k the
+ * stiffness of one sphere-wall contact (`contact_stiffness`), N_c the number of contacts on
+ * the wall at the update (at least 1) and dt the step: over one update the wall then moves
+ * by at most the displacement that changes the force of its contacts by relax x the error,
+ * with relax < 1 this is a fraction of what would overshoot, the servo's stability limit
+ * (k N_c is an upper bound of the stiffness the wall meets: the specimen behind the contacts
+ * only adds compliance). In a steady creep at wall speed v the force lags the target by
+ * v / G; with the automatic gain that is relax^-1 k N_c dt v, a small fraction of the force
+ * whenever the wall moves much less than the contacts' overlap per step.
+ *
+ * The target rises linearly from 0 over `ramp_time` from the first step the servo runs
+ * (0 = a step load), like the loading ramp of a test machine.
+ */
+typedef struct adem_servo_def {
+    uint32_t version;        /**< set by adem_servo_def_init(); do not touch */
+    adem_servo_mode mode;    /**< stress or force target; default ADEM_SERVO_STRESS */
+    double target;           /**< target stress, Pa (compressive > 0), or force, N; default
+                                  0.07e6 (the creep test's 0.07 MPa) */
+    double area;             /**< loaded area, m^2, that turns force into stress; > 0 in
+                                  stress mode, 0 allowed in force mode (then no stress is
+                                  reported); default 0 (must be set in stress mode) */
+    double gain;             /**< G, m/(N s); 0 = automatic from contact_stiffness (see
+                                  above); default 0 */
+    double contact_stiffness;/**< k, normal stiffness of one sphere-wall contact, N/m, for the
+                                  automatic gain (for a Burger's contact its Maxwell spring
+                                  K_mn); required (> 0) when gain = 0; default 0 */
+    double relax;            /**< fraction of the force error corrected per update by the
+                                  automatic gain, in (0, 1]; default 0.5 */
+    double max_velocity;     /**< largest wall speed, m/s; 0 = no limit; default 0 */
+    int interval;            /**< steps between velocity updates (>= 1); the wall keeps its
+                                  velocity in between; default 1 */
+    double ramp_time;        /**< time over which the target rises from 0, s (>= 0; 0 = step);
+                                  default 0 */
+    double point[3];         /**< a point on the wall at creation, m; default (0, 0, 0) */
+    double normal[3];        /**< wall normal pointing into the spheres (normalised on
+                                  creation); default (0, 0, -1): a top platen pressing down */
+    int32_t material;        /**< material of the wall (selects the contact model); default 0 */
+    double half_extent[2];   /**< half sizes of the wall along two in-plane axes, m; 0 =
+                                  infinite; default 0 0 */
+} adem_servo_def;
+
+/** Fills `def` with the defaults listed in adem_servo_def. NULL is a no-op. */
+ADEM_API void adem_servo_def_init(adem_servo_def *def);
+
+/**
+ * Adds a servo platen to `world`: a plane wall (adem_fixture_plane_create) moved by a user
+ * fixture (adem_fixture_user_create) that runs the control law of adem_servo_def each step,
+ * after the contact forces. `*out` is the servo handle for the adem_fixture_servo_*
+ * accessors; destroy it with adem_fixture_servo_destroy() (which removes the wall too).
+ *
+ * Ownership note: the servo's small control state (about 200 bytes) is freed by
+ * adem_fixture_servo_destroy(). Destroying the world first frees the wall and the user
+ * fixture but not that state (the public fixture API has no destroy hook for user
+ * fixtures), so destroy servos before their world. Do not pass the servo handle to
+ * adem_fixture_destroy().
+ *
+ * @return ADEM_OK; ADEM_ERR_NULL; ADEM_ERR_UNINIT; ADEM_ERR_INVALID (non-finite or out of
+ *         range field, zero normal, area <= 0 in stress mode, gain = 0 without a contact
+ *         stiffness); ADEM_ERR_RANGE (undefined material); ADEM_ERR_NOMEM
+ */
+ADEM_API adem_status adem_fixture_servo_create(adem_fixture **out, adem_world *world,
+                                               const adem_servo_def *def);
+
+/** Removes a servo (its wall and its control fixture) and frees it. NULL is a no-op. */
+ADEM_API void adem_fixture_servo_destroy(adem_fixture *servo);
+
+/**
+ * Compressive stress on the servo wall measured at the last step, Pa (F_m / area).
+ * @return ADEM_OK, ADEM_ERR_NULL, ADEM_ERR_INVALID (not a servo handle) or ADEM_ERR_STATE
+ *         (force mode without an area)
+ */
+ADEM_API adem_status adem_fixture_servo_stress(const adem_fixture *servo, double *out);
+
+/** Compressive force on the servo wall measured at the last step, N (F_m). */
+ADEM_API adem_status adem_fixture_servo_force(const adem_fixture *servo, double *out);
+
+/** Current target (after the ramp: the def's target), Pa or N as the mode says. */
+ADEM_API adem_status adem_fixture_servo_target(const adem_fixture *servo, double *out);
+
+/** Changes the target (Pa or N as the mode says; finite) from the next step on; ends any
+ *  ramp still running. */
+ADEM_API adem_status adem_fixture_servo_set_target(adem_fixture *servo, double target);
+
+/** Current position of the wall's point, m. */
+ADEM_API adem_status adem_fixture_servo_position(const adem_fixture *servo, double out[3]);
+
+/** Displacement of the wall along its normal since creation, m (> 0 = moved into the
+ *  spheres, i.e. the compression of the specimen between the platens). */
+ADEM_API adem_status adem_fixture_servo_displacement(const adem_fixture *servo, double *out);
+
+/** The servo's plane wall, for the generic fixture queries (adem_fixture_wall_force,
+ *  adem_fixture_contact_count); it belongs to the servo, do not destroy it. */
+ADEM_API adem_status adem_fixture_servo_wall(const adem_fixture *servo, adem_fixture **out);
+
+/* ---------------------------------------------------------------------------------------- */
+/* Virtual uniaxial creep test of the mastic                                                */
+/* ---------------------------------------------------------------------------------------- */
+
+/** Contact model between the mastic balls and the two platens. */
+typedef enum adem_creep_wall_model {
+    /** the mastic's own Burger's model, frictionless, compression only (default): the
+     *  whole specimen then responds linearly to the one Burger's operator, so that its
+     *  creep compliance is the contact compliance times a factor of the lattice alone */
+    ADEM_CREEP_WALL_BURGERS = 0,
+    /** frictionless linear spring k_n = K_mn (no shear stiffness) */
+    ADEM_CREEP_WALL_LINEAR = 1
+} adem_creep_wall_model;
+
+/** How adem_creep_test_calibrate() corrects the micro parameters. */
+typedef enum adem_creep_correction {
+    /** one factor for all eight parameters from an elastic run of the specimen (the Burger's
+     *  model reduced to its Maxwell springs): factor = sigma0 / (E1 eps_elastic) */
+    ADEM_CREEP_CORRECT_ELASTIC = 0,
+    /** the elastic factor, then `fit_iterations` times: fit a macro Burger's model to the
+     *  DEM creep curve (adem_burgers_fit) and scale each element's two contact parameters by
+     *  target / fitted of its macro parameter (K_mn, K_ms by E1; C_mn, C_ms by eta1; K_kn,
+     *  K_ks by E2; C_kn, C_ks by eta2) (default) */
+    ADEM_CREEP_CORRECT_FIT = 1
+} adem_creep_correction;
+
+/**
+ * Definition of a virtual creep test; fill with adem_creep_test_def_init().
+ *
+ * Procedure. Balls of one radius r on a face-centred cubic lattice of touching balls
+ * (nearest-neighbour distance 2r, cube axes along x, y, z, a site on the cylinder axis) fill
+ * the cylinder of `diameter` x `height` standing on z = 0: a ball is kept when its centre
+ * lies within radius diameter/2 - r of the axis and r <= z <= height - r. The bottom platen
+ * is a fixed plane wall at z = 0, the top platen a stress servo (adem_fixture_servo_create)
+ * starting at the top of the highest balls; the lateral surface is free; there is no
+ * gravity. Every sphere pair within `bond_gap` is bonded (adem_world_bond_contacts) with the
+ * mastic's Burger's model, with its dashpots divided by `lambda`. The servo ramps the axial
+ * stress to `stress` over `ramp_time` and holds it for `duration`. The axial strain is the
+ * platen displacement divided by the specimen's height (top of the highest balls), recorded
+ * at the output times.
+ *
+ * Time scaling: the DEM runs with all dashpots C / lambda and all durations / lambda; the
+ * quasi-static response is then exactly the physical one at time lambda x t_DEM (the
+ * Burger's law is first order in time), and only inertia makes a difference, which grows
+ * with lambda. Reported times are physical.
+ *
+ * Comparison: the macro strain is the Burger's response (adem_burgers_response) of `macro`
+ * to the nominal loading, a linear ramp to `stress` over `ramp_time` and hold.
+ */
+typedef struct adem_creep_test_def {
+    uint32_t version;      /**< set by adem_creep_test_def_init(); do not touch */
+    double diameter;       /**< cylinder diameter, m (> 4 ball_radius); default 0.1 */
+    double height;         /**< cylinder height, m (> 4 ball_radius); default 0.15 */
+    double ball_radius;    /**< mastic ball radius r, m (> 0); default 1e-3 */
+    double density;        /**< density of the mastic balls, kg/m^3 (> 0); default 2300 */
+    adem_burgers_params macro; /**< macro Burger's model of the mastic (the target curve and,
+                                    unless `micro` is set, the source of the contact
+                                    parameters), Pa and Pa s; default 50e6, 5e9, 12e6, 180e6
+                                    (the SBS mastic of examples/data at 60 C) */
+    double nu;             /**< Poisson's ratio for the Liu/Dai/You conversion (-1 < nu <
+                                0.5); default 0.35 */
+    adem_burgers_micro micro; /**< contact parameters, N/m and N s/m, physical (before the
+                                   time scaling); all zero = converted from `macro` with
+                                   adem_burgers_micro_from_macro(L = 2 r, nu); default all
+                                   zero. Springs > 0 (K_kn, K_ks may be INFINITY), dashpots
+                                   > 0 (C_mn, C_ms may be INFINITY) */
+    adem_creep_wall_model wall_model; /**< platen contact model; default
+                                           ADEM_CREEP_WALL_BURGERS */
+    double stress;         /**< axial stress, Pa (> 0, compressive); default 0.07e6 */
+    double ramp_time;      /**< loading time of the stress, physical s (>= 0); default 0.5 */
+    double duration;       /**< test time after the start of loading, physical s (> 0);
+                                default 1800 */
+    double lambda;         /**< time scaling factor (>= 1); default 1000 */
+    double dt;             /**< DEM step, s; 0 = automatic: safety x the critical step of
+                                the bonded specimen; default 0 */
+    double safety;         /**< safety factor of the automatic step, in (0, 1]; default 0.5 */
+    double local_damping;  /**< PFC local damping alpha of the integrator, in [0, 1); it
+                                removes the elastic waves of the load step and acts only on
+                                the out-of-balance force; default 0.7 */
+    double bond_gap;       /**< bonding tolerance on the gap between balls, m; 0 = 1e-3 r;
+                                default 0 */
+    const double *output_times; /**< physical output times, s (finite, 0 < t <= duration,
+                                     increasing), or NULL for `n_output` times log-spaced from
+                                     duration/1000 to duration; default NULL */
+    size_t n_output;       /**< number of output times (>= 2 with output_times NULL);
+                                default 40 */
+    double error_from;     /**< the error statistics use the output times t >= error_from,
+                                physical s (>= 0); default 0 (all) */
+    int threads;           /**< OpenMP threads of the world (0 = default); default 0 */
+    adem_creep_correction correction; /**< method of adem_creep_test_calibrate(); default
+                                           ADEM_CREEP_CORRECT_FIT */
+    int fit_iterations;    /**< fit-and-rescale iterations of ADEM_CREEP_CORRECT_FIT (>= 0);
+                                default 1 */
+} adem_creep_test_def;
+
+/** Fills `def` with the defaults listed in adem_creep_test_def. NULL is a no-op. */
+ADEM_API void adem_creep_test_def_init(adem_creep_test_def *def);
+
+/** What a virtual creep test is doing, for the progress callback. */
+typedef enum adem_creep_stage {
+    ADEM_CREEP_STAGE_CREEP = 0,     /**< the creep run with the current parameters */
+    ADEM_CREEP_STAGE_ELASTIC = 1,   /**< the elastic run of the calibration */
+    ADEM_CREEP_STAGE_FIT = 2        /**< a creep run of a fit-and-rescale iteration */
+} adem_creep_stage;
+
+/** Progress of a virtual creep test, passed to the callback at each output time and about
+ *  every 2 % of the run. */
+typedef struct adem_creep_progress {
+    adem_creep_stage stage; /**< what is running */
+    int run;                /**< number of the DEM run in this call, from 0 */
+    double time;            /**< physical time, s */
+    double duration;        /**< physical time at the end of the run, s */
+    double strain;          /**< axial strain now */
+    double stress;          /**< platen stress now, Pa */
+    int64_t steps;          /**< DEM steps of this run so far */
+    double wall_seconds;    /**< elapsed wall-clock time of this run, s */
+} adem_creep_progress;
+
+/** Progress callback; return nonzero to stop (the test then returns ADEM_ERR_CALLBACK). */
+typedef int (*adem_creep_progress_fn)(const adem_creep_progress *progress, void *user);
+
+/** Result of a virtual creep test (output only; free the arrays with
+ *  adem_creep_result_free()). */
+typedef struct adem_creep_result {
+    size_t n;              /**< number of output times */
+    double *t;             /**< n physical times, s */
+    double *strain;        /**< n DEM axial strains (platen displacement / height) */
+    double *strain_macro;  /**< n macro Burger's strains for the same loading */
+    double *stress;        /**< n platen stresses measured at the output times, Pa */
+    double max_rel_error;  /**< max |strain - strain_macro| / |strain_macro| over the output
+                                times t >= error_from */
+    double rms_rel_error;  /**< RMS of the same relative errors */
+    double mean_stress_error; /**< mean |stress - target| / target over the same times */
+    adem_burgers_micro micro; /**< contact parameters used, physical (before / lambda) */
+    int64_t balls;         /**< mastic balls */
+    int64_t bonds;         /**< bonds made */
+    int64_t steps;         /**< DEM steps */
+    double dt;             /**< DEM step, s */
+    double height;         /**< specimen height (top of the highest balls), m */
+    double area;           /**< platen area used for the stress, pi (diameter/2)^2, m^2 */
+    double wall_seconds;   /**< wall-clock time of the DEM run, s */
+} adem_creep_result;
+
+/** Frees the arrays of a result and zeroes it. NULL is a no-op. */
+ADEM_API void adem_creep_result_free(adem_creep_result *result);
+
+/**
+ * Runs one virtual creep test with the parameters of `def` (see adem_creep_test_def).
+ *
+ * @param out       receives the result (zeroed on failure; free with adem_creep_result_free)
+ * @param def       the test (initialised by adem_creep_test_def_init())
+ * @param progress  callback (may be NULL)
+ * @param user      passed to the callback
+ * @return ADEM_OK; ADEM_ERR_NULL; ADEM_ERR_UNINIT; ADEM_ERR_INVALID (a field out of range,
+ *         named in the message; also a cylinder too small to hold a ball); ADEM_ERR_NOMEM;
+ *         ADEM_ERR_UNSTABLE (dt too large); ADEM_ERR_CALLBACK; ADEM_ERR_SOLVER
+ */
+ADEM_API adem_status adem_creep_test_run(adem_creep_result *out, const adem_creep_test_def *def,
+                                         adem_creep_progress_fn progress, void *user);
+
+/** Result of adem_creep_test_calibrate() (output only; free with
+ *  adem_creep_calibration_free()). */
+typedef struct adem_creep_calibration {
+    adem_burgers_micro micro_initial;   /**< contact parameters before the correction */
+    adem_burgers_micro micro_corrected; /**< corrected contact parameters (use these in
+                                             specimens of the same lattice and ball size) */
+    double elastic_factor;  /**< sigma0 / (E1 eps_elastic) of the specimen with the initial
+                                 parameters: the lattice's Maxwell modulus per E1 is its
+                                 inverse */
+    double elastic_strain;  /**< strain of the elastic run */
+    double scale[4];        /**< total factors applied to the (Maxwell spring, Maxwell
+                                 dashpot, Kelvin spring, Kelvin dashpot) parameters */
+    adem_burgers_params fit_before; /**< macro Burger's model fitted to the DEM curve before
+                                         the correction (zeros if the fit failed) */
+    adem_burgers_params fit_after;  /**< the same after the correction */
+    int iterations;         /**< fit-and-rescale iterations done */
+    adem_creep_result before; /**< creep test with the initial parameters */
+    adem_creep_result after;  /**< creep test with the corrected parameters */
+} adem_creep_calibration;
+
+/** Frees the results inside a calibration and zeroes it. NULL is a no-op. */
+ADEM_API void adem_creep_calibration_free(adem_creep_calibration *cal);
+
+/**
+ * Corrects the contact parameters so that the DEM creep curve of the specimen of `def`
+ * matches the macro curve of def->macro (method: def->correction). Runs the creep test with
+ * the initial parameters (result `before`), an elastic run (the Burger's model with
+ * C_m = K_k = INFINITY, run until the strain is steady), the fit-and-rescale iterations, and
+ * the final creep test (result `after`): 2 + fit_iterations creep runs and one short
+ * elastic run.
+ *
+ * @return as adem_creep_test_run()
+ */
+ADEM_API adem_status adem_creep_test_calibrate(adem_creep_calibration *out,
+                                               const adem_creep_test_def *def,
+                                               adem_creep_progress_fn progress, void *user);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ASPHALTDEM_EXPERIMENT_H */

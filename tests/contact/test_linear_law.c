@@ -1,0 +1,328 @@
+/* The linear spring-dashpot law (DESIGN.md section 5, contact.h) against closed forms:
+ * coefficient of restitution of a head-on impact for damping given as e and as a ratio,
+ * convergence in dt; clip_attraction; the Coulomb limit in a sheared contact; the MODULUS
+ * stiffness mode. Gravity is off throughout. */
+#include "testutil.h"
+
+#include <string.h>
+
+#include "core/scene.h"
+
+Suite *linear_law_suite(void);
+
+static const double G0[3] = {0, 0, 0}, LO[3] = {0, 0, 0}, HI[3] = {1, 1, 1};
+static const double RAD = 0.01, RHO = 2650.0, KN = 1e5;
+
+/* ---- head-on impact ------------------------------------------------------------------- */
+
+typedef struct impact_result {
+    double e;        /* measured restitution: relative normal velocity after / before */
+    double tc;       /* analytic contact time, s */
+    double min_fn;   /* smallest normal force on side 1 along n over the contact, N */
+    double max_fn;
+    int steps_in_contact;
+} impact_result;
+
+typedef struct impact_probe {
+    double min_fn, max_fn;
+    int in_contact;
+} impact_probe;
+
+static int probe_contact(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)step, (void)time;
+    impact_probe *p = user;
+    adem_contact_info ci;
+    size_t n = 0;
+    if (adem_world_get_contacts(w, &ci, 1, &n) || n > 1) return 1;
+    if (n == 1) {
+        double fn = sc_dot(ci.force, ci.normal); /* > 0: repulsive on side 1 */
+        if (fn < p->min_fn) p->min_fn = fn;
+        if (fn > p->max_fn) p->max_fn = fn;
+        p->in_contact++;
+    }
+    return 0;
+}
+
+/* Two equal balls approach at 1 m/s; damping `damp` in `mode`; dt = tc / steps_per_tc. */
+static impact_result impact(adem_damping_mode mode, double damp, int clip, double steps_per_tc)
+{
+    adem_world *w = sc_world(G0, LO, HI);
+    int32_t m = sc_material(w, RHO);
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.kn = KN, ld.ks = 0.0, ld.friction = 0.0;
+    ld.damping_mode = mode, ld.damping = damp, ld.clip_attraction = clip;
+    adem_contact_model *cm = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&cm, &ld));
+    sc_assign(w, m, m, cm);
+    const double p[6] = {0.5 - RAD, 0.5, 0.5, 0.5 + RAD, 0.5, 0.5}, r[2] = {RAD, RAD};
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
+    const double v[6] = {0.5, 0, 0, -0.5, 0, 0};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 2, v));
+    double mass = sc_mass(w, 0), meff = 0.5 * mass;
+    double zeta = mode == ADEM_DAMPING_RATIO
+                      ? damp
+                      : -log(damp) / sqrt(SC_PI * SC_PI + log(damp) * log(damp));
+    double c = 2.0 * zeta * sqrt(meff * KN);
+    impact_result res;
+    res.tc = SC_PI / sqrt(KN / meff - (c / (2 * meff)) * (c / (2 * meff)));
+    double dt = res.tc / steps_per_tc;
+    adem_integrator *it = sc_integrator(w, dt, 0.0);
+    impact_probe pr = {INFINITY, -INFINITY, 0};
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, (int64_t)(2.0 * steps_per_tc) + 4,
+                                              probe_contact, &pr));
+    double va[3], vb[3];
+    sc_get3(w, ADEM_STATE_VELOCITY, 0, va), sc_get3(w, ADEM_STATE_VELOCITY, 1, vb);
+    size_t n = 9;
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
+    ck_assert_msg(n == 0, "the balls are still in contact after two contact times");
+    res.e = (vb[0] - va[0]) / -(v[3] - v[0]);
+    res.min_fn = pr.min_fn, res.max_fn = pr.max_fn, res.steps_in_contact = pr.in_contact;
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    return res;
+}
+
+/* Restitution within 1 % at dt = tc/50 and an error that falls with dt (tc/50, /100, /200).
+ * The law's force jumps at first touch and at separation (the dashpot force is not zero
+ * there), so Verlet's error here is first order in dt: halving dt must at least reduce the
+ * error (we require a factor 1.5 per halving; a first-order method gives ~2). */
+static void check_restitution(adem_damping_mode mode, double damp, double e_exact,
+                              const char *what)
+{
+    const double spt[3] = {50, 100, 200};
+    double err[3];
+    for (int k = 0; k < 3; ++k) {
+        impact_result r = impact(mode, damp, 0, spt[k]);
+        err[k] = fabs(r.e - e_exact) / e_exact;
+        sc_note("restitution %s: e %.6f measured %.6f, relative error %.2e at dt = tc/%g "
+                "(%d steps in contact)", what, e_exact, r.e, err[k], spt[k],
+                r.steps_in_contact);
+        ck_assert_msg(r.steps_in_contact >= spt[k] * 0.9, "%s: only %d steps in contact at "
+                      "dt = tc/%g: the contact time is wrong", what, r.steps_in_contact, spt[k]);
+    }
+    ck_assert_msg(err[0] < 0.01, "%s: restitution error %.3e >= 1%% at dt = tc/50", what,
+                  err[0]);
+    for (int k = 1; k < 3; ++k)
+        ck_assert_msg(err[k] * 1.5 < err[k - 1] || err[k] < 1e-6, "%s: restitution error did "
+                      "not fall with dt: %.3e at tc/%g, %.3e at tc/%g", what, err[k - 1],
+                      spt[k - 1], err[k], spt[k]);
+}
+
+START_TEST(test_restitution_given_as_e)
+{
+    check_restitution(ADEM_DAMPING_RESTITUTION, 0.5, 0.5, "e = 0.5");
+    check_restitution(ADEM_DAMPING_RESTITUTION, 0.85, 0.85, "e = 0.85");
+}
+END_TEST
+
+START_TEST(test_restitution_given_as_ratio)
+{
+    const double z[2] = {0.1, 0.4};
+    for (int k = 0; k < 2; ++k) {
+        double e = exp(-SC_PI * z[k] / sqrt(1.0 - z[k] * z[k]));
+        char what[64];
+        snprintf(what, sizeof what, "ratio %.1f", z[k]);
+        check_restitution(ADEM_DAMPING_RATIO, z[k], e, what);
+    }
+}
+END_TEST
+
+START_TEST(test_elastic_impact)
+{
+    /* e = 1 (zero damping): the spring is continuous at touch and separation, so the
+     * velocity is recovered up to Verlet's O(dt^2) crossing error; 1e-3 at tc/50 */
+    impact_result r = impact(ADEM_DAMPING_RESTITUTION, 1.0, 0, 50);
+    sc_note("restitution e = 1: measured %.8f at dt = tc/50", r.e);
+    ADEM_ASSERT_REL(r.e, 1.0, 1e-3, "undamped linear spring returns the energy");
+    /* the peak force is k v_rel / omega = v sqrt(k m_eff) (2 % for the sampling of the peak
+     * at 50 steps per contact: cos(pi/50) = 0.998) */
+    double meff = 0.5 * RHO * 4.0 / 3.0 * SC_PI * RAD * RAD * RAD;
+    ADEM_ASSERT_REL(r.max_fn, 1.0 * sqrt(KN * meff), 2e-2, "peak force v sqrt(k m_eff)");
+}
+END_TEST
+
+/* ---- clip_attraction ------------------------------------------------------------------- */
+
+START_TEST(test_clip_attraction)
+{
+    /* contact.h: with clip off the net normal force at the end of a damped impact is
+     * attractive (spring + dashpot < 0), as in LAMMPS; with clip on it is set to zero, as in
+     * YADE. Removing the attractive impulse makes the rebound faster than e. */
+    const double e = 0.3;
+    impact_result off = impact(ADEM_DAMPING_RESTITUTION, e, 0, 100);
+    impact_result on = impact(ADEM_DAMPING_RESTITUTION, e, 1, 100);
+    sc_note("clip off: min F_n %.4g N, e %.5f; clip on: min F_n %.4g N, e %.5f (target %.2f)",
+            off.min_fn, off.e, on.min_fn, on.e, e);
+    /* with clip off the last steps pull: at least c v_sep ~ several percent of the peak */
+    ck_assert_msg(off.min_fn < -0.05 * off.max_fn, "clip off: smallest normal force %.4g N is "
+                  "not attractive (peak %.4g N)", off.min_fn, off.max_fn);
+    /* with clip on, never attractive: >= 0 exactly (the clip sets it to 0.0) */
+    ck_assert_msg(on.min_fn >= 0.0, "clip on: attractive normal force %.17g N", on.min_fn);
+    ck_assert_msg(on.e > off.e * 1.05, "clip on: rebound %.5f not faster than unclipped %.5f",
+                  on.e, off.e);
+    /* the unclipped law is the one whose restitution is e (1 % at tc/100) */
+    ADEM_ASSERT_REL(off.e, e, 1e-2, "clip off realises the requested restitution");
+}
+END_TEST
+
+/* ---- Coulomb limit ---------------------------------------------------------------------- */
+
+typedef struct shear_probe {
+    double mu, ks, v, dt;
+    double worst_ratio;    /* max |F_s| / (mu |F_n|) */
+    double elastic_err;    /* max relative error of |F_s| = k_s v t in the elastic stage */
+    double sliding_err;    /* max relative error of |F_s| = mu |F_n| while sliding */
+    double min_dir;        /* max of F_s . x (must be < 0: opposes the motion of side 1) */
+    int nelastic, nsliding;
+} shear_probe;
+
+static int probe_shear(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)step;
+    shear_probe *p = user;
+    adem_contact_info ci;
+    size_t n = 0;
+    if (adem_world_get_contacts(w, &ci, 1, &n) || n != 1) return 1;
+    double fn = sc_dot(ci.force, ci.normal), fs[3];
+    for (int k = 0; k < 3; ++k) fs[k] = ci.force[k] - fn * ci.normal[k];
+    double s = sc_norm(fs), cap = p->mu * fabs(fn);
+    if (s / cap > p->worst_ratio) p->worst_ratio = s / cap;
+    /* side 1 is the moving ball when it has the larger id; the shear force on it opposes
+     * its motion along +x; flip for the other case */
+    double sgn = ci.body[1] == 1 ? 1.0 : -1.0;
+    if (sgn * fs[0] > p->min_dir) p->min_dir = sgn * fs[0];
+    double elastic = p->ks * p->v * time;
+    if (elastic < 0.95 * cap) { /* clearly before the limit */
+        double e = fabs(s - elastic) / elastic;
+        if (e > p->elastic_err) p->elastic_err = e;
+        p->nelastic++;
+    } else if (elastic > 1.05 * cap) { /* clearly sliding */
+        double e = fabs(s - cap) / cap;
+        if (e > p->sliding_err) p->sliding_err = e;
+        p->nsliding++;
+    }
+    return 0;
+}
+
+START_TEST(test_coulomb_limit_in_sheared_contact)
+{
+    /* ball 0 fixed, ball 1 fixed but moving tangentially (fixed bodies keep their velocity
+     * and ignore forces): a prescribed shear of a contact with overlap 1e-4 m */
+    adem_world *w = sc_world(G0, LO, HI);
+    int32_t m = sc_material(w, RHO);
+    const double mu = 0.4, ks = 4e4;
+    sc_assign(w, m, m, sc_linear(KN, ks, mu, 0.0));
+    const double d = 2 * RAD - 1e-4;
+    const double p[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5 + d}, r[2] = {RAD, RAD};
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
+    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, 0, 1));
+    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, 1, 1));
+    const double v[3] = {0.01, 0, 0};
+    sc_set3(w, ADEM_STATE_VELOCITY, 1, v);
+    shear_probe pr = {mu, ks, v[0], 1e-5, 0, 0, 0, -INFINITY, 0, 0};
+    adem_integrator *it = sc_integrator(w, pr.dt, 0.0);
+    /* the limit mu k_n d / k_s = 1e-4 m is reached after 0.01 s = 1000 steps; run 3000 */
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 3000, probe_shear, &pr));
+    sc_note("Coulomb: max |F_s|/(mu|F_n|) = %.15f; elastic |F_s| = k_s v t error %.2e (%d "
+            "steps); sliding |F_s| = mu F_n error %.2e (%d steps)", pr.worst_ratio,
+            pr.elastic_err, pr.nelastic, pr.sliding_err, pr.nsliding);
+    ck_assert_msg(pr.nelastic > 500 && pr.nsliding > 1000, "stages not sampled (%d, %d)",
+                  pr.nelastic, pr.nsliding);
+    /* the cap is applied by scaling the vector to mu |F_n|: rounding only, 1e-12 */
+    ck_assert_msg(pr.worst_ratio <= 1.0 + 1e-12, "|F_s| exceeded mu |F_n| by a factor %.15f",
+                  pr.worst_ratio);
+    ck_assert_msg(pr.sliding_err < 1e-12, "sliding: |F_s| differs from mu |F_n| by %.3e",
+                  pr.sliding_err);
+    /* elastic stage: the increments k_s v dt add up exactly along x; the contact normal
+     * turns by x / d <= 0.005 rad, which changes the projected increments at second order
+     * (2.5e-5); 1e-4 allowed */
+    ck_assert_msg(pr.elastic_err < 1e-4, "elastic stage: |F_s| differs from k_s v t by %.3e",
+                  pr.elastic_err);
+    ck_assert_msg(pr.min_dir < 0.0, "the shear force does not oppose the sliding (F_s . x = "
+                  "%g on the moving ball)", pr.min_dir);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
+/* ---- MODULUS stiffness mode ------------------------------------------------------------- */
+
+/* Normal force of a static overlap `ov` between spheres r1, r2 (r1 = 0: a ball on a wall). */
+static double static_force(const adem_linear_def *ld, double r1, double r2, double ov)
+{
+    adem_world *w = sc_world(G0, LO, HI);
+    int32_t m = sc_material(w, RHO);
+    adem_contact_model *cm = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&cm, ld));
+    sc_assign(w, m, m, cm);
+    if (r1 > 0) {
+        const double p[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5 + r1 + r2 - ov}, r[2] = {r1, r2};
+        ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
+    } else {
+        adem_plane_def pd;
+        adem_plane_def_init(&pd);
+        pd.point[2] = 0.5, pd.material = m;
+        adem_fixture *f = NULL;
+        ADEM_OK_OR_FAIL(adem_fixture_plane_create(&f, w, &pd));
+        const double p[3] = {0.5, 0.5, 0.5 + r2 - ov};
+        ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p, r2, NULL));
+    }
+    adem_integrator *it = sc_integrator(w, 1e-7, 0.0);
+    double dc;
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(it, &dc)); /* evaluates the forces */
+    double f[3];
+    sc_get3(w, ADEM_STATE_FORCE, r1 > 0 ? 1 : 0, f); /* the upper ball: pushed to +z */
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    return f[2];
+}
+
+START_TEST(test_modulus_mode_stiffness)
+{
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.stiffness_mode = ADEM_STIFFNESS_MODULUS;
+    ld.emod = 1e8;
+    ld.kn = -1.0; /* ignored in MODULUS mode */
+    const double ov = 1e-5;
+    /* the overlap 1e-5 m is computed from coordinates ~0.5 m: rounding 1e-16 / 1e-5 = 1e-11;
+     * 1e-9 allowed */
+    double k_eq = ld.emod * SC_PI * RAD * RAD / (2 * RAD); /* contact.h: E* pi r^2 / (2r) */
+    ADEM_ASSERT_REL(static_force(&ld, RAD, RAD, ov), k_eq * ov, 1e-9,
+                    "equal balls: k_n = E* pi r^2 / (2 r)");
+    double r2 = 0.004; /* unequal: r_min = r2, L = r1 + r2 */
+    ADEM_ASSERT_REL(static_force(&ld, RAD, r2, ov), ld.emod * SC_PI * r2 * r2 / (RAD + r2) * ov,
+                    1e-9, "unequal balls: k_n = E* pi r_min^2 / (r1 + r2)");
+    ADEM_ASSERT_REL(static_force(&ld, 0.0, RAD, ov), ld.emod * SC_PI * RAD * RAD / RAD * ov,
+                    1e-9, "ball on a wall: k_n = E* pi r^2 / r");
+    /* CONTACT mode for comparison: k_n as given, independent of the radius */
+    adem_linear_def_init(&ld);
+    ld.kn = 3e5;
+    ADEM_ASSERT_REL(static_force(&ld, RAD, r2, ov), 3e5 * ov, 1e-9, "CONTACT mode k_n");
+}
+END_TEST
+
+Suite *linear_law_suite(void)
+{
+    Suite *s = suite_create("linear_law");
+    struct {
+        const char *name;
+        const TTest *fn;
+    } cases[] = {
+        {"restitution_given_as_e", test_restitution_given_as_e},
+        {"restitution_given_as_ratio", test_restitution_given_as_ratio},
+        {"elastic_impact", test_elastic_impact},
+        {"clip_attraction", test_clip_attraction},
+        {"coulomb_limit", test_coulomb_limit_in_sheared_contact},
+        {"modulus_mode", test_modulus_mode_stiffness},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        TCase *tc = tcase_create(cases[k].name);
+        tcase_set_timeout(tc, 60);
+        tcase_add_test(tc, cases[k].fn);
+        suite_add_tcase(s, tc);
+    }
+    return s;
+}

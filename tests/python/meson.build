@@ -1,0 +1,15 @@
+# Python bindings (bindings/python/asphaltdem, ctypes) tested with pytest against the shared
+# library of this build. Skipped (not configured) when /usr/bin/python3 is absent; numpy and
+# pytest must be importable by it (Debian: python3-numpy, python3-pytest).
+py = find_program('/usr/bin/python3', required : false)
+if py.found()
+  test('python', py,
+    args : ['-m', 'pytest', '-q', meson.current_source_dir()],
+    env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(),
+           'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
+           # keep the source tree free of __pycache__ folders
+           'PYTHONDONTWRITEBYTECODE=1'],
+    suite : 'python',
+    timeout : 300,
+    depends : adem_lib.get_shared_lib())
+endif

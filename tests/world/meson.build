@@ -1,0 +1,8 @@
+# lib/world: bad input and state access (unit), periodic boundaries (unit), clump mass
+# properties against closed forms (validation), thread-count determinism (unit).
+test_sources += files('test_world.c', 'test_periodic.c', 'test_clump_mass.c',
+                      'test_determinism.c')
+check_suites += [['world', 'unit', 60],
+                 ['periodic', 'unit', 60],
+                 ['clump_mass', 'validation', 120],
+                 ['determinism', 'unit', 300]]

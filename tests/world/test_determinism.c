@@ -1,0 +1,148 @@
+/* Results are bit-identical for any thread count (world.h, DESIGN.md section 4): a colliding
+ * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1, 2 and 3 threads
+ * and with the count changed in the middle of a run. */
+#include "testutil.h"
+
+#include "core/scene.h"
+
+Suite *determinism_suite(void);
+
+#define NX 16
+#define NY 16
+#define NZ 8
+
+typedef struct scene_figures {
+    uint64_t hash;
+    int64_t contacts, wall_contacts, rebuilds; /* summed over the steps (rebuilds: total) */
+} scene_figures;
+
+/* Sums the contact counts of every step, to show that the scene collides. */
+static int count_contacts(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)step, (void)time;
+    scene_figures *f = user;
+    adem_world_stats st;
+    if (adem_world_get_stats(w, &st)) return 1;
+    f->contacts += st.contacts;
+    f->wall_contacts += st.wall_contacts;
+    return 0;
+}
+
+static adem_world *build(int threads)
+{
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    const double L = 0.0082; /* lattice spacing; radii <= 0.0040 m leave a gap */
+    for (int d = 0; d < 3; ++d) wd.lo[d] = 0.0;
+    wd.hi[0] = NX * L, wd.hi[1] = NY * L, wd.hi[2] = 2 * NZ * L;
+    wd.threads = threads;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(2e4, 8e3, 0.5, 0.1));
+    adem_fixture *box = NULL;
+    ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, wd.lo, wd.hi, m));
+    uint64_t seed = 12345;
+    for (int iz = 0; iz < NZ; ++iz)
+        for (int iy = 0; iy < NY; ++iy)
+            for (int ix = 0; ix < NX; ++ix) {
+                double c[3] = {(ix + 0.5) * L, (iy + 0.5) * L, (iz + 0.5) * L};
+                if ((ix * 7 + iy * 3 + iz * 5) % 97 == 0) {
+                    /* a 3-pebble clump in the cell: pebbles 0.0025 m, spread 0.0015 m */
+                    double pp[9], pr[3] = {0.0025, 0.0022, 0.002};
+                    const double off[9] = {-0.0015, 0, 0, 0.0015, 0.0005, 0, 0, -0.001, 0.0015};
+                    for (int k = 0; k < 9; ++k) pp[k] = c[k % 3] + off[k];
+                    adem_clump_def cd;
+                    adem_clump_def_init(&cd);
+                    cd.material = m, cd.n_pebbles = 3, cd.pebble_pos = pp, cd.pebble_radius = pr;
+                    cd.resolution = 32;
+                    int64_t id;
+                    ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, &id));
+                    const double wv[3] = {30.0, -20.0, 10.0};
+                    sc_set3(w, ADEM_STATE_ANGVEL, id, wv);
+                    continue;
+                }
+                double r = 0.0034 + 0.0006 * sc_rand(&seed);
+                int64_t id;
+                ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, c, r, &id));
+                double v[3];
+                for (int k = 0; k < 3; ++k) v[k] = 2.0 * (sc_rand(&seed) - 0.5);
+                sc_set3(w, ADEM_STATE_VELOCITY, id, v);
+            }
+    return w;
+}
+
+static scene_figures run_scene(int threads, int switch_to)
+{
+    adem_world *w = build(threads);
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = 1e-5;
+    id.local_damping = 0.1; /* exercises the damping branch as well */
+    adem_integrator *it = NULL;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    scene_figures f = {0, 0, 0, 0};
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, count_contacts, &f));
+    if (switch_to >= 0) ADEM_OK_OR_FAIL(adem_world_set_threads(w, switch_to));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, count_contacts, &f));
+    f.hash = adem_world_state_hash(w);
+    f.rebuilds = sc_stats(w).rebuilds;
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    return f;
+}
+
+START_TEST(test_hash_identical_for_thread_counts)
+{
+    scene_figures f1 = run_scene(1, -1);
+    scene_figures f2 = run_scene(2, -1);
+    scene_figures f3 = run_scene(3, -1);
+    scene_figures fm = run_scene(1, 2);
+    sc_note("determinism: %lld contact-steps, %lld wall contact-steps, %lld rebuilds; hash "
+            "%016llx",
+            (long long)f1.contacts, (long long)f1.wall_contacts, (long long)f1.rebuilds,
+            (unsigned long long)f1.hash);
+    /* the scene must actually exercise contacts, walls and list rebuilds (with reordering),
+     * or equal hashes would prove nothing */
+    ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
+    ck_assert_msg(f1.wall_contacts > 10000, "only %lld wall contact-steps",
+                  (long long)f1.wall_contacts);
+    ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
+    /* bit-identical states: exact hash equality is the requirement, no tolerance */
+    ck_assert_msg(f1.hash == f2.hash, "1 thread %016llx != 2 threads %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)f2.hash);
+    ck_assert_msg(f1.hash == f3.hash, "1 thread %016llx != 3 threads %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)f3.hash);
+    ck_assert_msg(f1.hash == fm.hash, "1 thread %016llx != 1 then 2 threads %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)fm.hash);
+    ck_assert_int_eq(f1.contacts, f2.contacts);
+    ck_assert_int_eq(f1.contacts, f3.contacts);
+    ck_assert_int_eq(f1.rebuilds, f2.rebuilds);
+}
+END_TEST
+
+START_TEST(test_hash_sensitive)
+{
+    /* the hash sees a one-ulp change of one velocity (else the test above proves nothing) */
+    adem_world *w = build(1);
+    uint64_t h0 = adem_world_state_hash(w);
+    double v[3];
+    sc_get3(w, ADEM_STATE_VELOCITY, 1000, v);
+    v[1] = nextafter(v[1], INFINITY);
+    sc_set3(w, ADEM_STATE_VELOCITY, 1000, v);
+    ck_assert(adem_world_state_hash(w) != h0);
+    adem_world_destroy(w);
+}
+END_TEST
+
+Suite *determinism_suite(void)
+{
+    Suite *s = suite_create("determinism");
+    TCase *tc = tcase_create("thread_counts");
+    tcase_add_test(tc, test_hash_identical_for_thread_counts);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("hash_sensitive");
+    tcase_add_test(tc, test_hash_sensitive);
+    suite_add_tcase(s, tc);
+    return s;
+}

@@ -1,0 +1,410 @@
+/* lib/world: every public function of world.h with bad input (a status and a message naming
+ * the bad value, never a crash), and the plain state access that the other suites rely on. */
+#include "testutil.h"
+
+#include <string.h>
+
+#include "core/scene.h"
+
+Suite *world_suite(void);
+
+static const double G0[3] = {0, 0, 0}, LO[3] = {0, 0, 0}, HI[3] = {1, 1, 1};
+
+/* A world with one material and two balls (ids 0 and 1) and a clump (id 2). */
+static adem_world *small_world(void)
+{
+    adem_world *w = sc_world(G0, LO, HI);
+    int32_t m = sc_material(w, 2650.0);
+    const double p0[3] = {0.2, 0.5, 0.5}, p1[3] = {0.4, 0.5, 0.5};
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p0, 0.01, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p1, 0.02, NULL));
+    adem_clump_def cd;
+    adem_clump_def_init(&cd);
+    const double pp[6] = {0.7, 0.5, 0.5, 0.72, 0.5, 0.5}, pr[2] = {0.01, 0.01};
+    cd.material = m, cd.n_pebbles = 2, cd.pebble_pos = pp, cd.pebble_radius = pr;
+    ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, NULL));
+    return w;
+}
+
+START_TEST(test_create_bad_def)
+{
+    adem_world_def wd;
+    adem_world *w = (adem_world *)&wd;
+    ADEM_ASSERT_FAILS(adem_world_create(NULL, &wd), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_world_create(&w, NULL), ADEM_ERR_NULL, "def");
+    ck_assert_ptr_null(w); /* *out = NULL on failure */
+    /* never initialised: garbage version field */
+    memset(&wd, 0x5A, sizeof wd);
+    w = (adem_world *)&wd;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_UNINIT, "0x5a5a5a5a");
+    ck_assert_ptr_null(w);
+    adem_world_def_init(&wd);
+    wd.gravity[1] = NAN;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "gravity[1] = nan");
+    adem_world_def_init(&wd);
+    wd.lo[2] = INFINITY;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "lo[2] = inf");
+    adem_world_def_init(&wd);
+    wd.hi[1] = 0.0; /* hi == lo */
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "hi[1] = 0");
+    adem_world_def_init(&wd);
+    wd.hi[0] = -2.5;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "-2.5");
+    adem_world_def_init(&wd);
+    wd.periodic[2] = 2;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "periodic[2] = 2");
+    adem_world_def_init(&wd);
+    wd.threads = -3;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "threads = -3");
+    adem_world_def_init(&wd);
+    wd.skin = -1e-3;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "skin = -0.001");
+    adem_world_def_init(&wd);
+    wd.skin = NAN;
+    ADEM_ASSERT_FAILS(adem_world_create(&w, &wd), ADEM_ERR_INVALID, "skin = nan");
+    ck_assert_ptr_null(w);
+}
+END_TEST
+
+START_TEST(test_settings_bad)
+{
+    adem_world *w = small_world();
+    ADEM_ASSERT_FAILS(adem_world_set_threads(NULL, 1), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_set_threads(w, -1), ADEM_ERR_INVALID, "threads = -1");
+    const double g[3] = {0, NAN, 0};
+    ADEM_ASSERT_FAILS(adem_world_set_gravity(NULL, G0), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_set_gravity(w, NULL), ADEM_ERR_NULL, "g");
+    ADEM_ASSERT_FAILS(adem_world_set_gravity(w, g), ADEM_ERR_INVALID, "g[1] = nan");
+    ADEM_OK_OR_FAIL(adem_world_set_threads(w, 0));
+    ADEM_OK_OR_FAIL(adem_world_set_gravity(w, G0));
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_material_bad)
+{
+    adem_world *w = sc_world(G0, LO, HI);
+    adem_material_def md;
+    int32_t id = -7;
+    adem_material_def_init(&md);
+    ADEM_ASSERT_FAILS(adem_world_add_material(NULL, &md, &id), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_add_material(w, NULL, &id), ADEM_ERR_NULL, "def");
+    memset(&md, 0xFF, sizeof md);
+    ADEM_ASSERT_FAILS(adem_world_add_material(w, &md, &id), ADEM_ERR_UNINIT, "0xffffffff");
+    const double bad[] = {0.0, -2650.0, NAN, INFINITY};
+    const char *needle[] = {"density = 0", "density = -2650", "density = nan", "density = inf"};
+    for (int k = 0; k < 4; ++k) {
+        adem_material_def_init(&md);
+        md.density = bad[k];
+        ADEM_ASSERT_FAILS(adem_world_add_material(w, &md, &id), ADEM_ERR_INVALID, needle[k]);
+    }
+    ck_assert_int_eq(id, -7); /* untouched on failure */
+    ck_assert_int_eq(adem_world_material_count(w), 0);
+    adem_material_def_init(&md);
+    md.name = "a name longer than the sixty-three characters that the library keeps, by far";
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, NULL)); /* out_id may be NULL */
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &id));
+    ck_assert_int_eq(id, 1);
+    ck_assert_int_eq(adem_world_material_count(w), 2);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_ball_bad)
+{
+    adem_world *w = small_world();
+    const double p[3] = {0.5, 0.5, 0.5}, pnan[3] = {0.5, NAN, 0.5};
+    int64_t id = -9;
+    ADEM_ASSERT_FAILS(adem_world_add_ball(NULL, 0, p, 0.01, &id), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, NULL, 0.01, &id), ADEM_ERR_NULL, "pos");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 5, p, 0.01, &id), ADEM_ERR_RANGE, "material 5");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, -1, p, 0.01, &id), ADEM_ERR_RANGE, "material -1");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, 0.0, &id), ADEM_ERR_INVALID, "radius = 0");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, -0.001, &id), ADEM_ERR_INVALID, "-0.001");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, NAN, &id), ADEM_ERR_INVALID, "nan");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, INFINITY, &id), ADEM_ERR_INVALID, "inf");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, pnan, 0.01, &id), ADEM_ERR_INVALID, "pos[0][1]");
+    ck_assert_int_eq(id, -9);
+    ck_assert_int_eq(adem_world_body_count(w), 3); /* nothing was added */
+    /* add_balls: all or nothing, message names the first bad index */
+    const double ps[9] = {0.1, 0.1, 0.1, 0.2, 0.2, 0.2, 0.3, 0.3, 0.3};
+    const double rs[3] = {0.01, 0.01, -0.02}, rok[3] = {0.01, 0.01, 0.01};
+    ADEM_ASSERT_FAILS(adem_world_add_balls(NULL, 0, 3, ps, rok, &id), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_add_balls(w, 0, 0, ps, rok, &id), ADEM_ERR_INVALID, "n = 0");
+    ADEM_ASSERT_FAILS(adem_world_add_balls(w, 0, 3, NULL, rok, &id), ADEM_ERR_NULL, "pos");
+    ADEM_ASSERT_FAILS(adem_world_add_balls(w, 0, 3, ps, NULL, &id), ADEM_ERR_NULL, "radius");
+    ADEM_ASSERT_FAILS(adem_world_add_balls(w, 3, 3, ps, rok, &id), ADEM_ERR_RANGE, "material 3");
+    ADEM_ASSERT_FAILS(adem_world_add_balls(w, 0, 3, ps, rs, &id), ADEM_ERR_INVALID,
+                      "radius[2] = -0.02");
+    ck_assert_int_eq(adem_world_body_count(w), 3);
+    ck_assert_int_eq(adem_world_sphere_count(w), 4);
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, 0, 3, ps, rok, &id));
+    ck_assert_int_eq(id, 3); /* consecutive ids after the existing three bodies */
+    ck_assert_int_eq(adem_world_body_count(w), 6);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_clump_bad)
+{
+    adem_world *w = small_world();
+    adem_clump_def cd;
+    const double pp[6] = {0.5, 0.5, 0.5, 0.51, 0.5, 0.5}, pr[2] = {0.01, 0.01};
+    const double prbad[2] = {0.01, -0.005}, ppnan[6] = {0.5, 0.5, 0.5, 0.51, 0.5, NAN};
+    int64_t id = -9;
+#define FRESH()                                                                        \
+    do {                                                                               \
+        adem_clump_def_init(&cd);                                                      \
+        cd.n_pebbles = 2, cd.pebble_pos = pp, cd.pebble_radius = pr;                   \
+    } while (0)
+    FRESH();
+    ADEM_ASSERT_FAILS(adem_world_add_clump(NULL, &cd, &id), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, NULL, &id), ADEM_ERR_NULL, "def");
+    memset(&cd, 0x11, sizeof cd);
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_UNINIT, "0x11111111");
+    FRESH();
+    cd.material = 4;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_RANGE, "material 4");
+    FRESH();
+    cd.n_pebbles = 0;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_INVALID, "n_pebbles = 0");
+    FRESH();
+    cd.pebble_pos = NULL;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_NULL, "pebble_pos");
+    FRESH();
+    cd.pebble_radius = NULL;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_NULL, "pebble_radius");
+    FRESH();
+    cd.resolution = 4;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_INVALID, "resolution = 4");
+    FRESH();
+    cd.resolution = 100000;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_INVALID, "100000");
+    FRESH();
+    cd.pebble_radius = prbad;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_INVALID,
+                      "pebble_radius[1] = -0.005");
+    FRESH();
+    cd.pebble_pos = ppnan;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, &id), ADEM_ERR_INVALID, "pebble_pos[1][2]");
+#undef FRESH
+    ck_assert_int_eq(id, -9);
+    ck_assert_int_eq(adem_world_body_count(w), 3);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_body_queries_bad)
+{
+    adem_world *w = small_world();
+    adem_mass_props mp;
+    adem_body_kind kind;
+    ADEM_ASSERT_FAILS(adem_world_body_mass_props(NULL, 0, &mp), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_body_mass_props(w, -1, &mp), ADEM_ERR_RANGE, "body id -1");
+    ADEM_ASSERT_FAILS(adem_world_body_mass_props(w, 3, &mp), ADEM_ERR_RANGE, "body id 3");
+    ADEM_ASSERT_FAILS(adem_world_body_mass_props(w, 0, NULL), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_world_body_info(NULL, 0, &kind, NULL, NULL), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_body_info(w, 99, &kind, NULL, NULL), ADEM_ERR_RANGE, "99");
+    ADEM_ASSERT_FAILS(adem_world_body_info(w, INT64_MIN, &kind, NULL, NULL), ADEM_ERR_RANGE,
+                      "out of range");
+    /* all outputs may be NULL */
+    ADEM_OK_OR_FAIL(adem_world_body_info(w, 2, NULL, NULL, NULL));
+    int32_t mat = -1, nsph = -1;
+    ADEM_OK_OR_FAIL(adem_world_body_info(w, 2, &kind, &mat, &nsph));
+    ck_assert(kind == ADEM_BODY_CLUMP && mat == 0 && nsph == 2);
+    ADEM_OK_OR_FAIL(adem_world_body_info(w, 1, &kind, &mat, &nsph));
+    ck_assert(kind == ADEM_BODY_BALL && mat == 0 && nsph == 1);
+    ck_assert_int_eq(adem_world_body_count(w), 3);
+    ck_assert_int_eq(adem_world_sphere_count(w), 4);
+    /* a ball's mass properties are those of its sphere: m = rho 4/3 pi r^3, I = 2/5 m r^2
+     * (rounding only: 1e-14) */
+    ADEM_OK_OR_FAIL(adem_world_body_mass_props(w, 1, &mp));
+    double m = 2650.0 * 4.0 / 3.0 * SC_PI * 0.02 * 0.02 * 0.02;
+    ADEM_ASSERT_REL(mp.mass, m, 1e-14, "ball mass rho V, rounding only");
+    ADEM_ASSERT_REL(mp.inertia[0], 0.4 * m * 0.02 * 0.02, 1e-14, "solid sphere 2/5 m r^2");
+    ck_assert(mp.orientation[0] == 1.0 && mp.centre[0] == 0.4);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_state_bad)
+{
+    adem_world *w = small_world();
+    double buf[16];
+    ck_assert_int_eq(adem_state_width((adem_state_field)99), 0);
+    ck_assert_int_eq(adem_state_width(ADEM_STATE_ORIENTATION), 4);
+    ck_assert_int_eq(adem_state_width(ADEM_STATE_MASS), 1);
+    ck_assert_int_eq(adem_state_width(ADEM_STATE_POSITION), 3);
+    ADEM_ASSERT_FAILS(adem_world_get_state(NULL, ADEM_STATE_POSITION, 0, 1, buf, 16),
+                      ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, (adem_state_field)99, 0, 1, buf, 16),
+                      ADEM_ERR_INVALID, "field 99");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, -1, 1, buf, 16),
+                      ADEM_ERR_RANGE, "[-1, 0)");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 2, 2, buf, 16),
+                      ADEM_ERR_RANGE, "[2, 4)");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, -1, buf, 16),
+                      ADEM_ERR_RANGE, "out of range");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, 3, buf, 8),
+                      ADEM_ERR_CAPACITY, "cap = 8");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_ORIENTATION, 0, 3, buf, 11),
+                      ADEM_ERR_CAPACITY, "cap = 11");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, 1, NULL, 3),
+                      ADEM_ERR_NULL, "out");
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 3, 0, NULL, 0)); /* empty */
+    const double v[6] = {1, 2, 3, 4, NAN, 6}, q0[4] = {0, 0, 0, 0};
+    ADEM_ASSERT_FAILS(adem_world_set_state(NULL, ADEM_STATE_VELOCITY, 0, 1, v), ADEM_ERR_NULL,
+                      "world");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 1, NULL), ADEM_ERR_NULL,
+                      "in");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_FORCE, 0, 1, v), ADEM_ERR_INVALID,
+                      "read-only");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_MASS, 0, 1, v), ADEM_ERR_INVALID,
+                      "read-only");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 2, v), ADEM_ERR_INVALID,
+                      "in[4] = nan");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 2, 5, v), ADEM_ERR_RANGE,
+                      "[2, 7)");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_ORIENTATION, 2, 1, q0),
+                      ADEM_ERR_INVALID, "zero quaternion");
+    ADEM_ASSERT_FAILS(adem_world_set_state(w, (adem_state_field)-4, 0, 1, v), ADEM_ERR_INVALID,
+                      "field -4");
+    /* the rejected NaN left the velocities untouched (validated before any write) */
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_VELOCITY, 0, 2, buf, 16));
+    for (int k = 0; k < 6; ++k) ck_assert(buf[k] == 0.0);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_state_roundtrip)
+{
+    adem_world *w = small_world();
+    const double v[9] = {0.1, -0.2, 0.3, 1, 2, 3, -4, 5, -6};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 3, v));
+    double out[12];
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_VELOCITY, 0, 3, out, 9));
+    for (int k = 0; k < 9; ++k) ck_assert(out[k] == v[k]); /* copies: bit-exact */
+    /* a clump's angular velocity goes through L = R I R^T w and back: rounding (1e-14) */
+    const double wv[3] = {0.3, -1.1, 2.5};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_ANGVEL, 2, 1, wv));
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_ANGVEL, 2, 1, out, 3));
+    for (int k = 0; k < 3; ++k)
+        ck_assert_msg(fabs(out[k] - wv[k]) <= 1e-14 * 2.5, "angvel[%d] %.17g vs %.17g "
+                      "(rounding of a rotation and its inverse, 1e-14)", k, out[k], wv[k]);
+    /* orientation: set a non-normalised quaternion, read back the unit one (1e-15) */
+    const double q[4] = {2, 0, 0, 2};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_ORIENTATION, 2, 1, q));
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_ORIENTATION, 0, 3, out, 12));
+    ck_assert(out[0] == 1.0 && out[1] == 0.0 && out[4] == 1.0); /* balls: identity */
+    ck_assert(fabs(out[8] - sqrt(0.5)) < 1e-15 && fabs(out[11] - sqrt(0.5)) < 1e-15);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_external_fixed_bad)
+{
+    adem_world *w = small_world();
+    const double f[3] = {1, 2, 3}, fnan[3] = {1, NAN, 3}, tinf[3] = {0, 0, -INFINITY};
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(NULL, 0, f, NULL), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(w, 3, f, NULL), ADEM_ERR_RANGE, "body id 3");
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(w, -2, f, NULL), ADEM_ERR_RANGE, "-2");
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(w, 0, NULL, NULL), ADEM_ERR_NULL, "force");
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(w, 0, fnan, NULL), ADEM_ERR_INVALID,
+                      "force[1] = nan");
+    ADEM_ASSERT_FAILS(adem_world_set_external_force(w, 0, f, tinf), ADEM_ERR_INVALID,
+                      "torque[2] = -inf");
+    ADEM_OK_OR_FAIL(adem_world_set_external_force(w, 2, f, f));
+    ADEM_ASSERT_FAILS(adem_world_set_fixed(NULL, 0, 1), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_set_fixed(w, 7, 1), ADEM_ERR_RANGE, "body id 7");
+    ADEM_ASSERT_FAILS(adem_world_set_fixed(w, 0, 2), ADEM_ERR_INVALID, "fixed = 2");
+    /* fixing and freeing a ball keeps its mass (it is recomputed, not lost) */
+    double m0 = sc_mass(w, 0);
+    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, 0, 1));
+    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, 0, 0));
+    ADEM_ASSERT_REL(sc_mass(w, 0), m0, 1e-15, "fix/free round trip, rounding only");
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_stats_contacts_bad)
+{
+    adem_world *w = small_world();
+    adem_world_stats st;
+    size_t n = 99;
+    ADEM_ASSERT_FAILS(adem_world_get_stats(NULL, &st), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_get_stats(w, NULL), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_world_get_contacts(NULL, NULL, 0, &n), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_get_contacts(w, NULL, 0, NULL), ADEM_ERR_NULL, "count");
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
+    ck_assert_uint_eq(n, 0); /* nothing touches, and no step was taken */
+    /* NULL world hashes to the FNV offset basis rather than crashing; two different states
+     * hash differently */
+    ck_assert(adem_world_state_hash(NULL) == 0xCBF29CE484222325ull);
+    uint64_t h0 = adem_world_state_hash(w);
+    const double v[3] = {0, 0, 1e-300};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 1, 1, v));
+    ck_assert(adem_world_state_hash(w) != h0);
+    ADEM_OK_OR_FAIL(adem_world_get_stats(w, &st));
+    ck_assert_int_eq(st.bodies, 3);
+    ck_assert_int_eq(st.spheres, 4);
+    ck_assert_int_eq(st.steps, 0);
+    adem_world_destroy(w);
+}
+END_TEST
+
+/* Two balls pressed together: get_contacts reports one contact with ERR_CAPACITY for cap 0
+ * and the geometry of contact.h (normal from side 0 to side 1, point at r1 - d/2). */
+START_TEST(test_contacts_capacity_and_geometry)
+{
+    adem_world *w = sc_world(G0, LO, HI);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(1e5, 0.0, 0.0, 0.0));
+    const double p[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5195}, r[2] = {0.01, 0.01};
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
+    adem_integrator *it = sc_integrator(w, 1e-6, 0.0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    adem_contact_info ci[2];
+    size_t n = 0;
+    ADEM_ASSERT_FAILS(adem_world_get_contacts(w, ci, 0, &n), ADEM_ERR_CAPACITY, "cap = 0");
+    ck_assert_uint_eq(n, 1);
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, ci, 2, &n));
+    ck_assert_uint_eq(n, 1);
+    int64_t lo = ci[0].body[0] < ci[0].body[1] ? 0 : 1;
+    double sgn = ci[0].body[lo] == 0 ? 1.0 : -1.0; /* +z when side 0 is ball 0 (below) */
+    /* one step of 1e-6 s moves the balls by ~1e-10 m: geometry to 1e-6 of the overlap */
+    ADEM_ASSERT_REL(ci[0].overlap, 5e-4, 1e-3, "overlap 0.02 - 0.0195 after a 1e-6 s step");
+    ADEM_ASSERT_REL(ci[0].normal[2], sgn, 1e-12, "unit normal along z");
+    ADEM_ASSERT_REL(ci[0].point[2], 0.5 + 0.5 * 0.0195, 1e-9, "point midway between centres");
+    /* force on side 1 repels it: along +n, size k_n d */
+    ADEM_ASSERT_REL(sgn * ci[0].force[2], 1e5 * ci[0].overlap, 1e-9, "F_n = k_n d, repulsive");
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
+Suite *world_suite(void)
+{
+    Suite *s = suite_create("world");
+    struct {
+        const char *name;
+        const TTest *fn;
+    } cases[] = {
+        {"create_bad_def", test_create_bad_def},
+        {"settings_bad", test_settings_bad},
+        {"material_bad", test_material_bad},
+        {"ball_bad", test_ball_bad},
+        {"clump_bad", test_clump_bad},
+        {"body_queries_bad", test_body_queries_bad},
+        {"state_bad", test_state_bad},
+        {"state_roundtrip", test_state_roundtrip},
+        {"external_fixed_bad", test_external_fixed_bad},
+        {"stats_contacts_bad", test_stats_contacts_bad},
+        {"contacts_capacity_geometry", test_contacts_capacity_and_geometry},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        TCase *tc = tcase_create(cases[k].name);
+        tcase_add_test(tc, cases[k].fn);
+        suite_add_tcase(s, tc);
+    }
+    return s;
+}
