@@ -28,6 +28,7 @@ pub_inc = include_directories('include')
 
 subdir('include')
 subdir('lib')
+subdir('bindings/python')
 
 asphaltdem_dep = declare_dependency(
   link_with : adem_lib.get_shared_lib(),

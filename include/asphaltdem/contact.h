@@ -97,8 +97,9 @@ typedef enum adem_tension_mode {
     /** bonds (contacts marked by adem_world_bond_contacts) carry tension and compression;
      *  other contacts act in compression only (the study's choice); default */
     ADEM_TENSION_BONDED = 0,
-    /** every contact carries tension while it exists (it ends when the spheres separate
-     *  beyond the neighbour cutoff) */
+    /** every sphere-sphere contact carries tension once it has touched, while it exists
+     *  (it ends when the spheres separate beyond the neighbour cutoff); sphere-wall contacts
+     *  act in compression only in every mode */
     ADEM_TENSION_ALL = 1,
     /** compression only, bonds included */
     ADEM_TENSION_NONE = 2
@@ -165,7 +166,7 @@ ADEM_API adem_status adem_contact_model_burgers_create(adem_contact_model **out,
 ADEM_API adem_status adem_world_bond_contacts(adem_world *world, int32_t mat_a, int32_t mat_b,
                                               double gap, int64_t *out_count);
 
-/** Numbers of intact and of broken bonds. */
+/** Numbers of intact bonds and of bonds broken since the world was made. */
 ADEM_API adem_status adem_world_bond_counts(const adem_world *world, int64_t *out_intact,
                                             int64_t *out_broken);
 

@@ -36,18 +36,25 @@ typedef enum adem_servo_mode {
  * F_m = -F_wall . n (> 0 when the spheres push the wall back; n points into the spheres).
  * Every `interval` steps the wall velocity is set, PFC style, to
  *
- *     v = G (F_t - F_m) n,   clipped to |v| <= max_velocity,
+ *     v = [G (F_t - F_m) + v_i] n,   clipped to |v| <= max_velocity,
  *
+ * where v_i is an optional integral term (`integral_time` T_i > 0):
+ * v_i += G (F_t - F_m) interval dt / T_i, i.e. a PI controller with integral time T_i, which
+ * removes the lag of the proportional servo when the wall has to keep moving (creep).
  * so the wall advances into the spheres while the force is below the target F_t and backs
  * off above it. The automatic gain (gain = 0) is G = relax / (k N_c interval dt) with k the
  * stiffness of one sphere-wall contact (`contact_stiffness`), N_c the number of contacts on
- * the wall at the update (at least 1) and dt the step: over one update the wall then moves
+ * the wall at the update (when it has none, the last nonzero count, 1 before its first
+ * contact: a wall that rebounds does not rush back with the gain of one contact) and dt the
+ * step: over one update the wall then moves
  * by at most the displacement that changes the force of its contacts by relax x the error,
  * with relax < 1 this is a fraction of what would overshoot, the servo's stability limit
  * (k N_c is an upper bound of the stiffness the wall meets: the specimen behind the contacts
  * only adds compliance). In a steady creep at wall speed v the force lags the target by
- * v / G; with the automatic gain that is relax^-1 k N_c dt v, a small fraction of the force
- * whenever the wall moves much less than the contacts' overlap per step.
+ * v / G without the integral term; with the automatic gain that is relax^-1 k N_c dt v, a
+ * small fraction of the force whenever the wall moves much less than the contacts' overlap
+ * per step, and zero with it. Choose T_i longer than the time the specimen needs to carry a
+ * change of the platen force across (a few axial wave periods), or the PI loop rings.
  *
  * The target rises linearly from 0 over `ramp_time` from the first step the servo runs
  * (0 = a step load), like the loading ramp of a test machine.
@@ -68,6 +75,8 @@ typedef struct adem_servo_def {
     double relax;            /**< fraction of the force error corrected per update by the
                                   automatic gain, in (0, 1]; default 0.5 */
     double max_velocity;     /**< largest wall speed, m/s; 0 = no limit; default 0 */
+    double integral_time;    /**< integral time T_i of the PI law, s (>= 0); 0 = proportional
+                                  only (the PFC servo); default 0 */
     int interval;            /**< steps between velocity updates (>= 1); the wall keeps its
                                   velocity in between; default 1 */
     double ramp_time;        /**< time over which the target rises from 0, s (>= 0; 0 = step);
@@ -152,10 +161,17 @@ typedef enum adem_creep_correction {
     /** one factor for all eight parameters from an elastic run of the specimen (the Burger's
      *  model reduced to its Maxwell springs): factor = sigma0 / (E1 eps_elastic) */
     ADEM_CREEP_CORRECT_ELASTIC = 0,
-    /** the elastic factor, then `fit_iterations` times: fit a macro Burger's model to the
-     *  DEM creep curve (adem_burgers_fit) and scale each element's two contact parameters by
-     *  target / fitted of its macro parameter (K_mn, K_ms by E1; C_mn, C_ms by eta1; K_kn,
-     *  K_ks by E2; C_kn, C_ks by eta2) (default) */
+    /** fit-and-rescale, `fit_iterations` times: fit a macro Burger's model to the DEM creep
+     *  curve over t >= error_from (adem_burgers_fit; the first iteration fits the run before
+     *  the correction, each further one costs a creep run) and multiply each element's two
+     *  contact parameters by target / fitted of its macro parameter (K_mn, K_ms by E1; C_mn,
+     *  C_ms by eta1; K_kn, K_ks by E2; C_kn, C_ks by eta2). The fit is used only when it
+     *  determines all four parameters (converged, relative standard errors <= 20 %, every
+     *  factor within a factor 3 of the elastic one); otherwise the elastic factor is used
+     *  for all (E1 and E2 trade off when the data start after the retardation time, and a
+     *  partial update would mix an undetermined split with a determined sum). Besides the
+     *  lattice's modulus the fit also absorbs the inertial lag of a large lambda, so the
+     *  corrected parameters belong to the lambda they were fitted at (default) */
     ADEM_CREEP_CORRECT_FIT = 1
 } adem_creep_correction;
 
@@ -271,6 +287,7 @@ typedef struct adem_creep_result {
     int64_t bonds;         /**< bonds made */
     int64_t steps;         /**< DEM steps */
     double dt;             /**< DEM step, s */
+    double ramp_time;      /**< loading time used, physical s (see adem_creep_test_def) */
     double height;         /**< specimen height (top of the highest balls), m */
     double area;           /**< platen area used for the stress, pi (diameter/2)^2, m^2 */
     double wall_seconds;   /**< wall-clock time of the DEM run, s */
@@ -308,6 +325,9 @@ typedef struct adem_creep_calibration {
     adem_burgers_params fit_before; /**< macro Burger's model fitted to the DEM curve before
                                          the correction (zeros if the fit failed) */
     adem_burgers_params fit_after;  /**< the same after the correction */
+    int fit_used;           /**< 1 if the factors come from the fit, 0 if they are the
+                                 elastic factor (method ELASTIC, or the fit could not
+                                 determine the four parameters: see ADEM_CREEP_CORRECT_FIT) */
     int iterations;         /**< fit-and-rescale iterations done */
     adem_creep_result before; /**< creep test with the initial parameters */
     adem_creep_result after;  /**< creep test with the corrected parameters */

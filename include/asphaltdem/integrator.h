@@ -55,9 +55,12 @@ ADEM_API void adem_integrator_destroy(adem_integrator *it);
 typedef int (*adem_step_fn)(adem_world *world, int64_t step, double time, void *user);
 
 /**
- * Runs `nsteps` steps, calling `fn` (may be NULL) after each. On instability it stops with
- * ADEM_ERR_UNSTABLE and a message naming the step, the body and what diverged, leaving the
- * state of the last good step.
+ * Runs `nsteps` steps, calling `fn` (may be NULL) after each. A step is unstable when a
+ * body's speed exceeds max_speed, when it moves more than half its radius in one step, or when
+ * a force or velocity is not finite; the run then stops with ADEM_ERR_UNSTABLE and a message
+ * naming the step, the body and what diverged. The world keeps the state of that step (the
+ * step counter includes it) for inspection, and refuses to run on (ADEM_ERR_STATE) until
+ * its state is set again with adem_world_set_state.
  */
 ADEM_API adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nsteps,
                                                adem_step_fn fn, void *user);
@@ -75,8 +78,9 @@ ADEM_API adem_status adem_integrator_set_dt(adem_integrator *it, double dt);
 /**
  * Critical-step estimate of the world now, s: the minimum over bodies of sqrt(m / K) with K
  * the sum of the normal and shear stiffnesses of the body's contacts (at least one contact
- * with the stiffest model its material can meet), and likewise sqrt(I / (K_s r^2)) for
- * rotation.
+ * with the stiffest model its material can meet), and likewise sqrt(I / (K r^2)) for
+ * rotation (r: the ball radius or the clump's bounding radius; K includes the normal
+ * stiffness, a conservative bound).
  */
 ADEM_API adem_status adem_integrator_critical_dt(adem_integrator *it, double *out);
 

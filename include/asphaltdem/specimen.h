@@ -195,7 +195,14 @@ typedef struct adem_specimen_def {
                                      every pebble is at most this times mastic_radius, i.e. its
                                      centre is at least r + r_pebble - ratio r from every pebble
                                      centre (and not inside any polyhedron), [0, 1); default
-                                     0.25 */
+                                     0.5 (the pores of a 50 % coarse skeleton are about one
+                                     2 mm ball wide: see mastic_fill_ratio in the stats) */
+    int mastic_relocate;        /**< 1: a lattice ball that fails the gap rule gets a second
+                                     chance: it is pushed out of the pebbles (by at most one
+                                     radius) and kept if it then passes the gap rule and stays
+                                     at least 1.9 r from every other ball; this fills the pore
+                                     space near aggregates much better; 0: the plain lattice;
+                                     default 1 */
     double bond_gap_ratio;      /**< two spheres (mastic-mastic or mastic-pebble) are bonded
                                      if the gap between their surfaces is at most this times
                                      mastic_radius, [0, 1); default 0.25 */
@@ -277,6 +284,10 @@ typedef struct adem_specimen_stats {
     double air_voids_target_pct;     /**< % of the specimen volume */
     double air_voids_pct;            /**< achieved, % of the specimen volume */
     double mastic_solid_fraction;    /**< volume of the mastic balls themselves */
+    /** how much of the space the polyhedra leave the mastic sites fill, counting each site as
+     *  its lattice cell (4 sqrt(2) r^3): 1 = a complete lattice; well below 1 when the pores
+     *  of the aggregate skeleton are not much wider than a mastic ball */
+    double mastic_fill_ratio;
     double mastic_density;           /**< mastic (no air), kg/m^3, given or from the mix */
     /** density to give the mastic balls' material so that their mass equals the mastic
      *  continuum's (the balls fill only part of their shares), kg/m^3 */

@@ -5,6 +5,7 @@
 #include <asphaltdem/contact.h>
 #include <asphaltdem/integrator.h>
 
+#include <stdio.h>
 #include <string.h>
 #include <time.h>
 
@@ -348,12 +349,18 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
     /* axial wave period of the specimen, bounded with the Maxwell spring alone */
     double t_wave = 4.0 * height * sqrt(0.74 * def->density * 2.0 * r / m.K_mn);
     double ramp = spec->elastic ? 2.0 * t_wave : def->ramp_time / lambda;
+    double minw = getenv("ADEM_MINRAMP") ? atof(getenv("ADEM_MINRAMP")) : 0.0;
+    if (ramp < minw * t_wave) ramp = minw * t_wave;
     sd.ramp_time = ramp;
+    /* PI servo: the integral time spans two axial wave periods of the specimen */
+    sd.integral_time = 2.0 * t_wave;
+    if (out) out->ramp_time = ramp * lambda;
     TRY(adem_fixture_servo_create(&servo, w, &sd));
 
     run_ctx c = {.def = def, .spec = spec, .servo = servo, .height = height, .lambda = lambda,
                  .t0_wall = wall_clock(), .progress = progress, .user = user};
     if (spec->elastic) {
+        if (getenv("ADEM_CREEP_DEBUG")) fprintf(stderr, "debug: elastic t_wave %g dt %g\n", t_wave, dt);
         /* hold until the strain changes by less than 1e-5 relative over a wave period */
         c.duration = 200.0 * t_wave;
         c.every = (int64_t)(c.duration / dt / 50.0) + 1;
@@ -394,6 +401,10 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
     if (out) {
         adem_world_stats ws;
         adem_world_get_stats(w, &ws);
+        if (getenv("ADEM_CREEP_DEBUG"))
+            fprintf(stderr, "debug: steps %lld rebuilds %lld contacts %lld wall %lld\n",
+                    (long long)ws.steps, (long long)ws.rebuilds, (long long)ws.contacts,
+                    (long long)ws.wall_contacts);
         out->micro = spec->micro;
         out->balls = (int64_t)nb;
         out->bonds = nbond;
@@ -433,10 +444,10 @@ static adem_status output_times(const adem_creep_test_def *def, double **out, si
 }
 
 static adem_status macro_strain(const adem_creep_test_def *def, const adem_burgers_params *p,
-                                const double *t, size_t n, double *out)
+                                double ramp, const double *t, size_t n, double *out)
 {
     adem_stress_history *h = NULL;
-    adem_status st = adem_stress_history_ramp_hold(&h, def->stress, def->ramp_time);
+    adem_status st = adem_stress_history_ramp_hold(&h, def->stress, ramp);
     if (st) return st;
     st = adem_burgers_response(out, NULL, p, h, t, n, NULL);
     adem_stress_history_destroy(h);
@@ -464,8 +475,8 @@ static adem_status creep_run(const adem_creep_test_def *def, const run_spec *spe
                              adem_creep_result *out, adem_creep_progress_fn progress, void *user)
 {
     memset(out, 0, sizeof *out);
-    double *t;
-    size_t n;
+    double *t = NULL;
+    size_t n = 0;
     adem_status st = output_times(def, &t, &n);
     if (st) return st;
     out->n = n;
@@ -477,8 +488,8 @@ static adem_status creep_run(const adem_creep_test_def *def, const run_spec *spe
         adem_creep_result_free(out);
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu outputs", n);
     }
-    if ((st = macro_strain(def, &def->macro, t, n, out->strain_macro)) ||
-        (st = run_dem(def, spec, t, n, out, NULL, progress, user))) {
+    if ((st = run_dem(def, spec, t, n, out, NULL, progress, user)) ||
+        (st = macro_strain(def, &def->macro, out->ramp_time, t, n, out->strain_macro))) {
         adem_creep_result_free(out);
         return st;
     }
@@ -511,21 +522,46 @@ static adem_burgers_micro scaled(const adem_burgers_micro *m, const double f[4])
     return s;
 }
 
+/* Fits a macro Burger's model to the DEM curve over the output times t >= error_from. */
 static adem_status fit_curve(const adem_creep_test_def *def, const adem_creep_result *r,
-                             adem_burgers_params *out)
+                             adem_burgers_fit_result *out)
 {
+    memset(out, 0, sizeof *out);
+    size_t i0 = 0;
+    while (i0 < r->n && r->t[i0] < def->error_from) ++i0;
     adem_stress_history *h = NULL;
-    adem_status st = adem_stress_history_ramp_hold(&h, def->stress, def->ramp_time);
+    adem_status st = adem_stress_history_ramp_hold(&h, def->stress, r->ramp_time);
     if (st) return st;
     adem_burgers_fit_def fd;
     adem_burgers_fit_def_init(&fd);
-    fd.initial = def->macro; /* the DEM curve is the macro curve up to a few tens of % */
-    adem_burgers_fit_result fr;
-    st = adem_burgers_fit(&fr, h, r->t, r->strain, r->n, &fd);
+    fd.initial = def->macro; /* the DEM curve is the macro curve up to tens of % */
+    st = adem_burgers_fit(out, h, r->t + i0, r->strain + i0, r->n - i0, &fd);
     adem_stress_history_destroy(h);
-    if (st == ADEM_OK) *out = fr.params;
-    else memset(out, 0, sizeof *out);
     return st;
+}
+
+/* New element factors from a fit of the run made with factors `f`: f target / fitted, taken
+ * for all four elements at once, and only where the fit determines all four parameters
+ * (converged, relative standard errors <= 20 %) and every factor stays within a factor 3 of
+ * the elastic one: E1 and E2 trade off against each other when the data start late, so a
+ * partial update would mix an undetermined split with a determined sum. */
+static int rescale(const adem_creep_test_def *def, const adem_burgers_fit_result *fr,
+                   adem_status fit_st, double f_el, double f[4])
+{
+    const double target[4] = {def->macro.E1, def->macro.eta1, def->macro.E2, def->macro.eta2};
+    const double got[4] = {fr->params.E1, fr->params.eta1, fr->params.E2, fr->params.eta2};
+    const double se[4] = {fr->std_error.E1, fr->std_error.eta1, fr->std_error.E2,
+                          fr->std_error.eta2};
+    double g[4];
+    if (fit_st != ADEM_OK) return 0;
+    for (int k = 0; k < 4; ++k) {
+        g[k] = f[k] * target[k] / got[k];
+        if (!(got[k] > 0.0 && isfinite(g[k]) && se[k] <= 0.2 * got[k] && g[k] <= 3.0 * f_el &&
+              g[k] >= f_el / 3.0))
+            return 0;
+    }
+    for (int k = 0; k < 4; ++k) f[k] = g[k];
+    return 1;
 }
 
 adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_creep_test_def *def,
@@ -542,33 +578,37 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
     int run = 0;
     run_spec spec = {.micro = m0, .stage = ADEM_CREEP_STAGE_CREEP, .run = run++};
     if ((st = creep_run(def, &spec, &out->before, progress, user))) goto fail;
-    fit_curve(def, &out->before, &out->fit_before);
+    adem_burgers_fit_result fr;
+    adem_status fit_st = fit_curve(def, &out->before, &fr);
+    if (fit_st == ADEM_OK) out->fit_before = fr.params;
 
     /* elastic run: the specimen's Maxwell compliance per macro compliance 1/E1 */
     run_spec es = {.micro = m0, .elastic = 1, .stage = ADEM_CREEP_STAGE_ELASTIC, .run = run++};
     double eps_el = 0.0;
     if ((st = run_dem(def, &es, NULL, 0, NULL, &eps_el, progress, user))) goto fail;
     out->elastic_strain = eps_el;
-    out->elastic_factor = eps_el * def->macro.E1 / def->stress;
-    double f[4];
-    for (int k = 0; k < 4; ++k) f[k] = out->elastic_factor;
+    const double f_el = eps_el * def->macro.E1 / def->stress;
+    out->elastic_factor = f_el;
 
-    if (def->correction == ADEM_CREEP_CORRECT_FIT) {
-        const double target[4] = {def->macro.E1, def->macro.eta1, def->macro.E2,
-                                  def->macro.eta2};
-        for (int i = 0; i < def->fit_iterations; ++i) {
-            adem_creep_result tmp;
-            adem_burgers_params fp;
-            spec.micro = scaled(&m0, f);
-            spec.stage = ADEM_CREEP_STAGE_FIT;
-            spec.run = run++;
-            if ((st = creep_run(def, &spec, &tmp, progress, user))) goto fail;
-            st = fit_curve(def, &tmp, &fp);
-            adem_creep_result_free(&tmp);
-            if (st) goto fail;
-            const double got[4] = {fp.E1, fp.eta1, fp.E2, fp.eta2};
-            for (int k = 0; k < 4; ++k) f[k] *= target[k] / got[k];
-            out->iterations++;
+    double f[4] = {f_el, f_el, f_el, f_el};
+    if (def->correction == ADEM_CREEP_CORRECT_FIT && def->fit_iterations > 0) {
+        /* the first iteration uses the fit of the run before the correction (factors 1) */
+        double g[4] = {1.0, 1.0, 1.0, 1.0};
+        if (rescale(def, &fr, fit_st, f_el, g)) {
+            for (int k = 0; k < 4; ++k) f[k] = g[k];
+            out->fit_used = 1;
+            out->iterations = 1;
+            for (int i = 1; i < def->fit_iterations; ++i) {
+                adem_creep_result tmp;
+                spec.micro = scaled(&m0, f);
+                spec.stage = ADEM_CREEP_STAGE_FIT;
+                spec.run = run++;
+                if ((st = creep_run(def, &spec, &tmp, progress, user))) goto fail;
+                fit_st = fit_curve(def, &tmp, &fr);
+                adem_creep_result_free(&tmp);
+                if (!rescale(def, &fr, fit_st, f_el, f)) break;
+                out->iterations++;
+            }
         }
     }
     for (int k = 0; k < 4; ++k) out->scale[k] = f[k];
@@ -577,7 +617,7 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
     spec.stage = ADEM_CREEP_STAGE_CREEP;
     spec.run = run++;
     if ((st = creep_run(def, &spec, &out->after, progress, user))) goto fail;
-    fit_curve(def, &out->after, &out->fit_after);
+    if (fit_curve(def, &out->after, &fr) == ADEM_OK) out->fit_after = fr.params;
     return ADEM_OK;
 fail:
     adem_creep_calibration_free(out);

@@ -38,6 +38,7 @@ struct adem_broadphase {
     pairmap hist;
     int periodic_any;
     double plen[3];
+    int64_t broken_gone; /* broken bonds that have left the list */
 };
 
 #define TAG_BIAS 1024
@@ -535,6 +536,15 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                                   s->inv_mb[bp->pi[c]], s->inv_mb[bp->pj[c]])
                             : 0.0;
     }
+    /* broken bonds of the old list that were not carried over are counted as gone */
+    for (int b = 0; b < bp->nbk; ++b) {
+        const law_ops *ops = bp->bk[b].model->ops;
+        if (!ops->bond_state) continue;
+        for (size_t k = 0; k < bp->bk[b].n; ++k)
+            if (!matched[bp->bk[b].off + k] &&
+                ops->bond_state(bp->bk[b].state + ops->state_size * k) == 2)
+                bp->broken_gone++;
+    }
     free_buckets(bp->bk, bp->nbk);
     bp->bk = nbk;
     bp->nbk = nb;
@@ -564,6 +574,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         bp->gent[fillg[bp->pj[c]]++] = 2 * c + 1;
     }
     memcpy(bp->x0, s->x, 3 * ns * sizeof(double));
+    s->nbr_start = bp->gstart;
     s->sphere_order_changed = 0;
     bp->valid = 1;
     bp->rebuilds++;
@@ -698,5 +709,5 @@ void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken)
             a += v == 1, z += v == 2;
         }
     }
-    *intact = a, *broken = z;
+    *intact = a, *broken = z + bp->broken_gone;
 }

@@ -18,7 +18,7 @@
 #include "contact/rotate.h"
 
 enum { BG_FLAGS, BG_UPREV, BG_FN, BG_UKN, BG_FS, BG_UKS = BG_FS + 3, BG_STATE = BG_UKS + 3 };
-enum { BG_BONDED = 1, BG_BROKEN = 2 };
+enum { BG_BONDED = 1, BG_BROKEN = 2, BG_TOUCHED = 4 }; /* TOUCHED: ADEM_TENSION_ALL only */
 
 typedef struct bg_coef {
     double E, a, b, cf1, cf0; /* cf1 = 1/K_m + dt/(2 C_m) + a, cf0 = 1/K_m - dt/(2 C_m) - b */
@@ -29,12 +29,15 @@ static void coef(const bg_branch *p, double dt, int exact, bg_coef *c)
     double im = p->inv_km, dm = p->inv_cm * dt * 0.5;
     if (p->inv_kk == 0.0) { /* rigid Kelvin element */
         c->E = 0.0, c->a = c->b = 0.0;
+    } else if (p->ck == 0.0) {
+        /* plain spring, for both options: u_k = F / K_k at once. The trapezoidal form (E = -1)
+         * would keep any mismatch (a Coulomb cap changes F_s and leaves u_ks) as a force that
+         * alternates from step to step */
+        c->E = 0.0, c->a = p->inv_kk, c->b = 0.0;
     } else if (!exact) {
         double kk = 1.0 / p->inv_kk, ac = p->ck + kk * dt * 0.5;
         c->E = (p->ck - kk * dt * 0.5) / ac;
         c->a = c->b = dt * 0.5 / ac;
-    } else if (p->ck == 0.0) { /* plain spring */
-        c->E = 0.0, c->a = p->inv_kk, c->b = 0.0;
     } else {
         double kk = 1.0 / p->inv_kk, tau = p->ck / kk, x = dt / tau;
         double E = exp(-x), om = -expm1(-x); /* 1 - E without cancellation */
@@ -63,14 +66,21 @@ static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg
 {
     int flags = (int)st[BG_FLAGS];
     int bonded = (flags & BG_BONDED) && !(flags & BG_BROKEN);
-    if (!touching && !bonded && p->tension != ADEM_TENSION_ALL) {
+    /* under ADEM_TENSION_ALL a contact exists from its first touch (or as a bond): a pair that
+     * enters the list at a gap has no reference overlap yet and must not pull */
+    int exists = p->tension == ADEM_TENSION_ALL && (flags & (BG_TOUCHED | BG_BONDED));
+    if (!touching && !bonded && !exists) {
+        /* apart: forget the state, but a broken bond keeps its flags (it is counted) */
         memset(st, 0, BG_STATE * sizeof(double));
+        if (flags & BG_BROKEN) st[BG_FLAGS] = (double)flags;
         memset(out, 0, sizeof *out);
         return;
     }
     const double *n = g->n;
     double *Fs = st + BG_FS, *uks = st + BG_UKS;
     if (ctx->update) {
+        if (touching && p->tension == ADEM_TENSION_ALL)
+            st[BG_FLAGS] = (double)(flags |= BG_TOUCHED);
         double du = g->delta - st[BG_UPREV];
         st[BG_UPREV] = g->delta;
         advance(cn, du, &st[BG_FN], &st[BG_UKN]);

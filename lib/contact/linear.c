@@ -54,7 +54,7 @@ static inline void linear_force(const linear_params *p, const contact_geom *g, d
     out->kstiff = kn + ks;
 }
 
-static void linear_pair_kernel(const void *params, const pair_batch *b_in, size_t begin,
+ADEM_HOT_CLONES static void linear_pair_kernel(const void *params, const pair_batch *b_in, size_t begin,
                                size_t end, const contact_ctx *ctx)
 {
     /* a local copy: stores through out/state cannot alias it, so its pointers stay in

@@ -13,6 +13,16 @@
 #define ADEM_PRINTF(a, b)
 #endif
 
+/* Hot kernels are compiled twice on x86-64 (baseline and x86-64-v3: AVX2 + FMA) and the
+ * better one is picked when the library loads. Results then differ between machines in the
+ * last bits (FMA rounding), never between thread counts. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
+    !defined(ADEM_NO_CLONES)
+#define ADEM_HOT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define ADEM_HOT_CLONES
+#endif
+
 /* Records the message for adem_last_error() and returns status, so that callers can write
  * `return adem_fail(ADEM_ERR_INVALID, "%s: radius %g m must be > 0", __func__, r);` */
 adem_status adem_fail(adem_status status, const char *fmt, ...) ADEM_PRINTF(2, 3);

@@ -123,7 +123,7 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
         if (nsteps < 0) {
             double left = t_end - world_time(w);
             if (left <= 1e-12 * (fabs(t_end) + p.dt)) break;
-            if (p.dt > left) p.dt = left;
+            if (p.dt > left - 1e-12 * (fabs(t_end) + p.dt)) p.dt = left; /* land exactly */
         }
         if ((st = world_step(w, &p))) return st;
         it->since_estimate++;

@@ -211,8 +211,10 @@ void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *
 adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_params *p,
                                int64_t step)
 {
-    const double hdt = 0.5 * p->dt;
+    const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
+    const double *restrict Rad = s->r;
+    const size_t *restrict NB = s->nbr_start;
     size_t ns = s->ns, nc = s->nc;
     int bad = 0;
 #pragma omp parallel num_threads(p->threads) reduction(| : bad)
@@ -229,8 +231,12 @@ adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_
                 Vs[3 * i + k] = vk, Ws[3 * i + k] = wk;
                 v2 += vk * vk, w2 += wk * wk;
             }
-            /* NaN fails both comparisons */
-            bad |= !(v2 <= vmax2) | !(w2 < INFINITY);
+            /* unstable: faster than max_speed, or, with neighbours, moving more than half its
+             * radius in one step (no contact is resolved there), or not finite (NaN fails
+             * every comparison) */
+            int near = NB && NB[i + 1] > NB[i];
+            int fast = !(v2 <= vmax2), jump = near && !(v2 * dt2 <= 0.25 * Rad[i] * Rad[i]);
+            bad |= fast | jump | !(w2 < INFINITY);
         }
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
@@ -246,7 +252,8 @@ adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_
                 for (int k = 0; k < 3; ++k) Lb[k] /= s->cI[3 * c + k] * ws->cis[c];
                 mat_vec(R, Lb, s->cw + 3 * c);
             }
-            if (!(v3_dot(V, V) <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
+            double V2 = v3_dot(V, V);
+            if (!(V2 <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
             /* pebble velocities follow (used by the next contact evaluation) */
             store_clump_update_pebbles(s, c);
         }
@@ -259,6 +266,7 @@ adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_
         const double *x = s->bkind[b] ? s->cx + 3 * k : s->x + 3 * k;
         const double *f = s->bkind[b] ? s->cf + 3 * k : s->f + 3 * k;
         double sp = v3_norm(v);
+        double rad = s->bkind[b] ? s->crad[k] : s->r[k];
         if (!isfinite(v3_dot(f, f)))
             return adem_fail(ADEM_ERR_UNSTABLE,
                              "step %lld: the force on body %zu is not finite (position %g %g %g m): "
@@ -270,6 +278,14 @@ adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_
                              "(position %g %g %g m): the time step %g s is probably above the "
                              "critical step",
                              (long long)step, b, sp, p->max_speed, x[0], x[1], x[2], p->dt);
+        size_t i0 = s->bkind[b] ? s->peb_idx[s->peb_start[k]] : k;
+        int near = s->nbr_start && s->nbr_start[i0 + 1] > s->nbr_start[i0];
+        if (near && !(sp * p->dt <= 0.5 * rad))
+            return adem_fail(ADEM_ERR_UNSTABLE,
+                             "step %lld: body %zu moves %g m in one step, more than half its "
+                             "radius %g m (speed %g m/s, position %g %g %g m): the time step %g s "
+                             "is probably above the critical step",
+                             (long long)step, b, sp * p->dt, rad, sp, x[0], x[1], x[2], p->dt);
     }
     return adem_fail(ADEM_ERR_UNSTABLE, "step %lld: a non-finite angular velocity appeared",
                      (long long)step);

@@ -222,6 +222,9 @@ adem_status adem_spc_validate(const adem_specimen_def *def, adem_spc_design *ds)
         return adem_fail(ADEM_ERR_INVALID, "%s: mastic ball larger than the smallest aggregate: "
                          "diameter 2 x def->mastic_radius = %g m exceeds def->coarse_limit = "
                          "%g m", fn, 2.0 * def->mastic_radius, def->coarse_limit);
+    if (def->mastic_relocate != 0 && def->mastic_relocate != 1)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->mastic_relocate = %d must be 0 or 1", fn,
+                         def->mastic_relocate);
     if ((int)def->lattice < 0 || (int)def->lattice > 1)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->lattice = %d is not an adem_lattice", fn,
                          (int)def->lattice);

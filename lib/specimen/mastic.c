@@ -182,6 +182,116 @@ void adem_spc_free_mastic(adem_specimen *s)
     s->share_volume = 0;
 }
 
+/* Second chance for lattice sites the gap rule rejected: push the ball out of the pebbles it
+ * overlaps (at most 8 moves, at most one radius in all), keep it if it then passes the gap
+ * rule, lies outside every polyhedron and inside the mould, and is at least 1.9 r from every
+ * ball kept so far. Serial, in site order, so the result is deterministic. */
+static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const csr_grid *ga,
+                            double *sites, int64_t *n_sites, double **rej, const int *rej_n,
+                            int nk, double tol)
+{
+    const double r = s->def.mastic_radius, mm = 1.9 * r;
+    const int cylinder = s->design.cylinder;
+    const double cx = 0.5 * (s->lo[0] + s->hi[0]), cy = 0.5 * (s->lo[1] + s->hi[1]),
+                 rc = 0.5 * (s->hi[0] - s->lo[0]) - r;
+    csr_grid gm = {0};
+    double hm = 2.0 * r;
+    for (int k = 0; k < 3; ++k) {
+        gm.lo[k] = s->lo[k];
+        gm.n[k] = (int)ceil((s->hi[k] - s->lo[k]) / hm);
+        if (gm.n[k] < 1) gm.n[k] = 1;
+    }
+    gm.h = hm;
+    gm.ncell = (size_t)gm.n[0] * gm.n[1] * gm.n[2];
+    int64_t total = *n_sites;
+    for (int k = 0; k < nk; ++k) total += rej_n[k];
+    int64_t *head = malloc(gm.ncell * sizeof *head), *next = malloc(((size_t)total + 1) * sizeof *next);
+    if (!head || !next) {
+        free(head);
+        free(next);
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (mastic)");
+    }
+    for (size_t c = 0; c < gm.ncell; ++c) head[c] = -1;
+    int64_t n = *n_sites;
+    for (int64_t i = 0; i < n; ++i) {
+        size_t c = cell_of(&gm, sites + 3 * i);
+        next[i] = head[c];
+        head[c] = i;
+    }
+    for (int k = 0; k < nk; ++k)
+        for (int q = 0; q < rej_n[k]; ++q) {
+            const double *x0 = rej[k] + 3 * q;
+            double x[3] = {x0[0], x0[1], x0[2]};
+            int clear = 0;
+            for (int it = 0; it <= 8; ++it) {
+                double push[3] = {0, 0, 0};
+                int np = 0;
+                size_t c = cell_of(gp, x);
+                for (int64_t e = gp->start[c]; e < gp->start[c + 1]; ++e) {
+                    int32_t p = gp->item[e];
+                    const double *y = s->peb_pos + 3 * p;
+                    double dv[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};
+                    double dd = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+                    double lim = r + s->peb_rad[p] - tol;
+                    if (dd >= lim * lim) continue;
+                    double dist = sqrt(dd);
+                    ++np;
+                    if (dist > 0)
+                        for (int j = 0; j < 3; ++j) push[j] += (lim - dist) * dv[j] / dist;
+                }
+                if (np == 0) {
+                    clear = 1;
+                    break;
+                }
+                if (it == 8) break;
+                for (int j = 0; j < 3; ++j) {
+                    x[j] += 1.05 * push[j] / np;
+                    x[j] = fmax(s->lo[j] + r, fmin(s->hi[j] - r, x[j]));
+                }
+                if (cylinder) {
+                    double ex = x[0] - cx, ey = x[1] - cy, rho = sqrt(ex * ex + ey * ey);
+                    if (rho > rc) x[0] = cx + ex * rc / rho, x[1] = cy + ey * rc / rho;
+                }
+            }
+            if (!clear) continue;
+            double dv[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]};
+            if (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] > r * r) continue;
+            size_t ca = cell_of(ga, x);
+            int inside = 0;
+            for (int64_t e = ga->start[ca]; e < ga->start[ca + 1] && !inside; ++e)
+                inside = inside_polyhedron(s, ga->item[e], x);
+            if (inside) continue;
+            int cc[3], ok = 1;
+            for (int j = 0; j < 3; ++j) {
+                int a = (int)floor((x[j] - gm.lo[j]) / gm.h);
+                cc[j] = a < 0 ? 0 : a >= gm.n[j] ? gm.n[j] - 1 : a;
+            }
+            for (int z = cc[2] - 1; z <= cc[2] + 1 && ok; ++z)
+                for (int y = cc[1] - 1; y <= cc[1] + 1 && ok; ++y)
+                    for (int xx = cc[0] - 1; xx <= cc[0] + 1 && ok; ++xx) {
+                        if (z < 0 || y < 0 || xx < 0 || z >= gm.n[2] || y >= gm.n[1] ||
+                            xx >= gm.n[0])
+                            continue;
+                        size_t cell = ((size_t)z * gm.n[1] + y) * gm.n[0] + xx;
+                        for (int64_t e = head[cell]; e >= 0 && ok; e = next[e]) {
+                            const double *w = sites + 3 * e;
+                            double ex = x[0] - w[0], ey = x[1] - w[1], ez = x[2] - w[2];
+                            if (ex * ex + ey * ey + ez * ez < mm * mm) ok = 0;
+                        }
+                    }
+            if (!ok) continue;
+            memcpy(sites + 3 * n, x, sizeof x);
+            size_t c = cell_of(&gm, x);
+            next[n] = head[c];
+            head[c] = n;
+            ++n;
+        }
+    free(head);
+    free(next);
+    *n_sites = n;
+    return ADEM_OK;
+}
+
 adem_status adem_spc_fill_mastic(adem_specimen *s)
 {
     adem_spc_free_mastic(s);
@@ -191,8 +301,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     const int nt = ADEM_SPC_THREADS(d);
     adem_status st = ADEM_OK;
     csr_grid gp = {0}, ga = {0}, gb = {0};
-    double *sites = NULL, **layer = NULL;
-    int *layer_n = NULL;
+    double *sites = NULL, **layer = NULL, **rej = NULL;
+    int *layer_n = NULL, *rej_n = NULL;
     int64_t *cnt = NULL, *ma_off = NULL;
     int32_t *owner = NULL;
     fill_ctx ctx = {s, r + bgap};
@@ -218,7 +328,9 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     if (s->hi[2] - s->lo[2] < 2 * r) L.nk = 0;
     layer = calloc((size_t)L.nk + 1, sizeof *layer);
     layer_n = calloc((size_t)L.nk + 1, sizeof *layer_n);
-    if (!layer || !layer_n) goto nomem;
+    rej = calloc((size_t)L.nk + 1, sizeof *rej);
+    rej_n = calloc((size_t)L.nk + 1, sizeof *rej_n);
+    if (!layer || !layer_n || !rej || !rej_n) goto nomem;
     const int cylinder = s->design.cylinder;
     const double cx = 0.5 * (s->lo[0] + s->hi[0]), cy = 0.5 * (s->lo[1] + s->hi[1]),
                  rc = 0.5 * (s->hi[0] - s->lo[0]) - r;
@@ -234,7 +346,14 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
             free(buf);
             continue;
         }
-        int kept = 0;
+        int kept = 0, nrej = 0;
+        double *rbuf = malloc(((size_t)n + 1) * 3 * sizeof *rbuf);
+        if (!rbuf) {
+#pragma omp atomic write
+            failed = 1;
+            free(buf);
+            continue;
+        }
         for (int i = 0; i < n; ++i) {
             const double *x = buf + 3 * i;
             if (cylinder) {
@@ -250,20 +369,26 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
                 double lim = r + s->peb_rad[p] - tol;
                 if (ddx * ddx + ddy * ddy + ddz * ddz < lim * lim) ok = 0;
             }
-            for (int64_t e = ga.start[c]; e < ga.start[c + 1] && ok; ++e)
-                if (inside_polyhedron(s, ga.item[e], x)) ok = 0;
-            if (ok) {
+            int inside = 0;
+            for (int64_t e = ga.start[c]; e < ga.start[c + 1] && !inside; ++e)
+                inside = inside_polyhedron(s, ga.item[e], x);
+            if (ok && !inside) {
                 memmove(buf + 3 * kept, x, 3 * sizeof *x);
                 ++kept;
+            } else if (!inside) {
+                memcpy(rbuf + 3 * nrej, x, 3 * sizeof *x);
+                ++nrej;
             }
         }
         layer[k] = buf;
         layer_n[k] = kept;
+        rej[k] = rbuf;
+        rej_n[k] = nrej;
     }
     if (failed) goto nomem;
-    int64_t n_sites = 0;
-    for (int k = 0; k < L.nk; ++k) n_sites += layer_n[k];
-    sites = malloc(((size_t)n_sites + 1) * 3 * sizeof *sites);
+    int64_t n_sites = 0, n_rej = 0;
+    for (int k = 0; k < L.nk; ++k) n_sites += layer_n[k], n_rej += rej_n[k];
+    sites = malloc(((size_t)(n_sites + n_rej) + 1) * 3 * sizeof *sites);
     if (!sites) goto nomem;
     {
         int64_t o = 0;
@@ -271,6 +396,10 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
             memcpy(sites + 3 * o, layer[k], (size_t)layer_n[k] * 3 * sizeof *sites);
             o += layer_n[k];
         }
+    }
+    if (d->mastic_relocate) {
+        st = relocate(s, &gp, &ga, sites, &n_sites, rej, rej_n, L.nk, tol);
+        if (st) goto done;
     }
 
     /* Air voids: every site stands for an equal share of the volume the polyhedra leave. */
@@ -471,7 +600,11 @@ done:
     csr_free(&gb);
     if (layer)
         for (int k = 0; k < L.nk; ++k) free(layer[k]);
+    if (rej)
+        for (int k = 0; k < L.nk; ++k) free(rej[k]);
     free(layer);
+    free(rej);
+    free(rej_n);
     free(layer_n);
     free(sites);
     free(cnt);

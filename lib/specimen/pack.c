@@ -1,6 +1,5 @@
 #include "specimen/specimen_impl.h"
 
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -74,7 +73,6 @@ typedef struct clear_field {
     float *d;
 } clear_field;
 
-#define FIELDH (getenv("FIELDH") ? atof(getenv("FIELDH")) : 0.5)
 static adem_status field_init(clear_field *f, const double lo[3], const double hi[3],
                               double hmin, int cylinder, double cap)
 {
@@ -106,22 +104,33 @@ static adem_status field_init(clear_field *f, const double lo[3], const double h
 
 static void field_insert(clear_field *f, const double *c, double r, double cap)
 {
+    const double R = r + cap, R2 = R * R;
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
-        int a = (int)floor((c[k] - r - cap - f->lo[k]) / f->h);
-        int b = (int)floor((c[k] + r + cap - f->lo[k]) / f->h);
+        int a = (int)floor((c[k] - R - f->lo[k]) / f->h);
+        int b = (int)floor((c[k] + R - f->lo[k]) / f->h);
         lo[k] = a < 0 ? 0 : a;
         hi[k] = b >= f->n[k] ? f->n[k] - 1 : b;
     }
     for (int z = lo[2]; z <= hi[2]; ++z) {
         double dz = f->lo[2] + (z + 0.5) * f->h - c[2];
+        if (dz * dz > R2) continue;
         for (int y = lo[1]; y <= hi[1]; ++y) {
             double dy = f->lo[1] + (y + 0.5) * f->h - c[1];
+            double rem = R2 - dz * dz - dy * dy;
+            if (rem < 0) continue;
+            double w = sqrt(rem);
+            int x0 = (int)floor((c[0] - w - f->lo[0]) / f->h - 0.5),
+                x1 = (int)ceil((c[0] + w - f->lo[0]) / f->h - 0.5);
+            x0 = x0 < lo[0] ? lo[0] : x0;
+            x1 = x1 > hi[0] ? hi[0] : x1;
             float *row = f->d + ((size_t)z * f->n[1] + y) * f->n[0];
-            for (int x = lo[0]; x <= hi[0]; ++x) {
+            double dyz = dy * dy + dz * dz;
+            for (int x = x0; x <= x1; ++x) {
                 double dx = f->lo[0] + (x + 0.5) * f->h - c[0];
-                float d = (float)(sqrt(dx * dx + dy * dy + dz * dz) - r);
-                if (d < row[x]) row[x] = d;
+                double dd = dx * dx + dyz, t = (double)row[x] + r;
+                if (t <= 0 || dd >= t * t) continue;
+                row[x] = (float)(sqrt(dd) - r);
             }
         }
     }
@@ -264,7 +273,7 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
         rmin_all = fmin(rmin_all, m);
         rbig[i] = fmax(m, rbig[i + 1]);
     }
-    if (field_init(&field, lo, hi, FIELDH * rmin_all, ds->cylinder, rbig[0] + gap)) {
+    if (field_init(&field, lo, hi, 0.8 * rmin_all, ds->cylinder, rbig[0] + gap)) {
         st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
         goto done;
     }
@@ -272,18 +281,16 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
     adem_spc_rng rng;
     adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_PLACE);
     double cyl[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (hi[0] - lo[0])};
-    const int relax = getenv("RELAX") ? atoi(getenv("RELAX")) : 8;
-    const double deep = getenv("DEEP") ? atof(getenv("DEEP")) : 1e30;
-    const int stag = getenv("STAG") ? atoi(getenv("STAG")) : 1000;
+    /* Push-out relaxation: up to 16 moves, abandoned after 3 that do not reduce the summed
+     * penetration. */
+    const int relax = 16, stag = 3;
     int64_t placed = 0;
-    long long dbg_att = 0, dbg_eval = 0, dbg_it[10] = {0}; int64_t dbg_fail_first = -1;
     for (int64_t i = 0; i < n; ++i) {
         adem_spc_agg *a = &aggs[i];
         candidate c = {.np = a->np, .r = a->pr, .q = q};
         double tiny = 1e-9 * a->size;
         a->placed = 0;
         for (int attempt = 0; attempt < def->placement_attempts && !a->placed; ++attempt) {
-            ++dbg_att;
             adem_spc_rotation(&rng, a->R);
             double bmin[3] = {1e300, 1e300, 1e300}, bmax[3] = {-1e300, -1e300, -1e300};
             for (int k = 0; k < a->np; ++k) {
@@ -316,13 +323,11 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
             double best_pen = 1e300;
             int since = 0;
             for (int it = 0; it <= relax; ++it) {
-                ++dbg_eval;
                 if (evaluate(&g, &c, gap, ds->cylinder, cyl) == 0) {
-                    a->placed = 1; dbg_it[it < 9 ? it : 9]++;
+                    a->placed = 1;
                     break;
                 }
                 if (it == relax) break;
-                if (it == 0 && c.pen > deep * a->bound) break;
                 if (c.pen < best_pen) best_pen = c.pen, since = 0;
                 else if (++since >= stag) break;
                 double s = 1.05 / c.pairs;
@@ -334,7 +339,7 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                 }
             }
         }
-        if (!a->placed) { if (dbg_fail_first < 0) dbg_fail_first = i; continue; }
+        if (!a->placed) continue;
         memcpy(a->t, c.t, sizeof c.t);
         for (int k = 0; k < a->np; ++k) {
             double x[3] = {c.t[0] + q[3 * k], c.t[1] + q[3 * k + 1], c.t[2] + q[3 * k + 2]};
@@ -345,7 +350,6 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
         ++placed;
     }
     *n_placed = placed;
-    fprintf(stderr, "place: n %lld placed %lld attempts %lld evals %lld first_fail %lld its:", (long long)n, (long long)placed, dbg_att, dbg_eval, (long long)dbg_fail_first); for (int k = 0; k < 10; ++k) fprintf(stderr, " %lld", dbg_it[k]); fprintf(stderr, "\n");
 done:
     free(g.head);
     free(g.next);

@@ -119,10 +119,33 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
     return ADEM_OK;
 }
 
-static int cmp_double(const void *pa, const void *pb)
+/* k-th smallest of x[0..n) (0-based), reordering x: quickselect with a median-of-three pivot
+ * (deterministic). */
+static double select_kth(double *x, size_t n, size_t k)
 {
-    double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        double a = x[lo], b = x[mid], c = x[hi];
+        double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (x[i] < p) ++i;
+            while (x[j] > p) --j;
+            if (i <= j) {
+                double t = x[i];
+                x[i] = x[j];
+                x[j] = t;
+                ++i;
+                if (j == 0) break;
+                --j;
+            }
+        }
+        if (k <= j) hi = j;
+        else if (k >= i) lo = i;
+        else return x[k];
+    }
+    return x[k];
 }
 
 typedef struct heap_item {
@@ -348,17 +371,18 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
     if (fit && n_in > 0) {
         /* The n_in-th smallest distance: inflating by it covers as many grid points as the
          * polyhedron holds, i.e. matches the volumes. */
-        double *sorted = malloc(ne * sizeof *sorted);
-        if (!sorted) {
+        double *near = malloc(ne * sizeof *near);
+        if (!near) {
             free(sd);
             free(ins);
             st = ADEM_ERR_NOMEM;
             goto done;
         }
-        memcpy(sorted, sd, ne * sizeof *sorted);
-        qsort(sorted, ne, sizeof *sorted, cmp_double);
-        delta = sorted[n_in - 1];
-        free(sorted);
+        size_t nn = 0;
+        for (size_t i = 0; i < ne; ++i)
+            if (sd[i] <= margin) near[nn++] = sd[i];
+        delta = nn >= n_in ? select_kth(near, nn, n_in - 1) : margin;
+        free(near);
         delta = delta < 0 ? 0 : delta > margin ? margin : delta;
         for (int k = 0; k < np; ++k) a->pr[k] += delta;
     }

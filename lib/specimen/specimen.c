@@ -46,7 +46,8 @@ void adem_specimen_def_init(adem_specimen_def *def)
     def->fill_mastic = 1;
     def->mastic_radius = 1e-3;
     def->lattice = ADEM_LATTICE_FCC;
-    def->mastic_overlap_ratio = 0.25;
+    def->mastic_overlap_ratio = 0.5;
+    def->mastic_relocate = 1;
     def->bond_gap_ratio = 0.25;
     def->seed = 1;
     def->threads = 0;
@@ -460,6 +461,8 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
         o->air_voids_pct = s->is_section ? 100.0 * (1.0 - o->aggregate_fraction - o->mastic_fraction)
                                          : 100.0 * (double)s->mastic_deleted * s->share_volume / V;
     o->mastic_solid_fraction = (double)s->n_mastic * vball / V;
+    if (vc < V)
+        o->mastic_fill_ratio = (double)s->mastic_sites * 4.0 * sqrt(2.0) * r * r * r / (V - vc);
     o->mastic_ball_density = filled ? ds->mastic_density * s->share_volume / vball : 0;
     o->aggregate_clump_density = vpeb > 0 ? d->aggregate_density * vc / vpeb : 0;
     /* Gradation: coarse by sieve size; fines from the mastic (or the mix design if none). */

@@ -51,7 +51,10 @@ static adem_status update_lists(adem_world *w, double wall_travel)
     int rebuilt = 0;
     adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, &rebuilt);
     if (st) return st;
-    if (rebuilt) st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
+    if (rebuilt) {
+        st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
+        world_free_retired(w); /* no list refers to a replaced model any more */
+    }
     return st;
 }
 
@@ -73,6 +76,9 @@ adem_status world_setup_forces_p(adem_world *w, const step_params *p)
     adem_status st = update_lists(w, 0.0);
     if (st) return st;
     eval_forces(w, p, 0);
+    /* user fixtures contribute to the forces of the initial state as to every step's */
+    if (fs_run_user(w->fs, w, w->time, p->dt))
+        return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at its set-up");
     motion_params mp;
     fill_motion(w, p, &mp);
     st = motion_finish_forces(&w->s, world_ws(w), &mp);
@@ -109,16 +115,22 @@ adem_status world_step(adem_world *w, const step_params *p)
         return st;
     }
     eval_forces(w, p, 1);
-    if (fs_run_user(w->fs, w, w->time + p->dt, p->dt))
-        return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at step %lld",
-                         (long long)w->steps + 1);
+    /* a user fixture that asks to stop still lets this step complete, so that positions and
+     * velocities belong to the same time */
+    int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
     if ((st = motion_finish_forces(&w->s, ws, &mp))) return st;
     st = motion_second_half(&w->s, ws, &mp, w->steps + 1);
     w->steps++;
     w->time += p->dt;
     w->dt_last = p->dt;
-    if (st) w->unstable = 1;
-    return st;
+    if (st) {
+        w->unstable = 1;
+        return st;
+    }
+    if (stop)
+        return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at step %lld",
+                         (long long)w->steps);
+    return ADEM_OK;
 }
 
 double world_critical_dt(adem_world *w)

@@ -56,6 +56,10 @@ typedef struct adem_store {
     uint8_t *bfixed;       /* nb */
     double *bforce;        /* 3 nb: total force on a ball in the last step (clumps: cf) */
 
+    /* set by the broadphase at each rebuild: sphere i has neighbours in the contact list
+     * iff nbr_start[i + 1] > nbr_start[i] (used by the stability check); NULL before */
+    const size_t *nbr_start;
+
     int64_t next_sid;
     int sphere_order_changed; /* set when spheres were reordered (lists must be rebuilt) */
 } adem_store;

@@ -62,6 +62,8 @@ void adem_world_destroy(adem_world *w)
             adem_contact_model_destroy(m);
         }
     free(w->table);
+    world_free_retired(w);
+    free(w->retired);
     free(w->mats);
     bp_destroy(w->bp);
     fs_destroy(w->fs);
@@ -97,6 +99,12 @@ int world_threads(const adem_world *w)
 }
 int32_t world_nmat(const adem_world *w) { return w->nmat; }
 adem_contact_model *const *world_table(const adem_world *w) { return w->table; }
+void world_free_retired(adem_world *w)
+{
+    for (size_t k = 0; k < w->nretired; ++k) adem_contact_model_destroy(w->retired[k]);
+    w->nretired = 0;
+}
+
 void world_invalidate(adem_world *w)
 {
     bp_invalidate(w->bp);
@@ -174,7 +182,15 @@ adem_status adem_world_set_contact_model(adem_world *w, int32_t a, int32_t b,
         if (st) return st;
     }
     int32_t lo = a < b ? a : b, hi = a < b ? b : a;
-    adem_contact_model_destroy(w->table[lo * w->capmat + hi]);
+    adem_contact_model *old = w->table[lo * w->capmat + hi];
+    if (old) {
+        if (adem_grow((void **)&w->retired, &w->capretired, w->nretired + 1,
+                      sizeof *w->retired)) {
+            adem_contact_model_destroy(copy);
+            return ADEM_ERR_NOMEM;
+        }
+        w->retired[w->nretired++] = old;
+    }
     w->table[lo * w->capmat + hi] = copy;
     w->table[hi * w->capmat + lo] = copy;
     world_invalidate(w);
@@ -777,6 +793,10 @@ adem_status adem_world_bond_contacts(adem_world *w, int32_t ma, int32_t mb, doub
     if (!m)
         return adem_fail(ADEM_ERR_STATE, "%s: no contact model assigned to materials (%d, %d)",
                          __func__, (int)ma, (int)mb);
+    if (!m->ops->bond)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: materials (%d, %d) use the %s law, which has no bonds (use a "
+                         "Burger's model)", __func__, (int)ma, (int)mb, m->ops->name);
     /* the neighbour list must exist and reach as far as the gap */
     step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 1e-300, .safety = 1.0};
     adem_status st = world_setup_forces_p(w, &p);

@@ -15,6 +15,8 @@ int32_t world_nmat(const adem_world *w);
 adem_contact_model *const *world_table(const adem_world *w);
 /* Marks contact lists invalid (bodies or walls added, moved, or models changed). */
 void world_invalidate(adem_world *w);
+/* Frees the models replaced since the last rebuild of the contact lists. */
+void world_free_retired(adem_world *w);
 /* Largest contact-law stiffness a sphere of material `mat` and radius r can meet (N/m). */
 double world_max_stiffness(const adem_world *w, int32_t mat, double r);
 

@@ -20,6 +20,9 @@ struct adem_world {
     material_rec *mats;
     int32_t nmat, capmat;
     adem_contact_model **table; /* capmat x capmat, row-major over [0, nmat) */
+    adem_contact_model **retired; /* replaced models, kept until the next list rebuild
+                                     (the contact buckets still point to them) */
+    size_t nretired, capretired;
     adem_broadphase *bp;
     fixture_set *fs;
     double skin;               /* resolved skin */

@@ -23,7 +23,10 @@
  *   contacts_per_particle=... ke=... ke_rot=... mean_z=...
  * contacts_per_particle = 2 x (sphere-sphere contacts with overlap > 0) / N (walls excluded, as
  * LAMMPS compute contact/atom); ke = translational kinetic energy (J); mean_z in m. Details
- * (set-up time, rebuilds, neighbour pairs, wall contacts) go to stderr unless --quiet.
+ * (set-up time, rebuilds, neighbour pairs, wall contacts) go to stderr unless --quiet; the CPU
+ * time of the run loop (process CPU clock, all threads) always goes to stderr as
+ * "adem-bench: cpu_seconds=... cpu_use=...%": with other load on the machine, cpu_use of a
+ * 1-thread run drops below 100 % and the wall-clock figure is inflated.
  * With --reps R the scene is re-read and re-run R times (one line each).
  */
 #include <asphaltdem/asphaltdem.h>
@@ -61,12 +64,14 @@
         }                                                                                 \
     } while (0)
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
+static double cpu_s(void) { return clock_s(CLOCK_PROCESS_CPUTIME_ID); }
 
 typedef struct scene {
     size_t n;
@@ -297,9 +302,11 @@ int main(int argc, char **argv)
         CHECK(adem_world_get_stats(w, &s0));
         double t_setup = now_s() - t0;
 
+        double c0 = cpu_s();
         t0 = now_s();
         CHECK(adem_integrator_run_steps(it, steps, NULL, NULL));
         double secs = now_s() - t0;
+        double cpu = cpu_s() - c0;
 
         adem_world_stats s;
         CHECK(adem_world_get_stats(w, &s));
@@ -317,6 +324,9 @@ int main(int argc, char **argv)
                     path, t_read, t_setup, dtc, s0.ke_trans, 2.0 * (double)s0.contacts / sc.n,
                     (long long)(s.rebuilds - s0.rebuilds), (long long)s.neighbour_pairs,
                     (long long)s.wall_contacts);
+        /* always (also with --quiet): compare_lammps.sh reads it to see contention */
+        fprintf(stderr, "adem-bench: cpu_seconds=%.4f cpu_use=%.1f%% (all threads, spin-waits "
+                "included; 100%% x threads = no contention)\n", cpu, 100.0 * cpu / secs);
         printf("scene=%s n=%lld steps=%lld threads=%d seconds=%.4f particle_steps_per_s=%.5e "
                "contacts_per_particle=%.4f ke=%.8g ke_rot=%.8g mean_z=%.10g\n",
                scene_name, n, steps, threads, secs, (double)n * (double)steps / secs, zc,

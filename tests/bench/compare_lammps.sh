@@ -14,7 +14,10 @@
 #   3. runs adem-bench with the same scene, N, steps and thread count (OpenMP threads, bound to
 #      cores unless OMP_PROC_BIND / OMP_PLACES are set);
 #   4. prints both result lines and the ratios: speed (adem / LAMMPS), relative difference of
-#      KE_trans and KE_rot, mean_z difference, Z difference, and the README tolerances.
+#      KE_trans and KE_rot, mean_z difference, Z difference, and the README tolerances; and the
+#      CPU use of each best run (LAMMPS's "% CPU use", adem-bench's cpu_seconds): below ~90 %
+#      something else ran on the machine and the wall-clock ratio is not to be trusted (with
+#      1 thread it also prints the ratio of CPU times, which contention disturbs less).
 #   With --reps R both codes run R times, alternating (LAMMPS, adem, LAMMPS, adem, ...), and
 #   the best (shortest) loop time of each is compared: the machine is shared and noisy.
 #
@@ -98,8 +101,8 @@ for rep in $(seq 1 "$REPS"); do
 done
 
 # ---- parse (LAMMPS logs with the peers' summarize.parse) and compare ----
-PEERS="$PEERS" python3 - "$ADEM_LINES" "$SCENE" "${LOGS[@]}" <<'EOF'
-import os, sys
+PEERS="$PEERS" THREADS="$THREADS" WORK="$WORK" python3 - "$ADEM_LINES" "$SCENE" "${LOGS[@]}" <<'EOF'
+import os, re, sys
 sys.path.insert(0, os.environ["PEERS"])
 import summarize
 
@@ -111,6 +114,16 @@ ad = []
 for line in open(adem_file):
     kv = dict(w.split("=", 1) for w in line.split())
     ad.append(kv)
+threads = int(os.environ["THREADS"])
+# CPU use of each run (a 1-thread run under contention shows < 100 %): LAMMPS's "% CPU use"
+# line (average over ranks), adem-bench's "cpu_seconds=" line on stderr
+for i, r in enumerate(lmp):
+    m = re.search(r"^([0-9.]+)% CPU use", open(logs[i], errors="replace").read(), re.M)
+    r["cpu"] = float(m.group(1)) / 100 if m else float("nan")
+for i, a in enumerate(ad):
+    m = re.search(r"cpu_seconds=([0-9.eE+-]+)", open(os.path.join(os.environ["WORK"], "adem_stderr_r%d.txt" % (i + 1))).read())
+    a_cpu = float(m.group(1)) if m else float("nan")
+    a["_cpu"] = a_cpu / float(a["seconds"]) / threads
 if len(ad) != len(lmp):
     sys.exit("adem-bench printed %d lines for %d runs" % (len(ad), len(lmp)))
 bl = min(lmp, key=lambda r: r["loop"])
@@ -120,11 +133,12 @@ lmp_ps = n * steps / bl["loop"]
 ad_ps = float(ba["particle_steps_per_s"])
 for i, (r, a) in enumerate(zip(lmp, ad)):
     if len(lmp) > 1:
-        print("# rep %d: lammps %.3f s, adem %s s" % (i + 1, r["loop"], a["seconds"]))
+        print("# rep %d: lammps %.3f s (cpu use %.0f%%), adem %s s (cpu use %.0f%%)"
+              % (i + 1, r["loop"], 100 * r["cpu"], a["seconds"], 100 * a["_cpu"]))
 print("lammps: scene=%s n=%d steps=%d threads=%d seconds=%.4f particle_steps_per_s=%.5e "
       "contacts_per_particle=%.4f ke=%.8g ke_rot=%.8g mean_z=%.10g"
       % (scene, n, steps, bl["np"], bl["loop"], lmp_ps, bl["zc"], bl["ket"], bl["ker"], bl["zavg"]))
-print("adem:   " + " ".join("%s=%s" % kv for kv in ba.items()))
+print("adem:   " + " ".join("%s=%s" % kv for kv in ba.items() if not kv[0].startswith("_")))
 ke, ker, mz, zc = (float(ba[k]) for k in ("ke", "ke_rot", "mean_z", "contacts_per_particle"))
 tol = 0.005 if scene == "settle" else 0.01
 dke = (ke - bl["ket"]) / bl["ket"]
@@ -133,4 +147,11 @@ print("ratio:  speed=%.3f (adem %.2f vs lammps %.2f Mpstep/s)  ke_rel=%+.4f%% (t
       % (ad_ps / lmp_ps, ad_ps / 1e6, lmp_ps / 1e6, 100 * dke, 100 * tol,
          "ok" if abs(dke) <= tol else "OUT", 100 * (ker - bl["ker"]) / bl["ker"],
          mz - bl["zavg"], (mz - bl["zavg"]) / bl["zavg"], zc - bl["zc"]))
+# with contention the wall-clock ratio is unreliable; the CPU-time ratio (1 thread) is steadier
+print("cpu:    best runs used %.0f%% (lammps) and %.0f%% (adem) of %d core(s)%s"
+      % (100 * bl["cpu"], 100 * ba["_cpu"], threads,
+         "; cpu-time speed ratio %.3f" % (bl["loop"] * bl["cpu"] / (float(ba["seconds"]) * ba["_cpu"]))
+         if threads == 1 else ""))
+if min(bl["cpu"], ba["_cpu"]) < 0.9:
+    print("# WARNING: other load on the machine (cpu use < 90 %): timings are not reliable, rerun")
 EOF

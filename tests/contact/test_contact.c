@@ -99,32 +99,69 @@ START_TEST(test_set_contact_model_bad)
 }
 END_TEST
 
+/* Two balls 1 mm into each other, materials a and b. */
+static adem_world *pair_world(int32_t *a, int32_t *b)
+{
+    const double g[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    adem_world *w = sc_world(g, lo, hi);
+    *a = sc_material(w, 2650.0), *b = sc_material(w, 2650.0);
+    const double pa[3] = {0.5, 0.5, 0.5}, pb[3] = {0.5, 0.5, 0.519};
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, *a, pa, 0.01, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, *b, pb, 0.01, NULL));
+    return w;
+}
+
+static size_t ncontacts(const adem_world *w)
+{
+    size_t n = 9;
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
+    return n;
+}
+
 START_TEST(test_assignment_selects_pairs)
 {
     /* a pair of materials without a model does not interact; with one it does, in either
      * order of the materials, and the copy survives the handle */
-    const double g[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    adem_world *w = sc_world(g, lo, hi);
-    int32_t a = sc_material(w, 2650.0), b = sc_material(w, 2650.0);
-    const double pa[3] = {0.5, 0.5, 0.5}, pb[3] = {0.5, 0.5, 0.519};
-    ADEM_OK_OR_FAIL(adem_world_add_ball(w, a, pa, 0.01, NULL));
-    ADEM_OK_OR_FAIL(adem_world_add_ball(w, b, pb, 0.01, NULL));
+    int32_t a, b;
+    adem_world *w = pair_world(&a, &b);
     adem_integrator *it = sc_integrator(w, 1e-6, 0.0);
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
-    size_t n = 9;
-    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
-    ck_assert_uint_eq(n, 0);
+    ck_assert_uint_eq(ncontacts(w), 0);
     sc_assign(w, b, a, sc_linear(1e5, 1e4, 0.5, 0.0)); /* takes effect at the next step */
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
-    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
-    ck_assert_uint_eq(n, 1);
+    ck_assert_uint_eq(ncontacts(w), 1);
     double f[3];
     sc_get3(w, ADEM_STATE_FORCE, 1, f);
-    ADEM_ASSERT_REL(f[2], 1e5 * 1e-3, 1e-6, "k_n d with d = 1e-3 m (the step moved ~1e-9 m)");
-    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, a, b, NULL));
+    /* k_n d, d = 1e-3 m; the step moves each ball by ~F dt^2 / m = 9e-9 m: 2e-5 of d */
+    ADEM_ASSERT_REL(f[2], 1e5 * 1e-3, 1e-4, "k_n d after one 1e-6 s step");
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
+START_TEST(test_model_replaced_between_steps)
+{
+    /* contact.h: assignments may change between steps and take effect at the next step.
+     * Replacing or removing the model of a pair that has live contacts must neither crash
+     * nor read the replaced model: the stats (elastic energy of the contacts) right after
+     * the change and the next steps work. */
+    int32_t a, b;
+    adem_world *w = pair_world(&a, &b);
+    sc_assign(w, a, b, sc_linear(1e5, 1e4, 0.5, 0.0));
+    adem_integrator *it = sc_integrator(w, 1e-6, 0.0);
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
-    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &n));
-    ck_assert_uint_eq(n, 0);
+    ck_assert_uint_eq(ncontacts(w), 1);
+    sc_assign(w, a, b, sc_linear(3e5, 1e4, 0.5, 0.0)); /* a stiffer model */
+    adem_world_stats st = sc_stats(w);                 /* energy of the contact as it was */
+    ADEM_ASSERT_REL(st.pe_elastic, 0.5 * 1e5 * 1e-3 * 1e-3, 1e-3,
+                    "elastic energy of the last evaluated contact, k d^2 / 2");
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    double f[3];
+    sc_get3(w, ADEM_STATE_FORCE, 1, f);
+    ADEM_ASSERT_REL(f[2], 3e5 * 1e-3, 1e-3, "the new k_n acts from the next step");
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, a, b, NULL)); /* removed */
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    ck_assert_uint_eq(ncontacts(w), 0);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
 }
@@ -140,6 +177,7 @@ Suite *contact_suite(void)
         {"linear_create_bad", test_linear_create_bad},
         {"set_contact_model_bad", test_set_contact_model_bad},
         {"assignment_selects_pairs", test_assignment_selects_pairs},
+        {"model_replaced_between_steps", test_model_replaced_between_steps},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);

@@ -44,8 +44,10 @@ static int probe_contact(adem_world *w, int64_t step, double time, void *user)
     return 0;
 }
 
-/* Two equal balls approach at 1 m/s; damping `damp` in `mode`; dt = tc / steps_per_tc. */
-static impact_result impact(adem_damping_mode mode, double damp, int clip, double steps_per_tc)
+/* Two equal balls approach at 1 m/s; damping `damp` in `mode`; dt = tc / steps_per_tc; they
+ * touch after `phase` steps (0: exactly at t = 0). */
+static impact_result impact_gap(adem_damping_mode mode, double damp, int clip,
+                                double steps_per_tc, double phase)
 {
     adem_world *w = sc_world(G0, LO, HI);
     int32_t m = sc_material(w, RHO);
@@ -56,21 +58,23 @@ static impact_result impact(adem_damping_mode mode, double damp, int clip, doubl
     adem_contact_model *cm = NULL;
     ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&cm, &ld));
     sc_assign(w, m, m, cm);
-    const double p[6] = {0.5 - RAD, 0.5, 0.5, 0.5 + RAD, 0.5, 0.5}, r[2] = {RAD, RAD};
-    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
-    const double v[6] = {0.5, 0, 0, -0.5, 0, 0};
-    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 2, v));
-    double mass = sc_mass(w, 0), meff = 0.5 * mass;
+    double mass = RHO * 4.0 / 3.0 * SC_PI * RAD * RAD * RAD, meff = 0.5 * mass;
     double zeta = mode == ADEM_DAMPING_RATIO
                       ? damp
                       : -log(damp) / sqrt(SC_PI * SC_PI + log(damp) * log(damp));
     double c = 2.0 * zeta * sqrt(meff * KN);
     impact_result res;
     res.tc = SC_PI / sqrt(KN / meff - (c / (2 * meff)) * (c / (2 * meff)));
-    double dt = res.tc / steps_per_tc;
+    double dt = res.tc / steps_per_tc, gap = phase * dt * 1.0; /* approach speed 1 m/s */
+    const double p[6] = {0.5 - RAD - 0.5 * gap, 0.5, 0.5, 0.5 + RAD + 0.5 * gap, 0.5, 0.5};
+    const double r[2] = {RAD, RAD};
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, p, r, NULL));
+    const double v[6] = {0.5, 0, 0, -0.5, 0, 0};
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 2, v));
+    ADEM_ASSERT_REL(sc_mass(w, 0), mass, 1e-14, "ball mass rho 4/3 pi r^3");
     adem_integrator *it = sc_integrator(w, dt, 0.0);
     impact_probe pr = {INFINITY, -INFINITY, 0};
-    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, (int64_t)(2.0 * steps_per_tc) + 4,
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, (int64_t)(2.0 * steps_per_tc + phase) + 4,
                                               probe_contact, &pr));
     double va[3], vb[3];
     sc_get3(w, ADEM_STATE_VELOCITY, 0, va), sc_get3(w, ADEM_STATE_VELOCITY, 1, vb);
@@ -84,36 +88,60 @@ static impact_result impact(adem_damping_mode mode, double damp, int clip, doubl
     return res;
 }
 
-/* Restitution within 1 % at dt = tc/50 and an error that falls with dt (tc/50, /100, /200).
- * The law's force jumps at first touch and at separation (the dashpot force is not zero
- * there), so Verlet's error here is first order in dt: halving dt must at least reduce the
- * error (we require a factor 1.5 per halving; a first-order method gives ~2). */
+static impact_result impact(adem_damping_mode mode, double damp, int clip, double steps_per_tc)
+{
+    return impact_gap(mode, damp, clip, steps_per_tc, 0.0);
+}
+
+/* Error model. The linear law's normal force jumps at first touch (to c v_0) and at
+ * separation (from -c v_sep to 0), and Verlet samples those jumps at step boundaries, so the
+ * restitution error is first order in dt, of size C zeta omega_0 dt with omega_0 dt =
+ * pi / (N sqrt(1 - zeta^2)) at N steps per contact time; its sign flips with the number of
+ * steps the contact lasts (the phase of the impact within a step). A scan over ten phases
+ * and e = 0.95 .. 0.25 at N = 50 measured C <= 2.0 (C = 2.8 at e = 0.1); we allow C = 3.
+ * With the balls touching exactly at t = 0 and a whole number of steps per contact time the
+ * phase is the same for every dt, so the error falls like dt. */
+static double first_order_bound(double zeta, double steps_per_tc)
+{
+    return 3.0 * SC_PI * zeta / (steps_per_tc * sqrt(1.0 - zeta * zeta));
+}
+
+/* Restitution at dt = tc/50, tc/100, tc/200: always within the first-order bound; the error
+ * falls with dt by a factor 1.5 per halving at least (first order gives 2); within 1 % at
+ * tc/50 where the bound is below 1 % (light damping, e >~ 0.8: measured 0.59 % at e = 0.85)
+ * and otherwise at tc/100 (measured 0.69 % at e = 0.5; 1.41 % at tc/50 there, so 1 % at
+ * tc/50 is out of reach for this law with e < ~0.7, see the phase scan). */
 static void check_restitution(adem_damping_mode mode, double damp, double e_exact,
                               const char *what)
 {
     const double spt[3] = {50, 100, 200};
+    double zeta = -log(e_exact) / sqrt(SC_PI * SC_PI + log(e_exact) * log(e_exact));
     double err[3];
     for (int k = 0; k < 3; ++k) {
         impact_result r = impact(mode, damp, 0, spt[k]);
         err[k] = fabs(r.e - e_exact) / e_exact;
         sc_note("restitution %s: e %.6f measured %.6f, relative error %.2e at dt = tc/%g "
-                "(%d steps in contact)", what, e_exact, r.e, err[k], spt[k],
-                r.steps_in_contact);
+                "(first-order bound %.2e, %d steps in contact)", what, e_exact, r.e, err[k],
+                spt[k], first_order_bound(zeta, spt[k]), r.steps_in_contact);
         ck_assert_msg(r.steps_in_contact >= spt[k] * 0.9, "%s: only %d steps in contact at "
                       "dt = tc/%g: the contact time is wrong", what, r.steps_in_contact, spt[k]);
+        ck_assert_msg(err[k] < first_order_bound(zeta, spt[k]), "%s: restitution error %.3e "
+                      "above the first-order bound %.3e at tc/%g", what, err[k],
+                      first_order_bound(zeta, spt[k]), spt[k]);
     }
-    ck_assert_msg(err[0] < 0.01, "%s: restitution error %.3e >= 1%% at dt = tc/50", what,
-                  err[0]);
+    int at = first_order_bound(zeta, 50) <= 0.01 ? 0 : 1;
+    ck_assert_msg(err[at] < 0.01, "%s: restitution error %.3e >= 1%% at dt = tc/%g", what,
+                  err[at], spt[at]);
     for (int k = 1; k < 3; ++k)
-        ck_assert_msg(err[k] * 1.5 < err[k - 1] || err[k] < 1e-6, "%s: restitution error did "
-                      "not fall with dt: %.3e at tc/%g, %.3e at tc/%g", what, err[k - 1],
-                      spt[k - 1], err[k], spt[k]);
+        ck_assert_msg(err[k] * 1.5 < err[k - 1], "%s: restitution error did not fall with dt: "
+                      "%.3e at tc/%g, %.3e at tc/%g", what, err[k - 1], spt[k - 1], err[k],
+                      spt[k]);
 }
 
 START_TEST(test_restitution_given_as_e)
 {
-    check_restitution(ADEM_DAMPING_RESTITUTION, 0.5, 0.5, "e = 0.5");
     check_restitution(ADEM_DAMPING_RESTITUTION, 0.85, 0.85, "e = 0.85");
+    check_restitution(ADEM_DAMPING_RESTITUTION, 0.5, 0.5, "e = 0.5");
 }
 END_TEST
 
@@ -126,6 +154,24 @@ START_TEST(test_restitution_given_as_ratio)
         snprintf(what, sizeof what, "ratio %.1f", z[k]);
         check_restitution(ADEM_DAMPING_RATIO, z[k], e, what);
     }
+}
+END_TEST
+
+/* The first-order bound holds whatever the phase of the impact within a step: e = 0.5 at
+ * tc/50 with the first touch moved through one step in tenths. */
+START_TEST(test_restitution_phase_scan)
+{
+    const double e = 0.5, zeta = -log(e) / sqrt(SC_PI * SC_PI + log(e) * log(e));
+    double worst = 0.0, lo = INFINITY, hi = -INFINITY;
+    for (int p = 0; p < 10; ++p) {
+        impact_result r = impact_gap(ADEM_DAMPING_RESTITUTION, e, 0, 50, 0.1 * p);
+        double err = (r.e - e) / e;
+        worst = fmax(worst, fabs(err)), lo = fmin(lo, err), hi = fmax(hi, err);
+    }
+    sc_note("restitution e = 0.5 at tc/50 over 10 phases: error from %+.2e to %+.2e (bound "
+            "%.2e)", lo, hi, first_order_bound(zeta, 50));
+    ck_assert_msg(worst < first_order_bound(zeta, 50), "worst restitution error %.3e over the "
+                  "phases above the first-order bound %.3e", worst, first_order_bound(zeta, 50));
 }
 END_TEST
 
@@ -313,6 +359,7 @@ Suite *linear_law_suite(void)
     } cases[] = {
         {"restitution_given_as_e", test_restitution_given_as_e},
         {"restitution_given_as_ratio", test_restitution_given_as_ratio},
+        {"restitution_phase_scan", test_restitution_phase_scan},
         {"elastic_impact", test_elastic_impact},
         {"clip_attraction", test_clip_attraction},
         {"coulomb_limit", test_coulomb_limit_in_sheared_contact},

@@ -293,7 +293,7 @@ def test_contacts_structured_array():
 
 
 def test_burgers_bonds_hold_and_break():
-    for strength, expect in ((0.0, (1, 0)), (1e-6, (0, 1))):
+    for strength, intact in ((0.0, True), (1e-6, False)):
         w = ball_world(gravity=(0, 0, 0), lo=(-0.01,) * 3, hi=(0.01,) * 3)
         m = w.add_material(2650)
         model = adem.BurgersModel(K_mn=1e3, C_mn=math.inf, K_kn=math.inf, C_kn=0.0,
@@ -306,10 +306,13 @@ def test_burgers_bonds_hold_and_break():
         assert w.bond_counts() == (1, 0)
         w.set("velocity", [(-1e-3, 0, 0), (1e-3, 0, 0)])
         it = adem.Integrator(w, dt=1e-6)
-        it.run_steps(200)
-        assert w.bond_counts() == expect
+        it.run_steps(1)
+        assert w.bond_counts() == ((1, 0) if intact else (0, 1))
+        it.run_steps(199)
+        # (a broken bond is forgotten with its pair once the spheres are apart)
+        assert w.bond_counts()[0] == (1 if intact else 0)
         v1 = w.get("velocity")[1, 0]
-        if expect == (1, 0):
+        if intact:
             # the bond pulls back: a spring of 1e3 N/m on m_eff = m/2 turns the motion round
             # within a quarter period (~120 steps of 1 us)
             assert v1 < 0

@@ -1,1 +1,2 @@
-# tests of specimen
+test_sources += files('test_specimen.c')
+check_suites += [['specimen', 'validation', 600]]

@@ -173,8 +173,9 @@ static void check_pair(double R, double r, double d, const char *what)
      * it by ~ eps I_2 / (I_1 - I_0); with eps = 6e-4 as for the moment this is the bound
      * (measured 1e-4 .. 6e-4 rad). A frame error (an improper rotation) gives an O(1) angle. */
     clump_err e = measure(R, r, d, 128);
-    sc_note("clump %s res 128: volume %.3e centre %.3e R axial moment %.3e axis tilt %.1e rad",
-            what, e.vol, e.cen, e.iax, sqrt(2.0 * e.axis));
+    sc_note("clump %s res 128: volume %.3e centre %.3e R axial moment %.3e axis tilt %.1e rad "
+            "(bound %.1e)", what, e.vol, e.cen, e.iax, sqrt(2.0 * e.axis),
+            6e-4 * e.I[2] / (e.I[1] - e.I[0]));
     ck_assert_msg(e.vol < 3e-4, "%s: volume error %.3e >= 3e-4 at resolution 128", what, e.vol);
     ck_assert_msg(e.cen < 1e-4, "%s: centre error %.3e R >= 1e-4 R", what, e.cen);
     ck_assert_msg(e.iax < 6e-4, "%s: axial moment error %.3e >= 6e-4", what, e.iax);

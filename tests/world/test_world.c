@@ -245,6 +245,11 @@ START_TEST(test_state_bad)
                       ADEM_ERR_RANGE, "[2, 4)");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, -1, buf, 16),
                       ADEM_ERR_RANGE, "out of range");
+    /* huge values must not overflow first + count (UBSan watches) */
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, INT64_MAX, 1, buf, 16),
+                      ADEM_ERR_RANGE, "out of range");
+    ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 1, INT64_MAX, buf, 16),
+                      ADEM_ERR_RANGE, "out of range");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, 3, buf, 8),
                       ADEM_ERR_CAPACITY, "cap = 8");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_ORIENTATION, 0, 3, buf, 11),

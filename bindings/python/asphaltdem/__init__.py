@@ -29,7 +29,7 @@ __version__ = library_version
 if has_material:
     from . import material  # noqa: F401
 
-__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel", "EXPECTED_MAJOR", "Error",
-           "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "UserFixture", "World",
+__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel",
+           "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "UserFixture", "World",
            "check_major", "has_material", "library_path", "library_version",
-           "library_version_number", "status_name", "status_str"]
+           "library_version_number", "material_missing", "status_name", "status_str"]

@@ -277,7 +277,8 @@ def _bind(table):
 _missing_core = _bind(_PROTOS)
 if _missing_core:
     raise ImportError("asphaltdem: the library %s lacks the symbols %s; it is not the "
-                      "libasphaltdem this package was written for" % (path, ", ".join(_missing_core)))
+                      "libasphaltdem this package was written for"
+                      % (path, ", ".join(_missing_core)))
 
 material_missing = _bind(_MATERIAL_PROTOS)
 has_material = not material_missing

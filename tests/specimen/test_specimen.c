@@ -1,0 +1,1036 @@
+/* specimen.h: the virtual AC13 specimen. Gradation, volume fractions and air voids against the
+ * mix design; geometry (no overlaps, inside the mould, pebbles against their polyhedra);
+ * reproducibility; moulds and sections; HDF5 round trip; bad input; world and compaction
+ * through the engine. Moulds are scaled down to keep the suite short; the full slab and the
+ * creep cylinder are in tests/bench/bench_specimen.c. */
+#include "testutil.h"
+
+#include <hdf5.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+Suite *specimen_suite(void);
+
+/* ---------------------------------------------------------------- helpers */
+
+static void box_def(adem_specimen_def *d, double lx, double ly, double lz)
+{
+    adem_specimen_def_init(d);
+    d->mould = ADEM_MOULD_BOX;
+    d->mould_size[0] = lx, d->mould_size[1] = ly, d->mould_size[2] = lz;
+}
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 0x100000001b3ull;
+    return h;
+}
+
+/* Hash of every generated array, read through the public accessors. */
+static uint64_t specimen_hash(const adem_specimen *s)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    size_t np = 0, nm = 0, nb = 0;
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np));
+    ADEM_OK_OR_FAIL(adem_specimen_get_mastic(s, NULL, 0, &nm));
+    ADEM_OK_OR_FAIL(adem_specimen_get_bonds(s, NULL, NULL, NULL, 0, &nb));
+    double *pp = malloc((3 * np + 1) * sizeof *pp), *pr = malloc((np + 1) * sizeof *pr);
+    double *mp = malloc((3 * nm + 1) * sizeof *mp);
+    int64_t *bb = malloc((2 * nb + 1) * sizeof *bb);
+    int32_t *bp = malloc((2 * nb + 1) * sizeof *bp), *bt = malloc((nb + 1) * sizeof *bt);
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebbles(s, pp, pr, NULL, np, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_mastic(s, mp, nm, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_bonds(s, bb, bp, bt, nb, NULL));
+    h = fnv(h, pp, 3 * np * sizeof *pp);
+    h = fnv(h, pr, np * sizeof *pr);
+    h = fnv(h, mp, 3 * nm * sizeof *mp);
+    h = fnv(h, bb, 2 * nb * sizeof *bb);
+    h = fnv(h, bp, 2 * nb * sizeof *bp);
+    h = fnv(h, bt, nb * sizeof *bt);
+    int64_t na = adem_specimen_aggregate_count(s);
+    for (int64_t a = 0; a < na; ++a) {
+        adem_aggregate_info in;
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
+        h = fnv(h, &in, sizeof in);
+        double v[3 * 256];
+        int32_t f[3 * 512];
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate_shape(s, a, v, 3 * 256, f, 3 * 512));
+        h = fnv(h, v, 3 * (size_t)in.n_vertices * sizeof *v);
+        h = fnv(h, f, 3 * (size_t)in.n_faces * sizeof *f);
+    }
+    free(pp);
+    free(pr);
+    free(mp);
+    free(bb);
+    free(bp);
+    free(bt);
+    return h;
+}
+
+static adem_specimen *generate_ok(const adem_specimen_def *d)
+{
+    adem_specimen *s = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_generate(&s, d));
+    ck_assert_ptr_nonnull(s);
+    return s;
+}
+
+typedef struct sweep_key {
+    double lo;
+    size_t i;
+} sweep_key;
+
+static int cmp_key(const void *a, const void *b)
+{
+    double x = ((const sweep_key *)a)->lo, y = ((const sweep_key *)b)->lo;
+    return (x > y) - (x < y);
+}
+
+/* Largest overlap of two pebbles of different aggregates, by sweep and prune along x
+ * (independent of the library's hash grid). */
+static double brute_overlap(const adem_specimen *s)
+{
+    size_t np = 0;
+    adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np);
+    double *p = malloc((3 * np + 1) * sizeof *p), *r = malloc((np + 1) * sizeof *r);
+    int64_t *own = malloc((np + 1) * sizeof *own);
+    adem_specimen_get_pebbles(s, p, r, own, np, NULL);
+    sweep_key *k = malloc((np + 1) * sizeof *k);
+    for (size_t i = 0; i < np; ++i) k[i] = (sweep_key){p[3 * i] - r[i], i};
+    qsort(k, np, sizeof *k, cmp_key);
+    double worst = 0;
+    for (size_t a = 0; a < np; ++a) {
+        size_t i = k[a].i;
+        double hi = p[3 * i] + r[i];
+        for (size_t b = a + 1; b < np && k[b].lo < hi; ++b) {
+            size_t j = k[b].i;
+            if (own[i] == own[j]) continue;
+            double dx = p[3 * i] - p[3 * j], dy = p[3 * i + 1] - p[3 * j + 1],
+                   dz = p[3 * i + 2] - p[3 * j + 2];
+            double ov = r[i] + r[j] - sqrt(dx * dx + dy * dy + dz * dz);
+            worst = ov > worst ? ov : worst;
+        }
+    }
+    free(k);
+    free(p);
+    free(r);
+    free(own);
+    return worst;
+}
+
+/* Largest distance by which any sphere leaves the mould [lo, hi] (cylinder if cyl). */
+static double mould_excess(const adem_specimen *s, int cyl)
+{
+    double lo[3], hi[3], ex = -1e300;
+    adem_specimen_bounds(s, lo, hi);
+    size_t np = 0, nm = 0;
+    adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np);
+    adem_specimen_get_mastic(s, NULL, 0, &nm);
+    double *p = malloc((3 * (np + nm) + 1) * sizeof *p), *r = malloc((np + nm + 1) * sizeof *r);
+    adem_specimen_get_pebbles(s, p, r, NULL, np, NULL);
+    adem_specimen_get_mastic(s, p + 3 * np, nm, NULL);
+    for (size_t i = np; i < np + nm; ++i) r[i] = adem_specimen_mastic_radius(s);
+    double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 0.5 * (hi[0] - lo[0]);
+    for (size_t i = 0; i < np + nm; ++i) {
+        const double *x = p + 3 * i;
+        for (int k = cyl ? 2 : 0; k < 3; ++k) {
+            ex = fmax(ex, lo[k] - (x[k] - r[i]));
+            ex = fmax(ex, x[k] + r[i] - hi[k]);
+        }
+        if (cyl) ex = fmax(ex, sqrt((x[0] - cx) * (x[0] - cx) + (x[1] - cy) * (x[1] - cy)) + r[i] - R);
+    }
+    free(p);
+    free(r);
+    return ex;
+}
+
+static double max_coarse_error(const adem_specimen_stats *st)
+{
+    double e = 0;
+    for (int i = 0; i < st->n_sieves; ++i)
+        if (st->sieve_size[i] >= 2.36e-3 - 1e-12)
+            e = fmax(e, fabs(st->coarse_passing_pct[i] - st->coarse_passing_target_pct[i]));
+    return e;
+}
+
+/* ---------------------------------------------------------------- defaults and mix design */
+
+START_TEST(test_defaults_ac13)
+{
+    adem_specimen_def d;
+    adem_specimen_def_init(&d);
+    ck_assert_uint_eq(d.version, ADEM_DEF_VERSION);
+    ck_assert_int_eq(d.n_sieves, 10);
+    static const double mm[10] = {16, 13.2, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+    static const double pass[10] = {100, 96.8, 80.5, 60.6, 40.5, 22.7, 16.8, 10.3, 7.4, 5.5};
+    for (int i = 0; i < 10; ++i) {
+        ADEM_ASSERT_REL(d.sieve_size[i], mm[i] * 1e-3, 1e-12, "AC13 sieve, DESIGN.md 6");
+        ADEM_ASSERT_REL(d.passing_pct[i], pass[i], 1e-12, "AC13 passing, DESIGN.md 6");
+    }
+    ADEM_ASSERT_REL(d.asphalt_content_pct, 4.8, 1e-12, "study's asphalt content");
+    ADEM_ASSERT_REL(d.air_voids_pct, 4.0, 1e-12, "study's design air voids");
+    ADEM_ASSERT_REL(d.mastic_radius, 1e-3, 1e-12, "DESIGN.md: mastic ball 1 mm");
+    ck_assert_int_eq(d.mould, ADEM_MOULD_SLAB);
+    /* Mix design by hand: Pb = 0.048, agg 0.952 / 2700, binder 0.048 / 1030 per kg of mix. */
+    double va = 0.952 / 2700, vb = 0.048 / 1030, fagg = 0.96 * va / (va + vb);
+    double coarse = fagg * 0.595, ffine = fagg * 0.405, fbin = 0.96 * vb / (va + vb);
+    double rho_m = (2700 * ffine + 1030 * fbin) / (ffine + fbin);
+    box_def(&d, 0.04, 0.04, 0.03);
+    d.fill_mastic = 0;
+    adem_specimen *s = generate_ok(&d);
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    ADEM_ASSERT_REL(st.aggregate_fraction_target, coarse, 1e-12, "closed-form mix design");
+    ADEM_ASSERT_REL(st.mastic_fraction_target, 0.96 - coarse, 1e-12, "1 - coarse - air");
+    ADEM_ASSERT_REL(st.mastic_density, rho_m, 1e-12, "fines + binder, no air");
+    ck_assert_msg(fabs(st.mastic_density - 2289) < 1, "AC13 mastic density %g, about 2289 "
+                  "kg/m^3", st.mastic_density);
+    adem_specimen_destroy(s);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- gradation */
+
+START_TEST(test_gradation)
+{
+    /* Default resolution, a 60 x 60 x 50 mm box: every coarse sieve within 2 points. */
+    adem_specimen_def d;
+    box_def(&d, 0.06, 0.06, 0.05);
+    d.fill_mastic = 0;
+    adem_specimen *s = generate_ok(&d);
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    ck_assert_int_eq(st.aggregates_unplaced, 0);
+    for (int i = 0; i < st.n_sieves; ++i) {
+        if (st.sieve_size[i] < 2.36e-3 - 1e-12) continue;
+        printf("specimen gradation 60x60x50 mm: %6.2f mm coarse passing %6.2f %% (target "
+               "%6.2f), whole %6.2f %% (target %6.2f)\n", st.sieve_size[i] * 1e3,
+               st.coarse_passing_pct[i], st.coarse_passing_target_pct[i], st.passing_pct[i],
+               st.passing_target_pct[i]);
+        ck_assert_msg(fabs(st.coarse_passing_pct[i] - st.coarse_passing_target_pct[i]) <= 2.0,
+                      "sieve %g mm: coarse passing %g %%, target %g %% (within 2 points: each "
+                      "class stops within half a particle of its mass)", st.sieve_size[i] * 1e3,
+                      st.coarse_passing_pct[i], st.coarse_passing_target_pct[i]);
+        ck_assert_msg(fabs(st.passing_pct[i] - st.passing_target_pct[i]) <= 2.0,
+                      "sieve %g mm: passing %g %%, target %g %%", st.sieve_size[i] * 1e3,
+                      st.passing_pct[i], st.passing_target_pct[i]);
+    }
+    ADEM_ASSERT_REL(st.aggregate_fraction, st.aggregate_fraction_target, 0.03,
+                    "coarse volume within 3 % of the mix design (one particle per class)");
+    adem_specimen_destroy(s);
+
+    /* Closer as the specimen grows: the worst sieve error, averaged over three seeds, of a
+     * 40 x 40 x 30 box and of a box 4.2 times larger (the per-class error is at most half a
+     * particle, so it shrinks like 1 / volume). */
+    double small = 0, large = 0;
+    for (uint64_t seed = 11; seed < 14; ++seed) {
+        box_def(&d, 0.04, 0.04, 0.03);
+        d.fill_mastic = 0;
+        d.seed = seed;
+        s = generate_ok(&d);
+        ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+        small += max_coarse_error(&st) / 3;
+        adem_specimen_destroy(s);
+        box_def(&d, 0.08, 0.07, 0.038);
+        d.fill_mastic = 0;
+        d.seed = seed;
+        s = generate_ok(&d);
+        ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+        large += max_coarse_error(&st) / 3;
+        adem_specimen_destroy(s);
+    }
+    printf("specimen gradation: mean worst coarse-sieve error %.3f points (40x40x30 mm), "
+           "%.3f points (80x70x38 mm)\n", small, large);
+    ck_assert_msg(large < small, "worst sieve error %g points for the larger specimen is not "
+                  "below %g for the smaller", large, small);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- volumes, voids, geometry */
+
+static adem_specimen *g_box; /* 50 x 50 x 40 mm AC13 with mastic, shared by a TCase */
+
+static void box_setup(void)
+{
+    adem_specimen_def d;
+    box_def(&d, 0.05, 0.05, 0.04);
+    /* An unchecked fixture runs in the parent before Check forks the tests; an OpenMP thread
+     * pool made there would hang libgomp in the children, so the parent stays serial. */
+    d.threads = 1;
+    adem_specimen_generate(&g_box, &d);
+}
+
+static void box_teardown(void)
+{
+    adem_specimen_destroy(g_box);
+    g_box = NULL;
+}
+
+START_TEST(test_air_voids_and_fractions)
+{
+    ck_assert_ptr_nonnull(g_box);
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st));
+    printf("specimen 50x50x40 mm: air voids %.4f %% (target %.2f), aggregate %.4f (target "
+           "%.4f), pebbles %.4f, mastic %.4f, mastic fill ratio %.3f, %lld mastic balls, "
+           "%lld bonds (%lld mastic-mastic, %lld mastic-aggregate)\n", st.air_voids_pct,
+           st.air_voids_target_pct, st.aggregate_fraction, st.aggregate_fraction_target,
+           st.pebble_fraction, st.mastic_fraction, st.mastic_fill_ratio,
+           (long long)st.mastic_balls, (long long)st.bonds, (long long)st.bonds_mastic_mastic,
+           (long long)st.bonds_mastic_aggregate);
+    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "air voids %g %%, target 4 %% within "
+                  "0.2 points", st.air_voids_pct);
+    /* Each site is an equal share of the volume the polyhedra leave: the parts add up. */
+    double sum = st.aggregate_fraction + st.mastic_fraction + st.air_voids_pct / 100;
+    ck_assert_msg(fabs(sum - 1.0) < 1e-9, "aggregate + mastic + voids = %.15g, expected 1 (by "
+                  "construction, rounding only)", sum);
+    ck_assert_int_eq(st.mastic_balls + st.mastic_deleted, st.mastic_sites);
+    ck_assert_int_gt(st.bonds_mastic_mastic, 0);
+    ck_assert_int_gt(st.bonds_mastic_aggregate, 0);
+    ck_assert_int_eq(st.bonds, st.bonds_mastic_mastic + st.bonds_mastic_aggregate);
+    ck_assert_msg(st.mastic_fill_ratio > 0.1 && st.mastic_fill_ratio <= 1.0,
+                  "mastic fill ratio %g", st.mastic_fill_ratio);
+    ADEM_ASSERT_REL(st.mastic_ball_density * st.mastic_solid_fraction,
+                    st.mastic_density * st.mastic_fraction, 1e-9,
+                    "ball density carries the mastic continuum's mass");
+}
+END_TEST
+
+START_TEST(test_no_overlap_inside_mould)
+{
+    ck_assert_ptr_nonnull(g_box);
+    double ov = brute_overlap(g_box);
+    /* Placement accepts only zero overlap; 1e-12 m allows rounding of the pose. */
+    ck_assert_msg(ov <= 1e-12, "pebbles of different aggregates overlap by %g m", ov);
+    double ex = mould_excess(g_box, 0);
+    ck_assert_msg(ex <= 1e-12, "a sphere leaves the mould by %g m", ex);
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st));
+    ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "stats overlap %g", st.max_aggregate_overlap);
+    ck_assert_msg(st.max_mould_excess <= 1e-12, "stats excess %g", st.max_mould_excess);
+    /* Bonds: every pair within r1 + r2 + bond gap (0.25 r), indices consistent. */
+    size_t nb = 0, nm = 0, np = 0;
+    adem_specimen_get_bonds(g_box, NULL, NULL, NULL, 0, &nb);
+    adem_specimen_get_mastic(g_box, NULL, 0, &nm);
+    adem_specimen_get_pebbles(g_box, NULL, NULL, NULL, 0, &np);
+    int64_t na = adem_specimen_aggregate_count(g_box);
+    int64_t *bb = malloc(2 * nb * sizeof *bb), *off = malloc((size_t)(na + 1) * sizeof *off);
+    int32_t *bp = malloc(2 * nb * sizeof *bp), *bt = malloc(nb * sizeof *bt);
+    double *mp = malloc(3 * nm * sizeof *mp), *pp = malloc(3 * np * sizeof *pp),
+           *pr = malloc(np * sizeof *pr);
+    ADEM_OK_OR_FAIL(adem_specimen_get_bonds(g_box, bb, bp, bt, nb, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_mastic(g_box, mp, nm, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebbles(g_box, pp, pr, NULL, np, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebble_offsets(g_box, off, (size_t)na + 1));
+    double r = adem_specimen_mastic_radius(g_box), worst = -1;
+    for (size_t b = 0; b < nb; ++b) {
+        ck_assert(bb[2 * b] < bb[2 * b + 1]);
+        ck_assert(bb[2 * b + 1] >= na && bb[2 * b + 1] < na + (int64_t)nm);
+        const double *x1 = mp + 3 * (bb[2 * b + 1] - na), *x0;
+        double r0;
+        if (bt[b] == ADEM_BOND_MASTIC_AGGREGATE) {
+            ck_assert(bb[2 * b] < na && bp[2 * b] >= 0 && bp[2 * b + 1] == -1);
+            int64_t p = off[bb[2 * b]] + bp[2 * b];
+            ck_assert(p < off[bb[2 * b] + 1]);
+            x0 = pp + 3 * p, r0 = pr[p];
+        } else {
+            ck_assert_int_eq(bt[b], ADEM_BOND_MASTIC_MASTIC);
+            ck_assert(bb[2 * b] >= na && bp[2 * b] == -1 && bp[2 * b + 1] == -1);
+            x0 = mp + 3 * (bb[2 * b] - na), r0 = r;
+        }
+        double d = sqrt((x0[0] - x1[0]) * (x0[0] - x1[0]) + (x0[1] - x1[1]) * (x0[1] - x1[1]) +
+                        (x0[2] - x1[2]) * (x0[2] - x1[2]));
+        worst = fmax(worst, d - r0 - r);
+        if (b > 0) /* sorted by (side 0, its pebble, side 1) */
+            ck_assert(bb[2 * b - 2] < bb[2 * b] ||
+                      (bb[2 * b - 2] == bb[2 * b] &&
+                       (bp[2 * b - 2] < bp[2 * b] ||
+                        (bp[2 * b - 2] == bp[2 * b] && bb[2 * b - 1] < bb[2 * b + 1]))));
+    }
+    ck_assert_msg(worst <= 0.25 * r * (1 + 1e-12), "a bond spans a gap of %g m > 0.25 r", worst);
+    /* Mastic balls overlap pebbles by at most the gap rule's 0.5 r. */
+    double mo = 0;
+    for (size_t i = 0; i < nm; ++i)
+        for (size_t p = 0; p < np; ++p) {
+            const double *x = mp + 3 * i, *y = pp + 3 * p;
+            double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+            double lim = r + pr[p];
+            if (dx * dx + dy * dy + dz * dz >= lim * lim) continue;
+            mo = fmax(mo, lim - sqrt(dx * dx + dy * dy + dz * dz));
+        }
+    ck_assert_msg(mo <= 0.5 * r * (1 + 1e-9), "a mastic ball overlaps a pebble by %g m", mo);
+    free(bb);
+    free(off);
+    free(bp);
+    free(bt);
+    free(mp);
+    free(pp);
+    free(pr);
+}
+END_TEST
+
+/* Fraction of Monte-Carlo points of aggregate a's box inside its polyhedron, and inside the
+ * union of its pebbles (an estimate independent of the library's grids). */
+static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly, double *v_union,
+                       double *v_sym, int *pebbles_inside)
+{
+    adem_aggregate_info in;
+    ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
+    double v[3 * 256], planes[4 * 512];
+    int32_t f[3 * 512];
+    ADEM_OK_OR_FAIL(adem_specimen_get_aggregate_shape(s, a, v, sizeof v / sizeof *v, f,
+                                                      sizeof f / sizeof *f));
+    size_t np = 0;
+    adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np);
+    double *pp = malloc(3 * np * sizeof *pp), *pr = malloc(np * sizeof *pr);
+    adem_specimen_get_pebbles(s, pp, pr, NULL, np, NULL);
+    const double *P = pp + 3 * in.first_pebble, *R = pr + in.first_pebble;
+    for (int k = 0; k < in.n_faces; ++k) {
+        const double *A = v + 3 * f[3 * k], *B = v + 3 * f[3 * k + 1], *C = v + 3 * f[3 * k + 2];
+        double e1[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]},
+               e2[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+        double nn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                        e1[0] * e2[1] - e1[1] * e2[0]};
+        double l = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        for (int j = 0; j < 3; ++j) planes[4 * k + j] = nn[j] / l;
+        planes[4 * k + 3] = (nn[0] * A[0] + nn[1] * A[1] + nn[2] * A[2]) / l;
+    }
+    *pebbles_inside = 1;
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (int i = 0; i < in.n_vertices; ++i)
+        for (int j = 0; j < 3; ++j) lo[j] = fmin(lo[j], v[3 * i + j]), hi[j] = fmax(hi[j], v[3 * i + j]);
+    for (int p = 0; p < in.n_pebbles; ++p) {
+        for (int j = 0; j < 3; ++j)
+            lo[j] = fmin(lo[j], P[3 * p + j] - R[p]), hi[j] = fmax(hi[j], P[3 * p + j] + R[p]);
+        for (int k = 0; k < in.n_faces; ++k) {
+            double dist = planes[4 * k + 3] - (planes[4 * k] * P[3 * p] +
+                                               planes[4 * k + 1] * P[3 * p + 1] +
+                                               planes[4 * k + 2] * P[3 * p + 2]);
+            if (dist < R[p] - 1e-12 * R[p]) *pebbles_inside = 0;
+        }
+    }
+    uint64_t x = 0x9e3779b97f4a7c15ull ^ (uint64_t)a;
+    int n_in = 0, n_u = 0, n_x = 0;
+    for (int i = 0; i < n; ++i) {
+        double q[3];
+        for (int j = 0; j < 3; ++j) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            q[j] = lo[j] + (hi[j] - lo[j]) * ((double)(x >> 11) * 0x1.0p-53);
+        }
+        int in_p = 1, in_u = 0;
+        for (int k = 0; k < in.n_faces && in_p; ++k)
+            in_p = planes[4 * k] * q[0] + planes[4 * k + 1] * q[1] + planes[4 * k + 2] * q[2] <
+                   planes[4 * k + 3];
+        for (int p = 0; p < in.n_pebbles && !in_u; ++p) {
+            double dx = q[0] - P[3 * p], dy = q[1] - P[3 * p + 1], dz = q[2] - P[3 * p + 2];
+            in_u = dx * dx + dy * dy + dz * dz <= R[p] * R[p];
+        }
+        n_in += in_p;
+        n_u += in_u;
+        n_x += in_p != in_u;
+    }
+    double box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    *v_poly = box * n_in / n;
+    *v_union = box * n_u / n;
+    *v_sym = box * n_x / n;
+    free(pp);
+    free(pr);
+}
+
+START_TEST(test_pebble_volume_error)
+{
+    /* Both fits. The reported per-aggregate error must agree with an independent Monte-Carlo
+     * estimate (40000 points: sigma about 0.005) within 0.03 (the library's grid has about 14
+     * points along the longest extent, a few per cent of discretisation error), and the
+     * reported mean and max must be those of the aggregates. */
+    for (int fit = 0; fit < 2; ++fit) {
+        adem_specimen_def d;
+        box_def(&d, 0.04, 0.04, 0.03);
+        d.fill_mastic = 0;
+        d.pebble_fit = fit ? ADEM_PEBBLE_VOLUME_MATCHED : ADEM_PEBBLE_INSCRIBED;
+        adem_specimen *s = generate_ok(&d);
+        adem_specimen_stats st;
+        ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+        int64_t na = adem_specimen_aggregate_count(s);
+        double mean = 0, mx = -1e300, worst_dev = 0, mc_mean = 0;
+        int nsample = 0;
+        for (int64_t a = 0; a < na; ++a) {
+            adem_aggregate_info in;
+            ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
+            mean += in.volume_error / (double)na;
+            mx = fmax(mx, in.volume_error);
+            if (a % (na / 12 + 1) != 0) continue;
+            double vp, vu, vx;
+            int inside;
+            mc_volumes(s, a, 40000, &vp, &vu, &vx, &inside);
+            double err_mc = 1.0 - vu / in.volume;
+            worst_dev = fmax(worst_dev, fabs(err_mc - in.volume_error));
+            mc_mean += err_mc;
+            ++nsample;
+            ADEM_ASSERT_REL(vp, in.volume, 0.02, "MC volume of the polyhedron (sigma ~0.5 %)");
+            if (!fit) {
+                ck_assert_msg(inside, "aggregate %lld: a pebble pokes out of its polyhedron "
+                              "(INSCRIBED)", (long long)a);
+                ck_assert_msg(in.volume_error >= 0, "inscribed volume error %g < 0",
+                              in.volume_error);
+            }
+        }
+        printf("specimen pebbles (%s): volume error mean %.4f max %.4f (Monte-Carlo mean of "
+               "%d sampled %.4f, worst deviation %.4f); shape error mean %.4f max %.4f; "
+               "%.1f pebbles per aggregate (%d..%d)\n", fit ? "volume-matched" : "inscribed",
+               st.volume_error_mean, st.volume_error_max, nsample, mc_mean / nsample, worst_dev,
+               st.shape_error_mean, st.shape_error_max, st.pebbles_per_aggregate_mean,
+               st.pebbles_per_aggregate_min, st.pebbles_per_aggregate_max);
+        ck_assert_msg(worst_dev <= 0.03, "reported volume error off the Monte-Carlo estimate "
+                      "by %g", worst_dev);
+        ADEM_ASSERT_REL(st.volume_error_mean, mean, 1e-9, "stats mean of the aggregates");
+        ADEM_ASSERT_REL(st.volume_error_max, mx, 1e-12, "stats max of the aggregates");
+        if (fit) {
+            ck_assert_msg(fabs(st.volume_error_mean) <= 0.01, "volume-matched mean error %g "
+                          "(the fit matches on the grid, within its resolution)",
+                          st.volume_error_mean);
+            ADEM_ASSERT_REL(st.pebble_fraction, st.aggregate_fraction, 0.02,
+                            "volume-matched clumps have the aggregates' volume");
+        } else {
+            ck_assert_msg(st.volume_error_max < 0.6, "inscribed max error %g", st.volume_error_max);
+            ADEM_ASSERT_REL(st.aggregate_clump_density * st.pebble_fraction,
+                            2700 * st.aggregate_fraction, 1e-9,
+                            "the clump density restores the aggregates' mass");
+        }
+        ck_assert_msg(st.elongation_mean > 0.55 && st.elongation_mean < 0.9 &&
+                      st.flatness_mean > 0.55 && st.flatness_mean < 0.9,
+                      "shape indices I/L %g, S/I %g near the def's 0.72, 0.70",
+                      st.elongation_mean, st.flatness_mean);
+        ck_assert_msg(st.angularity_mean > 1.0 && st.angularity_mean < 1.4,
+                      "angularity %g: a polyhedron has more area than its ellipsoid",
+                      st.angularity_mean);
+        adem_specimen_destroy(s);
+    }
+}
+END_TEST
+
+/* ---------------------------------------------------------------- reproducibility */
+
+START_TEST(test_determinism)
+{
+    adem_specimen_def d;
+    box_def(&d, 0.04, 0.04, 0.03);
+    d.threads = 1;
+    adem_specimen *a = generate_ok(&d);
+    d.threads = 2;
+    adem_specimen *b = generate_ok(&d);
+    d.seed = 2;
+    adem_specimen *c = generate_ok(&d);
+    uint64_t ha = specimen_hash(a), hb = specimen_hash(b), hc = specimen_hash(c);
+    ck_assert_msg(ha == hb, "same seed, 1 and 2 threads: hashes %016llx and %016llx differ",
+                  (unsigned long long)ha, (unsigned long long)hb);
+    ck_assert_msg(ha != hc, "seeds 1 and 2 give the same hash %016llx", (unsigned long long)ha);
+    adem_specimen_destroy(a);
+    adem_specimen_destroy(b);
+    adem_specimen_destroy(c);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- moulds */
+
+START_TEST(test_moulds)
+{
+    adem_specimen_def d;
+    adem_specimen_stats st;
+    /* Cylinder, scaled down (60 mm x 40 mm): nothing outside the circle. */
+    adem_specimen_def_init(&d);
+    d.mould = ADEM_MOULD_CYLINDER;
+    d.mould_size[0] = 0.06, d.mould_size[2] = 0.04;
+    adem_specimen *s = generate_ok(&d);
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    double ex = mould_excess(s, 1);
+    ck_assert_msg(ex <= 1e-12, "cylinder: a sphere leaves the mould by %g m", ex);
+    ADEM_ASSERT_REL(st.mould_volume, 0.25 * 3.14159265358979 * 0.06 * 0.06 * 0.04, 1e-12,
+                    "cylinder volume");
+    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "cylinder air voids %g", st.air_voids_pct);
+    ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "cylinder overlap %g", st.max_aggregate_overlap);
+    double lo[3], hi[3];
+    ADEM_OK_OR_FAIL(adem_specimen_bounds(s, lo, hi));
+    ADEM_ASSERT_REL(hi[0], 0.06, 1e-12, "cylinder bounding box [0, D]");
+    printf("specimen cylinder 60x40 mm: %lld aggregates, aggregate fraction %.4f (target %.4f), "
+           "air voids %.3f %%\n", (long long)st.aggregates, st.aggregate_fraction,
+           st.aggregate_fraction_target, st.air_voids_pct);
+    adem_specimen_destroy(s);
+
+    /* Standard beam 250 x 30 x 35 mm, aggregates only. */
+    adem_specimen_def_init(&d);
+    d.mould = ADEM_MOULD_BEAM;
+    d.fill_mastic = 0;
+    s = generate_ok(&d);
+    ADEM_OK_OR_FAIL(adem_specimen_bounds(s, lo, hi));
+    ADEM_ASSERT_REL(hi[0], 0.25, 1e-12, "beam x");
+    ADEM_ASSERT_REL(hi[1], 0.03, 1e-12, "beam y");
+    ADEM_ASSERT_REL(hi[2], 0.035, 1e-12, "beam z");
+    ex = mould_excess(s, 0);
+    ck_assert_msg(ex <= 1e-12, "beam: a sphere leaves the mould by %g m", ex);
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    printf("specimen beam: %lld aggregates (%lld unplaced), aggregate fraction %.4f (target "
+           "%.4f)\n", (long long)st.aggregates, (long long)st.aggregates_unplaced,
+           st.aggregate_fraction, st.aggregate_fraction_target);
+    adem_specimen_destroy(s);
+
+    /* The default slab's mould comes from def_init (the full slab is generated by the
+     * benchmark): a custom box with the slab's thickness and a HCP lattice. */
+    box_def(&d, 0.06, 0.05, 0.05);
+    d.lattice = ADEM_LATTICE_HCP;
+    s = generate_ok(&d);
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "HCP air voids %g", st.air_voids_pct);
+    ck_assert_int_gt(st.bonds_mastic_mastic, 0);
+    ex = mould_excess(s, 0);
+    ck_assert_msg(ex <= 1e-12, "HCP: a sphere leaves the mould by %g m", ex);
+    adem_specimen_destroy(s);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- sections */
+
+START_TEST(test_section)
+{
+    ck_assert_ptr_nonnull(g_box);
+    const double point[3] = {0.025, 0.025, 0.02}, ny[3] = {0, -2, 0};
+    adem_specimen *sec = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, ny, 0));
+    adem_section_info si;
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(sec, &si));
+    ck_assert_int_eq(si.is_section, 1);
+    ck_assert_int_eq(si.cut_axis, 1);
+    double r = adem_specimen_mastic_radius(g_box);
+    ADEM_ASSERT_REL(si.thickness, 2 * r, 1e-12, "thickness 0 = one mastic ball diameter");
+    ADEM_ASSERT_REL(fabs(si.normal[1]), 1.0, 1e-15, "normal normalised");
+    double lo[3], hi[3];
+    ADEM_OK_OR_FAIL(adem_specimen_bounds(sec, lo, hi));
+    ADEM_ASSERT_REL(hi[1] - lo[1], 2 * r, 1e-9, "section box along the cut axis");
+    /* Mastic centres inside the slab; every kept pebble intersects it. */
+    size_t nm = 0, np = 0;
+    adem_specimen_get_mastic(sec, NULL, 0, &nm);
+    adem_specimen_get_pebbles(sec, NULL, NULL, NULL, 0, &np);
+    ck_assert_int_gt(nm, 0);
+    ck_assert_int_gt(np, 0);
+    double *mp = malloc(3 * nm * sizeof *mp), *pp = malloc(3 * np * sizeof *pp),
+           *pr = malloc(np * sizeof *pr);
+    adem_specimen_get_mastic(sec, mp, nm, NULL);
+    adem_specimen_get_pebbles(sec, pp, pr, NULL, np, NULL);
+    for (size_t i = 0; i < nm; ++i) ck_assert(fabs(mp[3 * i + 1] - 0.025) <= r * (1 + 1e-12));
+    double prot = 0;
+    for (size_t i = 0; i < np; ++i) {
+        double dist = fabs(pp[3 * i + 1] - 0.025);
+        ck_assert(dist < r + pr[i]);
+        prot = fmax(prot, dist + pr[i] - r);
+    }
+    ADEM_ASSERT_REL(si.max_protrusion, prot, 1e-12, "reported protrusion");
+    /* Bonds refer to kept spheres (sizes checked by the accessor) and keep their types. */
+    size_t nb = 0;
+    adem_specimen_get_bonds(sec, NULL, NULL, NULL, 0, &nb);
+    int64_t *bb = malloc((2 * nb + 1) * sizeof *bb);
+    adem_specimen_get_bonds(sec, bb, NULL, NULL, nb, NULL);
+    int64_t nbody = adem_specimen_aggregate_count(sec) + (int64_t)nm;
+    for (size_t b = 0; b < 2 * nb; ++b) ck_assert(bb[b] >= 0 && bb[b] < nbody);
+    ck_assert_int_lt(adem_specimen_aggregate_count(sec), adem_specimen_aggregate_count(g_box));
+    adem_specimen_stats st, st0;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(sec, &st));
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st0));
+    ADEM_ASSERT_REL(st.mould_volume, 0.05 * 0.04 * 2 * r, 1e-9, "slab volume inside the box");
+    printf("specimen section (y, %g mm): %lld aggregates, %zu pebbles, %zu mastic balls, %zu "
+           "bonds, aggregate fraction %.3f (3-D %.3f), protrusion %.2f mm\n", si.thickness * 1e3,
+           (long long)st.aggregates, np, nm, nb, st.aggregate_fraction, st0.aggregate_fraction,
+           si.max_protrusion * 1e3);
+    /* A 2 mm slice samples the skeleton: its aggregate area fraction within 0.15 of 3-D. */
+    ck_assert_msg(fabs(st.aggregate_fraction - st0.aggregate_fraction) < 0.15,
+                  "section aggregate fraction %g vs %g", st.aggregate_fraction,
+                  st0.aggregate_fraction);
+    adem_specimen *sec2 = NULL;
+    ADEM_ASSERT_FAILS(adem_specimen_section(&sec2, sec, point, ny, 0), ADEM_ERR_STATE,
+                      "already a section");
+    ck_assert_ptr_null(sec2);
+    adem_specimen_destroy(sec);
+    /* Oblique cut: no axis. */
+    const double nob[3] = {1, 1, 0};
+    ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, nob, 0.004));
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(sec, &si));
+    ck_assert_int_eq(si.cut_axis, -1);
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(sec, &st));
+    ck_assert(st.mould_volume > 0 && st.aggregate_fraction > 0 && st.aggregate_fraction < 1);
+    adem_specimen_destroy(sec);
+    free(mp);
+    free(pp);
+    free(pr);
+    free(bb);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- HDF5 */
+
+static void tmp_path(char *buf, size_t n, const char *name)
+{
+    const char *dir = getenv("TMPDIR");
+    snprintf(buf, n, "%s/adem_spec_%ld_%s", dir && *dir ? dir : "/tmp", (long)getpid(), name);
+}
+
+START_TEST(test_hdf5_round_trip)
+{
+    ck_assert_ptr_nonnull(g_box);
+    char path[512], tmp[600];
+    tmp_path(path, sizeof path, "round.h5");
+    ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    ck_assert_msg(access(tmp, F_OK) != 0, "the .tmp file is left behind");
+    adem_specimen *s = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_load(&s, path));
+    ck_assert_msg(specimen_hash(s) == specimen_hash(g_box), "loaded arrays differ");
+    adem_specimen_stats a, b;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &a));
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &b));
+    ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "stats of the loaded specimen differ");
+    adem_specimen_def d0, d1;
+    adem_specimen_get_def(g_box, &d0);
+    adem_specimen_get_def(s, &d1);
+    ck_assert_msg(memcmp(&d0, &d1, sizeof d0) == 0, "definition differs after loading");
+    adem_specimen_destroy(s);
+
+    /* A section keeps its cut. */
+    const double point[3] = {0.025, 0.025, 0.02}, nz[3] = {0, 0, 1};
+    adem_specimen *sec = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, nz, 0));
+    ADEM_OK_OR_FAIL(adem_specimen_save(sec, path));
+    ADEM_OK_OR_FAIL(adem_specimen_load(&s, path));
+    adem_section_info i0, i1;
+    adem_specimen_section_info(sec, &i0);
+    adem_specimen_section_info(s, &i1);
+    ck_assert(memcmp(&i0, &i1, sizeof i0) == 0 && i1.cut_axis == 2);
+    ck_assert(specimen_hash(s) == specimen_hash(sec));
+    adem_specimen_destroy(s);
+    adem_specimen_destroy(sec);
+
+    /* Saving over a file: the .tmp path is a directory, so the write fails and the previous
+     * file stays readable. */
+    ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
+    ck_assert_int_eq(mkdir(tmp, 0700), 0);
+    ADEM_ASSERT_FAILS(adem_specimen_save(g_box, path), ADEM_ERR_IO, ".tmp");
+    rmdir(tmp);
+    ADEM_OK_OR_FAIL(adem_specimen_load(&s, path));
+    ck_assert(specimen_hash(s) == specimen_hash(g_box));
+    adem_specimen_destroy(s);
+    remove(path);
+}
+END_TEST
+
+START_TEST(test_hdf5_bad_files)
+{
+    ck_assert_ptr_nonnull(g_box);
+    char path[512], bad[512];
+    tmp_path(path, sizeof path, "good.h5");
+    tmp_path(bad, sizeof bad, "bad.h5");
+    ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
+    adem_specimen *s = (adem_specimen *)&s;
+    ADEM_ASSERT_FAILS(adem_specimen_load(&s, "/nonexistent/dir/x.h5"), ADEM_ERR_IO,
+                      "cannot open");
+    ck_assert_ptr_null(s);
+    ADEM_ASSERT_FAILS(adem_specimen_load(NULL, path), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_specimen_save(NULL, path), ADEM_ERR_NULL, "spec");
+    ADEM_ASSERT_FAILS(adem_specimen_save(g_box, "/nonexistent/dir/x.h5"), ADEM_ERR_IO,
+                      "cannot create");
+    /* Not HDF5. */
+    FILE *fp = fopen(bad, "wb");
+    fputs("sieve,passing\n16,100\n", fp);
+    fclose(fp);
+    ADEM_ASSERT_FAILS(adem_specimen_load(&s, bad), ADEM_ERR_FORMAT, "not an HDF5 file");
+    /* Truncated: the first half of a good file. */
+    fp = fopen(path, "rb");
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *buf = malloc((size_t)n);
+    ck_assert_int_eq(fread(buf, 1, (size_t)n, fp), n);
+    fclose(fp);
+    fp = fopen(bad, "wb");
+    fwrite(buf, 1, (size_t)n / 2, fp);
+    fclose(fp);
+    free(buf);
+    adem_clear_error();
+    adem_status st = adem_specimen_load(&s, bad);
+    ck_assert_msg(st == ADEM_ERR_FORMAT, "truncated file: %s (%s)", adem_status_name(st),
+                  adem_last_error());
+    ck_assert_ptr_null(s);
+    /* Wrong schema version, and a mis-shaped dataset, written with the HDF5 API. */
+    hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t a = H5Aopen(fid, "schema_version", H5P_DEFAULT);
+    int32_t v = 99;
+    H5Awrite(a, H5T_NATIVE_INT32, &v);
+    H5Aclose(a);
+    H5Fclose(fid);
+    ADEM_ASSERT_FAILS(adem_specimen_load(&s, path), ADEM_ERR_VERSION, "schema_version 99");
+    ck_assert_ptr_null(s);
+    ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
+    fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(fid, "/pebbles/radius", H5P_DEFAULT);
+    hsize_t dims[1] = {3};
+    hid_t sp = H5Screate_simple(1, dims, NULL);
+    hid_t ds = H5Dcreate2(fid, "/pebbles/radius", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT);
+    double three[3] = {1, 2, 3};
+    H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, three);
+    H5Dclose(ds);
+    H5Sclose(sp);
+    H5Ldelete(fid, "/bonds/type", H5P_DEFAULT);
+    H5Fclose(fid);
+    ADEM_ASSERT_FAILS(adem_specimen_load(&s, path), ADEM_ERR_FORMAT, "/pebbles/radius");
+    ck_assert_ptr_null(s);
+    remove(path);
+    remove(bad);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- bad input */
+
+START_TEST(test_bad_input)
+{
+    adem_specimen_def d;
+    adem_specimen *s = (adem_specimen *)&d;
+    ADEM_ASSERT_FAILS(adem_specimen_generate(NULL, &d), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_specimen_generate(&s, NULL), ADEM_ERR_NULL, "def");
+    ck_assert_ptr_null(s);
+    memset(&d, 0x55, sizeof d);
+    ADEM_ASSERT_FAILS(adem_specimen_generate(&s, &d), ADEM_ERR_UNINIT, "0x55555555");
+    ck_assert_ptr_null(s);
+#define BAD(stmt, code, needle)                                                        \
+    do {                                                                               \
+        box_def(&d, 0.04, 0.04, 0.03);                                                 \
+        stmt;                                                                          \
+        s = (adem_specimen *)&d;                                                       \
+        ADEM_ASSERT_FAILS(adem_specimen_generate(&s, &d), code, needle);               \
+        ck_assert_ptr_null(s);                                                         \
+    } while (0)
+    BAD(d.passing_pct[3] = 85.0, ADEM_ERR_INVALID, "non-monotonic gradation");
+    BAD(d.passing_pct[1] = 101.0, ADEM_ERR_INVALID, "passing_pct[1] = 101");
+    BAD(d.passing_pct[9] = -1.0, ADEM_ERR_INVALID, "passing_pct[9] = -1");
+    BAD(d.passing_pct[0] = 99.0, ADEM_ERR_INVALID, "passing_pct[0] = 99");
+    BAD(d.sieve_size[2] = 0.014, ADEM_ERR_INVALID, "strictly decreasing");
+    BAD(d.sieve_size[4] = -0.001, ADEM_ERR_INVALID, "sieve_size[4] = -0.001");
+    BAD(d.n_sieves = 17, ADEM_ERR_INVALID, "n_sieves = 17");
+    BAD(d.coarse_limit = 3e-3, ADEM_ERR_INVALID, "coarse_limit = 0.003");
+    /* impossible packing fractions */
+    BAD(d.coarse_fraction = 0.8, ADEM_ERR_INVALID, "impossible packing");
+    BAD((d.coarse_fraction = 0.7, d.air_voids_pct = 40), ADEM_ERR_INVALID, "impossible packing");
+    BAD((d.asphalt_content_pct = 1, d.air_voids_pct = 0.5, d.passing_pct[4] = 0,
+         d.passing_pct[5] = d.passing_pct[6] = d.passing_pct[7] = d.passing_pct[8] =
+             d.passing_pct[9] = 0),
+        ADEM_ERR_INVALID, "impossible packing");
+    BAD(d.air_voids_pct = 100, ADEM_ERR_INVALID, "air_voids_pct = 100");
+    /* mastic ball larger than the smallest aggregate, mould too small */
+    BAD(d.mastic_radius = 1.5e-3, ADEM_ERR_INVALID, "mastic ball larger than the smallest");
+    BAD((d.mould_size[0] = 0.015), ADEM_ERR_INVALID, "mould too small");
+    BAD((d.mould = ADEM_MOULD_CYLINDER, d.mould_size[0] = 0.012, d.mould_size[2] = 0.1),
+        ADEM_ERR_INVALID, "diameter");
+    BAD((d.mould_size[0] = d.mould_size[1] = d.mould_size[2] = 0), ADEM_ERR_INVALID,
+        "ADEM_MOULD_BOX needs");
+    BAD(d.mould = (adem_mould_type)9, ADEM_ERR_INVALID, "mould = 9");
+    /* NaN anywhere */
+    BAD(d.asphalt_content_pct = NAN, ADEM_ERR_INVALID, "nan");
+    BAD(d.aggregate_density = NAN, ADEM_ERR_INVALID, "aggregate_density = nan");
+    BAD(d.binder_density = INFINITY, ADEM_ERR_INVALID, "binder_density = inf");
+    BAD(d.air_voids_pct = NAN, ADEM_ERR_INVALID, "air_voids_pct = nan");
+    BAD(d.mastic_radius = NAN, ADEM_ERR_INVALID, "mastic_radius = nan");
+    BAD(d.sieve_size[2] = NAN, ADEM_ERR_INVALID, "sieve_size[2] = nan");
+    BAD(d.passing_pct[3] = NAN, ADEM_ERR_INVALID, "passing_pct[3] = nan");
+    BAD(d.mould_size[1] = NAN, ADEM_ERR_INVALID, "mould_size[1] = nan");
+    BAD(d.elongation_mean = NAN, ADEM_ERR_INVALID, "elongation_mean = nan");
+    BAD(d.coarse_fraction = NAN, ADEM_ERR_INVALID, "coarse_fraction = nan");
+    BAD(d.mastic_overlap_ratio = NAN, ADEM_ERR_INVALID, "mastic_overlap_ratio = nan");
+    BAD(d.aggregate_gap = -1e-3, ADEM_ERR_INVALID, "aggregate_gap = -0.001");
+    /* other ranges */
+    BAD(d.shape_points = 4, ADEM_ERR_INVALID, "shape_points = 4");
+    BAD(d.pebble_max = 0, ADEM_ERR_INVALID, "pebble_max = 0");
+    BAD(d.pebble_volume_tol = 1.0, ADEM_ERR_INVALID, "pebble_volume_tol = 1");
+    BAD(d.elongation_mean = 0.3, ADEM_ERR_INVALID, "elongation_mean = 0.3");
+    BAD(d.placement_attempts = 0, ADEM_ERR_INVALID, "placement_attempts = 0");
+    BAD(d.threads = -1, ADEM_ERR_INVALID, "threads = -1");
+    BAD(d.lattice = (adem_lattice)5, ADEM_ERR_INVALID, "lattice = 5");
+    BAD(d.packing = (adem_packing_mode)7, ADEM_ERR_INVALID, "packing = 7");
+    /* STRICT placement that cannot reach the target reports the achieved fraction */
+    BAD((d.packing = ADEM_PACKING_STRICT, d.coarse_fraction = 0.62, d.placement_attempts = 2,
+         d.fill_mastic = 0),
+        ADEM_ERR_NOT_CONVERGED, "of the target 0.6");
+#undef BAD
+    /* accessors and sections */
+    box_def(&d, 0.04, 0.04, 0.03);
+    s = generate_ok(&d);
+    adem_aggregate_info info;
+    ADEM_ASSERT_FAILS(adem_specimen_get_aggregate(s, -1, &info), ADEM_ERR_RANGE, "-1");
+    ADEM_ASSERT_FAILS(adem_specimen_get_aggregate(s, adem_specimen_aggregate_count(s), &info),
+                      ADEM_ERR_RANGE, "outside");
+    ADEM_ASSERT_FAILS(adem_specimen_get_aggregate(NULL, 0, &info), ADEM_ERR_NULL, "spec");
+    double one[3];
+    ADEM_ASSERT_FAILS(adem_specimen_get_pebbles(s, one, NULL, NULL, 1, NULL), ADEM_ERR_CAPACITY,
+                      "cap 1");
+    ADEM_ASSERT_FAILS(adem_specimen_get_mastic(s, one, 1, NULL), ADEM_ERR_CAPACITY, "cap 1");
+    int64_t ids[2];
+    ADEM_ASSERT_FAILS(adem_specimen_get_world_ids(s, 0, 2, ids, 2), ADEM_ERR_STATE,
+                      "never added");
+    adem_specimen *sec = (adem_specimen *)&d;
+    const double p[3] = {0.02, 0.02, 0.015}, n0[3] = {0, 0, 0}, nz[3] = {0, 0, 1},
+                 pn[3] = {NAN, 0, 0};
+    ADEM_ASSERT_FAILS(adem_specimen_section(&sec, s, p, n0, 0), ADEM_ERR_INVALID, "zero length");
+    ck_assert_ptr_null(sec);
+    ADEM_ASSERT_FAILS(adem_specimen_section(&sec, s, pn, nz, 0), ADEM_ERR_INVALID, "point[0]");
+    ADEM_ASSERT_FAILS(adem_specimen_section(&sec, s, p, nz, -1), ADEM_ERR_INVALID, "thickness");
+    ADEM_ASSERT_FAILS(adem_specimen_section(&sec, NULL, p, nz, 0), ADEM_ERR_NULL, "src");
+    adem_compact_def cd;
+    memset(&cd, 0, sizeof cd);
+    ADEM_ASSERT_FAILS(adem_specimen_compact(s, &cd), ADEM_ERR_UNINIT, "def");
+    adem_compact_def_init(&cd);
+    cd.kn = -1;
+    ADEM_ASSERT_FAILS(adem_specimen_compact(s, &cd), ADEM_ERR_INVALID, "kn = -1");
+    ADEM_ASSERT_FAILS(adem_specimen_compact(NULL, &cd), ADEM_ERR_NULL, "spec");
+    adem_specimen_destroy(s);
+    adem_specimen_destroy(NULL);
+}
+END_TEST
+
+/* ---------------------------------------------------------------- world and compaction */
+
+START_TEST(test_add_to_world)
+{
+    adem_specimen_def d;
+    box_def(&d, 0.03, 0.03, 0.025);
+    d.pebble_max = 8;
+    adem_specimen *s = generate_ok(&d);
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    for (int k = 0; k < 3; ++k) wd.hi[k] = 0.05;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    md.density = st.aggregate_clump_density;
+    int32_t ma, mm;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ma));
+    md.density = st.mastic_ball_density;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mm));
+    ADEM_ASSERT_FAILS(adem_specimen_add_to_world(s, w, 7, mm, NULL), ADEM_ERR_RANGE,
+                      "aggregate_material 7");
+    ck_assert_int_eq(adem_world_body_count(w), 0);
+    int64_t first = -1;
+    ADEM_OK_OR_FAIL(adem_specimen_add_to_world(s, w, ma, mm, &first));
+    ck_assert_int_eq(first, 0);
+    int64_t na = adem_specimen_aggregate_count(s), nm = adem_specimen_mastic_count(s);
+    ck_assert_int_eq(adem_world_body_count(w), na + nm);
+    ck_assert_int_eq(adem_world_sphere_count(w), adem_specimen_pebble_count(s) + nm);
+    int64_t ids[4];
+    ADEM_OK_OR_FAIL(adem_specimen_get_world_ids(s, na - 1, 2, ids, 4));
+    ck_assert(ids[0] == first + na - 1 && ids[1] == first + na);
+    adem_body_kind kind;
+    int32_t nsph;
+    ADEM_OK_OR_FAIL(adem_world_body_info(w, ids[0], &kind, NULL, &nsph));
+    ck_assert_int_eq(kind, ADEM_BODY_CLUMP);
+    ADEM_OK_OR_FAIL(adem_world_body_info(w, ids[1], &kind, NULL, &nsph));
+    ck_assert_int_eq(kind, ADEM_BODY_BALL);
+    /* The clumps' masses: the clump density puts the pebble unions at the aggregates' true
+     * mass (2 %: the union volume errors are grid estimates). */
+    double m_world = 0, m_true = 0;
+    for (int64_t a = 0; a < na; ++a) {
+        adem_mass_props mp;
+        adem_aggregate_info in;
+        ADEM_OK_OR_FAIL(adem_world_body_mass_props(w, first + a, &mp));
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
+        m_world += mp.mass;
+        m_true += 2700 * in.volume;
+    }
+    ADEM_ASSERT_REL(m_world, m_true, 0.02, "clump masses = aggregate masses");
+    adem_world_destroy(w);
+    adem_specimen_destroy(s);
+}
+END_TEST
+
+START_TEST(test_compact)
+{
+    /* Loose placement 1.3 times the mould height, then gravity and the platen. */
+    adem_specimen_def d;
+    box_def(&d, 0.03, 0.03, 0.024);
+    d.packing = ADEM_PACKING_LOOSE;
+    d.loose_height_factor = 1.3;
+    d.pebble_max = 8;
+    adem_specimen *s = generate_ok(&d);
+    ck_assert_int_eq(adem_specimen_is_loose(s), 1);
+    ck_assert_int_eq(adem_specimen_mastic_count(s), 0);
+    double lo[3], hi[3];
+    adem_specimen_bounds(s, lo, hi);
+    ADEM_ASSERT_REL(hi[2], 0.024 * 1.3, 1e-12, "loose box");
+    adem_compact_def cd;
+    adem_compact_def_init(&cd);
+    cd.platen_speed = 0.5;
+    cd.max_steps = 400000;
+    ADEM_OK_OR_FAIL(adem_specimen_compact(s, &cd));
+    ck_assert_int_eq(adem_specimen_is_loose(s), 0);
+    adem_specimen_bounds(s, lo, hi);
+    ADEM_ASSERT_REL(hi[2], 0.024, 1e-12, "compacted into the mould height");
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
+    printf("specimen compaction: %lld steps, aggregate fraction %.4f (target %.4f), overlap "
+           "%.3g m, mould excess %.3g m, air voids %.3f %%\n", (long long)st.compaction_steps,
+           st.aggregate_fraction, st.aggregate_fraction_target, st.max_aggregate_overlap,
+           st.max_mould_excess, st.air_voids_pct);
+    ck_assert_int_gt(st.compaction_steps, 0);
+    /* Soft contacts (kn = 2e5 N/m) under the weight of a 24 mm column: overlaps of microns;
+     * 5 % of the smallest aggregate's half thickness (~0.05 mm) bounds them. */
+    ck_assert_msg(st.max_aggregate_overlap < 5e-5, "overlap %g m", st.max_aggregate_overlap);
+    ck_assert_msg(st.max_mould_excess < 5e-5, "mould excess %g m", st.max_mould_excess);
+    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "air voids %g", st.air_voids_pct);
+    ck_assert_int_gt(st.mastic_balls, 0);
+    adem_specimen_destroy(s);
+}
+END_TEST
+
+Suite *specimen_suite(void)
+{
+    Suite *s = suite_create("specimen");
+    TCase *tc = tcase_create("defaults");
+    tcase_add_test(tc, test_defaults_ac13);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("gradation");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_gradation);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("box");
+    tcase_set_timeout(tc, 300);
+    tcase_add_unchecked_fixture(tc, box_setup, box_teardown);
+    tcase_add_test(tc, test_air_voids_and_fractions);
+    tcase_add_test(tc, test_no_overlap_inside_mould);
+    tcase_add_test(tc, test_section);
+    tcase_add_test(tc, test_hdf5_round_trip);
+    tcase_add_test(tc, test_hdf5_bad_files);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("pebbles");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_pebble_volume_error);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("determinism");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_determinism);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("moulds");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_moulds);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("bad_input");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_bad_input);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("world");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_add_to_world);
+    tcase_add_test(tc, test_compact);
+    suite_add_tcase(s, tc);
+    return s;
+}
