@@ -380,6 +380,11 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
             goto done;
         }
         *elastic_strain = eps;
+        if (getenv("ADEM_CREEP_DEBUG")) {
+            adem_world_stats ws;
+            adem_world_get_stats(w, &ws);
+            fprintf(stderr, "debug: elastic steps %lld eps %.8e\n", (long long)ws.steps, eps);
+        }
     } else {
         c.duration = def->duration;
         c.every = (int64_t)(def->duration / lambda / dt / 50.0) + 1;

@@ -153,14 +153,20 @@ static adem_status tl_push(tl_pairs *t, size_t i, size_t j, int32_t b, int64_t t
     return ADEM_OK;
 }
 
+const double *bp_reference(const adem_broadphase *bp, const adem_store *s)
+{
+    return (bp->valid && !s->sphere_order_changed) ? bp->x0 : NULL;
+}
+
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
-                      double extra_travel, int *rebuilt)
+                      double extra_travel, double travel2, int *rebuilt)
 {
     *rebuilt = 0;
     size_t ns = s->ns;
     if (bp->valid && !s->sphere_order_changed) {
         double half = 0.5 * cfg->skin - extra_travel;
-        if (half > 0.0 && max_travel2(s, bp->x0, cfg->threads) <= half * half) return ADEM_OK;
+        if (!(travel2 >= 0.0)) travel2 = max_travel2(s, bp->x0, cfg->threads);
+        if (half > 0.0 && travel2 <= half * half) return ADEM_OK;
     }
     int threads = cfg->threads;
     int nm = cfg->nmat;
@@ -586,7 +592,7 @@ fail:
     return st;
 }
 
-void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads)
+ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads)
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,

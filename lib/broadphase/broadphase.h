@@ -34,9 +34,13 @@ void bp_destroy(adem_broadphase *bp);
 void bp_invalidate(adem_broadphase *bp);
 
 /* Rebuilds the list if needed (or forced); `extra_travel` is the largest wall travel since
- * the last build. Sets *rebuilt to 1 if it did. */
+ * the last build, `travel2` the largest squared sphere displacement since then if the caller
+ * measured it (< 0: measured here). Sets *rebuilt to 1 if it did. */
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
-                      double extra_travel, int *rebuilt);
+                      double extra_travel, double travel2, int *rebuilt);
+
+/* Sphere positions at the last build (3 per sphere), or NULL if the list is invalid. */
+const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
 /* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff. */
 void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads);

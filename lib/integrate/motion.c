@@ -21,7 +21,10 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
     return p->kfloor ? p->kfloor(p->kfloor_ctx, mat, r) : 0.0;
 }
 
-adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p)
+static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
+
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
+                                 int64_t step)
 {
     size_t ns = s->ns, nc = s->nc;
     if (ns > ws->cap_s) {
@@ -47,7 +50,11 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
     const double *ext = s->bext;
     const int scale = p->density_scaling;
     const double tau2 = scale ? (p->dt / p->safety) * (p->dt / p->safety) : 0.0;
-#pragma omp parallel num_threads(p->threads)
+    const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
+    const double vmax2 = p->max_speed * p->max_speed;
+    const size_t *restrict NB = s->nbr_start;
+    int bad = 0;
+#pragma omp parallel num_threads(p->threads) reduction(| : bad)
     {
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
@@ -77,6 +84,23 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
             } else {
                 ws->im[i] = s->inv_m[i];
                 ws->ii[i] = s->inv_i[i];
+            }
+            if (kick) {
+                /* second half kick, fused with the force completion (one pass) */
+                double im = ws->im[i], ii = ws->ii[i], v2 = 0.0, w2 = 0.0;
+                double *vv = s->v + 3 * i, *ww = s->w + 3 * i;
+                for (int k = 0; k < 3; ++k) {
+                    vv[k] += hdt * f[k] * im;
+                    ww[k] += hdt * t[k] * ii;
+                    v2 += vv[k] * vv[k], w2 += ww[k] * ww[k];
+                }
+                /* unstable: faster than max_speed, or, with neighbours, moving more than half
+                 * its radius in one step (no contact is resolved there), or not finite (NaN
+                 * fails every comparison) */
+                double r = s->r[i];
+                int near = NB && NB[i + 1] > NB[i];
+                int fast = !(v2 <= vmax2), jump = near && !(v2 * dt2 <= 0.25 * r * r);
+                bad |= fast | jump | !(w2 < INFINITY);
             }
         }
 #pragma omp for schedule(static)
@@ -127,14 +151,24 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
                 ws->cim[c] = 1.0 / M;
                 ws->cis[c] = 1.0;
             }
+            if (kick) {
+                double *V = s->cv + 3 * c, *L = s->cL + 3 * c;
+                for (int k = 0; k < 3; ++k) V[k] += hdt * F[k] * ws->cim[c];
+                if (!s->cfixed[c]) {
+                    for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
+                    double R[9], Lb[3];
+                    quat_to_mat(s->cq + 4 * c, R);
+                    mat_tvec(R, L, Lb);
+                    for (int k = 0; k < 3; ++k) Lb[k] /= s->cI[3 * c + k] * ws->cis[c];
+                    mat_vec(R, Lb, s->cw + 3 * c);
+                }
+                if (!(v3_dot(V, V) <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
+                /* pebble velocities follow (used by the next contact evaluation) */
+                store_clump_update_pebbles(s, c);
+            }
         }
     }
-    /* total force on balls for reporting */
-    for (size_t b = 0; b < s->nb; ++b)
-        if (s->bkind[b] == 0) {
-            size_t i = s->bidx[b];
-            for (int k = 0; k < 3; ++k) s->bforce[3 * b + k] = s->f[3 * i + k];
-        }
+    if (bad) return diagnose(s, p, step);
     ws->scaled = scale;
     return ADEM_OK;
 }
@@ -155,24 +189,31 @@ static inline void rot_axis(double *q, double *Lb, const double *I, int k, doubl
     for (int m = 0; m < 4; ++m) q[m] = nq[m];
 }
 
-void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p)
+double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+                         const double *x0)
 {
+    double m = 0.0; /* largest squared displacement since x0 */
     const double dt = p->dt, hdt = 0.5 * dt;
     size_t ns = s->ns, nc = s->nc;
-#pragma omp parallel num_threads(p->threads)
+#pragma omp parallel num_threads(p->threads) reduction(max : m)
     {
         double *restrict Xs = s->x, *restrict Vs = s->v, *restrict Ws = s->w;
+        const double *restrict X0 = x0;
         const double *restrict Fo = s->f, *restrict To = s->t;
         const double *restrict IM = ws->im, *restrict II = ws->ii;
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
             double im = IM[i], ii = II[i];
+            double d2 = 0.0;
             for (int k = 0; k < 3; ++k) {
                 double vk = Vs[3 * i + k] + hdt * Fo[3 * i + k] * im;
                 Vs[3 * i + k] = vk;
                 Ws[3 * i + k] += hdt * To[3 * i + k] * ii;
-                Xs[3 * i + k] += dt * vk;
+                double xk = Xs[3 * i + k] + dt * vk;
+                Xs[3 * i + k] = xk;
+                if (X0) d2 += (xk - X0[3 * i + k]) * (xk - X0[3 * i + k]);
             }
+            if (!(d2 <= m)) m = d2; /* a NaN counts as "rebuild" and is caught later */
         }
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
@@ -204,61 +245,21 @@ void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *
                 mat_vec(R, Lb, s->cw + 3 * c);
             }
             store_clump_update_pebbles(s, c);
+            if (x0)
+                for (size_t q = s->peb_start[c]; q < s->peb_start[c + 1]; ++q) {
+                    size_t i = s->peb_idx[q];
+                    double d2 = 0.0;
+                    for (int k = 0; k < 3; ++k)
+                        d2 += (s->x[3 * i + k] - x0[3 * i + k]) * (s->x[3 * i + k] - x0[3 * i + k]);
+                    if (!(d2 <= m)) m = d2;
+                }
         }
     }
+    return m;
 }
 
-adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_params *p,
-                               int64_t step)
+static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step)
 {
-    const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
-    const double vmax2 = p->max_speed * p->max_speed;
-    const double *restrict Rad = s->r;
-    const size_t *restrict NB = s->nbr_start;
-    size_t ns = s->ns, nc = s->nc;
-    int bad = 0;
-#pragma omp parallel num_threads(p->threads) reduction(| : bad)
-    {
-        double *restrict Vs = s->v, *restrict Ws = s->w;
-        const double *restrict Fo = s->f, *restrict To = s->t;
-        const double *restrict IM = ws->im, *restrict II = ws->ii;
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < ns; ++i) {
-            double im = IM[i], ii = II[i], v2 = 0.0, w2 = 0.0;
-            for (int k = 0; k < 3; ++k) {
-                double vk = Vs[3 * i + k] + hdt * Fo[3 * i + k] * im;
-                double wk = Ws[3 * i + k] + hdt * To[3 * i + k] * ii;
-                Vs[3 * i + k] = vk, Ws[3 * i + k] = wk;
-                v2 += vk * vk, w2 += wk * wk;
-            }
-            /* unstable: faster than max_speed, or, with neighbours, moving more than half its
-             * radius in one step (no contact is resolved there), or not finite (NaN fails
-             * every comparison) */
-            int near = NB && NB[i + 1] > NB[i];
-            int fast = !(v2 <= vmax2), jump = near && !(v2 * dt2 <= 0.25 * Rad[i] * Rad[i]);
-            bad |= fast | jump | !(w2 < INFINITY);
-        }
-#pragma omp for schedule(static)
-        for (size_t c = 0; c < nc; ++c) {
-            double *V = s->cv + 3 * c, *L = s->cL + 3 * c;
-            const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
-            double im = ws->cim[c];
-            for (int k = 0; k < 3; ++k) V[k] += hdt * F[k] * im;
-            if (!s->cfixed[c]) {
-                for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
-                double R[9], Lb[3];
-                quat_to_mat(s->cq + 4 * c, R);
-                mat_tvec(R, L, Lb);
-                for (int k = 0; k < 3; ++k) Lb[k] /= s->cI[3 * c + k] * ws->cis[c];
-                mat_vec(R, Lb, s->cw + 3 * c);
-            }
-            double V2 = v3_dot(V, V);
-            if (!(V2 <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
-            /* pebble velocities follow (used by the next contact evaluation) */
-            store_clump_update_pebbles(s, c);
-        }
-    }
-    if (!bad) return ADEM_OK;
     /* find the first body (lowest id) that diverged and say what */
     for (size_t b = 0; b < s->nb; ++b) {
         size_t k = s->bidx[b];

@@ -29,15 +29,16 @@ void motion_ws_free(motion_ws *ws);
 
 /* Completes the forces after the contact evaluation: f and t of balls become the total
  * (damped) force and torque; cf and ct of clumps likewise; sets the inverse masses used by
- * the kicks (scaled under density scaling). */
-adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p);
+ * the kicks (scaled under density scaling). With `kick`, also the second half kick of the
+ * step `step` and the stability check: ADEM_ERR_UNSTABLE (with the message) if a body
+ * diverged. */
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
+                                 int64_t step);
 
-/* First half kick and drift (balls and clumps, pebbles follow their clumps). */
-void motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p);
-
-/* Second half kick; returns ADEM_ERR_UNSTABLE (with the message) if a body diverged. */
-adem_status motion_second_half(adem_store *s, const motion_ws *ws, const motion_params *p,
-                               int64_t step);
+/* First half kick and drift (balls and clumps, pebbles follow their clumps). Returns the
+ * largest squared displacement of a sphere from x0 (3 per sphere; NULL: returns 0). */
+double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+                         const double *x0);
 
 /* Critical step estimate (see adem_integrator_critical_dt). */
 double motion_critical_dt(const adem_store *s, const motion_params *p);

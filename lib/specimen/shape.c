@@ -116,6 +116,7 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
         area / adem_spc_ellipsoid_area(0.5 * k * ext[0], 0.5 * k * ext[1], 0.5 * k * ext[2]);
     a->volume = vol;
     a->size = size;
+    a->index = index;
     return ADEM_OK;
 }
 
@@ -323,10 +324,13 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
         np = 1;
     }
     a->np = np;
-    /* Volume and shape errors on the grid offset by half a spacing (not the one the cover
-     * was fitted to), widened by the largest inflation allowed. s = signed distance to the
-     * union of the pebbles: a point is covered by the pebbles inflated by delta iff
-     * s <= delta. */
+    /* Volume and shape errors on a stratified random sample, one point in each cell of the
+     * grid offset by half a spacing (the cover grid itself is biased towards "covered", the
+     * offset grid's points towards "uncovered"), widened by the largest inflation allowed.
+     * s = signed distance to the union of the pebbles: a point is covered by the pebbles
+     * inflated by delta iff s <= delta. */
+    adem_spc_rng jit;
+    adem_spc_rng_seed(&jit, def->seed ^ 0x5851f42d4c957f2dull, ADEM_SPC_STREAM_SHAPE + a->index);
     const int fit = def->pebble_fit == ADEM_PEBBLE_VOLUME_MATCHED;
     const double margin = fit ? 0.3 * rmax : 0.0;
     const int mc = (int)ceil(margin / g.h);
@@ -348,7 +352,9 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
     for (size_t i = 0; i < ne; ++i) {
         int x = (int)(i % (size_t)en[0]) - 1 - mc, y = (int)((i / (size_t)en[0]) % (size_t)en[1]) - 1 - mc,
             z = (int)(i / ((size_t)en[0] * en[1])) - 1 - mc;
-        double p[3] = {g.o[0] + (x + 0.5) * g.h, g.o[1] + (y + 0.5) * g.h, g.o[2] + (z + 0.5) * g.h};
+        double p[3] = {g.o[0] + (x + adem_spc_uniform(&jit)) * g.h,
+                       g.o[1] + (y + adem_spc_uniform(&jit)) * g.h,
+                       g.o[2] + (z + adem_spc_uniform(&jit)) * g.h};
         int in = 1;
         for (int f = 0; f < a->nf && in; ++f) {
             const double *q = planes + 4 * f;

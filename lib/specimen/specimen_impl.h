@@ -35,6 +35,7 @@ typedef struct adem_spc_design {
  * the origin), then its pose. */
 typedef struct adem_spc_agg {
     double size;        /* sieve size, m */
+    uint64_t index;     /* draw index (selects its random streams) */
     int nv, nf, np;
     double *v;          /* 3 nv, local */
     int32_t *f;         /* 3 nf */

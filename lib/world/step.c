@@ -36,7 +36,7 @@ static adem_status resolve_skin(adem_world *w)
     return ADEM_OK;
 }
 
-static adem_status update_lists(adem_world *w, double wall_travel)
+static adem_status update_lists(adem_world *w, double wall_travel, double travel2)
 {
     resolve_skin(w);
     bp_config cfg = {.skin = w->skin, .threads = world_threads(w), .nmat = w->capmat,
@@ -49,7 +49,7 @@ static adem_status update_lists(adem_world *w, double wall_travel)
         cfg.hi[d] = w->def.hi[d];
     }
     int rebuilt = 0;
-    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, &rebuilt);
+    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, travel2, &rebuilt);
     if (st) return st;
     if (rebuilt) {
         st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
@@ -73,7 +73,7 @@ static adem_status eval_forces(adem_world *w, const step_params *p, int update)
 
 adem_status world_setup_forces_p(adem_world *w, const step_params *p)
 {
-    adem_status st = update_lists(w, 0.0);
+    adem_status st = update_lists(w, 0.0, -1.0);
     if (st) return st;
     eval_forces(w, p, 0);
     /* user fixtures contribute to the forces of the initial state as to every step's */
@@ -81,7 +81,7 @@ adem_status world_setup_forces_p(adem_world *w, const step_params *p)
         return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at its set-up");
     motion_params mp;
     fill_motion(w, p, &mp);
-    st = motion_finish_forces(&w->s, world_ws(w), &mp);
+    st = motion_finish_forces(&w->s, world_ws(w), &mp, 0, 0);
     if (st) return st;
     w->forces_valid = 1;
     return ADEM_OK;
@@ -108,9 +108,9 @@ adem_status world_step(adem_world *w, const step_params *p)
         /* the kicks need the masses of this mode: redo the completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
     }
-    motion_first_half(&w->s, ws, &mp);
+    double travel2 = motion_first_half(&w->s, ws, &mp, bp_reference(w->bp, &w->s));
     double travel = fs_move(w->fs, p->dt);
-    if ((st = update_lists(w, travel))) {
+    if ((st = update_lists(w, travel, bp_reference(w->bp, &w->s) ? travel2 : -1.0))) {
         w->unstable = st == ADEM_ERR_UNSTABLE;
         return st;
     }
@@ -118,8 +118,7 @@ adem_status world_step(adem_world *w, const step_params *p)
     /* a user fixture that asks to stop still lets this step complete, so that positions and
      * velocities belong to the same time */
     int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
-    if ((st = motion_finish_forces(&w->s, ws, &mp))) return st;
-    st = motion_second_half(&w->s, ws, &mp, w->steps + 1);
+    st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
     w->steps++;
     w->time += p->dt;
     w->dt_last = p->dt;

@@ -44,7 +44,6 @@ adem_status store_reserve_bodies(adem_store *s, size_t n)
     GROW(bidx, c, sizeof(size_t));
     GROW(bx0, 3 * c, sizeof(double));
     GROW(bfixed, c, 1);
-    GROW(bforce, 3 * c, sizeof(double));
     if (s->bext) {
         GROW(bext, 6 * c, sizeof(double));
         memset(s->bext + 6 * s->cap_b, 0, 6 * (c - s->cap_b) * sizeof(double));
@@ -93,7 +92,7 @@ void store_free(adem_store *s)
                     s->inv_mb, s->kstiff, s->mat, s->clump, s->sid, s->body, s->cx, s->cv,
                     s->cL, s->cw, s->cq, s->cI, s->cm, s->cvol, s->crad, s->cf, s->ct,
                     s->cfixed, s->cbody, s->peb_start, s->peb_idx, s->peb_b, s->bkind,
-                    s->bidx, s->bx0, s->bext, s->bfixed, s->bforce};
+                    s->bidx, s->bx0, s->bext, s->bfixed};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; ++k) free(ptrs[k]);
     memset(s, 0, sizeof *s);
 }

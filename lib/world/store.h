@@ -54,7 +54,6 @@ typedef struct adem_store {
     double *bx0;           /* 3 nb: position at creation (for displacement) */
     double *bext;          /* 6 nb: external force and torque, or NULL if never set */
     uint8_t *bfixed;       /* nb */
-    double *bforce;        /* 3 nb: total force on a ball in the last step (clumps: cf) */
 
     /* set by the broadphase at each rebuild: sphere i has neighbours in the contact list
      * iff nbr_start[i + 1] > nbr_start[i] (used by the stability check); NULL before */

@@ -265,7 +265,7 @@ adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, cons
         s->bfixed[b] = 0;
         for (int d = 0; d < 3; ++d) {
             s->bx0[3 * b + d] = pos[3 * k + d];
-            s->bforce[3 * b + d] = 0.0;
+
         }
         if (s->bext) memset(s->bext + 6 * b, 0, 6 * sizeof(double));
         push_sphere(s, pos + 3 * k, r, material, -1, (int64_t)b, mass);
@@ -398,7 +398,7 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
         s->cx[3 * c + d] = cen[d];
         s->bx0[3 * b + d] = cen[d];
         s->cv[3 * c + d] = s->cL[3 * c + d] = s->cw[3 * c + d] = 0.0;
-        s->cf[3 * c + d] = s->ct[3 * c + d] = s->bforce[3 * b + d] = 0.0;
+        s->cf[3 * c + d] = s->ct[3 * c + d] = 0.0;
         s->cI[3 * c + d] = ev[d];
     }
     s->cm[c] = mass;
@@ -544,7 +544,7 @@ adem_status adem_world_get_state(const adem_world *w, adem_state_field field, in
             for (int d = 0; d < 3; ++d) o[d] = cl ? s->cw[3 * k + d] : s->w[3 * k + d];
             break;
         case ADEM_STATE_FORCE:
-            for (int d = 0; d < 3; ++d) o[d] = cl ? s->cf[3 * k + d] : s->bforce[3 * b + d];
+            for (int d = 0; d < 3; ++d) o[d] = cl ? s->cf[3 * k + d] : s->f[3 * k + d];
             break;
         case ADEM_STATE_TORQUE:
             for (int d = 0; d < 3; ++d) o[d] = cl ? s->ct[3 * k + d] : s->t[3 * k + d];

@@ -318,6 +318,7 @@ START_TEST(test_instability_status_and_state)
     const char *msg = adem_last_error();
     char want_step[32];
     snprintf(want_step, sizeof want_step, "step %lld", (long long)(g.step + 1));
+    ck_assert_int_eq(sc_stats(w).steps, g.step + 1); /* the failed step is counted */
     ck_assert_msg(adem_test_contains(msg, want_step), "message '%s' does not name the failing "
                   "step (%s)", msg, want_step);
     ck_assert_msg(adem_test_contains(msg, "body"), "message '%s' does not name a body", msg);
@@ -350,18 +351,19 @@ START_TEST(test_instability_status_and_state)
 }
 END_TEST
 
-START_TEST(test_instability_keeps_last_good_state)
+START_TEST(test_instability_keeps_failed_step_state)
 {
-    /* integrator.h: "leaving the state of the last good step": the state after the failed
-     * run is the one the callback saw after the last completed step (bit-identical hash) */
+    /* integrator.h: "The world keeps the state of that step (the step counter includes it)
+     * for inspection": one step after the last good one the callback saw, a different state,
+     * finite (checked in instability_status_and_state) */
     double dc;
     adem_integrator *it;
     adem_world *w = stiff_pack(&dc, &it, 50.0);
     good_log g = {adem_world_state_hash(w), 0};
     ck_assert_int_eq(adem_integrator_run_steps(it, 100000, remember, &g), ADEM_ERR_UNSTABLE);
-    ck_assert_int_eq(sc_stats(w).steps, g.step); /* the failed step is not counted */
-    ck_assert_msg(adem_world_state_hash(w) == g.hash, "the state after ADEM_ERR_UNSTABLE is "
-                  "not the state of the last good step %lld", (long long)g.step);
+    ck_assert_int_eq(sc_stats(w).steps, g.step + 1);
+    ck_assert_msg(adem_world_state_hash(w) != g.hash, "the state after ADEM_ERR_UNSTABLE is "
+                  "the last good one, not that of the failed step %lld", (long long)g.step + 1);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
 }
@@ -435,7 +437,7 @@ Suite *integrate_suite(void)
         {"callbacks_once_per_step_and_stop", test_callbacks_once_per_step_and_stop},
         {"critical_and_automatic_dt", test_critical_and_automatic_dt},
         {"instability_status_and_state", test_instability_status_and_state},
-        {"instability_keeps_last_good_state", test_instability_keeps_last_good_state},
+        {"instability_keeps_failed_step_state", test_instability_keeps_failed_step_state},
         {"instability_detected_in_a_box", test_instability_detected_in_a_box},
         {"stable_below_critical", test_stable_below_critical},
     };

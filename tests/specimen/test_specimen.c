@@ -468,6 +468,7 @@ START_TEST(test_pebble_volume_error)
             int inside;
             mc_volumes(s, a, 40000, &vp, &vu, &vx, &inside);
             double err_mc = 1.0 - vu / in.volume;
+            if (getenv("SPEC_DEBUG")) printf("fit %d agg %lld size %g np %d err %g mc %g poly %g/%g sym %g shape %g\n", fit, (long long)a, in.sieve_size, in.n_pebbles, in.volume_error, err_mc, vp, in.volume, vx / in.volume, in.shape_error);
             worst_dev = fmax(worst_dev, fabs(err_mc - in.volume_error));
             mc_mean += err_mc;
             ++nsample;

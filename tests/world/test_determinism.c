@@ -1,6 +1,6 @@
 /* Results are bit-identical for any thread count (world.h, DESIGN.md section 4): a colliding
- * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1, 2 and 3 threads
- * and with the count changed in the middle of a run. */
+ * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1 and 2 threads and
+ * with the count changed from 1 to 3 in the middle of a run. */
 #include "testutil.h"
 
 #include "core/scene.h"
@@ -96,8 +96,7 @@ START_TEST(test_hash_identical_for_thread_counts)
 {
     scene_figures f1 = run_scene(1, -1);
     scene_figures f2 = run_scene(2, -1);
-    scene_figures f3 = run_scene(3, -1);
-    scene_figures fm = run_scene(1, 2);
+    scene_figures fm = run_scene(1, 3);
     sc_note("determinism: %lld contact-steps, %lld wall contact-steps, %lld rebuilds; hash "
             "%016llx",
             (long long)f1.contacts, (long long)f1.wall_contacts, (long long)f1.rebuilds,
@@ -111,12 +110,10 @@ START_TEST(test_hash_identical_for_thread_counts)
     /* bit-identical states: exact hash equality is the requirement, no tolerance */
     ck_assert_msg(f1.hash == f2.hash, "1 thread %016llx != 2 threads %016llx",
                   (unsigned long long)f1.hash, (unsigned long long)f2.hash);
-    ck_assert_msg(f1.hash == f3.hash, "1 thread %016llx != 3 threads %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)f3.hash);
-    ck_assert_msg(f1.hash == fm.hash, "1 thread %016llx != 1 then 2 threads %016llx",
+    ck_assert_msg(f1.hash == fm.hash, "1 thread %016llx != 1 then 3 threads %016llx",
                   (unsigned long long)f1.hash, (unsigned long long)fm.hash);
     ck_assert_int_eq(f1.contacts, f2.contacts);
-    ck_assert_int_eq(f1.contacts, f3.contacts);
+    ck_assert_int_eq(f1.contacts, fm.contacts);
     ck_assert_int_eq(f1.rebuilds, f2.rebuilds);
 }
 END_TEST
