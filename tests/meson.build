@@ -7,7 +7,8 @@ check_dep = dependency('check')
 test_sources = []
 check_suites = []
 fs = import('fs')
-foreach area : ['core', 'world', 'contact', 'integrate', 'fixture', 'material', 'specimen']
+foreach area : ['core', 'world', 'contact', 'integrate', 'fixture', 'material', 'specimen',
+             'analysis']
   if fs.exists(area / 'meson.build') and fs.exists(area / ('test_' + area + '.c'))
     subdir(area)
   endif

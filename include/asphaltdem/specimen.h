@@ -37,8 +37,8 @@
  *   **shape error**: V(polyhedron XOR union) / V(polyhedron), the part of the aggregate the
  *   pebbles miss plus the part they add. Both are measured on a stratified random sample (one
  *   point per cell of a grid offset by half a spacing from the grid the cover was built on, so
- *   the cover was not fitted to it; a few thousand points per aggregate, about 0.01 standard
- *   error). With
+ *   the cover was not fitted to it; from about 400 points inside the smallest aggregates, a
+ *   standard error of about 0.02, to thousands in the largest). With
  *   ADEM_PEBBLE_INSCRIBED every pebble lies inside the polyhedron, the volume error is >= 0
  *   and equals the shape error (about 0.25-0.3 for 24 pebbles on angular shapes: spheres
  *   cannot fill edges and corners); with ADEM_PEBBLE_VOLUME_MATCHED (the default) the same

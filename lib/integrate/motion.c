@@ -23,8 +23,8 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
 
-adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
-                                 int64_t step)
+ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
+                                                 const motion_params *p, int kick, int64_t step)
 {
     size_t ns = s->ns, nc = s->nc;
     if (ns > ws->cap_s) {
@@ -56,51 +56,55 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
     int bad = 0;
 #pragma omp parallel num_threads(p->threads) reduction(| : bad)
     {
+        /* restrict copies: the stores below cannot alias the arrays they read */
+        double *restrict Fo = s->f, *restrict To = s->t, *restrict Vs = s->v, *restrict Ws = s->w;
+        double *restrict IM = ws->im, *restrict II = ws->ii;
+        const double *restrict Md = s->m_dyn, *restrict Rad = s->r;
+        const double *restrict Im0 = s->inv_m, *restrict Ii0 = s->inv_i;
+        const int32_t *restrict Cl = s->clump;
 #pragma omp for schedule(static)
         for (size_t i = 0; i < ns; ++i) {
-            double *f = s->f + 3 * i, *t = s->t + 3 * i;
-            const double *v = s->v + 3 * i, *w = s->w + 3 * i;
-            double m = s->m_dyn[i];
-            if (s->clump[i] >= 0) { /* pebbles: summed into their clump below */
-                ws->im[i] = ws->ii[i] = 0.0;
+            double *f = Fo + 3 * i, *t = To + 3 * i, *v = Vs + 3 * i, *w = Ws + 3 * i;
+            double m = Md[i];
+            if (Cl[i] >= 0) { /* pebbles: summed into their clump below */
+                IM[i] = II[i] = 0.0;
                 continue;
             }
-            f[0] += m * g0, f[1] += m * g1, f[2] += m * g2;
+            double f0 = f[0] + m * g0, f1 = f[1] + m * g1, f2 = f[2] + m * g2;
+            double t0 = t[0], t1 = t[1], t2 = t[2];
             if (ext && m > 0.0) {
                 const double *e = ext + 6 * s->body[i];
-                for (int k = 0; k < 3; ++k) f[k] += e[k], t[k] += e[3 + k];
+                f0 += e[0], f1 += e[1], f2 += e[2], t0 += e[3], t1 += e[4], t2 += e[5];
             }
-            if (alpha > 0.0)
-                for (int k = 0; k < 3; ++k) {
-                    f[k] = damp(f[k], v[k], alpha);
-                    t[k] = damp(t[k], w[k], alpha);
-                }
+            if (alpha > 0.0) {
+                f0 = damp(f0, v[0], alpha), f1 = damp(f1, v[1], alpha), f2 = damp(f2, v[2], alpha);
+                t0 = damp(t0, w[0], alpha), t1 = damp(t1, w[1], alpha), t2 = damp(t2, w[2], alpha);
+            }
+            f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
+            double im, ii;
             if (scale && m > 0.0) {
-                double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], s->r[i]);
+                double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
                 if (K < kf) K = kf;
-                double ms = K * tau2, r = s->r[i];
-                ws->im[i] = 1.0 / ms;
-                ws->ii[i] = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
+                double ms = K * tau2, r = Rad[i];
+                im = 1.0 / ms;
+                ii = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
             } else {
-                ws->im[i] = s->inv_m[i];
-                ws->ii[i] = s->inv_i[i];
+                im = Im0[i], ii = Ii0[i];
             }
+            IM[i] = im, II[i] = ii;
             if (kick) {
                 /* second half kick, fused with the force completion (one pass) */
-                double im = ws->im[i], ii = ws->ii[i], v2 = 0.0, w2 = 0.0;
-                double *vv = s->v + 3 * i, *ww = s->w + 3 * i;
-                for (int k = 0; k < 3; ++k) {
-                    vv[k] += hdt * f[k] * im;
-                    ww[k] += hdt * t[k] * ii;
-                    v2 += vv[k] * vv[k], w2 += ww[k] * ww[k];
-                }
+                double v0 = v[0] + hdt * f0 * im, v1 = v[1] + hdt * f1 * im, v2 = v[2] + hdt * f2 * im;
+                double w0 = w[0] + hdt * t0 * ii, w1 = w[1] + hdt * t1 * ii, w2 = w[2] + hdt * t2 * ii;
+                v[0] = v0, v[1] = v1, v[2] = v2, w[0] = w0, w[1] = w1, w[2] = w2;
+                double vv = v0 * v0 + v1 * v1 + v2 * v2, ww = w0 * w0 + w1 * w1 + w2 * w2;
                 /* unstable: faster than max_speed, or, with neighbours, moving more than half
                  * its radius in one step (no contact is resolved there), or not finite (NaN
                  * fails every comparison) */
-                double r = s->r[i];
+                double r = Rad[i];
                 int near = NB && NB[i + 1] > NB[i];
-                int fast = !(v2 <= vmax2), jump = near && !(v2 * dt2 <= 0.25 * r * r);
-                bad |= fast | jump | !(w2 < INFINITY);
+                int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
+                bad |= fast | jump | !(ww < INFINITY);
             }
         }
 #pragma omp for schedule(static)
@@ -189,8 +193,8 @@ static inline void rot_axis(double *q, double *Lb, const double *I, int k, doubl
     for (int m = 0; m < 4; ++m) q[m] = nq[m];
 }
 
-double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
-                         const double *x0)
+ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
+                                         const motion_params *p, const double *x0)
 {
     double m = 0.0; /* largest squared displacement since x0 */
     const double dt = p->dt, hdt = 0.5 * dt;

@@ -43,9 +43,14 @@ typedef struct compact_run {
 
 static int compact_step(adem_world *w, int64_t step, double time, void *user)
 {
-    (void)time;
     compact_run *c = user;
     c->steps = step + 1;
+    if (step % 2000 == 0) {
+        double p[3]; adem_fixture_position(c->platen, 0, p);
+        adem_world_get_state(w, ADEM_STATE_VELOCITY, c->first, c->count, c->vel, (size_t)(3 * c->count));
+        double vm = 0; for (int64_t i = 0; i < c->count; ++i) vm = fmax(vm, c->vel[3*i]*c->vel[3*i]+c->vel[3*i+1]*c->vel[3*i+1]+c->vel[3*i+2]*c->vel[3*i+2]);
+        fprintf(stderr, "step %lld t %g platen %g vmax %g settling %d\n", (long long)step, time, p[2], sqrt(vm), c->settling);
+    }
     if (!c->settling) {
         double p[3];
         if (adem_fixture_position(c->platen, 0, p)) return c->st = ADEM_ERR_STATE, 1;

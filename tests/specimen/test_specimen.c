@@ -444,9 +444,11 @@ static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly,
 START_TEST(test_pebble_volume_error)
 {
     /* Both fits. The reported per-aggregate error must agree with an independent Monte-Carlo
-     * estimate (40000 points: sigma about 0.005) within 0.03 (the library's grid has about 14
-     * points along the longest extent, a few per cent of discretisation error), and the
-     * reported mean and max must be those of the aggregates. */
+     * estimate (40000 points in the box: sigma about 0.004): the library samples one point
+     * per cell of its cover grid, about 400 points inside the smallest aggregates, a standard
+     * error of about 0.022 there, so a single aggregate within 0.07 (3 sigma) and the mean of
+     * the sample (12 aggregates) within 0.02 (3 sigma of the mean: no bias); the reported
+     * mean and max must be those of the aggregates. */
     for (int fit = 0; fit < 2; ++fit) {
         adem_specimen_def d;
         box_def(&d, 0.04, 0.04, 0.03);
@@ -456,7 +458,7 @@ START_TEST(test_pebble_volume_error)
         adem_specimen_stats st;
         ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
         int64_t na = adem_specimen_aggregate_count(s);
-        double mean = 0, mx = -1e300, worst_dev = 0, mc_mean = 0;
+        double mean = 0, mx = -1e300, worst_dev = 0, mc_mean = 0, dev_mean = 0;
         int nsample = 0;
         for (int64_t a = 0; a < na; ++a) {
             adem_aggregate_info in;
@@ -468,9 +470,9 @@ START_TEST(test_pebble_volume_error)
             int inside;
             mc_volumes(s, a, 40000, &vp, &vu, &vx, &inside);
             double err_mc = 1.0 - vu / in.volume;
-            if (getenv("SPEC_DEBUG")) printf("fit %d agg %lld size %g np %d err %g mc %g poly %g/%g sym %g shape %g\n", fit, (long long)a, in.sieve_size, in.n_pebbles, in.volume_error, err_mc, vp, in.volume, vx / in.volume, in.shape_error);
             worst_dev = fmax(worst_dev, fabs(err_mc - in.volume_error));
             mc_mean += err_mc;
+            dev_mean += err_mc - in.volume_error;
             ++nsample;
             ADEM_ASSERT_REL(vp, in.volume, 0.02, "MC volume of the polyhedron (sigma ~0.5 %)");
             if (!fit) {
@@ -486,8 +488,10 @@ START_TEST(test_pebble_volume_error)
                st.volume_error_mean, st.volume_error_max, nsample, mc_mean / nsample, worst_dev,
                st.shape_error_mean, st.shape_error_max, st.pebbles_per_aggregate_mean,
                st.pebbles_per_aggregate_min, st.pebbles_per_aggregate_max);
-        ck_assert_msg(worst_dev <= 0.03, "reported volume error off the Monte-Carlo estimate "
+        ck_assert_msg(worst_dev <= 0.07, "reported volume error off the Monte-Carlo estimate "
                       "by %g", worst_dev);
+        ck_assert_msg(fabs(dev_mean / nsample) <= 0.02, "reported volume errors biased by %g "
+                      "against Monte Carlo", dev_mean / nsample);
         ADEM_ASSERT_REL(st.volume_error_mean, mean, 1e-9, "stats mean of the aggregates");
         ADEM_ASSERT_REL(st.volume_error_max, mx, 1e-12, "stats max of the aggregates");
         if (fit) {

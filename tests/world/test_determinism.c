@@ -136,6 +136,7 @@ Suite *determinism_suite(void)
 {
     Suite *s = suite_create("determinism");
     TCase *tc = tcase_create("thread_counts");
+    tcase_set_timeout(tc, 300); /* 3 runs of 2e6 ball-steps; ~30 s under ASan on 2 cores */
     tcase_add_test(tc, test_hash_identical_for_thread_counts);
     suite_add_tcase(s, tc);
     tc = tcase_create("hash_sensitive");

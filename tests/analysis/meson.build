@@ -1,0 +1,2 @@
+test_sources += files('test_analysis.c')
+check_suites += [['analysis', 'validation', 600]]
