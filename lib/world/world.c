@@ -498,9 +498,11 @@ static adem_status check_range(const adem_world *w, adem_state_field field, int6
     if (!w) return adem_fail(ADEM_ERR_NULL, "%s: argument 'world' is NULL", fn);
     *width = adem_state_width(field);
     if (*width == 0) return adem_fail(ADEM_ERR_INVALID, "%s: unknown state field %d", fn, (int)field);
-    if (first < 0 || count < 0 || (uint64_t)(first + count) > w->s.nb)
-        return adem_fail(ADEM_ERR_RANGE, "%s: bodies [%lld, %lld) out of range (%zu bodies)", fn,
-                         (long long)first, (long long)(first + count), w->s.nb);
+    uint64_t nb = w->s.nb;
+    if (first < 0 || count < 0 || (uint64_t)first > nb || (uint64_t)count > nb - (uint64_t)first)
+        return adem_fail(ADEM_ERR_RANGE,
+                         "%s: first = %lld, count = %lld out of range (%zu bodies)", fn,
+                         (long long)first, (long long)count, w->s.nb);
     return ADEM_OK;
 }
 

@@ -14,7 +14,8 @@ if [ "$1" = "--listed" ]; then
         found=0
         for h in "$@"; do [ "$h" = "$name" ] && found=1; done
         if [ $found = 0 ]; then
-            echo "include/asphaltdem/$name is not in public_headers (include/asphaltdem/meson.build)"
+            echo "include/asphaltdem/$name is not in public_headers" \
+                "(include/asphaltdem/meson.build)"
             status=1
         fi
     done

@@ -151,7 +151,8 @@ static void ang_mom(const adem_world *w, const double I[3], double L[3], double 
         wb[k] = R[k] * om[0] + R[3 + k] * om[1] + R[6 + k] * om[2];
         lb[k] = I[k] * wb[k];
     }
-    for (int k = 0; k < 3; ++k) L[k] = R[3 * k] * lb[0] + R[3 * k + 1] * lb[1] + R[3 * k + 2] * lb[2];
+    for (int k = 0; k < 3; ++k)
+        L[k] = R[3 * k] * lb[0] + R[3 * k + 1] * lb[1] + R[3 * k + 2] * lb[2];
 }
 
 /* Euler's equations in the body frame, RK4: the reference for the body angular velocity. */
@@ -233,7 +234,8 @@ START_TEST(test_free_rotation_asymmetric_clump)
     const double wb0[3] = {0.1, 2.0, 0.1};
     double R[9], om[3];
     quat_mat(mp.orientation, R);
-    for (int k = 0; k < 3; ++k) om[k] = R[3 * k] * wb0[0] + R[3 * k + 1] * wb0[1] + R[3 * k + 2] * wb0[2];
+    for (int k = 0; k < 3; ++k)
+        om[k] = R[3 * k] * wb0[0] + R[3 * k + 1] * wb0[1] + R[3 * k + 2] * wb0[2];
     sc_set3(w, ADEM_STATE_ANGVEL, 0, om);
     double wb[3];
     ang_mom(w, l.I, l.L0, wb);

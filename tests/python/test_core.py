@@ -540,8 +540,11 @@ def test_user_fixture_applies_a_force():
     dt, n = 1e-4, 1000
     it = adem.Integrator(w, dt=dt)
     assert it.run_steps(n) is True
-    assert len(calls) == n
-    assert calls[0] == (pytest.approx(dt, rel=1e-12), dt)  # the time at the end of the step
+    # once when the run sets up the forces of the initial state (at t = 0), then once per step
+    # with the time at the end of the step (fixture.h)
+    assert len(calls) == n + 1
+    assert calls[0][0] == 0.0
+    assert calls[1] == (pytest.approx(dt, rel=1e-12), dt)
     assert calls[-1][0] == pytest.approx(n * dt, rel=1e-12)
     a, t = F / mass, n * dt
     v = w.get("velocity")[ball]
@@ -559,7 +562,7 @@ def test_user_fixture_stops_the_run():
     adem.UserFixture(w, lambda world, t, dt: t > 2.5e-4)
     it = adem.Integrator(w, dt=1e-4)
     assert it.run_steps(10) is False
-    assert w.stats()["steps"] == 2  # the third step was stopped in its middle
+    assert w.stats()["steps"] == 3  # the stopping step is completed (fixture.h)
 
 
 class Boom(Exception):

@@ -9,52 +9,6 @@
 
 #include "core/scene.h"
 
-/* A clump's pebbles stay where they were given: probe balls touching each pebble of an
- * oblique two-pebble clump by 1e-4 m report that overlap. The body frame is the principal
- * frame, so the pebbles are stored in body coordinates and placed again from the centre and
- * the orientation: a wrong orientation moves them. */
-static void check_pebbles_in_place(double R, double r, double d)
-{
-    const double g[3] = {0, 0, 0}, lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-    adem_world *w = sc_world(g, lo, hi);
-    int32_t m = sc_material(w, 2650.0);
-    sc_assign(w, m, m, sc_linear(1e5, 0.0, 0.0, 0.0));
-    const double u[3] = {1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0}, np[3] = {2.0 / 3.0, 1.0 / 3.0, -2.0 / 3.0};
-    const double c1[3] = {0.011, -0.023, 0.037}, rp = 0.002, ov = 1e-4;
-    double pp[6], pr[2] = {R, r}, probe[6], prr[2] = {rp, rp};
-    for (int k = 0; k < 3; ++k) {
-        pp[k] = c1[k], pp[3 + k] = c1[k] + d * u[k];
-        probe[k] = c1[k] - (R + rp - ov) * np[k];         /* beside pebble 0, off the axis */
-        probe[3 + k] = pp[3 + k] + (r + rp - ov) * np[k]; /* beside pebble 1, other side */
-    }
-    adem_clump_def cd;
-    adem_clump_def_init(&cd);
-    cd.material = m, cd.n_pebbles = 2, cd.pebble_pos = pp, cd.pebble_radius = pr;
-    ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, NULL));
-    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, probe, prr, NULL));
-    adem_integrator *it = sc_integrator(w, 1e-7, 0.0);
-    double dc;
-    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(it, &dc)); /* force evaluation, no motion */
-    adem_contact_info ci[4];
-    size_t n = 0;
-    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, ci, 4, &n));
-    ck_assert_msg(n == 2, "R %g r %g: %zu contacts, want one per probe", R, r, n);
-    for (size_t k = 0; k < n; ++k)
-        /* positions are exact up to rounding (1e-17 m) of a rotation and its inverse: the
-         * 1e-4 m overlap to 1e-8 relative */
-        ADEM_ASSERT_REL(ci[k].overlap, ov, 1e-8, "probe overlap: the pebble is where given");
-    adem_integrator_destroy(it);
-    adem_world_destroy(w);
-}
-
-START_TEST(test_pebbles_stay_in_place)
-{
-    check_pebbles_in_place(0.01, 0.01, 0.012);
-    check_pebbles_in_place(0.01, 0.006, 0.011);
-    check_pebbles_in_place(0.01, 0.0099999, 0.012);
-}
-END_TEST
-
 Suite *clump_mass_suite(void);
 
 /* Spherical cap of height h of a sphere of radius R: volume, distance of its centroid from
@@ -298,6 +252,53 @@ START_TEST(test_pebbles_never_contact)
                   "(v %g, w %g): its pebbles interacted", sc_norm(v), sc_norm(om));
     adem_integrator_destroy(it);
     adem_world_destroy(w);
+}
+END_TEST
+
+/* A clump's pebbles stay where they were given: probe balls touching each pebble of an
+ * oblique two-pebble clump by 1e-4 m report that overlap. The body frame is the principal
+ * frame, so the pebbles are stored in body coordinates and placed again from the centre and
+ * the orientation: a wrong orientation moves them. */
+static void check_pebbles_in_place(double R, double r, double d)
+{
+    const double g[3] = {0, 0, 0}, lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    adem_world *w = sc_world(g, lo, hi);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(1e5, 0.0, 0.0, 0.0));
+    const double u[3] = {1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0};
+    const double np[3] = {2.0 / 3.0, 1.0 / 3.0, -2.0 / 3.0}; /* unit, normal to u */
+    const double c1[3] = {0.011, -0.023, 0.037}, rp = 0.002, ov = 1e-4;
+    double pp[6], pr[2] = {R, r}, probe[6], prr[2] = {rp, rp};
+    for (int k = 0; k < 3; ++k) {
+        pp[k] = c1[k], pp[3 + k] = c1[k] + d * u[k];
+        probe[k] = c1[k] - (R + rp - ov) * np[k];         /* beside pebble 0, off the axis */
+        probe[3 + k] = pp[3 + k] + (r + rp - ov) * np[k]; /* beside pebble 1, other side */
+    }
+    adem_clump_def cd;
+    adem_clump_def_init(&cd);
+    cd.material = m, cd.n_pebbles = 2, cd.pebble_pos = pp, cd.pebble_radius = pr;
+    ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 2, probe, prr, NULL));
+    adem_integrator *it = sc_integrator(w, 1e-7, 0.0);
+    double dc;
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(it, &dc)); /* force evaluation, no motion */
+    adem_contact_info ci[4];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, ci, 4, &n));
+    ck_assert_msg(n == 2, "R %g r %g: %zu contacts, want one per probe", R, r, n);
+    for (size_t k = 0; k < n; ++k)
+        /* positions are exact up to rounding (1e-17 m) of a rotation and its inverse: the
+         * 1e-4 m overlap to 1e-8 relative */
+        ADEM_ASSERT_REL(ci[k].overlap, ov, 1e-8, "probe overlap: the pebble is where given");
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+
+START_TEST(test_pebbles_stay_in_place)
+{
+    check_pebbles_in_place(0.01, 0.01, 0.012);
+    check_pebbles_in_place(0.01, 0.006, 0.011);
+    check_pebbles_in_place(0.01, 0.0099999, 0.012);
 }
 END_TEST
 
