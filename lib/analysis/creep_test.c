@@ -5,7 +5,6 @@
 #include <asphaltdem/contact.h>
 #include <asphaltdem/integrator.h>
 
-#include <stdio.h>
 #include <string.h>
 #include <time.h>
 
@@ -29,9 +28,10 @@ void adem_creep_test_def_init(adem_creep_test_def *def)
     def->ramp_time = 0.5;
     def->duration = 1800.0;
     def->lambda = 1000.0;
-    def->safety = 0.5;
+    def->safety = 0.8;
     def->local_damping = 0.7;
     def->n_output = 40;
+    def->error_from = 5.0;
     def->correction = ADEM_CREEP_CORRECT_FIT;
     def->fit_iterations = 1;
 }
@@ -146,9 +146,10 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->n_output = %zu must be >= 2", fn,
                          def->n_output);
     }
-    if (!adem_nonneg(def->error_from))
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->error_from = %g s must be finite and >= 0",
-                         fn, def->error_from);
+    double t_last = def->output_times ? def->output_times[def->n_output - 1] : def->duration;
+    if (!(adem_nonneg(def->error_from) && def->error_from < t_last))
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->error_from = %g s must be >= 0 and before "
+                         "the last output time %g s", fn, def->error_from, t_last);
     if (def->threads < 0)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn,
                          def->threads);
@@ -349,18 +350,15 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
     /* axial wave period of the specimen, bounded with the Maxwell spring alone */
     double t_wave = 4.0 * height * sqrt(0.74 * def->density * 2.0 * r / m.K_mn);
     double ramp = spec->elastic ? 2.0 * t_wave : def->ramp_time / lambda;
-    double minw = getenv("ADEM_MINRAMP") ? atof(getenv("ADEM_MINRAMP")) : 0.0;
-    if (ramp < minw * t_wave) ramp = minw * t_wave;
     sd.ramp_time = ramp;
     /* PI servo: the integral time spans two axial wave periods of the specimen */
     sd.integral_time = 2.0 * t_wave;
-    if (out) out->ramp_time = ramp * lambda;
+    if (out) out->ramp_time = ramp * lambda, out->wave_period = t_wave;
     TRY(adem_fixture_servo_create(&servo, w, &sd));
 
     run_ctx c = {.def = def, .spec = spec, .servo = servo, .height = height, .lambda = lambda,
                  .t0_wall = wall_clock(), .progress = progress, .user = user};
     if (spec->elastic) {
-        if (getenv("ADEM_CREEP_DEBUG")) fprintf(stderr, "debug: elastic t_wave %g dt %g\n", t_wave, dt);
         /* hold until the strain changes by less than 1e-5 relative over a wave period */
         c.duration = 200.0 * t_wave;
         c.every = (int64_t)(c.duration / dt / 50.0) + 1;
@@ -380,11 +378,6 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
             goto done;
         }
         *elastic_strain = eps;
-        if (getenv("ADEM_CREEP_DEBUG")) {
-            adem_world_stats ws;
-            adem_world_get_stats(w, &ws);
-            fprintf(stderr, "debug: elastic steps %lld eps %.8e\n", (long long)ws.steps, eps);
-        }
     } else {
         c.duration = def->duration;
         c.every = (int64_t)(def->duration / lambda / dt / 50.0) + 1;
@@ -406,10 +399,6 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
     if (out) {
         adem_world_stats ws;
         adem_world_get_stats(w, &ws);
-        if (getenv("ADEM_CREEP_DEBUG"))
-            fprintf(stderr, "debug: steps %lld rebuilds %lld contacts %lld wall %lld\n",
-                    (long long)ws.steps, (long long)ws.rebuilds, (long long)ws.contacts,
-                    (long long)ws.wall_contacts);
         out->micro = spec->micro;
         out->balls = (int64_t)nb;
         out->bonds = nbond;

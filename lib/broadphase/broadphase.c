@@ -39,6 +39,11 @@ struct adem_broadphase {
     int periodic_any;
     double plen[3];
     int64_t broken_gone; /* broken bonds that have left the list */
+    /* sparse gather: skip the pairs apart while fewer than a quarter of the pairs act (a
+     * loose scene); a dense step re-checks every 64 steps. Skipping adds nothing that is not
+     * zero, and the switch depends only on global counts, so results do not depend on the
+     * thread count. */
+    int sparse, dense_steps;
 };
 
 #define TAG_BIAS 1024
@@ -534,6 +539,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
         }
     for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0, bp->kst[c] = 0.0;
+    memset(bp->out, 0, pos * PAIR_OUT * sizeof(double)); /* pairs apart keep zero outputs */
     for (int b = 0; b < nb; ++b) {
         const adem_contact_model *m = nbk[b].model;
         double (*pcf)(const void *, double, double, double, double) = m->ops->pair_const;
@@ -601,6 +607,8 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
     const size_t chunk = 512;
     size_t ns = s->ns;
     const int want_k = ctx->want_stiffness;
+    const int sparse = bp->sparse;
+    size_t nact = 0;
 #pragma omp parallel num_threads(threads) firstprivate(pb)
     {
         for (int b = 0; b < bp->nbk; ++b) {
@@ -619,12 +627,16 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             }
         }
 #pragma omp barrier
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(+ : nact)
         for (size_t i = 0; i < ns; ++i) {
             double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
             const size_t e0 = bp->gstart[i], e1 = bp->gstart[i + 1];
             for (size_t e = e0; e < e1; ++e) {
                 size_t g = bp->gent[e], c = g >> 1;
+                if (sparse) {
+                    if (bp->kst[c] == 0.0) continue;
+                    ++nact;
+                }
                 const double *F = bp->out + PAIR_OUT * c, *T = F + 3;
                 double a = F[6 + (g & 1)]; /* lever arm of this side */
                 double sg = (g & 1) ? 1.0 : -1.0;
@@ -641,6 +653,8 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             }
         }
     }
+    if (sparse) bp->sparse = 4 * nact < 2 * bp->np; /* nact counts both sides */
+    else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
 }
 
 double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)

@@ -156,8 +156,10 @@ static inline void pair_store(const pair_batch *b, size_t c, const contact_geom 
 /* Stores "no force" for a pair apart (kst = 0 marks it inactive). */
 static inline void pair_store_zero(const pair_batch *b, size_t c, double delta)
 {
-    double *F = b->out + PAIR_OUT * c;
-    for (int k = 0; k < PAIR_OUT; ++k) F[k] = 0.0;
+    if (b->kst[c] != 0.0) { /* zeros are rewritten only when the pair was acting */
+        double *F = b->out + PAIR_OUT * c;
+        for (int k = 0; k < PAIR_OUT; ++k) F[k] = 0.0;
+    }
     b->kst[c] = 0.0;
     b->ov[c] = delta;
 }

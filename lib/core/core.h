@@ -13,9 +13,9 @@
 #define ADEM_PRINTF(a, b)
 #endif
 
-/* Hot kernels are compiled twice on x86-64 (baseline and x86-64-v3: AVX2 + FMA) and the
- * better one is picked when the library loads. Results then differ between machines in the
- * last bits (FMA rounding), never between thread counts. */
+/* Hot kernels are compiled twice on x86-64 (baseline and x86-64-v3: AVX2) and the better one
+ * is picked when the library loads. Floating-point contraction stays off (C11's default), so
+ * both versions round identically and results are the same on every x86-64 machine. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
     !defined(ADEM_NO_CLONES)
 #define ADEM_HOT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))

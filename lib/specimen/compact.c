@@ -22,14 +22,16 @@ void adem_compact_def_init(adem_compact_def *def)
     def->local_damping = 0.7;
     def->platen_speed = 0.2;
     def->max_steps = 200000;
-    def->settle_steps = 2000;
-    def->settle_speed = 1e-3;
+    def->settle_steps = 1000;
+    def->settle_speed = 0.01;
+    def->density_scaling = 1;
+    def->dt = 0;
     def->threads = 0;
 }
 
 typedef struct compact_run {
     adem_fixture *platen;
-    double z_target;     /* platen height at rest, m */
+    double z_target; /* platen height at rest, m */
     int settling;
     int64_t settle_from; /* step at which the platen stopped */
     int64_t steps;
@@ -37,43 +39,47 @@ typedef struct compact_run {
     double settle_speed;
     int64_t first, count;
     double *vel;
+    double best_rms, final_rms;
+    int stale;
     int done;
     adem_status st;
 } compact_run;
 
 static int compact_step(adem_world *w, int64_t step, double time, void *user)
 {
+    (void)time;
     compact_run *c = user;
     c->steps = step + 1;
-    if (step % 2000 == 0) {
-        double p[3]; adem_fixture_position(c->platen, 0, p);
-        adem_world_get_state(w, ADEM_STATE_VELOCITY, c->first, c->count, c->vel, (size_t)(3 * c->count));
-        double vm = 0; for (int64_t i = 0; i < c->count; ++i) vm = fmax(vm, c->vel[3*i]*c->vel[3*i]+c->vel[3*i+1]*c->vel[3*i+1]+c->vel[3*i+2]*c->vel[3*i+2]);
-        fprintf(stderr, "step %lld t %g platen %g vmax %g settling %d\n", (long long)step, time, p[2], sqrt(vm), c->settling);
-    }
     if (!c->settling) {
         double p[3];
         if (adem_fixture_position(c->platen, 0, p)) return c->st = ADEM_ERR_STATE, 1;
         if (p[2] <= c->z_target) {
             const double zero[3] = {0, 0, 0}, dx[3] = {0, 0, c->z_target - p[2]};
-            if (adem_fixture_set_velocity(c->platen, zero) ||
-                adem_fixture_translate(c->platen, dx))
+            if (adem_fixture_set_velocity(c->platen, zero) || adem_fixture_translate(c->platen, dx))
                 return c->st = ADEM_ERR_STATE, 1;
             c->settling = 1;
             c->settle_from = step;
         }
         return 0;
     }
-    if (step - c->settle_from < c->settle_steps || step % 50 != 0) return 0;
+    if (step - c->settle_from < c->settle_steps || step % 100 != 0) return 0;
     if (adem_world_get_state(w, ADEM_STATE_VELOCITY, c->first, c->count, c->vel,
                              (size_t)(3 * c->count)))
         return c->st = ADEM_ERR_STATE, 1;
-    double vmax2 = 0;
+    double v2 = 0;
     for (int64_t i = 0; i < c->count; ++i) {
         const double *v = c->vel + 3 * i;
-        vmax2 = fmax(vmax2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        v2 += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     }
-    if (vmax2 < c->settle_speed * c->settle_speed) {
+    double rms = sqrt(v2 / (double)c->count);
+    /* Settled: slow enough, or no longer slowing down (rattlers in their cages keep a floor
+     * of motion under density scaling): no 5 % drop of the RMS speed in 5 checks. */
+    if (rms < 0.95 * c->best_rms)
+        c->best_rms = rms, c->stale = 0;
+    else
+        ++c->stale;
+    c->final_rms = rms;
+    if (rms < c->settle_speed || c->stale >= 5) {
         c->done = 1;
         return 1;
     }
@@ -92,7 +98,8 @@ static void quat_matrix(const double q[4], double R[9])
 static void move_point(double *x, const double c0[3], const double c1[3], const double D[9])
 {
     double d[3] = {x[0] - c0[0], x[1] - c0[1], x[2] - c0[2]};
-    for (int i = 0; i < 3; ++i) x[i] = c1[i] + D[3 * i] * d[0] + D[3 * i + 1] * d[1] + D[3 * i + 2] * d[2];
+    for (int i = 0; i < 3; ++i)
+        x[i] = c1[i] + D[3 * i] * d[0] + D[3 * i + 1] * d[1] + D[3 * i + 2] * d[2];
 }
 
 static adem_status add_plane(adem_world *w, int32_t mat, const double p[3], const double n[3],
@@ -127,12 +134,16 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
                          def->local_damping);
     ADEM_CHECK_POS(def->platen_speed, "m/s");
     ADEM_CHECK_POS(def->settle_speed, "m/s");
+    ADEM_CHECK_NONNEG(def->dt, "s");
+    if (def->density_scaling != 0 && def->density_scaling != 1)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->density_scaling = %d must be 0 or 1", fn,
+                         def->density_scaling);
     if (def->max_steps < 1 || def->settle_steps < 0 || def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->max_steps = %lld must be >= 1, "
-                         "settle_steps = %lld and threads = %d >= 0", fn,
-                         (long long)def->max_steps, (long long)def->settle_steps, def->threads);
-    if (spec->is_section)
-        return adem_fail(ADEM_ERR_STATE, "%s: a section cannot be compacted", fn);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->max_steps = %lld must be >= 1, "
+                         "settle_steps = %lld and threads = %d >= 0",
+                         fn, (long long)def->max_steps, (long long)def->settle_steps, def->threads);
+    if (spec->is_section) return adem_fail(ADEM_ERR_STATE, "%s: a section cannot be compacted", fn);
 
     const adem_spc_design *ds = &spec->design;
     const int64_t na = spec->n_agg;
@@ -154,6 +165,12 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
             wd.hi[k] = spec->hi[k] + m;
         }
         wd.threads = def->threads;
+        /* A platen moving every step makes the neighbour lists expire after half a skin of
+         * travel: a skin of one smallest pebble radius keeps rebuilds some 20 steps apart. */
+        double rmin = 1e300;
+        for (int64_t q = 0; q < spec->n_peb; ++q)
+            rmin = fmin(rmin, spec->peb_rad[q]);
+        wd.skin = rmin;
         if ((st = adem_world_create(&w, &wd))) goto done;
         adem_material_def md;
         adem_material_def_init(&md);
@@ -204,8 +221,7 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
             goto done;
         }
         if ((st = adem_world_get_state(w, ADEM_STATE_POSITION, first, na, c0, (size_t)(3 * na))) ||
-            (st = adem_world_get_state(w, ADEM_STATE_ORIENTATION, first, na, q0,
-                                       (size_t)(4 * na))))
+            (st = adem_world_get_state(w, ADEM_STATE_ORIENTATION, first, na, q0, (size_t)(4 * na))))
             goto done;
         /* The mould: bottom and walls (a cylinder as 48 planes inscribed in its circle, so that
          * what stays inside the polygon is inside the cylinder), and the platen on top. */
@@ -237,8 +253,9 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
         p[0] = lo[0], p[1] = lo[1], p[2] = hi[2];
         n[0] = 0, n[1] = 0, n[2] = -1;
         if ((st = add_plane(w, mat_wall, p, n, &platen))) goto done;
-        compact_run run = {platen, z_target, 0, 0, 0, def->settle_steps, def->settle_speed,
-                           first, na, vel, 0, ADEM_OK};
+        compact_run run = {
+            platen, z_target, 0, 0, 0,      def->settle_steps, def->settle_speed, first, na, vel,
+            1e300,  0,        0, 0, ADEM_OK};
         if (hi[2] > z_target) {
             const double v[3] = {0, 0, -def->platen_speed};
             if ((st = adem_fixture_set_velocity(platen, v))) goto done;
@@ -248,24 +265,33 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
         adem_integrator_def id;
         adem_integrator_def_init(&id);
         id.local_damping = def->local_damping;
+        id.dt = def->dt;
+        if (def->density_scaling) {
+            id.density_scaling = 1;
+            if (id.dt == 0) id.dt = 0.02 * rmin / def->platen_speed;
+        }
         if ((st = adem_integrator_create(&it, w, &id))) goto done;
         st = adem_integrator_run_steps(it, def->max_steps, compact_step, &run);
         steps = run.steps;
-        if (st == ADEM_ERR_CALLBACK && run.done) st = ADEM_OK;
+        if (st == ADEM_ERR_CALLBACK && run.done)
+            st = ADEM_OK;
         else if (st == ADEM_ERR_CALLBACK) {
-            st = adem_fail(run.st ? run.st : ADEM_ERR_STATE, "%s: the platen could not be "
-                           "driven (fixture call failed at step %lld)", fn, (long long)steps);
+            st = adem_fail(run.st ? run.st : ADEM_ERR_STATE,
+                           "%s: the platen could not be "
+                           "driven (fixture call failed at step %lld)",
+                           fn, (long long)steps);
             goto done;
         } else if (st == ADEM_OK) {
-            st = adem_fail(ADEM_ERR_NOT_CONVERGED, "%s: not settled after def->max_steps = %lld "
-                           "steps (platen %s)", fn, (long long)def->max_steps,
+            st = adem_fail(ADEM_ERR_NOT_CONVERGED,
+                           "%s: not settled after def->max_steps = %lld "
+                           "steps (platen %s)",
+                           fn, (long long)def->max_steps,
                            run.settling ? "at the mould height" : "still moving down");
             goto done;
         } else
             goto done;
         if ((st = adem_world_get_state(w, ADEM_STATE_POSITION, first, na, c1, (size_t)(3 * na))) ||
-            (st = adem_world_get_state(w, ADEM_STATE_ORIENTATION, first, na, q1,
-                                       (size_t)(4 * na))))
+            (st = adem_world_get_state(w, ADEM_STATE_ORIENTATION, first, na, q1, (size_t)(4 * na))))
             goto done;
         /* Move every aggregate's geometry with its clump. */
         for (int64_t a = 0; a < na; ++a) {
@@ -287,8 +313,10 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
     spec->loose = 0;
     spec->compaction_steps = steps;
     spec->in_world = 0;
-    if (spec->def.fill_mastic) st = adem_spc_fill_mastic(spec);
-    else adem_spc_free_mastic(spec);
+    if (spec->def.fill_mastic)
+        st = adem_spc_fill_mastic(spec);
+    else
+        adem_spc_free_mastic(spec);
 done:
     adem_integrator_destroy(it);
     adem_world_destroy(w);

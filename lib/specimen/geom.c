@@ -99,7 +99,8 @@ int adem_spc_hull(const double *pts, int n, int32_t *faces, double eps)
         if (!nvis) continue;
         for (int k = 0; k < nf; ++k)
             if (vis[k])
-                for (int j = 0; j < 3; ++j) mark[F[k].v[j] * n + F[k].v[(j + 1) % 3]] = 1;
+                for (int j = 0; j < 3; ++j)
+                    mark[F[k].v[j] * n + F[k].v[(j + 1) % 3]] = 1;
         int ng = 0;
         for (int k = 0; k < nf; ++k)
             if (!vis[k]) G[ng++] = F[k];
@@ -116,11 +117,13 @@ int adem_spc_hull(const double *pts, int n, int32_t *faces, double eps)
         }
         for (int k = 0; k < nf; ++k)
             if (vis[k])
-                for (int j = 0; j < 3; ++j) mark[F[k].v[j] * n + F[k].v[(j + 1) % 3]] = 0;
+                for (int j = 0; j < 3; ++j)
+                    mark[F[k].v[j] * n + F[k].v[(j + 1) % 3]] = 0;
         memcpy(F, G, (size_t)ng * sizeof *G);
         nf = ng;
     }
-    for (int k = 0; k < nf; ++k) memcpy(faces + 3 * k, F[k].v, sizeof F[k].v);
+    for (int k = 0; k < nf; ++k)
+        memcpy(faces + 3 * k, F[k].v, sizeof F[k].v);
     return nf;
 }
 
@@ -143,16 +146,19 @@ void adem_spc_mesh_mass(const double *v, const int32_t *f, int nf, double *vol, 
         for (int i = 0; i < 3; ++i) {
             m1[i] += t * s[i] / 4.0;
             for (int j = 0; j < 3; ++j)
-                m2[3 * i + j] += t / 20.0 *
-                                 (a[i] * a[j] + b[i] * b[j] + cc[i] * cc[j] + s[i] * s[j]);
+                m2[3 * i + j] +=
+                    t / 20.0 * (a[i] * a[j] + b[i] * b[j] + cc[i] * cc[j] + s[i] * s[j]);
         }
     }
     *vol = V;
     double cl[3];
-    for (int i = 0; i < 3; ++i) cl[i] = V != 0 ? m1[i] / V : 0;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) S[3 * i + j] = m2[3 * i + j] - V * cl[i] * cl[j];
-    for (int i = 0; i < 3; ++i) c[i] = cl[i] + o[i];
+        cl[i] = V != 0 ? m1[i] / V : 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            S[3 * i + j] = m2[3 * i + j] - V * cl[i] * cl[j];
+    for (int i = 0; i < 3; ++i)
+        c[i] = cl[i] + o[i];
 }
 
 double adem_spc_mesh_area(const double *v, const int32_t *f, int nf)
@@ -168,8 +174,8 @@ double adem_spc_mesh_area(const double *v, const int32_t *f, int nf)
     return A;
 }
 
-double adem_spc_mesh_clip_volume(const double *v, const int32_t *f, int nf,
-                                 const double normal[3], double offset)
+double adem_spc_mesh_clip_volume(const double *v, const int32_t *f, int nf, const double normal[3],
+                                 double offset)
 {
     /* The cut face lies in the plane; taking the apex q on it makes its contribution zero,
      * so the clipped triangles alone give the volume by the divergence theorem. */
@@ -188,7 +194,8 @@ double adem_spc_mesh_clip_volume(const double *v, const int32_t *f, int nf,
             if (s[j] <= 0) memcpy(out[no++], in[j], sizeof in[j]);
             if ((s[j] <= 0) != (s[jn] <= 0)) {
                 double t = s[j] / (s[j] - s[jn]);
-                for (int i = 0; i < 3; ++i) out[no][i] = in[j][i] + t * (in[jn][i] - in[j][i]);
+                for (int i = 0; i < 3; ++i)
+                    out[no][i] = in[j][i] + t * (in[jn][i] - in[j][i]);
                 ++no;
             }
         }
@@ -209,7 +216,8 @@ void adem_spc_sym3_eigen(const double A[9], double w[3], double V[9])
     double a[3][3];
     double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) a[i][j] = 0.5 * (A[3 * i + j] + A[3 * j + i]);
+        for (int j = 0; j < 3; ++j)
+            a[i][j] = 0.5 * (A[3 * i + j] + A[3 * j + i]);
     for (int sweep = 0; sweep < 50; ++sweep) {
         double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
         double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
@@ -247,7 +255,8 @@ void adem_spc_sym3_eigen(const double A[9], double w[3], double V[9])
             }
     for (int i = 0; i < 3; ++i) {
         w[i] = a[idx[i]][idx[i]];
-        for (int k = 0; k < 3; ++k) V[3 * k + i] = v[k][idx[i]];
+        for (int k = 0; k < 3; ++k)
+            V[3 * k + i] = v[k][idx[i]];
     }
 }
 

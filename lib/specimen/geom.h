@@ -21,8 +21,8 @@ void adem_spc_mesh_mass(const double *v, const int32_t *f, int nf, double *vol, 
 double adem_spc_mesh_area(const double *v, const int32_t *f, int nf);
 
 /* Volume of the part of a closed outward mesh with normal . x <= offset (|normal| = 1). */
-double adem_spc_mesh_clip_volume(const double *v, const int32_t *f, int nf,
-                                 const double normal[3], double offset);
+double adem_spc_mesh_clip_volume(const double *v, const int32_t *f, int nf, const double normal[3],
+                                 double offset);
 
 /* Eigen-decomposition of a symmetric 3x3 matrix (Jacobi): A = V diag(w) V^T, columns of V
  * (row-major) are the eigenvectors; w in ascending order. */

@@ -26,7 +26,8 @@ static void box_cells(const csr_grid *g, const double *bmin, const double *bmax,
                       int hi[3])
 {
     for (int k = 0; k < 3; ++k) {
-        int a = (int)floor((bmin[k] - g->lo[k]) / g->h), b = (int)floor((bmax[k] - g->lo[k]) / g->h);
+        int a = (int)floor((bmin[k] - g->lo[k]) / g->h),
+            b = (int)floor((bmax[k] - g->lo[k]) / g->h);
         lo[k] = a < 0 ? 0 : a >= g->n[k] ? g->n[k] - 1 : a;
         hi[k] = b < 0 ? 0 : b >= g->n[k] ? g->n[k] - 1 : b;
     }
@@ -61,16 +62,20 @@ static adem_status csr_build(csr_grid *g, int64_t n, box_fn box, const void *ctx
                 for (int y = lo[1]; y <= hi[1]; ++y)
                     for (int x = lo[0]; x <= hi[0]; ++x) {
                         size_t c = ((size_t)z * g->n[1] + y) * g->n[0] + x;
-                        if (pass == 0) ++g->start[c + 1];
-                        else g->item[g->start[c]++] = (int32_t)i;
+                        if (pass == 0)
+                            ++g->start[c + 1];
+                        else
+                            g->item[g->start[c]++] = (int32_t)i;
                     }
         }
         if (pass == 0) {
-            for (size_t c = 0; c < g->ncell; ++c) g->start[c + 1] += g->start[c];
+            for (size_t c = 0; c < g->ncell; ++c)
+                g->start[c + 1] += g->start[c];
             g->item = malloc(((size_t)g->start[g->ncell] + 1) * sizeof *g->item);
             if (!g->item) return ADEM_ERR_NOMEM;
         } else {
-            for (size_t c = g->ncell; c > 0; --c) g->start[c] = g->start[c - 1];
+            for (size_t c = g->ncell; c > 0; --c)
+                g->start[c] = g->start[c - 1];
             g->start[0] = 0;
         }
     }
@@ -96,7 +101,8 @@ static void aggregate_box(const void *vctx, int64_t a, double bmin[3], double bm
 {
     const fill_ctx *ctx = vctx;
     const adem_specimen *s = ctx->s;
-    for (int k = 0; k < 3; ++k) bmin[k] = 1e300, bmax[k] = -1e300;
+    for (int k = 0; k < 3; ++k)
+        bmin[k] = 1e300, bmax[k] = -1e300;
     for (int64_t v = s->vert_off[a]; v < s->vert_off[a + 1]; ++v)
         for (int k = 0; k < 3; ++k) {
             bmin[k] = fmin(bmin[k], s->vert[3 * v + k]);
@@ -142,7 +148,8 @@ static int layer_sites(const lattice *L, int k, double **out, size_t *cap)
     }
     double eps = 1e-9 * r;
     for (int j = 0;; ++j) {
-        double y0 = L->lo[1] + r + j * dy + (L->type == ADEM_LATTICE_HCP && (k & 1) ? r / sqrt(3.0) : 0);
+        double y0 =
+            L->lo[1] + r + j * dy + (L->type == ADEM_LATTICE_HCP && (k & 1) ? r / sqrt(3.0) : 0);
         if (y0 > L->hi[1] - r + eps) break;
         for (int i = 0;; ++i) {
             double x;
@@ -187,8 +194,8 @@ void adem_spc_free_mastic(adem_specimen *s)
  * rule, lies outside every polyhedron and inside the mould, and is at least 1.9 r from every
  * ball kept so far. Serial, in site order, so the result is deterministic. */
 static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const csr_grid *ga,
-                            double *sites, int64_t *n_sites, double **rej, const int *rej_n,
-                            int nk, double tol)
+                            double *sites, int64_t *n_sites, double **rej, const int *rej_n, int nk,
+                            double tol)
 {
     const double r = s->def.mastic_radius, mm = 1.9 * r;
     const int cylinder = s->design.cylinder;
@@ -204,14 +211,17 @@ static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const cs
     gm.h = hm;
     gm.ncell = (size_t)gm.n[0] * gm.n[1] * gm.n[2];
     int64_t total = *n_sites;
-    for (int k = 0; k < nk; ++k) total += rej_n[k];
-    int64_t *head = malloc(gm.ncell * sizeof *head), *next = malloc(((size_t)total + 1) * sizeof *next);
+    for (int k = 0; k < nk; ++k)
+        total += rej_n[k];
+    int64_t *head = malloc(gm.ncell * sizeof *head),
+            *next = malloc(((size_t)total + 1) * sizeof *next);
     if (!head || !next) {
         free(head);
         free(next);
         return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (mastic)");
     }
-    for (size_t c = 0; c < gm.ncell; ++c) head[c] = -1;
+    for (size_t c = 0; c < gm.ncell; ++c)
+        head[c] = -1;
     int64_t n = *n_sites;
     for (int64_t i = 0; i < n; ++i) {
         size_t c = cell_of(&gm, sites + 3 * i);
@@ -237,7 +247,8 @@ static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const cs
                     double dist = sqrt(dd);
                     ++np;
                     if (dist > 0)
-                        for (int j = 0; j < 3; ++j) push[j] += (lim - dist) * dv[j] / dist;
+                        for (int j = 0; j < 3; ++j)
+                            push[j] += (lim - dist) * dv[j] / dist;
                 }
                 if (np == 0) {
                     clear = 1;
@@ -319,7 +330,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     owner = malloc(((size_t)s->n_peb + 1) * sizeof *owner);
     if (!owner) goto nomem;
     for (int64_t a = 0; a < s->n_agg; ++a)
-        for (int64_t p = s->peb_off[a]; p < s->peb_off[a + 1]; ++p) owner[p] = (int32_t)a;
+        for (int64_t p = s->peb_off[a]; p < s->peb_off[a + 1]; ++p)
+            owner[p] = (int32_t)a;
 
     memcpy(L.lo, s->lo, sizeof L.lo);
     memcpy(L.hi, s->hi, sizeof L.hi);
@@ -387,13 +399,15 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     }
     if (failed) goto nomem;
     int64_t n_sites = 0, n_rej = 0;
-    for (int k = 0; k < L.nk; ++k) n_sites += layer_n[k], n_rej += rej_n[k];
+    for (int k = 0; k < L.nk; ++k)
+        n_sites += layer_n[k], n_rej += rej_n[k];
     sites = malloc(((size_t)(n_sites + n_rej) + 1) * 3 * sizeof *sites);
     if (!sites) goto nomem;
     {
         int64_t o = 0;
         for (int k = 0; k < L.nk; ++k) {
-            memcpy(sites + 3 * o, layer[k], (size_t)layer_n[k] * 3 * sizeof *sites);
+            if (layer_n[k] > 0)
+                memcpy(sites + 3 * o, layer[k], (size_t)layer_n[k] * 3 * sizeof *sites);
             o += layer_n[k];
         }
     }
@@ -404,7 +418,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
 
     /* Air voids: every site stands for an equal share of the volume the polyhedra leave. */
     double v_agg = 0;
-    for (int64_t a = 0; a < s->n_agg; ++a) v_agg += s->agg_volume[a];
+    for (int64_t a = 0; a < s->n_agg; ++a)
+        v_agg += s->agg_volume[a];
     double v_free = s->design.mould_volume - v_agg;
     s->mastic_sites = n_sites;
     s->share_volume = n_sites > 0 && v_free > 0 ? v_free / (double)n_sites : 0;
@@ -422,7 +437,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
             free(del);
             goto nomem;
         }
-        for (int64_t i = 0; i < n_sites; ++i) idx[i] = i;
+        for (int64_t i = 0; i < n_sites; ++i)
+            idx[i] = i;
         adem_spc_rng rng;
         adem_spc_rng_seed(&rng, d->seed, ADEM_SPC_STREAM_VOIDS);
         for (int64_t i = 0; i < n_del; ++i) {
@@ -463,10 +479,14 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     gb.start = calloc(gb.ncell + 1, sizeof *gb.start);
     gb.item = malloc(((size_t)nm + 1) * sizeof *gb.item);
     if (!gb.start || !gb.item) goto nomem;
-    for (int64_t i = 0; i < nm; ++i) ++gb.start[cell_of(&gb, s->mastic_pos + 3 * i) + 1];
-    for (size_t c = 0; c < gb.ncell; ++c) gb.start[c + 1] += gb.start[c];
-    for (int64_t i = 0; i < nm; ++i) gb.item[gb.start[cell_of(&gb, s->mastic_pos + 3 * i)]++] = (int32_t)i;
-    for (size_t c = gb.ncell; c > 0; --c) gb.start[c] = gb.start[c - 1];
+    for (int64_t i = 0; i < nm; ++i)
+        ++gb.start[cell_of(&gb, s->mastic_pos + 3 * i) + 1];
+    for (size_t c = 0; c < gb.ncell; ++c)
+        gb.start[c + 1] += gb.start[c];
+    for (int64_t i = 0; i < nm; ++i)
+        gb.item[gb.start[cell_of(&gb, s->mastic_pos + 3 * i)]++] = (int32_t)i;
+    for (size_t c = gb.ncell; c > 0; --c)
+        gb.start[c] = gb.start[c - 1];
     gb.start[0] = 0;
 
     const double mm_lim2 = (2 * r + bgap) * (2 * r + bgap);
@@ -539,7 +559,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
                 cnt[i] = n_mm;
                 n_mm += b;
             }
-            for (int64_t i = 0; i < nm; ++i) cnt[i] += n_ma; /* mastic-mastic after them */
+            for (int64_t i = 0; i < nm; ++i)
+                cnt[i] += n_ma; /* mastic-mastic after them */
             s->n_bond = n_ma + n_mm;
             s->bond_body = malloc(((size_t)s->n_bond + 1) * 2 * sizeof *s->bond_body);
             s->bond_peb = malloc(((size_t)s->n_bond + 1) * 2 * sizeof *s->bond_peb);
@@ -564,7 +585,8 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
         }
         for (int64_t b = 0; b < n_ma; ++b)
             ++pc[s->peb_off[s->bond_body[2 * b]] + s->bond_peb[2 * b] + 1];
-        for (int64_t p = 0; p < s->n_peb; ++p) pc[p + 1] += pc[p];
+        for (int64_t p = 0; p < s->n_peb; ++p)
+            pc[p + 1] += pc[p];
         for (int64_t b = 0; b < n_ma; ++b) {
             int64_t o = pc[s->peb_off[s->bond_body[2 * b]] + s->bond_peb[2 * b]]++;
             tb[2 * o] = s->bond_body[2 * b];
@@ -599,9 +621,11 @@ done:
     csr_free(&ga);
     csr_free(&gb);
     if (layer)
-        for (int k = 0; k < L.nk; ++k) free(layer[k]);
+        for (int k = 0; k < L.nk; ++k)
+            free(layer[k]);
     if (rej)
-        for (int k = 0; k < L.nk; ++k) free(rej[k]);
+        for (int k = 0; k < L.nk; ++k)
+            free(rej[k]);
     free(layer);
     free(rej);
     free(rej_n);
@@ -631,10 +655,12 @@ adem_status adem_spc_max_overlap(const adem_specimen *s, double *out)
     *out = 0;
     if (s->n_peb < 2) return ADEM_OK;
     double rsum = 0;
-    for (int64_t i = 0; i < s->n_peb; ++i) rsum += s->peb_rad[i];
+    for (int64_t i = 0; i < s->n_peb; ++i)
+        rsum += s->peb_rad[i];
     csr_grid g = {0};
     double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) lo[k] = 1e300, hi[k] = -1e300;
+    for (int k = 0; k < 3; ++k)
+        lo[k] = 1e300, hi[k] = -1e300;
     for (int64_t i = 0; i < s->n_peb; ++i)
         for (int k = 0; k < 3; ++k) {
             lo[k] = fmin(lo[k], s->peb_pos[3 * i + k]);
@@ -643,7 +669,8 @@ adem_status adem_spc_max_overlap(const adem_specimen *s, double *out)
     g.h = 2.0 * rsum / (double)s->n_peb;
     for (;;) {
         double cells = 1;
-        for (int k = 0; k < 3; ++k) cells *= floor((hi[k] - lo[k]) / g.h) + 1;
+        for (int k = 0; k < 3; ++k)
+            cells *= floor((hi[k] - lo[k]) / g.h) + 1;
         if (cells <= 2e7) break;
         g.h *= 1.25;
     }
@@ -662,7 +689,8 @@ adem_status adem_spc_max_overlap(const adem_specimen *s, double *out)
         return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_stats_get: out of memory");
     }
     for (int64_t a = 0; a < s->n_agg; ++a)
-        for (int64_t p = s->peb_off[a]; p < s->peb_off[a + 1]; ++p) owner[p] = (int32_t)a;
+        for (int64_t p = s->peb_off[a]; p < s->peb_off[a + 1]; ++p)
+            owner[p] = (int32_t)a;
     double worst = 0;
     for (size_t c = 0; c < g.ncell; ++c)
         for (int64_t e = g.start[c]; e < g.start[c + 1]; ++e)

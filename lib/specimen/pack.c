@@ -73,8 +73,8 @@ typedef struct clear_field {
     float *d;
 } clear_field;
 
-static adem_status field_init(clear_field *f, const double lo[3], const double hi[3],
-                              double hmin, int cylinder, double cap)
+static adem_status field_init(clear_field *f, const double lo[3], const double hi[3], double hmin,
+                              int cylinder, double cap)
 {
     double vol = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
     f->h = fmax(hmin, cbrt(vol / 4e6));
@@ -94,9 +94,11 @@ static adem_status field_init(clear_field *f, const double lo[3], const double h
                 double p[3] = {lo[0] + (x + 0.5) * f->h, lo[1] + (y + 0.5) * f->h,
                                lo[2] + (z + 0.5) * f->h};
                 double d = fmin(p[2] - lo[2], hi[2] - p[2]);
-                if (cylinder) d = fmin(d, R - sqrt((p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy)));
+                if (cylinder)
+                    d = fmin(d, R - sqrt((p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy)));
                 else
-                    for (int k = 0; k < 2; ++k) d = fmin(d, fmin(p[k] - lo[k], hi[k] - p[k]));
+                    for (int k = 0; k < 2; ++k)
+                        d = fmin(d, fmin(p[k] - lo[k], hi[k] - p[k]));
                 f->d[((size_t)z * f->n[1] + y) * f->n[0] + x] = (float)fmin(d, cap);
             }
     return ADEM_OK;
@@ -156,7 +158,7 @@ static int field_sample(const clear_field *f, adem_spc_rng *rng, double need, in
 typedef struct candidate {
     int np;
     const double *r;
-    double *q;       /* 3 np rotated offsets */
+    double *q; /* 3 np rotated offsets */
     double t[3];
     double push[3];
     int pairs;
@@ -171,8 +173,7 @@ static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const
     c->pen = 0;
     c->push[0] = c->push[1] = c->push[2] = 0;
     for (int k = 0; k < c->np; ++k) {
-        double x[3] = {c->t[0] + c->q[3 * k], c->t[1] + c->q[3 * k + 1],
-                       c->t[2] + c->q[3 * k + 2]};
+        double x[3] = {c->t[0] + c->q[3 * k], c->t[1] + c->q[3 * k + 1], c->t[2] + c->q[3 * k + 2]};
         double r = c->r[k];
         if (cylinder) {
             double dx = x[0] - cyl[0], dy = x[1] - cyl[1];
@@ -206,7 +207,8 @@ static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const
                         ++c->pairs;
                         c->pen += pen;
                         if (dist > 0)
-                            for (int i = 0; i < 3; ++i) c->push[i] += pen * d[i] / dist;
+                            for (int i = 0; i < 3; ++i)
+                                c->push[i] += pen * d[i] / dist;
                     }
                 }
     }
@@ -225,7 +227,8 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
     for (int64_t i = 0; i < n; ++i) {
         total_peb += (size_t)aggs[i].np;
         max_np = aggs[i].np > max_np ? aggs[i].np : max_np;
-        for (int k = 0; k < aggs[i].np; ++k) rsum += aggs[i].pr[k];
+        for (int k = 0; k < aggs[i].np; ++k)
+            rsum += aggs[i].pr[k];
     }
     place_grid g;
     memset(&g, 0, sizeof g);
@@ -239,7 +242,8 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
     if (g.h < span / 2048) g.h = span / 2048;
     for (;;) {
         double cells = 1;
-        for (int k = 0; k < 3; ++k) cells *= ceil((hi[k] - lo[k]) / g.h) + 1;
+        for (int k = 0; k < 3; ++k)
+            cells *= ceil((hi[k] - lo[k]) / g.h) + 1;
         if (cells <= 3e7) break;
         g.h *= 1.25;
     }
@@ -263,13 +267,15 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
         st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
         goto done;
     }
-    for (size_t c = 0; c < ncell; ++c) g.head[c] = -1;
+    for (size_t c = 0; c < ncell; ++c)
+        g.head[c] = -1;
     /* rbig[i]: the largest pebble radius of aggregates i.. (the field's cap from then on). */
     rbig[n] = 0;
     double rmin_all = 1e300;
     for (int64_t i = n - 1; i >= 0; --i) {
         double m = 0;
-        for (int k = 0; k < aggs[i].np; ++k) m = fmax(m, aggs[i].pr[k]);
+        for (int k = 0; k < aggs[i].np; ++k)
+            m = fmax(m, aggs[i].pr[k]);
         rmin_all = fmin(rmin_all, m);
         rbig[i] = fmax(m, rbig[i + 1]);
     }
@@ -328,8 +334,10 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                     break;
                 }
                 if (it == relax) break;
-                if (c.pen < best_pen) best_pen = c.pen, since = 0;
-                else if (++since >= stag) break;
+                if (c.pen < best_pen)
+                    best_pen = c.pen, since = 0;
+                else if (++since >= stag)
+                    break;
                 double s = 1.05 / c.pairs;
                 for (int j = 0; j < 3; ++j) {
                     double step = c.push[j] * s;

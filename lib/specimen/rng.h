@@ -11,8 +11,12 @@ typedef struct adem_spc_rng {
     uint64_t s[4];
 } adem_spc_rng;
 
-enum { ADEM_SPC_STREAM_SIZES = 1, ADEM_SPC_STREAM_PLACE = 2, ADEM_SPC_STREAM_VOIDS = 3,
-       ADEM_SPC_STREAM_SHAPE = 1024 };
+enum {
+    ADEM_SPC_STREAM_SIZES = 1,
+    ADEM_SPC_STREAM_PLACE = 2,
+    ADEM_SPC_STREAM_VOIDS = 3,
+    ADEM_SPC_STREAM_SHAPE = 1024
+};
 
 static inline uint64_t adem_spc_splitmix64(uint64_t *x)
 {
@@ -27,7 +31,8 @@ static inline void adem_spc_rng_seed(adem_spc_rng *r, uint64_t seed, uint64_t st
     uint64_t x = stream;
     uint64_t k = adem_spc_splitmix64(&x);
     x = seed ^ k;
-    for (int i = 0; i < 4; ++i) r->s[i] = adem_spc_splitmix64(&x);
+    for (int i = 0; i < 4; ++i)
+        r->s[i] = adem_spc_splitmix64(&x);
 }
 
 static inline uint64_t adem_spc_rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

@@ -36,10 +36,10 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
     memset(a, 0, sizeof *a);
     adem_spc_rng rng;
     adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_SHAPE + index);
-    double e = truncated_normal(&rng, def->elongation_mean, def->elongation_sd,
-                                def->elongation_min, 1.0);
-    double fl = truncated_normal(&rng, def->flatness_mean, def->flatness_sd, def->flatness_min,
-                                 1.0);
+    double e =
+        truncated_normal(&rng, def->elongation_mean, def->elongation_sd, def->elongation_min, 1.0);
+    double fl =
+        truncated_normal(&rng, def->flatness_mean, def->flatness_sd, def->flatness_min, 1.0);
     int n = def->shape_points;
     double pts[3 * 256];
     int32_t faces[3 * 2 * 256];
@@ -55,10 +55,13 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
         nf = adem_spc_hull(pts, n, faces, 1e-9);
     }
     if (nf < 4)
-        return adem_fail(ADEM_ERR_INVALID, "adem_specimen_generate: no convex hull for "
-                         "aggregate %llu", (unsigned long long)index);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "adem_specimen_generate: no convex hull for "
+                         "aggregate %llu",
+                         (unsigned long long)index);
     int map[256], nv = 0;
-    for (int i = 0; i < n; ++i) map[i] = -1;
+    for (int i = 0; i < n; ++i)
+        map[i] = -1;
     for (int k = 0; k < 3 * nf; ++k)
         if (map[faces[k]] < 0) map[faces[k]] = nv++;
     a->v = malloc((size_t)nv * 3 * sizeof *a->v);
@@ -69,7 +72,8 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
     }
     for (int i = 0; i < n; ++i)
         if (map[i] >= 0) memcpy(a->v + 3 * map[i], pts + 3 * i, 3 * sizeof *pts);
-    for (int k = 0; k < 3 * nf; ++k) a->f[k] = map[faces[k]];
+    for (int k = 0; k < 3 * nf; ++k)
+        a->f[k] = map[faces[k]];
     a->nv = nv;
     a->nf = nf;
     /* Scale each generating axis so that the extents are exactly (d/e, d, d f). */
@@ -82,12 +86,14 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
             hi = x > hi ? x : hi;
         }
         double s = target[k] / (hi - lo), mid = 0.5 * (lo + hi);
-        for (int i = 0; i < nv; ++i) a->v[3 * i + k] = (a->v[3 * i + k] - mid) * s;
+        for (int i = 0; i < nv; ++i)
+            a->v[3 * i + k] = (a->v[3 * i + k] - mid) * s;
     }
     double vol, c[3], S[9];
     adem_spc_mesh_mass(a->v, a->f, nf, &vol, c, S);
     for (int i = 0; i < nv; ++i)
-        for (int k = 0; k < 3; ++k) a->v[3 * i + k] -= c[k];
+        for (int k = 0; k < 3; ++k)
+            a->v[3 * i + k] -= c[k];
     double w[3], V[9];
     adem_spc_sym3_eigen(S, w, V);
     double ext[3];
@@ -131,8 +137,10 @@ static double select_kth(double *x, size_t n, size_t k)
         double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
         size_t i = lo, j = hi;
         while (i <= j) {
-            while (x[i] < p) ++i;
-            while (x[j] > p) --j;
+            while (x[i] < p)
+                ++i;
+            while (x[j] > p)
+                --j;
             if (i <= j) {
                 double t = x[i];
                 x[i] = x[j];
@@ -142,9 +150,12 @@ static double select_kth(double *x, size_t n, size_t k)
                 --j;
             }
         }
-        if (k <= j) hi = j;
-        else if (k >= i) lo = i;
-        else return x[k];
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return x[k];
     }
     return x[k];
 }
@@ -236,7 +247,8 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
     if (!planes) return ADEM_ERR_NOMEM;
     adem_spc_mesh_planes(a->v, a->f, a->nf, planes);
     double bmin[3], bmax[3], ext[3];
-    for (int k = 0; k < 3; ++k) bmin[k] = bmax[k] = a->v[k];
+    for (int k = 0; k < 3; ++k)
+        bmin[k] = bmax[k] = a->v[k];
     for (int i = 1; i < a->nv; ++i)
         for (int k = 0; k < 3; ++k) {
             double x = a->v[3 * i + k];
@@ -279,6 +291,7 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
             const double *p = planes + 4 * f;
             double d = p[3] - (p[0] * x[0] + p[1] * x[1] + p[2] * x[2]);
             r = d < r ? d : r;
+            if (r <= 0) break; /* outside: only the sign matters */
         }
         g.rin[i] = r;
         if (r > 0) {
@@ -350,7 +363,8 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
     }
     size_t n_in = 0;
     for (size_t i = 0; i < ne; ++i) {
-        int x = (int)(i % (size_t)en[0]) - 1 - mc, y = (int)((i / (size_t)en[0]) % (size_t)en[1]) - 1 - mc,
+        int x = (int)(i % (size_t)en[0]) - 1 - mc,
+            y = (int)((i / (size_t)en[0]) % (size_t)en[1]) - 1 - mc,
             z = (int)(i / ((size_t)en[0] * en[1])) - 1 - mc;
         double p[3] = {g.o[0] + (x + adem_spc_uniform(&jit)) * g.h,
                        g.o[1] + (y + adem_spc_uniform(&jit)) * g.h,
@@ -390,7 +404,8 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
         delta = nn >= n_in ? select_kth(near, nn, n_in - 1) : margin;
         free(near);
         delta = delta < 0 ? 0 : delta > margin ? margin : delta;
-        for (int k = 0; k < np; ++k) a->pr[k] += delta;
+        for (int k = 0; k < np; ++k)
+            a->pr[k] += delta;
     }
     size_t n_u = 0, n_x = 0;
     for (size_t i = 0; i < ne; ++i) {
@@ -414,13 +429,6 @@ adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def)
         a->pr[j] = r;
         memcpy(a->pp + 3 * j, p, sizeof p);
     }
-    double bound = 0;
-    for (int k = 0; k < np; ++k) {
-        double d = sqrt(a->pp[3 * k] * a->pp[3 * k] + a->pp[3 * k + 1] * a->pp[3 * k + 1] +
-                        a->pp[3 * k + 2] * a->pp[3 * k + 2]) + a->pr[k];
-        bound = d > bound ? d : bound;
-    }
-    a->bound = bound;
 done:
     free(planes);
     free(g.rin);

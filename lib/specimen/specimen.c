@@ -77,7 +77,8 @@ static void free_aggregates(adem_specimen *s)
     free(s->peb_rad);
     free(s->vert);
     free(s->face);
-    s->agg_size = s->agg_volume = s->agg_err = s->agg_shape_err = s->agg_centroid = s->agg_extent = NULL;
+    s->agg_size = s->agg_volume = s->agg_err = s->agg_shape_err = s->agg_centroid = s->agg_extent =
+        NULL;
     s->agg_angularity = s->peb_pos = s->peb_rad = s->vert = NULL;
     s->peb_off = s->vert_off = s->face_off = NULL;
     s->face = NULL;
@@ -103,12 +104,11 @@ adem_status adem_spc_alloc_aggregates(adem_specimen *s, int64_t na, int64_t np, 
     s->peb_rad = malloc(p * sizeof(double));
     s->vert = malloc(3 * v * sizeof(double));
     s->face = malloc(3 * f * sizeof(int32_t));
-    if (!s->agg_size || !s->agg_volume || !s->agg_err || !s->agg_shape_err || !s->agg_centroid || !s->agg_extent ||
-        !s->agg_angularity || !s->peb_off || !s->vert_off || !s->face_off || !s->peb_pos ||
-        !s->peb_rad || !s->vert || !s->face) {
+    if (!s->agg_size || !s->agg_volume || !s->agg_err || !s->agg_shape_err || !s->agg_centroid ||
+        !s->agg_extent || !s->agg_angularity || !s->peb_off || !s->vert_off || !s->face_off ||
+        !s->peb_pos || !s->peb_rad || !s->vert || !s->face) {
         free_aggregates(s);
-        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %lld aggregates",
-                         (long long)na);
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %lld aggregates", (long long)na);
     }
     s->n_agg = na;
     s->n_peb = np;
@@ -171,9 +171,11 @@ adem_status adem_specimen_generate(adem_specimen **out, const adem_specimen_def 
         st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory");
         goto done;
     }
-    for (int64_t i = 0; i < n; ++i) order[i] = (vol_index){aggs[i].volume, i};
+    for (int64_t i = 0; i < n; ++i)
+        order[i] = (vol_index){aggs[i].volume, i};
     qsort(order, (size_t)n, sizeof *order, cmp_vol_desc);
-    for (int64_t i = 0; i < n; ++i) sorted[i] = aggs[order[i].index];
+    for (int64_t i = 0; i < n; ++i)
+        sorted[i] = aggs[order[i].index];
     free(aggs);
     aggs = sorted;
     sorted = NULL;
@@ -237,15 +239,15 @@ adem_status adem_specimen_generate(adem_specimen **out, const adem_specimen_def 
             for (int k = 0; k < g->np; ++k, ++p) {
                 const double *x = g->pp + 3 * k;
                 for (int j = 0; j < 3; ++j)
-                    s->peb_pos[3 * p + j] = g->t[j] + g->R[3 * j] * x[0] +
-                                            g->R[3 * j + 1] * x[1] + g->R[3 * j + 2] * x[2];
+                    s->peb_pos[3 * p + j] = g->t[j] + g->R[3 * j] * x[0] + g->R[3 * j + 1] * x[1] +
+                                            g->R[3 * j + 2] * x[2];
                 s->peb_rad[p] = g->pr[k];
             }
             for (int k = 0; k < g->nv; ++k, ++v) {
                 const double *x = g->v + 3 * k;
                 for (int j = 0; j < 3; ++j)
-                    s->vert[3 * v + j] = g->t[j] + g->R[3 * j] * x[0] +
-                                         g->R[3 * j + 1] * x[1] + g->R[3 * j + 2] * x[2];
+                    s->vert[3 * v + j] = g->t[j] + g->R[3 * j] * x[0] + g->R[3 * j + 1] * x[1] +
+                                         g->R[3 * j + 2] * x[2];
             }
             memcpy(s->face + 3 * f, g->f, (size_t)g->nf * 3 * sizeof(int32_t));
             f += g->nf;
@@ -261,7 +263,8 @@ adem_status adem_specimen_generate(adem_specimen **out, const adem_specimen_def 
     }
 done:
     if (aggs)
-        for (int64_t i = 0; i < n; ++i) adem_spc_agg_free(&aggs[i]);
+        for (int64_t i = 0; i < n; ++i)
+            adem_spc_agg_free(&aggs[i]);
     free(aggs);
     free(sorted);
     free(order);
@@ -413,8 +416,8 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
         if (s->is_section) {
             const double *vv = s->vert + 3 * s->vert_off[a];
             const int32_t *ff = s->face + 3 * s->face_off[a];
-            va = slab_volume(vv, ff, (int)(s->face_off[a + 1] - s->face_off[a]), s->sec_normal,
-                             cs, half);
+            va = slab_volume(vv, ff, (int)(s->face_off[a + 1] - s->face_off[a]), s->sec_normal, cs,
+                             half);
         }
         vc += va;
         vpeb += va * (1.0 - s->agg_err[a]);
@@ -458,8 +461,9 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     const int filled = s->share_volume > 0;
     o->mastic_fraction = (double)s->n_mastic * s->share_volume / V;
     if (filled)
-        o->air_voids_pct = s->is_section ? 100.0 * (1.0 - o->aggregate_fraction - o->mastic_fraction)
-                                         : 100.0 * (double)s->mastic_deleted * s->share_volume / V;
+        o->air_voids_pct = s->is_section
+                               ? 100.0 * (1.0 - o->aggregate_fraction - o->mastic_fraction)
+                               : 100.0 * (double)s->mastic_deleted * s->share_volume / V;
     o->mastic_solid_fraction = (double)s->n_mastic * vball / V;
     if (vc < V)
         o->mastic_fill_ratio = (double)s->mastic_sites * 4.0 * sqrt(2.0) * r * r * r / (V - vc);
@@ -467,24 +471,25 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     o->aggregate_clump_density = vpeb > 0 ? d->aggregate_density * vc / vpeb : 0;
     /* Gradation: coarse by sieve size; fines from the mastic (or the mix design if none). */
     double m_coarse = d->aggregate_density * vc;
-    double m_fine = filled ? (double)s->n_mastic * s->share_volume * ds->mastic_density *
-                                 ds->fines_mass_ratio
-                           : m_coarse * d->passing_pct[c] / (100.0 - d->passing_pct[c]);
+    double m_fine =
+        filled ? (double)s->n_mastic * s->share_volume * ds->mastic_density * ds->fines_mass_ratio
+               : m_coarse * d->passing_pct[c] / (100.0 - d->passing_pct[c]);
     for (int i = 0; i <= c; ++i) {
         o->coarse_passing_pct[i] = vc > 0 ? 100.0 * pass_vol[i] / vc : 0;
-        o->passing_pct[i] = m_coarse + m_fine > 0
-                                ? 100.0 * (m_fine + d->aggregate_density * pass_vol[i]) /
-                                      (m_coarse + m_fine)
-                                : 0;
+        o->passing_pct[i] =
+            m_coarse + m_fine > 0
+                ? 100.0 * (m_fine + d->aggregate_density * pass_vol[i]) / (m_coarse + m_fine)
+                : 0;
     }
     for (int i = c + 1; i < ns; ++i)
-        o->passing_pct[i] = d->passing_pct[c] > 0
-                                ? o->passing_pct[c] * d->passing_pct[i] / d->passing_pct[c]
-                                : 0;
+        o->passing_pct[i] =
+            d->passing_pct[c] > 0 ? o->passing_pct[c] * d->passing_pct[i] / d->passing_pct[c] : 0;
     o->bonds = s->n_bond;
     for (int64_t b = 0; b < s->n_bond; ++b) {
-        if (s->bond_type[b] == ADEM_BOND_MASTIC_MASTIC) ++o->bonds_mastic_mastic;
-        else ++o->bonds_mastic_aggregate;
+        if (s->bond_type[b] == ADEM_BOND_MASTIC_MASTIC)
+            ++o->bonds_mastic_mastic;
+        else
+            ++o->bonds_mastic_aggregate;
     }
     /* Mould excess of every sphere (sections: against the source mould). */
     double ex = 0;
@@ -542,8 +547,8 @@ adem_status adem_specimen_get_aggregate(const adem_specimen *spec, int64_t index
 }
 
 adem_status adem_specimen_get_aggregate_shape(const adem_specimen *spec, int64_t index,
-                                              double *vertices, size_t vertex_cap,
-                                              int32_t *faces, size_t face_cap)
+                                              double *vertices, size_t vertex_cap, int32_t *faces,
+                                              size_t face_cap)
 {
     ADEM_CHECK_NULL(spec);
     if (index < 0 || index >= spec->n_agg)
@@ -557,8 +562,7 @@ adem_status adem_specimen_get_aggregate_shape(const adem_specimen *spec, int64_t
     if (faces && face_cap < 3 * nf)
         return adem_fail(ADEM_ERR_CAPACITY, "%s: face_cap %zu < %zu ints", __func__, face_cap,
                          3 * nf);
-    if (vertices)
-        memcpy(vertices, spec->vert + 3 * spec->vert_off[index], 3 * nv * sizeof(double));
+    if (vertices) memcpy(vertices, spec->vert + 3 * spec->vert_off[index], 3 * nv * sizeof(double));
     if (faces) memcpy(faces, spec->face + 3 * spec->face_off[index], 3 * nf * sizeof(int32_t));
     return ADEM_OK;
 }
@@ -570,13 +574,14 @@ adem_status adem_specimen_get_pebbles(const adem_specimen *spec, double *pos, do
     size_t n = (size_t)spec->n_peb;
     if (count) *count = n;
     if (!pos && !radius && !aggregate) return ADEM_OK;
-    if (cap < n)
-        return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu pebbles", __func__, cap, n);
+    if (cap < n) return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu pebbles", __func__, cap, n);
+    if (n == 0) return ADEM_OK;
     if (pos) memcpy(pos, spec->peb_pos, 3 * n * sizeof *pos);
     if (radius) memcpy(radius, spec->peb_rad, n * sizeof *radius);
     if (aggregate)
         for (int64_t a = 0; a < spec->n_agg; ++a)
-            for (int64_t p = spec->peb_off[a]; p < spec->peb_off[a + 1]; ++p) aggregate[p] = a;
+            for (int64_t p = spec->peb_off[a]; p < spec->peb_off[a + 1]; ++p)
+                aggregate[p] = a;
     return ADEM_OK;
 }
 
@@ -586,8 +591,7 @@ adem_status adem_specimen_get_pebble_offsets(const adem_specimen *spec, int64_t 
     ADEM_CHECK_NULL(spec);
     ADEM_CHECK_NULL(offsets);
     size_t n = (size_t)spec->n_agg + 1;
-    if (cap < n)
-        return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu offsets", __func__, cap, n);
+    if (cap < n) return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu offsets", __func__, cap, n);
     memcpy(offsets, spec->peb_off, n * sizeof *offsets);
     return ADEM_OK;
 }
@@ -600,6 +604,7 @@ adem_status adem_specimen_get_mastic(const adem_specimen *spec, double *pos, siz
     if (count) *count = n;
     if (!pos) return ADEM_OK;
     if (cap < n) return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu balls", __func__, cap, n);
+    if (n == 0) return ADEM_OK;
     memcpy(pos, spec->mastic_pos, 3 * n * sizeof *pos);
     return ADEM_OK;
 }
@@ -612,6 +617,7 @@ adem_status adem_specimen_get_bonds(const adem_specimen *spec, int64_t *body, in
     if (count) *count = n;
     if (!body && !pebble && !type) return ADEM_OK;
     if (cap < n) return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < %zu bonds", __func__, cap, n);
+    if (n == 0) return ADEM_OK;
     if (body) memcpy(body, spec->bond_body, 2 * n * sizeof *body);
     if (pebble) memcpy(pebble, spec->bond_peb, 2 * n * sizeof *pebble);
     if (type) memcpy(type, spec->bond_type, n * sizeof *type);
@@ -628,11 +634,15 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
     ADEM_CHECK_NULL(world);
     int32_t nmat = adem_world_material_count(world);
     if (spec->n_agg > 0 && (aggregate_material < 0 || aggregate_material >= nmat))
-        return adem_fail(ADEM_ERR_RANGE, "%s: aggregate_material %d is not a material of the "
-                         "world (it has %d)", __func__, aggregate_material, nmat);
+        return adem_fail(ADEM_ERR_RANGE,
+                         "%s: aggregate_material %d is not a material of the "
+                         "world (it has %d)",
+                         __func__, aggregate_material, nmat);
     if (spec->n_mastic > 0 && (mastic_material < 0 || mastic_material >= nmat))
-        return adem_fail(ADEM_ERR_RANGE, "%s: mastic_material %d is not a material of the "
-                         "world (it has %d)", __func__, mastic_material, nmat);
+        return adem_fail(ADEM_ERR_RANGE,
+                         "%s: mastic_material %d is not a material of the "
+                         "world (it has %d)",
+                         __func__, mastic_material, nmat);
     int64_t first = adem_world_body_count(world), expect = first;
     for (int64_t a = 0; a < spec->n_agg; ++a) {
         adem_clump_def cd;
@@ -647,13 +657,16 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
         if (st) {
             char msg[512];
             snprintf(msg, sizeof msg, "%s", adem_last_error());
-            return adem_fail(st, "%s: adding aggregate %lld failed after %lld bodies were "
-                             "added: %s", __func__, (long long)a, (long long)a, msg);
+            return adem_fail(st,
+                             "%s: adding aggregate %lld failed after %lld bodies were "
+                             "added: %s",
+                             __func__, (long long)a, (long long)a, msg);
         }
         if (id != expect)
-            return adem_fail(ADEM_ERR_STATE, "%s: the world gave id %lld to aggregate %lld, "
-                             "expected %lld (ids not consecutive)", __func__, (long long)id,
-                             (long long)a, (long long)expect);
+            return adem_fail(ADEM_ERR_STATE,
+                             "%s: the world gave id %lld to aggregate %lld, "
+                             "expected %lld (ids not consecutive)",
+                             __func__, (long long)id, (long long)a, (long long)expect);
         ++expect;
     }
     if (spec->n_mastic > 0) {
@@ -661,7 +674,8 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
         if (!rad)
             return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory after %lld clumps were added",
                              __func__, (long long)spec->n_agg);
-        for (int64_t i = 0; i < spec->n_mastic; ++i) rad[i] = spec->def.mastic_radius;
+        for (int64_t i = 0; i < spec->n_mastic; ++i)
+            rad[i] = spec->def.mastic_radius;
         int64_t id = -1;
         adem_status st = adem_world_add_balls(world, mastic_material, (size_t)spec->n_mastic,
                                               spec->mastic_pos, rad, &id);
@@ -669,12 +683,16 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
         if (st) {
             char msg[512];
             snprintf(msg, sizeof msg, "%s", adem_last_error());
-            return adem_fail(st, "%s: adding the mastic balls failed after %lld clumps were "
-                             "added: %s", __func__, (long long)spec->n_agg, msg);
+            return adem_fail(st,
+                             "%s: adding the mastic balls failed after %lld clumps were "
+                             "added: %s",
+                             __func__, (long long)spec->n_agg, msg);
         }
         if (id != expect)
-            return adem_fail(ADEM_ERR_STATE, "%s: the world gave id %lld to the first mastic "
-                             "ball, expected %lld", __func__, (long long)id, (long long)expect);
+            return adem_fail(ADEM_ERR_STATE,
+                             "%s: the world gave id %lld to the first mastic "
+                             "ball, expected %lld",
+                             __func__, (long long)id, (long long)expect);
     }
     spec->in_world = 1;
     spec->world_first = first;
@@ -688,8 +706,7 @@ adem_status adem_specimen_get_world_ids(const adem_specimen *spec, int64_t first
     ADEM_CHECK_NULL(spec);
     ADEM_CHECK_NULL(out);
     if (!spec->in_world)
-        return adem_fail(ADEM_ERR_STATE, "%s: the specimen was never added to a world",
-                         __func__);
+        return adem_fail(ADEM_ERR_STATE, "%s: the specimen was never added to a world", __func__);
     int64_t nb = spec->n_agg + spec->n_mastic;
     if (first < 0 || count < 0 || first > nb || count > nb - first)
         return adem_fail(ADEM_ERR_RANGE, "%s: bodies [%lld, %lld) outside [0, %lld)", __func__,
@@ -697,7 +714,8 @@ adem_status adem_specimen_get_world_ids(const adem_specimen *spec, int64_t first
     if (cap < (size_t)count)
         return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < count %lld", __func__, cap,
                          (long long)count);
-    for (int64_t i = 0; i < count; ++i) out[i] = spec->world_first + first + i;
+    for (int64_t i = 0; i < count; ++i)
+        out[i] = spec->world_first + first + i;
     return ADEM_OK;
 }
 
@@ -722,8 +740,7 @@ adem_status adem_specimen_section_info(const adem_specimen *spec, adem_section_i
 }
 
 adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
-                                  const double point[3], const double normal[3],
-                                  double thickness)
+                                  const double point[3], const double normal[3], double thickness)
 {
     ADEM_CHECK_NULL(out);
     *out = NULL;
@@ -734,8 +751,7 @@ adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
     ADEM_CHECK_FINITE3(normal, "");
     ADEM_CHECK_NONNEG(thickness, "m");
     if (src->loose)
-        return adem_fail(ADEM_ERR_STATE, "%s: the specimen is loose; compact it first",
-                         __func__);
+        return adem_fail(ADEM_ERR_STATE, "%s: the specimen is loose; compact it first", __func__);
     if (src->is_section)
         return adem_fail(ADEM_ERR_STATE, "%s: the specimen is already a section", __func__);
     double nl = sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
@@ -761,7 +777,8 @@ adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
             if (dist < half + src->peb_rad[p]) {
                 pmap[p] = k++;
                 protr = fmax(protr, dist + src->peb_rad[p] - half);
-            } else pmap[p] = -1;
+            } else
+                pmap[p] = -1;
         }
         if (k == 0) {
             amap[a] = -1;

@@ -17,7 +17,10 @@ typedef struct def_field {
     size_t offset;
 } def_field;
 
-#define DF(name, kind, count) {#name, kind, count, offsetof(adem_specimen_def, name)}
+#define DF(name, kind, count)                                                                      \
+    {                                                                                              \
+#name, kind, count, offsetof(adem_specimen_def, name)                                      \
+    }
 static const def_field def_fields[] = {
     DF(n_sieves, F_INT, 1),
     DF(sieve_size, F_DOUBLE, ADEM_SPECIMEN_MAX_SIEVES),
@@ -61,7 +64,8 @@ static const def_field def_fields[] = {
 #undef DF
 #define N_DEF_FIELDS (sizeof def_fields / sizeof def_fields[0])
 _Static_assert(sizeof(adem_mould_type) == sizeof(int) && sizeof(adem_size_dist) == sizeof(int) &&
-                   sizeof(adem_lattice) == sizeof(int) && sizeof(adem_packing_mode) == sizeof(int) &&
+                   sizeof(adem_lattice) == sizeof(int) &&
+                   sizeof(adem_packing_mode) == sizeof(int) &&
                    sizeof(adem_pebble_fit) == sizeof(int),
                "enum fields of the def are stored as int32");
 
@@ -260,13 +264,15 @@ typedef struct reader {
 } reader;
 
 /* Reads attribute `name` of `loc` with `n` elements (0 = scalar or 1 element). */
-static int read_attr(reader *r, hid_t loc, const char *where, const char *name, hid_t mtype,
-                     int n, void *data)
+static int read_attr(reader *r, hid_t loc, const char *where, const char *name, hid_t mtype, int n,
+                     void *data)
 {
     if (r->st) return -1;
     if (H5Aexists(loc, name) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': attribute %s/%s is "
-                          "missing", r->path, where, name);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': attribute %s/%s is "
+                          "missing",
+                          r->path, where, name);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -276,9 +282,10 @@ static int read_attr(reader *r, hid_t loc, const char *where, const char *name, 
     if (sp >= 0) H5Sclose(sp);
     if (a >= 0) H5Aclose(a);
     if (bad)
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': attribute %s/%s has %lld "
-                          "elements or an unreadable type (expected %d)", r->path, where, name,
-                          (long long)cnt, n == 0 ? 1 : n);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': attribute %s/%s has %lld "
+                          "elements or an unreadable type (expected %d)",
+                          r->path, where, name, (long long)cnt, n == 0 ? 1 : n);
     return bad ? -1 : 0;
 }
 
@@ -287,8 +294,10 @@ static int read_string_attr(reader *r, hid_t loc, const char *name, char *buf, s
     if (r->st) return -1;
     buf[0] = '\0';
     if (H5Aexists(loc, name) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': attribute /%s is missing "
-                          "(not a specimen file)", r->path, name);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': attribute /%s is missing "
+                          "(not a specimen file)",
+                          r->path, name);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -301,12 +310,15 @@ static int read_string_attr(reader *r, hid_t loc, const char *name, char *buf, s
         bad = H5Aread(a, mt, buf) < 0;
         H5Tclose(mt);
         buf[sz] = '\0';
-    } else bad = 1;
+    } else
+        bad = 1;
     if (ft >= 0) H5Tclose(ft);
     if (a >= 0) H5Aclose(a);
     if (bad)
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': attribute /%s is not a "
-                          "short fixed-length string", r->path, name);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': attribute /%s is not a "
+                          "short fixed-length string",
+                          r->path, name);
     return bad ? -1 : 0;
 }
 
@@ -317,8 +329,10 @@ static void *read_ds(reader *r, hid_t loc, const char *where, const char *name, 
 {
     if (r->st) return NULL;
     if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': dataset %s/%s is "
-                          "missing", r->path, where, name);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': dataset %s/%s is "
+                          "missing",
+                          r->path, where, name);
         return NULL;
     }
     hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
@@ -331,20 +345,30 @@ static void *read_ds(reader *r, hid_t loc, const char *where, const char *name, 
     void *buf = NULL;
     if (!shape_ok) {
         char shape[64];
-        if (rank == 2) snprintf(shape, sizeof shape, "(%llu, %llu)", (unsigned long long)dims[0],
-                                (unsigned long long)dims[1]);
-        else if (rank == 1) snprintf(shape, sizeof shape, "(%llu)", (unsigned long long)dims[0]);
-        else snprintf(shape, sizeof shape, "of rank %d", rank);
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': dataset %s/%s has shape "
-                          "%s, expected (%lld%s)", r->path, where, name, shape,
-                          (long long)expect, width == 1 ? "" : width == 2 ? ", 2" : ", 3");
+        if (rank == 2)
+            snprintf(shape, sizeof shape, "(%llu, %llu)", (unsigned long long)dims[0],
+                     (unsigned long long)dims[1]);
+        else if (rank == 1)
+            snprintf(shape, sizeof shape, "(%llu)", (unsigned long long)dims[0]);
+        else
+            snprintf(shape, sizeof shape, "of rank %d", rank);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': dataset %s/%s has shape "
+                          "%s, expected (%lld%s)",
+                          r->path, where, name, shape, (long long)expect,
+                          width == 1   ? ""
+                          : width == 2 ? ", 2"
+                                       : ", 3");
     } else {
         size_t n = (size_t)dims[0];
         buf = malloc((n + 1) * (size_t)width * esize);
-        if (!buf) r->st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory");
+        if (!buf)
+            r->st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory");
         else if (n > 0 && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-            r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': dataset %s/%s cannot "
-                              "be read (truncated file?)", r->path, where, name);
+            r->st = adem_fail(ADEM_ERR_FORMAT,
+                              "adem_specimen_load: '%s': dataset %s/%s cannot "
+                              "be read (truncated file?)",
+                              r->path, where, name);
             free(buf);
             buf = NULL;
         }
@@ -362,8 +386,10 @@ static int read_def(reader *r, hid_t g, adem_specimen_def *def)
         const def_field *f = &def_fields[i];
         char *p = (char *)def + f->offset;
         int n = f->count == 1 ? 0 : f->count;
-        if (f->kind == F_DOUBLE) read_attr(r, g, "/def", f->name, H5T_NATIVE_DOUBLE, n, p);
-        else if (f->kind == F_U64) read_attr(r, g, "/def", f->name, H5T_NATIVE_UINT64, n, p);
+        if (f->kind == F_DOUBLE)
+            read_attr(r, g, "/def", f->name, H5T_NATIVE_DOUBLE, n, p);
+        else if (f->kind == F_U64)
+            read_attr(r, g, "/def", f->name, H5T_NATIVE_UINT64, n, p);
         else {
             int32_t v = 0;
             if (read_attr(r, g, "/def", f->name, H5T_NATIVE_INT32, 0, &v)) break;
@@ -374,16 +400,17 @@ static int read_def(reader *r, hid_t g, adem_specimen_def *def)
     return r->st ? -1 : 0;
 }
 
-static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total,
-                         const char *name)
+static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total, const char *name)
 {
     if (r->st) return -1;
     int ok = off[0] == 0 && off[n] == total;
-    for (int64_t i = 0; i < n && ok; ++i) ok = off[i] <= off[i + 1];
+    for (int64_t i = 0; i < n && ok; ++i)
+        ok = off[i] <= off[i + 1];
     if (!ok)
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /aggregates/%s is not a "
-                          "non-decreasing offset table from 0 to %lld", r->path, name,
-                          (long long)total);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': /aggregates/%s is not a "
+                          "non-decreasing offset table from 0 to %lld",
+                          r->path, name, (long long)total);
     return ok ? 0 : -1;
 }
 
@@ -399,9 +426,10 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     }
     if (read_attr(r, fid, "", "schema_version", H5T_NATIVE_INT32, 0, &schema)) return;
     if (schema != ADEM_SPECIMEN_SCHEMA_VERSION) {
-        r->st = adem_fail(ADEM_ERR_VERSION, "adem_specimen_load: '%s' has schema_version %d; "
-                          "this library reads %d", r->path, schema,
-                          ADEM_SPECIMEN_SCHEMA_VERSION);
+        r->st = adem_fail(ADEM_ERR_VERSION,
+                          "adem_specimen_load: '%s' has schema_version %d; "
+                          "this library reads %d",
+                          r->path, schema, ADEM_SPECIMEN_SCHEMA_VERSION);
         return;
     }
     read_attr(r, fid, "", "loose", H5T_NATIVE_INT32, 0, &loose);
@@ -429,8 +457,8 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     if (st) {
         char msg[600];
         snprintf(msg, sizeof msg, "%s", adem_last_error());
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /def is invalid: %s",
-                          r->path, msg);
+        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /def is invalid: %s", r->path,
+                          msg);
         return;
     }
 
@@ -473,9 +501,10 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     s->n_bond = nb;
     if (r->st) return;
     if (rm != s->def.mastic_radius) {
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /mastic radius %g m "
-                          "differs from /def mastic_radius %g m", r->path, rm,
-                          s->def.mastic_radius);
+        r->st = adem_fail(ADEM_ERR_FORMAT,
+                          "adem_specimen_load: '%s': /mastic radius %g m "
+                          "differs from /def mastic_radius %g m",
+                          r->path, rm, s->def.mastic_radius);
         return;
     }
     check_offsets(r, s->peb_off, na, np, "pebble_offset");
@@ -485,9 +514,10 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     for (int64_t a = 0; a < na; ++a)
         for (int64_t f = 3 * s->face_off[a]; f < 3 * s->face_off[a + 1]; ++f)
             if (s->face[f] < 0 || s->face[f] >= s->vert_off[a + 1] - s->vert_off[a]) {
-                r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /aggregates/faces "
-                                  "row %lld refers to vertex %d outside aggregate %lld", r->path,
-                                  (long long)(f / 3), s->face[f], (long long)a);
+                r->st = adem_fail(ADEM_ERR_FORMAT,
+                                  "adem_specimen_load: '%s': /aggregates/faces "
+                                  "row %lld refers to vertex %d outside aggregate %lld",
+                                  r->path, (long long)(f / 3), s->face[f], (long long)a);
                 return;
             }
     for (int64_t b = 0; b < nb; ++b)
@@ -499,9 +529,10 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
             ok = ok && (s->bond_type[b] == ADEM_BOND_MASTIC_MASTIC ||
                         s->bond_type[b] == ADEM_BOND_MASTIC_AGGREGATE);
             if (!ok) {
-                r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': bond %lld "
-                                  "(body %lld, pebble %d, type %d) is out of range", r->path,
-                                  (long long)b, (long long)body, p, s->bond_type[b]);
+                r->st = adem_fail(ADEM_ERR_FORMAT,
+                                  "adem_specimen_load: '%s': bond %lld "
+                                  "(body %lld, pebble %d, type %d) is out of range",
+                                  r->path, (long long)b, (long long)body, p, s->bond_type[b]);
                 return;
             }
         }
@@ -538,8 +569,10 @@ adem_status adem_specimen_load(adem_specimen **out, const char *path)
     }
     fid = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (fid < 0) {
-        r.st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s' cannot be opened as HDF5 "
-                         "(truncated or corrupt)", path);
+        r.st = adem_fail(ADEM_ERR_FORMAT,
+                         "adem_specimen_load: '%s' cannot be opened as HDF5 "
+                         "(truncated or corrupt)",
+                         path);
         goto done;
     }
     s = adem_spc_alloc();

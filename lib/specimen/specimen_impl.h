@@ -28,38 +28,38 @@ typedef struct adem_spc_design {
     int n_class;             /* non-empty coarse sieve classes, largest first */
     double class_lo[ADEM_SPECIMEN_MAX_SIEVES], class_hi[ADEM_SPECIMEN_MAX_SIEVES];
     double class_frac[ADEM_SPECIMEN_MAX_SIEVES]; /* mass fraction of the coarse part */
-    double d_max;            /* upper sieve of the largest non-empty class, m */
+    double d_max;                                /* upper sieve of the largest non-empty class, m */
 } adem_spc_design;
 
 /* One aggregate while a specimen is being generated: shape in its local frame (centroid at
  * the origin), then its pose. */
 typedef struct adem_spc_agg {
-    double size;        /* sieve size, m */
-    uint64_t index;     /* draw index (selects its random streams) */
+    double size;    /* sieve size, m */
+    uint64_t index; /* draw index (selects its random streams) */
     int nv, nf, np;
-    double *v;          /* 3 nv, local */
-    int32_t *f;         /* 3 nf */
-    double *pp, *pr;    /* pebbles: 3 np local centres, np radii */
-    double volume;      /* m^3 */
-    double err;         /* pebble-union volume error */
-    double shape_err;   /* volume of the symmetric difference / polyhedron volume */
-    double extent[3];   /* principal extents, descending */
+    double *v;        /* 3 nv, local */
+    int32_t *f;       /* 3 nf */
+    double *pp, *pr;  /* pebbles: 3 np local centres, np radii */
+    double volume;    /* m^3 */
+    double err;       /* pebble-union volume error */
+    double shape_err; /* volume of the symmetric difference / polyhedron volume */
+    double extent[3]; /* principal extents, descending */
     double angularity;
-    double bound;       /* bounding radius of the pebbles about the centroid */
-    double R[9], t[3];  /* pose: x_world = R x_local + t */
+    double R[9], t[3]; /* pose: x_world = R x_local + t */
     int placed;
 } adem_spc_agg;
 
 struct adem_specimen {
     adem_specimen_def def; /* as given, with mould_size resolved */
     adem_spc_design design;
-    double lo[3], hi[3];   /* mould (or loose placement) box */
+    double lo[3], hi[3]; /* mould (or loose placement) box */
     int loose;
     int64_t unplaced;
     int64_t compaction_steps;
 
     int64_t n_agg, n_peb, n_vert, n_face;
-    double *agg_size, *agg_volume, *agg_err, *agg_shape_err, *agg_centroid, *agg_extent, *agg_angularity;
+    double *agg_size, *agg_volume, *agg_err, *agg_shape_err, *agg_centroid, *agg_extent,
+        *agg_angularity;
     int64_t *peb_off, *vert_off, *face_off; /* n_agg + 1 each */
     double *peb_pos, *peb_rad, *vert;
     int32_t *face;
@@ -70,9 +70,9 @@ struct adem_specimen {
     double share_volume;
 
     int64_t n_bond;
-    int64_t *bond_body;  /* 2 per bond */
-    int32_t *bond_peb;   /* 2 per bond */
-    int32_t *bond_type;  /* 1 per bond */
+    int64_t *bond_body; /* 2 per bond */
+    int32_t *bond_peb;  /* 2 per bond */
+    int32_t *bond_type; /* 1 per bond */
 
     int is_section, cut_axis;
     double sec_point[3], sec_normal[3], sec_thickness, sec_protrusion;

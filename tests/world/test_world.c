@@ -240,9 +240,9 @@ START_TEST(test_state_bad)
     ADEM_ASSERT_FAILS(adem_world_get_state(w, (adem_state_field)99, 0, 1, buf, 16),
                       ADEM_ERR_INVALID, "field 99");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, -1, 1, buf, 16),
-                      ADEM_ERR_RANGE, "[-1, 0)");
+                      ADEM_ERR_RANGE, "first = -1");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 2, 2, buf, 16),
-                      ADEM_ERR_RANGE, "[2, 4)");
+                      ADEM_ERR_RANGE, "first = 2, count = 2");
     ADEM_ASSERT_FAILS(adem_world_get_state(w, ADEM_STATE_POSITION, 0, -1, buf, 16),
                       ADEM_ERR_RANGE, "out of range");
     /* huge values must not overflow first + count (UBSan watches) */
@@ -269,7 +269,7 @@ START_TEST(test_state_bad)
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 2, v), ADEM_ERR_INVALID,
                       "in[4] = nan");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 2, 5, v), ADEM_ERR_RANGE,
-                      "[2, 7)");
+                      "first = 2, count = 5");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_ORIENTATION, 2, 1, q0),
                       ADEM_ERR_INVALID, "zero quaternion");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, (adem_state_field)-4, 0, 1, v), ADEM_ERR_INVALID,
