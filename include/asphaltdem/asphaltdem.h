@@ -11,4 +11,5 @@
 #include <asphaltdem/integrator.h>
 #include <asphaltdem/material.h>
 #include <asphaltdem/specimen.h>
+#include <asphaltdem/experiment.h>
 #endif

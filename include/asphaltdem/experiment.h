@@ -32,32 +32,37 @@ typedef enum adem_servo_mode {
 /**
  * Definition of a servo-controlled plane wall; fill with adem_servo_def_init().
  *
- * The measured force is the compressive force of the spheres on the wall,
+ * Control law. The measured force is the compressive force of the spheres on the wall,
  * F_m = -F_wall . n (> 0 when the spheres push the wall back; n points into the spheres).
  * Every `interval` steps the wall velocity is set, PFC style, to
  *
  *     v = [G (F_t - F_m) + v_i] n,   clipped to |v| <= max_velocity,
  *
- * where v_i is an optional integral term (`integral_time` T_i > 0):
- * v_i += G (F_t - F_m) interval dt / T_i, i.e. a PI controller with integral time T_i, which
- * removes the lag of the proportional servo when the wall has to keep moving (creep).
- * so the wall advances into the spheres while the force is below the target F_t and backs
- * off above it. The automatic gain (gain = 0) is G = relax / (k N_c interval dt) with k the
+ * so that the wall advances into the spheres while the force is below the target F_t and
+ * backs off above it. v_i is an optional integral term (`integral_time` T_i > 0):
+ * v_i += G (F_t - F_m) interval dt / T_i, which makes the servo a PI controller.
+ *
+ * Gain. The automatic gain (gain = 0) is G = relax / (k N_c interval dt), with k the normal
  * stiffness of one sphere-wall contact (`contact_stiffness`), N_c the number of contacts on
  * the wall at the update (when it has none, the last nonzero count, 1 before its first
- * contact: a wall that rebounds does not rush back with the gain of one contact) and dt the
- * step: over one update the wall then moves
- * by at most the displacement that changes the force of its contacts by relax x the error,
- * with relax < 1 this is a fraction of what would overshoot, the servo's stability limit
- * (k N_c is an upper bound of the stiffness the wall meets: the specimen behind the contacts
- * only adds compliance). In a steady creep at wall speed v the force lags the target by
- * v / G without the integral term; with the automatic gain that is relax^-1 k N_c dt v, a
- * small fraction of the force whenever the wall moves much less than the contacts' overlap
- * per step, and zero with it. Choose T_i longer than the time the specimen needs to carry a
- * change of the platen force across (a few axial wave periods), or the PI loop rings.
+ * contact, so that a wall that rebounds does not rush back with the gain of one contact) and
+ * dt the largest step so far (a step shortened to land on an output time does not raise the
+ * gain for the full steps after it). Over one update the wall then moves by the displacement that changes the
+ * force of its contacts by relax x the error: with relax <= 1 it never moves farther than
+ * what would cancel the error at once, which is the stability limit of the servo, because
+ * k N_c bounds the stiffness the wall meets from above (the specimen behind the contacts
+ * only adds compliance).
  *
- * The target rises linearly from 0 over `ramp_time` from the first step the servo runs
- * (0 = a step load), like the loading ramp of a test machine.
+ * Accuracy. In a steady creep at wall speed v the proportional servo holds F_t - v / G,
+ * i.e. it lags by relax^-1 k N_c dt v with the automatic gain: small while the wall moves
+ * much less per step than the contacts' overlap, and removed by the integral term. Choose
+ * T_i longer than the time the specimen needs to carry a change of the platen force across
+ * it (a few axial wave periods), or the PI loop rings.
+ *
+ * The target rises linearly from 0 over `ramp_time` from the time the servo first runs
+ * (0 = a step load), like the loading ramp of a test machine. Calls of the user fixture in
+ * which the world's time has not moved on (the force set-up before a run or after a change,
+ * step estimates) only measure the force; the wall velocity changes at steps only.
  */
 typedef struct adem_servo_def {
     uint32_t version;        /**< set by adem_servo_def_init(); do not touch */
@@ -111,7 +116,8 @@ ADEM_API void adem_servo_def_init(adem_servo_def *def);
 ADEM_API adem_status adem_fixture_servo_create(adem_fixture **out, adem_world *world,
                                                const adem_servo_def *def);
 
-/** Removes a servo (its wall and its control fixture) and frees it. NULL is a no-op. */
+/** Removes a servo (its wall and its control fixture) and frees it. NULL, or a fixture
+ *  that is not a servo, is a no-op. */
 ADEM_API void adem_fixture_servo_destroy(adem_fixture *servo);
 
 /**
@@ -124,7 +130,8 @@ ADEM_API adem_status adem_fixture_servo_stress(const adem_fixture *servo, double
 /** Compressive force on the servo wall measured at the last step, N (F_m). */
 ADEM_API adem_status adem_fixture_servo_force(const adem_fixture *servo, double *out);
 
-/** Current target (after the ramp: the def's target), Pa or N as the mode says. */
+/** The target the servo holds after its ramp (the def's, or the last one set), Pa or N as
+ *  the mode says. */
 ADEM_API adem_status adem_fixture_servo_target(const adem_fixture *servo, double *out);
 
 /** Changes the target (Pa or N as the mode says; finite) from the next step on; ends any
@@ -159,7 +166,8 @@ typedef enum adem_creep_wall_model {
 /** How adem_creep_test_calibrate() corrects the micro parameters. */
 typedef enum adem_creep_correction {
     /** one factor for all eight parameters from an elastic run of the specimen (the Burger's
-     *  model reduced to its Maxwell springs): factor = sigma0 / (E1 eps_elastic) */
+     *  model reduced to its Maxwell springs): every parameter is multiplied by
+     *  f = E1 eps_elastic / sigma0, the specimen's elastic compliance per macro 1/E1 */
     ADEM_CREEP_CORRECT_ELASTIC = 0,
     /** fit-and-rescale, `fit_iterations` times: fit a macro Burger's model to the DEM creep
      *  curve over t >= error_from (adem_burgers_fit; the first iteration fits the run before
@@ -185,10 +193,13 @@ typedef enum adem_creep_correction {
  * is a fixed plane wall at z = 0, the top platen a stress servo (adem_fixture_servo_create)
  * starting at the top of the highest balls; the lateral surface is free; there is no
  * gravity. Every sphere pair within `bond_gap` is bonded (adem_world_bond_contacts) with the
- * mastic's Burger's model, with its dashpots divided by `lambda`. The servo ramps the axial
- * stress to `stress` over `ramp_time` and holds it for `duration`. The axial strain is the
- * platen displacement divided by the specimen's height (top of the highest balls), recorded
- * at the output times.
+ * mastic's Burger's model, with its dashpots divided by `lambda`; the platen contacts follow
+ * `wall_model`. The servo (automatic gain with k = K_mn, PI with an integral time of two
+ * axial wave periods) ramps the axial stress, over the platen area pi (diameter/2)^2, to
+ * `stress` over `ramp_time` and holds it until `duration`. The integrator runs with PFC local
+ * damping `local_damping` and the real masses. The axial strain is the platen displacement
+ * divided by the specimen's height (top of the highest balls), recorded at the output
+ * times.
  *
  * Time scaling: the DEM runs with all dashpots C / lambda and all durations / lambda; the
  * quasi-static response is then exactly the physical one at time lambda x t_DEM (the
@@ -200,8 +211,8 @@ typedef enum adem_creep_correction {
  */
 typedef struct adem_creep_test_def {
     uint32_t version;      /**< set by adem_creep_test_def_init(); do not touch */
-    double diameter;       /**< cylinder diameter, m (> 4 ball_radius); default 0.1 */
-    double height;         /**< cylinder height, m (> 4 ball_radius); default 0.15 */
+    double diameter;       /**< cylinder diameter, m (>= 4 ball_radius); default 0.1 */
+    double height;         /**< cylinder height, m (>= 4 ball_radius); default 0.15 */
     double ball_radius;    /**< mastic ball radius r, m (> 0); default 1e-3 */
     double density;        /**< density of the mastic balls, kg/m^3 (> 0); default 2300 */
     adem_burgers_params macro; /**< macro Burger's model of the mastic (the target curve and,
@@ -213,18 +224,22 @@ typedef struct adem_creep_test_def {
     adem_burgers_micro micro; /**< contact parameters, N/m and N s/m, physical (before the
                                    time scaling); all zero = converted from `macro` with
                                    adem_burgers_micro_from_macro(L = 2 r, nu); default all
-                                   zero. Springs > 0 (K_kn, K_ks may be INFINITY), dashpots
-                                   > 0 (C_mn, C_ms may be INFINITY) */
+                                   zero. Otherwise K_m finite > 0, K_k > 0 or INFINITY, C_m
+                                   > 0 or INFINITY, C_k finite >= 0 (normal and shear) */
     adem_creep_wall_model wall_model; /**< platen contact model; default
                                            ADEM_CREEP_WALL_BURGERS */
     double stress;         /**< axial stress, Pa (> 0, compressive); default 0.07e6 */
     double ramp_time;      /**< loading time of the stress, physical s (>= 0); default 0.5 */
     double duration;       /**< test time after the start of loading, physical s (> 0);
                                 default 1800 */
-    double lambda;         /**< time scaling factor (>= 1); default 1000 */
+    double lambda;         /**< time scaling factor (>= 1); default 1000 (see
+                                adem_creep_result.wave_period for the choice) */
     double dt;             /**< DEM step, s; 0 = automatic: safety x the critical step of
                                 the bonded specimen; default 0 */
-    double safety;         /**< safety factor of the automatic step, in (0, 1]; default 0.5 */
+    double safety;         /**< safety factor of the automatic step, in (0, 1]; default 0.8
+                                (the bonded lattice is stable at 1: the critical-step
+                                estimate is conservative; tests/bench/bench_creep.c measures
+                                the step's error, ~1e-6) */
     double local_damping;  /**< PFC local damping alpha of the integrator, in [0, 1); it
                                 removes the elastic waves of the load step and acts only on
                                 the out-of-balance force; default 0.7 */
@@ -235,13 +250,15 @@ typedef struct adem_creep_test_def {
                                      duration/1000 to duration; default NULL */
     size_t n_output;       /**< number of output times (>= 2 with output_times NULL);
                                 default 40 */
-    double error_from;     /**< the error statistics use the output times t >= error_from,
-                                physical s (>= 0); default 0 (all) */
+    double error_from;     /**< the error statistics and the fit of the correction use the
+                                output times t >= error_from, physical s (>= 0, before the
+                                last output time); it leaves out the loading transient, which
+                                lasts a few lambda x result.wave_period; default 5 */
     int threads;           /**< OpenMP threads of the world (0 = default); default 0 */
     adem_creep_correction correction; /**< method of adem_creep_test_calibrate(); default
                                            ADEM_CREEP_CORRECT_FIT */
-    int fit_iterations;    /**< fit-and-rescale iterations of ADEM_CREEP_CORRECT_FIT (>= 0);
-                                default 1 */
+    int fit_iterations;    /**< fit-and-rescale iterations of ADEM_CREEP_CORRECT_FIT (>= 0;
+                                0 = the elastic factor); default 1 */
 } adem_creep_test_def;
 
 /** Fills `def` with the defaults listed in adem_creep_test_def. NULL is a no-op. */
@@ -287,7 +304,13 @@ typedef struct adem_creep_result {
     int64_t bonds;         /**< bonds made */
     int64_t steps;         /**< DEM steps */
     double dt;             /**< DEM step, s */
-    double ramp_time;      /**< loading time used, physical s (see adem_creep_test_def) */
+    double ramp_time;      /**< loading time used, physical s (the def's ramp_time) */
+    double wave_period;    /**< estimate of the specimen's axial wave period, DEM s:
+                                4 H sqrt(0.74 density 2r / K_mn), with the lattice's packing
+                                0.74 and the Maxwell springs. The DEM curve lags the
+                                quasi-static one by about lambda x wave_period / 4 physical
+                                s: keep lambda x wave_period well below the retardation time
+                                eta2 / E2 */
     double height;         /**< specimen height (top of the highest balls), m */
     double area;           /**< platen area used for the stress, pi (diameter/2)^2, m^2 */
     double wall_seconds;   /**< wall-clock time of the DEM run, s */
@@ -316,9 +339,10 @@ typedef struct adem_creep_calibration {
     adem_burgers_micro micro_initial;   /**< contact parameters before the correction */
     adem_burgers_micro micro_corrected; /**< corrected contact parameters (use these in
                                              specimens of the same lattice and ball size) */
-    double elastic_factor;  /**< sigma0 / (E1 eps_elastic) of the specimen with the initial
-                                 parameters: the lattice's Maxwell modulus per E1 is its
-                                 inverse */
+    double elastic_factor;  /**< E1 eps_elastic / sigma0 of the specimen with the initial
+                                 parameters: its elastic compliance per macro 1/E1 (its
+                                 Maxwell modulus is E1 / factor); the ELASTIC correction
+                                 multiplies every contact parameter by it */
     double elastic_strain;  /**< strain of the elastic run */
     double scale[4];        /**< total factors applied to the (Maxwell spring, Maxwell
                                  dashpot, Kelvin spring, Kelvin dashpot) parameters */
@@ -340,11 +364,21 @@ ADEM_API void adem_creep_calibration_free(adem_creep_calibration *cal);
  * Corrects the contact parameters so that the DEM creep curve of the specimen of `def`
  * matches the macro curve of def->macro (method: def->correction). Runs the creep test with
  * the initial parameters (result `before`), an elastic run (the Burger's model with
- * C_m = K_k = INFINITY, run until the strain is steady), the fit-and-rescale iterations, and
- * the final creep test (result `after`): 2 + fit_iterations creep runs and one short
- * elastic run.
+ * C_m = K_k = INFINITY, run until the strain changes by less than 1e-5 relative over a wave
+ * period; some 20 wave periods), the fit-and-rescale iterations after the first, and the
+ * final creep test with the corrected parameters (result `after`): 1 + max(fit_iterations, 1)
+ * creep runs and one short elastic run.
  *
- * @return as adem_creep_test_run()
+ * Why one elastic factor is nearly the whole correction: with the Liu/Dai/You conversion
+ * every contact element is the macro element times the same length (and the shear ones
+ * times the same 1 / (2 (1 + nu))), and the platen contacts use the same model, so by the
+ * correspondence principle the quasi-static creep compliance of the specimen is the macro
+ * compliance times one factor of the lattice, its coordination and its surfaces; the elastic
+ * run measures that factor. The fit then removes what is left: inertia (large lambda),
+ * large-strain geometry, the stress the servo actually held.
+ *
+ * @return as adem_creep_test_run(), and ADEM_ERR_NOT_CONVERGED if the elastic run does not
+ *         settle in 200 wave periods
  */
 ADEM_API adem_status adem_creep_test_calibrate(adem_creep_calibration *out,
                                                const adem_creep_test_def *def,

@@ -4,7 +4,8 @@
  *
  * A specimen is pure geometry, independent of any world: coarse aggregates (sizes above the
  * coarse/fine split, 2.36 mm for AC13) as random convex polyhedra, each represented by
- * overlapping pebbles (spheres inside the polyhedron) that become one rigid clump; the asphalt
+ * overlapping pebbles (a greedy cover by inscribed spheres, by default grown to the
+ * polyhedron's volume) that become one rigid clump; the asphalt
  * mastic (binder + fines) as balls of one radius on a dense lattice filling the space the
  * aggregates leave; air voids as mastic balls deleted at random. The same definition and seed
  * give the same specimen bit for bit, for any thread count.
@@ -29,7 +30,8 @@
  *   more angular faces and edges, independent of elongation and flatness to first order.
  * - **Volume fractions** are of the mould volume. The aggregate fraction counts the true
  *   polyhedra; the pebble fraction counts the pebble unions (what the world's clumps are made
- *   of; smaller, see the volume error). Each mastic lattice site kept by the gap rule stands
+ *   of: the same with ADEM_PEBBLE_VOLUME_MATCHED, smaller by the volume error with
+ *   ADEM_PEBBLE_INSCRIBED). Each mastic lattice site kept by the gap rule stands
  *   for an equal share of the volume not taken by the polyhedra; the air voids are the shares
  *   of the deleted sites, the mastic the shares of the kept ones. So aggregate + mastic + air
  *   voids = 1 exactly, and the air void content is hit to within one share.
@@ -125,9 +127,9 @@ typedef struct adem_specimen_def {
     uint32_t version; /**< set by adem_specimen_def_init(); do not touch */
 
     /* ---- gradation */
-    int n_sieves; /**< number of sieves used, 1 .. ADEM_SPECIMEN_MAX_SIEVES; default 10 */
-    double sieve_size[ADEM_SPECIMEN_MAX_SIEVES]; /**< sieve openings, m, strictly decreasing;
-        default AC13: 16, 13.2, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075 mm */
+    int n_sieves; /**< number of sieves used, 2 .. ADEM_SPECIMEN_MAX_SIEVES; default 10 */
+    double sieve_size[ADEM_SPECIMEN_MAX_SIEVES];  /**< sieve openings, m, strictly decreasing;
+         default AC13: 16, 13.2, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075 mm */
     double passing_pct[ADEM_SPECIMEN_MAX_SIEVES]; /**< % passing each sieve, in [0, 100],
         non-increasing, 100 at the first sieve; default AC13: 100, 96.8, 80.5, 60.6, 40.5,
         22.7, 16.8, 10.3, 7.4, 5.5 */
@@ -149,21 +151,21 @@ typedef struct adem_specimen_def {
                                      densities, air voids, passing at coarse_limit); default 0 */
 
     /* ---- mould */
-    adem_mould_type mould;      /**< default ADEM_MOULD_SLAB */
-    double mould_size[3];       /**< m; (x, y, z) extents of the box, or (D, D, H) of the
-                                     cylinder (size[1] ignored); all 0 = the mould type's
-                                     standard size; required for ADEM_MOULD_BOX; default 0 0 0 */
+    adem_mould_type mould; /**< default ADEM_MOULD_SLAB */
+    double mould_size[3];  /**< m; (x, y, z) extents of the box, or (D, D, H) of the
+                                cylinder (size[1] ignored); all 0 = the mould type's
+                                standard size; required for ADEM_MOULD_BOX; default 0 0 0 */
 
     /* ---- aggregate shape: convex hull of random points on an ellipsoid */
-    int shape_points;           /**< points on the ellipsoid whose convex hull is one aggregate,
-                                     8 .. 256 (fewer = more angular); default 20 */
-    double elongation_mean;     /**< mean of I/L of the generating ellipsoid (truncated
-                                     normal), in (0, 1]; default 0.72 */
-    double elongation_sd;       /**< its standard deviation, >= 0; default 0.10 */
-    double elongation_min;      /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
-    double flatness_mean;       /**< mean of S/I (truncated normal), in (0, 1]; default 0.70 */
-    double flatness_sd;         /**< its standard deviation, >= 0; default 0.10 */
-    double flatness_min;        /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
+    int shape_points;       /**< points on the ellipsoid whose convex hull is one aggregate,
+                                 8 .. 256 (fewer = more angular); default 20 */
+    double elongation_mean; /**< mean of I/L of the generating ellipsoid (truncated
+                                 normal), in (0, 1]; default 0.72 */
+    double elongation_sd;   /**< its standard deviation, >= 0; default 0.10 */
+    double elongation_min;  /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
+    double flatness_mean;   /**< mean of S/I (truncated normal), in (0, 1]; default 0.70 */
+    double flatness_sd;     /**< its standard deviation, >= 0; default 0.10 */
+    double flatness_min;    /**< its lower truncation (upper = 1), in (0, 1]; default 0.4 */
 
     /* ---- pebble cover of each polyhedron (greedy inscribed spheres on a grid) */
     int pebble_grid;            /**< grid points along the longest extent of an aggregate on
@@ -188,34 +190,34 @@ typedef struct adem_specimen_def {
                                      default 1.6 */
 
     /* ---- mastic and air voids */
-    int fill_mastic;            /**< 1: fill mastic and air voids; 0: aggregates only;
-                                     default 1 */
-    double mastic_radius;       /**< radius of the mastic balls, m; the diameter must not
-                                     exceed coarse_limit; default 1e-3 */
-    adem_lattice lattice;       /**< default ADEM_LATTICE_FCC */
+    int fill_mastic;             /**< 1: fill mastic and air voids; 0: aggregates only;
+                                      default 1 */
+    double mastic_radius;        /**< radius of the mastic balls, m; the diameter must not
+                                      exceed coarse_limit; default 1e-3 */
+    adem_lattice lattice;        /**< default ADEM_LATTICE_FCC */
     double mastic_overlap_ratio; /**< gap rule: a lattice ball is kept if its overlap with
                                      every pebble is at most this times mastic_radius, i.e. its
                                      centre is at least r + r_pebble - ratio r from every pebble
                                      centre (and not inside any polyhedron), [0, 1); default
                                      0.5 (the pores of a 50 % coarse skeleton are about one
                                      2 mm ball wide: see mastic_fill_ratio in the stats) */
-    int mastic_relocate;        /**< 1: a lattice ball that fails the gap rule gets a second
-                                     chance: it is pushed out of the pebbles (by at most one
-                                     radius) and kept if it then passes the gap rule and stays
-                                     at least 1.9 r from every other ball; this fills the pore
-                                     space near aggregates much better; 0: the plain lattice;
-                                     default 1 */
-    double bond_gap_ratio;      /**< two spheres (mastic-mastic or mastic-pebble) are bonded
-                                     if the gap between their surfaces is at most this times
-                                     mastic_radius, [0, 1); default 0.25 */
+    int mastic_relocate;         /**< 1: a lattice ball that fails the gap rule gets a second
+                                      chance: it is pushed out of the pebbles (by at most one
+                                      radius) and kept if it then passes the gap rule and stays
+                                      at least 1.9 r from every other ball; this fills the pore
+                                      space near aggregates much better; 0: the plain lattice;
+                                      default 1 */
+    double bond_gap_ratio;       /**< two spheres (mastic-mastic or mastic-pebble) are bonded
+                                      if the gap between their surfaces is at most this times
+                                      mastic_radius, [0, 1); default 0.25 */
 
     /* ---- run */
-    uint64_t seed;              /**< seed of every random choice; default 1 */
-    int threads;                /**< OpenMP threads for the pebble covers and the mastic fill
-                                     (0 = OpenMP's default); the result does not depend on
-                                     it; default 0 */
-    int clump_resolution;       /**< adem_clump_def.resolution used by
-                                     adem_specimen_add_to_world; default 32 */
+    uint64_t seed;        /**< seed of every random choice; default 1 */
+    int threads;          /**< OpenMP threads for the pebble covers and the mastic fill
+                               (0 = OpenMP's default); the result does not depend on
+                               it; default 0 */
+    int clump_resolution; /**< adem_clump_def.resolution used by
+                               adem_specimen_add_to_world; default 32 */
 } adem_specimen_def;
 
 /** Fills `def` with the defaults listed in adem_specimen_def (the AC13 slab). */
@@ -232,9 +234,10 @@ ADEM_API void adem_specimen_def_init(adem_specimen_def *def);
  *    close to its target as one particle allows; each a random convex polyhedron whose
  *    generating-axis extents are (d/e, d, d f) with e, f the drawn elongation and flatness;
  * 3. a greedy inscribed-sphere pebble cover of each polyhedron;
- * 4. random placement without overlap in the mould, largest first (random orientation and
- *    position, then a short push-out relaxation; pebble-pebble and pebble-mould tests on a
- *    spatial hash grid);
+ * 4. random placement without overlap in the mould, largest first: random orientation, a
+ *    position drawn among the voxels with room for the aggregate's largest pebble (a
+ *    clearance field updated as aggregates land), then a short push-out relaxation;
+ *    pebble-pebble and pebble-mould tests on a spatial hash grid;
  * 5. unless ADEM_PACKING_LOOSE or fill_mastic = 0: mastic lattice, gap rule, air voids by
  *    random deletion, bonds.
  *
@@ -249,7 +252,8 @@ ADEM_API adem_status adem_specimen_generate(adem_specimen **out, const adem_spec
 /** Destroys a specimen. NULL is a no-op. */
 ADEM_API void adem_specimen_destroy(adem_specimen *spec);
 
-/** Copy of the definition the specimen was generated from (`out` gets it). */
+/** Copy of the definition the specimen was generated from (`out` gets it), with mould_size
+ *  resolved to the mould's actual size. */
 ADEM_API adem_status adem_specimen_get_def(const adem_specimen *spec, adem_specimen_def *out);
 
 /** 1 if the specimen is loose (ADEM_PACKING_LOOSE, not yet compacted), 0 otherwise. */
@@ -259,12 +263,12 @@ ADEM_API int adem_specimen_is_loose(const adem_specimen *spec);
  * Bounding box of the specimen's mould, m (a loose specimen: the tall placement box; a
  * section: the slab's box when its normal is a coordinate axis, else the source mould's).
  */
-ADEM_API adem_status adem_specimen_bounds(const adem_specimen *spec, double lo[3],
-                                          double hi[3]);
+ADEM_API adem_status adem_specimen_bounds(const adem_specimen *spec, double lo[3], double hi[3]);
 
 /* ---------------------------------------------------------------- statistics */
 
-/** What a specimen achieved against its definition. Fractions are of the mould volume. */
+/** What a specimen achieved against its definition. Fractions are of the mould volume (a
+ *  loose specimen's: of the mould it is to be compacted into). */
 typedef struct adem_specimen_stats {
     int n_sieves;                                        /**< as in the def */
     double sieve_size[ADEM_SPECIMEN_MAX_SIEVES];         /**< m */
@@ -277,59 +281,58 @@ typedef struct adem_specimen_stats {
     double coarse_passing_target_pct[ADEM_SPECIMEN_MAX_SIEVES];
     /** achieved % passing of the coarse part only, by mass = volume of the polyhedra */
     double coarse_passing_pct[ADEM_SPECIMEN_MAX_SIEVES];
-    double mould_volume;             /**< m^3 (a section: the slab inside the mould) */
-    double aggregate_fraction_target;/**< coarse-aggregate volume fraction aimed at */
-    double aggregate_fraction;       /**< polyhedra (a section: clipped to the slab) */
-    double pebble_fraction;          /**< pebble unions (sum of aggregate volume x (1 - error)) */
-    double mastic_fraction_target;   /**< 1 - target aggregate fraction - target air voids */
-    double mastic_fraction;          /**< kept mastic shares (see the file comment) */
-    double air_voids_target_pct;     /**< % of the specimen volume */
-    double air_voids_pct;            /**< achieved, % of the specimen volume */
-    double mastic_solid_fraction;    /**< volume of the mastic balls themselves */
+    double mould_volume;              /**< m^3 (a section: the slab inside the mould) */
+    double aggregate_fraction_target; /**< coarse-aggregate volume fraction aimed at */
+    double aggregate_fraction;        /**< polyhedra (a section: clipped to the slab) */
+    double pebble_fraction;           /**< pebble unions (sum of aggregate volume x (1 - error)) */
+    double mastic_fraction_target;    /**< 1 - target aggregate fraction - target air voids */
+    double mastic_fraction;           /**< kept mastic shares (see the file comment) */
+    double air_voids_target_pct;      /**< % of the specimen volume */
+    double air_voids_pct;             /**< achieved, % of the specimen volume */
+    double mastic_solid_fraction;     /**< volume of the mastic balls themselves */
     /** how much of the space the polyhedra leave the mastic sites fill, counting each site as
      *  its lattice cell (4 sqrt(2) r^3): 1 = a complete lattice; well below 1 when the pores
      *  of the aggregate skeleton are not much wider than a mastic ball */
     double mastic_fill_ratio;
-    double mastic_density;           /**< mastic (no air), kg/m^3, given or from the mix */
+    double mastic_density; /**< mastic (no air), kg/m^3, given or from the mix */
     /** density to give the mastic balls' material so that their mass equals the mastic
      *  continuum's (the balls fill only part of their shares), kg/m^3 */
     double mastic_ball_density;
     /** density to give the aggregates' material so that the clumps (pebble unions) weigh
      *  what the polyhedra would, kg/m^3 */
     double aggregate_clump_density;
-    int64_t aggregates;              /**< placed aggregates */
-    int64_t aggregates_unplaced;     /**< drawn but not placeable (ADEM_PACKING_ACCEPT_LOWER) */
-    int64_t pebbles;                 /**< all pebbles */
-    int64_t mastic_balls;            /**< mastic balls kept */
-    int64_t mastic_sites;            /**< lattice sites that passed the gap rule */
-    int64_t mastic_deleted;          /**< sites deleted as air voids */
-    int64_t bonds;                   /**< all bonds (sphere pairs) */
-    int64_t bonds_mastic_mastic;     /**< mastic-mastic bonds */
-    int64_t bonds_mastic_aggregate;  /**< mastic-pebble bonds */
+    int64_t aggregates;                /**< placed aggregates */
+    int64_t aggregates_unplaced;       /**< drawn but not placeable (ADEM_PACKING_ACCEPT_LOWER) */
+    int64_t pebbles;                   /**< all pebbles */
+    int64_t mastic_balls;              /**< mastic balls kept */
+    int64_t mastic_sites;              /**< lattice sites that passed the gap rule */
+    int64_t mastic_deleted;            /**< sites deleted as air voids */
+    int64_t bonds;                     /**< all bonds (sphere pairs) */
+    int64_t bonds_mastic_mastic;       /**< mastic-mastic bonds */
+    int64_t bonds_mastic_aggregate;    /**< mastic-pebble bonds */
     double pebbles_per_aggregate_mean; /**< mean pebbles per aggregate */
     int32_t pebbles_per_aggregate_min; /**< fewest */
     int32_t pebbles_per_aggregate_max; /**< most */
-    double volume_error_mean;        /**< mean pebble-union volume error (fraction) */
-    double volume_error_max;         /**< largest one */
-    double shape_error_mean;         /**< mean shape error (fraction) */
-    double shape_error_max;          /**< largest one */
-    double elongation_mean;          /**< mean I/L from the principal extents */
-    double flatness_mean;            /**< mean S/I from the principal extents */
-    double angularity_mean;          /**< mean angularity index (see the file comment) */
+    double volume_error_mean;          /**< mean pebble-union volume error (fraction) */
+    double volume_error_max;           /**< largest one */
+    double shape_error_mean;           /**< mean shape error (fraction) */
+    double shape_error_max;            /**< largest one */
+    double elongation_mean;            /**< mean I/L from the principal extents */
+    double flatness_mean;              /**< mean S/I from the principal extents */
+    double angularity_mean;            /**< mean angularity index (see the file comment) */
     /** largest overlap of two pebbles of different aggregates, m (0 after placement; contact
      *  overlaps after compaction) */
     double max_aggregate_overlap;
     /** largest distance by which a pebble or mastic ball pokes out of the mould, m */
     double max_mould_excess;
-    int64_t compaction_steps;        /**< engine steps of the last compaction (0 = none) */
+    int64_t compaction_steps; /**< engine steps of the last compaction (0 = none) */
 } adem_specimen_stats;
 
 /**
  * Computes the statistics of `spec` (the overlap and excess checks are O(spheres) on a hash
  * grid, so this is not free on a large specimen).
  */
-ADEM_API adem_status adem_specimen_stats_get(const adem_specimen *spec,
-                                             adem_specimen_stats *out);
+ADEM_API adem_status adem_specimen_stats_get(const adem_specimen *spec, adem_specimen_stats *out);
 
 /* ---------------------------------------------------------------- geometry accessors */
 
@@ -346,17 +349,17 @@ ADEM_API double adem_specimen_mastic_radius(const adem_specimen *spec);
 
 /** One aggregate. */
 typedef struct adem_aggregate_info {
-    double sieve_size;     /**< m (the intermediate generating-axis extent) */
-    double volume;         /**< polyhedron volume, m^3 */
-    double volume_error;   /**< pebble-union volume error (fraction) */
-    double shape_error;    /**< shape error (fraction) */
-    double centroid[3];    /**< polyhedron centroid, m */
-    double extent[3];      /**< principal extents L >= I >= S, m */
-    double angularity;     /**< angularity index */
-    int64_t first_pebble;  /**< index of its first pebble in adem_specimen_get_pebbles() */
-    int32_t n_pebbles;     /**< its pebbles */
-    int32_t n_vertices;    /**< vertices of its polyhedron */
-    int32_t n_faces;       /**< triangles of its polyhedron */
+    double sieve_size;    /**< m (the intermediate generating-axis extent) */
+    double volume;        /**< polyhedron volume, m^3 */
+    double volume_error;  /**< pebble-union volume error (fraction) */
+    double shape_error;   /**< shape error (fraction) */
+    double centroid[3];   /**< polyhedron centroid, m */
+    double extent[3];     /**< principal extents L >= I >= S, m */
+    double angularity;    /**< angularity index */
+    int64_t first_pebble; /**< index of its first pebble in adem_specimen_get_pebbles() */
+    int32_t n_pebbles;    /**< its pebbles */
+    int32_t n_vertices;   /**< vertices of its polyhedron */
+    int32_t n_faces;      /**< triangles of its polyhedron */
 } adem_aggregate_info;
 
 /** Information on aggregate `index` (ADEM_ERR_RANGE if out of range). */
@@ -386,12 +389,12 @@ ADEM_API adem_status adem_specimen_get_pebbles(const adem_specimen *spec, double
  * Pebble offsets: `offsets` (cap >= n_aggregates + 1) gets the index of the first pebble of
  * every aggregate and, last, the pebble count (aggregate a owns [offsets[a], offsets[a+1])).
  */
-ADEM_API adem_status adem_specimen_get_pebble_offsets(const adem_specimen *spec,
-                                                      int64_t *offsets, size_t cap);
+ADEM_API adem_status adem_specimen_get_pebble_offsets(const adem_specimen *spec, int64_t *offsets,
+                                                      size_t cap);
 
 /** Copies the mastic ball centres (3 per ball, m); `cap` in balls; as get_pebbles. */
-ADEM_API adem_status adem_specimen_get_mastic(const adem_specimen *spec, double *pos,
-                                              size_t cap, size_t *count);
+ADEM_API adem_status adem_specimen_get_mastic(const adem_specimen *spec, double *pos, size_t cap,
+                                              size_t *count);
 
 /** Kind of a bond. */
 typedef enum adem_bond_type {
@@ -426,8 +429,7 @@ ADEM_API adem_status adem_specimen_get_bonds(const adem_specimen *spec, int64_t 
  * memory) leaves the bodies added so far in the world; the message says how many.
  */
 ADEM_API adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
-                                                int32_t aggregate_material,
-                                                int32_t mastic_material,
+                                                int32_t aggregate_material, int32_t mastic_material,
                                                 int64_t *out_first_id);
 
 /**
@@ -455,9 +457,17 @@ typedef struct adem_compact_def {
                                default 0.2 */
     int64_t max_steps;    /**< step budget; default 200000 */
     int64_t settle_steps; /**< steps with the platen static at the mould height (the "static
-                               platen"), at least; default 2000 */
-    double settle_speed;  /**< then stop when no aggregate is faster than this, m/s;
-                               default 1e-3 */
+                               platen"), at least; default 1000 */
+    double settle_speed;  /**< then stop once the RMS speed of the aggregates (checked every
+                               100 steps) is below this, m/s (with density scaling a pseudo-
+                               velocity), or has not dropped by 5 % in 5 checks (rattlers keep
+                               a floor of motion); default 0.01 */
+    int density_scaling;  /**< 1: quasi-static density scaling (adem_integrator_def), so the
+                               step is set by the platen, not by the lightest aggregate;
+                               default 1 */
+    double dt;            /**< time step, s; 0 = with density scaling: the platen moves 2 % of
+                               the smallest pebble radius per step; without: the engine's
+                               automatic estimate; default 0 */
     int threads;          /**< world threads (0 = default); default 0 */
 } adem_compact_def;
 
@@ -497,17 +507,16 @@ ADEM_API adem_status adem_specimen_section(adem_specimen **out, const adem_speci
 
 /** Where a section was cut. */
 typedef struct adem_section_info {
-    int is_section;    /**< 1 for a section, 0 otherwise (the rest is then 0) */
-    int cut_axis;      /**< 0, 1, 2 when the normal is the x, y or z axis (up to sign), else -1 */
-    double point[3];   /**< the slab's mid-plane point, m */
-    double normal[3];  /**< unit normal of the cut */
-    double thickness;  /**< m */
+    int is_section;   /**< 1 for a section, 0 otherwise (the rest is then 0) */
+    int cut_axis;     /**< 0, 1, 2 when the normal is the x, y or z axis (up to sign), else -1 */
+    double point[3];  /**< the slab's mid-plane point, m */
+    double normal[3]; /**< unit normal of the cut */
+    double thickness; /**< m */
     double max_protrusion; /**< largest distance a kept pebble pokes out of the slab, m */
 } adem_section_info;
 
 /** Section information of `spec`. */
-ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec,
-                                                adem_section_info *out);
+ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec, adem_section_info *out);
 
 /* ---------------------------------------------------------------- files */
 

@@ -74,9 +74,10 @@ static adem_status check_micro(const adem_burgers_micro *m, const char *fn)
         int ok = is_kelvin_dashpot ? (isfinite(v[k]) && v[k] >= 0.0)
                                    : (v[k] > 0.0 && !isnan(v[k]) && (may_be_inf || isfinite(v[k])));
         if (!ok)
-            return adem_fail(ADEM_ERR_INVALID, "%s: def->micro.%s = %g is out of range (springs "
-                             "> 0, K_k may be INFINITY; C_m > 0 or INFINITY; C_k >= 0)", fn,
-                             name[k], v[k]);
+            return adem_fail(ADEM_ERR_INVALID,
+                             "%s: def->micro.%s = %g is out of range (springs "
+                             "> 0, K_k may be INFINITY; C_m > 0 or INFINITY; C_k >= 0)",
+                             fn, name[k], v[k]);
     }
     return ADEM_OK;
 }
@@ -84,10 +85,12 @@ static adem_status check_micro(const adem_burgers_micro *m, const char *fn)
 static adem_status check_def(const adem_creep_test_def *def, const char *fn)
 {
     ADEM_CHECK_DEF(def);
-#define POS(x, unit)                                                                        \
-    if (!adem_pos(def->x))                                                                  \
-    return adem_fail(ADEM_ERR_INVALID, "%s: def->" #x " = %g %s must be finite and > 0", fn, \
-                     def->x, unit)
+#define POS(x, unit)                                                                               \
+    do {                                                                                           \
+        if (!adem_pos(def->x))                                                                     \
+            return adem_fail(ADEM_ERR_INVALID, "%s: def->" #x " = %g %s must be finite and > 0",   \
+                             fn, def->x, unit);                                                    \
+    } while (0)
     POS(ball_radius, "m");
     POS(diameter, "m");
     POS(height, "m");
@@ -101,9 +104,10 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
 #undef POS
     double r = def->ball_radius;
     if (def->diameter < 4.0 * r || def->height < 4.0 * r)
-        return adem_fail(ADEM_ERR_INVALID, "%s: the cylinder %g x %g m is too small for balls of "
-                         "radius %g m (diameter and height must be >= 4 r)", fn, def->diameter,
-                         def->height, r);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: the cylinder %g x %g m is too small for balls of "
+                         "radius %g m (diameter and height must be >= 4 r)",
+                         fn, def->diameter, def->height, r);
     if (!(isfinite(def->nu) && def->nu > -1.0 && def->nu < 0.5))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->nu = %g must be in (-1, 0.5)", fn, def->nu);
     if (!micro_is_zero(&def->micro)) {
@@ -114,8 +118,10 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->wall_model = %d is not a known model", fn,
                          (int)def->wall_model);
     if (!(isfinite(def->ramp_time) && def->ramp_time >= 0.0 && def->ramp_time < def->duration))
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->ramp_time = %g s must be >= 0 and below the "
-                         "duration %g s", fn, def->ramp_time, def->duration);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->ramp_time = %g s must be >= 0 and below the "
+                         "duration %g s",
+                         fn, def->ramp_time, def->duration);
     if (!(isfinite(def->lambda) && def->lambda >= 1.0))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->lambda = %g must be finite and >= 1", fn,
                          def->lambda);
@@ -139,8 +145,10 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
             double t = def->output_times[i];
             if (!(isfinite(t) && t > 0.0 && t <= def->duration) ||
                 (i > 0 && !(t > def->output_times[i - 1])))
-                return adem_fail(ADEM_ERR_INVALID, "%s: def->output_times[%zu] = %g s must be in "
-                                 "(0, duration = %g] and increasing", fn, i, t, def->duration);
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: def->output_times[%zu] = %g s must be in "
+                                 "(0, duration = %g] and increasing",
+                                 fn, i, t, def->duration);
         }
     } else if (def->n_output < 2) {
         return adem_fail(ADEM_ERR_INVALID, "%s: def->n_output = %zu must be >= 2", fn,
@@ -148,11 +156,12 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
     }
     double t_last = def->output_times ? def->output_times[def->n_output - 1] : def->duration;
     if (!(adem_nonneg(def->error_from) && def->error_from < t_last))
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->error_from = %g s must be >= 0 and before "
-                         "the last output time %g s", fn, def->error_from, t_last);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->error_from = %g s must be >= 0 and before "
+                         "the last output time %g s",
+                         fn, def->error_from, t_last);
     if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn,
-                         def->threads);
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn, def->threads);
     if (def->correction != ADEM_CREEP_CORRECT_ELASTIC && def->correction != ADEM_CREEP_CORRECT_FIT)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->correction = %d is not a known method", fn,
                          (int)def->correction);
@@ -254,9 +263,9 @@ static adem_status make_burgers(adem_contact_model **out, const adem_burgers_mic
     return adem_contact_model_burgers_create(out, &bd);
 }
 
-#define TRY(call)                                                                            \
-    do {                                                                                     \
-        if ((st = (call)) != ADEM_OK) goto done;                                             \
+#define TRY(call)                                                                                  \
+    do {                                                                                           \
+        if ((st = (call)) != ADEM_OK) goto done;                                                   \
     } while (0)
 
 /* One DEM run. Creep: records strain and stress at the output times into `out` (arrays
@@ -282,13 +291,15 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
         goto done;
     }
     lattice(def, pos, &ztop);
-    for (size_t i = 0; i < nb; ++i) rad[i] = r;
+    for (size_t i = 0; i < nb; ++i)
+        rad[i] = r;
     const double height = ztop + r, area = PI * R * R;
     const double lambda = spec->elastic ? 1.0 : def->lambda;
 
     adem_world_def wd;
     adem_world_def_init(&wd);
-    for (int d = 0; d < 2; ++d) wd.lo[d] = -R - 4 * r, wd.hi[d] = R + 4 * r;
+    for (int d = 0; d < 2; ++d)
+        wd.lo[d] = -R - 4 * r, wd.hi[d] = R + 4 * r;
     wd.lo[2] = -4 * r, wd.hi[2] = def->height + 4 * r;
     wd.gravity[0] = wd.gravity[1] = wd.gravity[2] = 0.0;
     wd.threads = def->threads;
@@ -356,8 +367,14 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
     if (out) out->ramp_time = ramp * lambda, out->wave_period = t_wave;
     TRY(adem_fixture_servo_create(&servo, w, &sd));
 
-    run_ctx c = {.def = def, .spec = spec, .servo = servo, .height = height, .lambda = lambda,
-                 .t0_wall = wall_clock(), .progress = progress, .user = user};
+    run_ctx c = {.def = def,
+                 .spec = spec,
+                 .servo = servo,
+                 .height = height,
+                 .lambda = lambda,
+                 .t0_wall = wall_clock(),
+                 .progress = progress,
+                 .user = user};
     if (spec->elastic) {
         /* hold until the strain changes by less than 1e-5 relative over a wave period */
         c.duration = 200.0 * t_wave;
@@ -373,8 +390,10 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
             prev = eps;
         }
         if (!steady) {
-            st = adem_fail(ADEM_ERR_NOT_CONVERGED, "the elastic run did not reach a steady "
-                           "strain in %g s (last strain %g)", 200.0 * t_wave, eps);
+            st = adem_fail(ADEM_ERR_NOT_CONVERGED,
+                           "the elastic run did not reach a steady "
+                           "strain in %g s (last strain %g)",
+                           200.0 * t_wave, eps);
             goto done;
         }
         *elastic_strain = eps;
@@ -390,8 +409,10 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
             out->strain[i] = d / height;
             out->stress[i] = s;
             if (report(&c, w, t_out[i] / lambda)) {
-                st = adem_fail(ADEM_ERR_CALLBACK, "the progress callback stopped the creep test "
-                               "at t = %g s", t_out[i]);
+                st = adem_fail(ADEM_ERR_CALLBACK,
+                               "the progress callback stopped the creep test "
+                               "at t = %g s",
+                               t_out[i]);
                 goto done;
             }
         }
@@ -429,7 +450,8 @@ static adem_status output_times(const adem_creep_test_def *def, double **out, si
         memcpy(t, def->output_times, k * sizeof *t);
     } else {
         double a = log(def->duration / 1000.0), b = log(def->duration);
-        for (size_t i = 0; i < k; ++i) t[i] = exp(a + (b - a) * (double)i / (double)(k - 1));
+        for (size_t i = 0; i < k; ++i)
+            t[i] = exp(a + (b - a) * (double)i / (double)(k - 1));
         t[k - 1] = def->duration;
     }
     *out = t;
@@ -522,7 +544,8 @@ static adem_status fit_curve(const adem_creep_test_def *def, const adem_creep_re
 {
     memset(out, 0, sizeof *out);
     size_t i0 = 0;
-    while (i0 < r->n && r->t[i0] < def->error_from) ++i0;
+    while (i0 < r->n && r->t[i0] < def->error_from)
+        ++i0;
     adem_stress_history *h = NULL;
     adem_status st = adem_stress_history_ramp_hold(&h, def->stress, r->ramp_time);
     if (st) return st;
@@ -554,7 +577,8 @@ static int rescale(const adem_creep_test_def *def, const adem_burgers_fit_result
               g[k] >= f_el / 3.0))
             return 0;
     }
-    for (int k = 0; k < 4; ++k) f[k] = g[k];
+    for (int k = 0; k < 4; ++k)
+        f[k] = g[k];
     return 1;
 }
 
@@ -589,7 +613,8 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
         /* the first iteration uses the fit of the run before the correction (factors 1) */
         double g[4] = {1.0, 1.0, 1.0, 1.0};
         if (rescale(def, &fr, fit_st, f_el, g)) {
-            for (int k = 0; k < 4; ++k) f[k] = g[k];
+            for (int k = 0; k < 4; ++k)
+                f[k] = g[k];
             out->fit_used = 1;
             out->iterations = 1;
             for (int i = 1; i < def->fit_iterations; ++i) {
@@ -605,7 +630,8 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
             }
         }
     }
-    for (int k = 0; k < 4; ++k) out->scale[k] = f[k];
+    for (int k = 0; k < 4; ++k)
+        out->scale[k] = f[k];
     out->micro_corrected = scaled(&m0, f);
     spec.micro = out->micro_corrected;
     spec.stage = ADEM_CREEP_STAGE_CREEP;

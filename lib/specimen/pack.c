@@ -291,12 +291,18 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
      * penetration. */
     const int relax = 16, stag = 3;
     int64_t placed = 0;
+    unsigned char window[64] = {0};
+    int window_fail = 0;
     for (int64_t i = 0; i < n; ++i) {
         adem_spc_agg *a = &aggs[i];
         candidate c = {.np = a->np, .r = a->pr, .q = q};
         double tiny = 1e-9 * a->size;
         a->placed = 0;
-        for (int attempt = 0; attempt < def->placement_attempts && !a->placed; ++attempt) {
+        /* When half of the last 64 aggregates found no room the mould is as good as full:
+         * the rest get an eighth of the trials until the failure rate drops again. */
+        int attempts =
+            window_fail >= 32 ? (def->placement_attempts + 7) / 8 : def->placement_attempts;
+        for (int attempt = 0; attempt < attempts && !a->placed; ++attempt) {
             adem_spc_rotation(&rng, a->R);
             double bmin[3] = {1e300, 1e300, 1e300}, bmax[3] = {-1e300, -1e300, -1e300};
             for (int k = 0; k < a->np; ++k) {
@@ -347,6 +353,9 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                 }
             }
         }
+        window_fail -= window[i % 64];
+        window[i % 64] = (unsigned char)!a->placed;
+        window_fail += window[i % 64];
         if (!a->placed) continue;
         memcpy(a->t, c.t, sizeof c.t);
         for (int k = 0; k < a->np; ++k) {

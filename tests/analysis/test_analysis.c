@@ -57,7 +57,8 @@ static void lattice_make(lattice *L, double D, double H, double r)
     for (size_t a = 0; a < L->n; ++a)
         for (size_t b = a + 1; b < L->n; ++b) {
             double d[3], dd = 0.0;
-            for (int q = 0; q < 3; ++q) d[q] = L->x[3 * b + q] - L->x[3 * a + q], dd += d[q] * d[q];
+            for (int q = 0; q < 3; ++q)
+                d[q] = L->x[3 * b + q] - L->x[3 * a + q], dd += d[q] * d[q];
             if (fabs(sqrt(dd) - 2.0 * r) > 1e-6 * r) continue;
             if (L->nb == capb) {
                 capb *= 2;
@@ -66,7 +67,8 @@ static void lattice_make(lattice *L, double D, double H, double r)
                 L->bn = realloc(L->bn, 3 * capb * sizeof(double));
             }
             L->bi[L->nb] = a, L->bj[L->nb] = b;
-            for (int q = 0; q < 3; ++q) L->bn[3 * L->nb + q] = d[q] / sqrt(dd);
+            for (int q = 0; q < 3; ++q)
+                L->bn[3 * L->nb + q] = d[q] / sqrt(dd);
             L->nb++;
         }
 }
@@ -97,7 +99,8 @@ static void lattice_apply(const lattice *L, double kn, double ks, double kw, con
                        uj[2] - ui[2] + r * (n[0] * th[1] - n[1] * th[0])};
         double dn = D[0] * n[0] + D[1] * n[1] + D[2] * n[2];
         double g[3];
-        for (int q = 0; q < 3; ++q) g[q] = kn * dn * n[q] + ks * (D[q] - dn * n[q]);
+        for (int q = 0; q < 3; ++q)
+            g[q] = kn * dn * n[q] + ks * (D[q] - dn * n[q]);
         double ng[3] = {n[1] * g[2] - n[2] * g[1], n[2] * g[0] - n[0] * g[2],
                         n[0] * g[1] - n[1] * g[0]};
         for (int q = 0; q < 3; ++q) {
@@ -133,10 +136,13 @@ static double lattice_static(const lattice *L, double kn, double ks, double kw, 
     for (size_t it = 0; it < 20 * N && rr > 1e-26 * rr0; ++it) {
         lattice_apply(L, kn, ks, kw, p, q);
         double pq = 0.0;
-        for (size_t k = 0; k < N; ++k) pq += p[k] * q[k];
+        for (size_t k = 0; k < N; ++k)
+            pq += p[k] * q[k];
         double a = rr / pq, rn = 0.0;
-        for (size_t k = 0; k < N; ++k) x[k] += a * p[k], r[k] -= a * q[k], rn += r[k] * r[k];
-        for (size_t k = 0; k < N; ++k) p[k] = r[k] + (rn / rr) * p[k];
+        for (size_t k = 0; k < N; ++k)
+            x[k] += a * p[k], r[k] -= a * q[k], rn += r[k] * r[k];
+        for (size_t k = 0; k < N; ++k)
+            p[k] = r[k] + (rn / rr) * p[k];
         rr = rn;
     }
     double d = x[N - 1];
@@ -167,61 +173,80 @@ static adem_burgers_micro elastic_micro(double kn, double ks)
 
 /* ---- the servo -------------------------------------------------------------------------- */
 
-START_TEST(test_servo_single_ball)
+/* One ball of radius r at z = r between a fixed wall (z = 0) and a servo platen starting at
+ * z = 2r, linear frictionless contacts of stiffness k, no gravity. */
+typedef struct one_ball {
+    adem_world *w;
+    adem_fixture *servo;
+    adem_integrator *it;
+} one_ball;
+
+static void one_ball_make(one_ball *o, const adem_servo_def *sd_in, double r, double k)
 {
-    /* One ball between a fixed wall and a force servo, linear frictionless contacts of
-     * stiffness k: in equilibrium each contact carries F, so the platen moves by 2 F / k. */
-    const double r = 1e-3, k = 1e5, F = 1.0;
     adem_world_def wd;
     adem_world_def_init(&wd);
     wd.gravity[2] = 0.0;
     wd.lo[0] = wd.lo[1] = -0.01, wd.hi[0] = wd.hi[1] = 0.01;
     wd.lo[2] = -0.01, wd.hi[2] = 0.01;
     wd.threads = 1;
-    adem_world *w;
-    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    ADEM_OK_OR_FAIL(adem_world_create(&o->w, &wd));
     adem_material_def md;
     adem_material_def_init(&md);
     int32_t ball, wall;
-    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ball));
-    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &wall));
+    ADEM_OK_OR_FAIL(adem_world_add_material(o->w, &md, &ball));
+    ADEM_OK_OR_FAIL(adem_world_add_material(o->w, &md, &wall));
     adem_linear_def ld;
     adem_linear_def_init(&ld);
     ld.kn = k, ld.ks = 0.0, ld.friction = 0.0;
     adem_contact_model *lin;
     ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lin, &ld));
-    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, ball, wall, lin));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(o->w, ball, wall, lin));
     adem_contact_model_destroy(lin);
     const double pos[3] = {0, 0, r};
-    ADEM_OK_OR_FAIL(adem_world_add_ball(w, ball, pos, r, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(o->w, ball, pos, r, NULL));
     adem_plane_def pd;
     adem_plane_def_init(&pd);
     pd.material = wall;
     adem_fixture *bottom;
-    ADEM_OK_OR_FAIL(adem_fixture_plane_create(&bottom, w, &pd));
+    ADEM_OK_OR_FAIL(adem_fixture_plane_create(&bottom, o->w, &pd));
+    adem_servo_def sd = *sd_in;
+    sd.point[2] = 2.0 * r;
+    sd.material = wall;
+    ADEM_OK_OR_FAIL(adem_fixture_servo_create(&o->servo, o->w, &sd));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.local_damping = 0.7;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&o->it, o->w, &id));
+}
+
+static void one_ball_free(one_ball *o)
+{
+    adem_integrator_destroy(o->it);
+    adem_fixture_servo_destroy(o->servo);
+    adem_world_destroy(o->w);
+}
+
+START_TEST(test_servo_single_ball)
+{
+    /* In equilibrium each contact carries F, so the platen moves by 2 F / k. */
+    const double r = 1e-3, k = 1e5, F = 1.0;
     adem_servo_def sd;
     adem_servo_def_init(&sd);
     sd.mode = ADEM_SERVO_FORCE;
     sd.target = F;
-    sd.contact_stiffness = k;
-    sd.point[2] = 2.0 * r;
-    sd.material = wall;
-    sd.ramp_time = 1e-4;
-    adem_fixture *servo;
-    ADEM_OK_OR_FAIL(adem_fixture_servo_create(&servo, w, &sd));
-    adem_integrator_def id;
-    adem_integrator_def_init(&id);
-    id.local_damping = 0.7;
-    adem_integrator *it;
-    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
-    ADEM_OK_OR_FAIL(adem_integrator_run_until(it, 2e-2, NULL, NULL));
+    sd.contact_stiffness = k; /* a step load (no ramp), automatic dt */
+    one_ball o;
+    one_ball_make(&o, &sd, r, k);
+    ADEM_OK_OR_FAIL(adem_integrator_run_until(o.it, 2e-2, NULL, NULL));
     double f, d, tgt, p[3];
-    ADEM_OK_OR_FAIL(adem_fixture_servo_force(servo, &f));
-    ADEM_OK_OR_FAIL(adem_fixture_servo_displacement(servo, &d));
-    ADEM_OK_OR_FAIL(adem_fixture_servo_target(servo, &tgt));
-    ADEM_OK_OR_FAIL(adem_fixture_servo_position(servo, p));
-    fprintf(stderr, "analysis: servo, one ball: force %.12g N (target %g), platen %.12g m "
-            "(exact %.12g)\n", f, F, d, 2.0 * F / k);
+    ADEM_OK_OR_FAIL(adem_fixture_servo_force(o.servo, &f));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_displacement(o.servo, &d));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_target(o.servo, &tgt));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_position(o.servo, p));
+    fprintf(stderr,
+            "analysis: servo, one ball: force %.12g N (target %g), platen %.12g m "
+            "(exact %.12g)\n",
+            f, F, d, 2.0 * F / k);
     /* a damped linear system at rest: the residual is the decay of the last oscillation,
      * far below 1e-9 after ~1000 periods */
     ADEM_ASSERT_REL(f, F, 1e-9, "equilibrium force of a static servo");
@@ -229,18 +254,68 @@ START_TEST(test_servo_single_ball)
     ADEM_ASSERT_REL(p[2], 2.0 * r - d, 1e-12, "position = start - displacement along n");
     ck_assert(tgt == F);
     adem_fixture *wall_fx = NULL;
-    ADEM_OK_OR_FAIL(adem_fixture_servo_wall(servo, &wall_fx));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_wall(o.servo, &wall_fx));
     int64_t nc = 0;
     ADEM_OK_OR_FAIL(adem_fixture_contact_count(wall_fx, 0, &nc));
     ck_assert_int_eq(nc, 1);
     /* a new target is followed */
-    ADEM_OK_OR_FAIL(adem_fixture_servo_set_target(servo, 2.0 * F));
-    ADEM_OK_OR_FAIL(adem_integrator_run_until(it, 4e-2, NULL, NULL));
-    ADEM_OK_OR_FAIL(adem_fixture_servo_force(servo, &f));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_set_target(o.servo, 2.0 * F));
+    ADEM_OK_OR_FAIL(adem_integrator_run_until(o.it, 4e-2, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_force(o.servo, &f));
     ADEM_ASSERT_REL(f, 2.0 * F, 1e-9, "equilibrium at the new target");
-    adem_integrator_destroy(it);
-    adem_fixture_servo_destroy(servo);
-    adem_world_destroy(w);
+    one_ball_free(&o);
+}
+END_TEST
+
+typedef struct speed_probe {
+    adem_fixture *servo;
+    double last, max_speed, dt;
+} speed_probe;
+
+static int probe_speed(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)w, (void)step, (void)time;
+    speed_probe *p = user;
+    double d;
+    adem_fixture_servo_displacement(p->servo, &d);
+    double v = fabs(d - p->last) / p->dt;
+    if (v > p->max_speed) p->max_speed = v;
+    p->last = d;
+    return 0;
+}
+
+START_TEST(test_servo_interval_speed_limit)
+{
+    /* Velocity updated every 5 steps, speed capped at 0.05 m/s, PI law: the platen never moves
+     * faster than the cap and still settles at the target; a stress target with an area. */
+    const double r = 1e-3, k = 1e5, area = 1e-6, sigma = 1e6; /* 1 N */
+    adem_servo_def sd;
+    adem_servo_def_init(&sd);
+    sd.target = sigma, sd.area = area;
+    sd.contact_stiffness = k;
+    sd.interval = 5;
+    sd.max_velocity = 0.05;
+    sd.integral_time = 2e-3;
+    one_ball o;
+    one_ball_make(&o, &sd, r, k);
+    double dt;
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(o.it, &dt));
+    dt *= 0.2;
+    ADEM_OK_OR_FAIL(adem_integrator_set_dt(o.it, dt));
+    speed_probe p = {.servo = o.servo, .dt = dt};
+    ADEM_OK_OR_FAIL(adem_integrator_run_until(o.it, 4e-2, probe_speed, &p));
+    double s, d;
+    ADEM_OK_OR_FAIL(adem_fixture_servo_stress(o.servo, &s));
+    ADEM_OK_OR_FAIL(adem_fixture_servo_displacement(o.servo, &d));
+    fprintf(stderr,
+            "analysis: servo, interval 5, cap 0.05 m/s, PI: stress %.10g Pa, fastest "
+            "platen %.4g m/s\n",
+            s, p.max_speed);
+    ck_assert_msg(p.max_speed <= 0.05 * (1 + 1e-9), "platen speed %.6g m/s above the cap",
+                  p.max_speed);
+    ADEM_ASSERT_REL(s, sigma, 1e-8, "settled stress with the PI law");
+    ADEM_ASSERT_REL(d, 2.0 * sigma * area / k, 1e-8, "two contacts in series");
+    one_ball_free(&o);
 }
 END_TEST
 
@@ -257,6 +332,7 @@ START_TEST(test_servo_lattice)
     wd.gravity[2] = 0.0;
     wd.lo[0] = wd.lo[1] = -D, wd.hi[0] = wd.hi[1] = D;
     wd.lo[2] = -r, wd.hi[2] = H + r;
+    wd.threads = 1;
     adem_world *w;
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
     adem_material_def md;
@@ -281,7 +357,8 @@ START_TEST(test_servo_lattice)
     ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mastic, wall, lin));
     adem_contact_model_destroy(lin);
     double *rad = malloc(L.n * sizeof(double));
-    for (size_t i = 0; i < L.n; ++i) rad[i] = r;
+    for (size_t i = 0; i < L.n; ++i)
+        rad[i] = r;
     ADEM_OK_OR_FAIL(adem_world_add_balls(w, mastic, L.n, L.x, rad, NULL));
     free(rad);
     int64_t nbond = 0;
@@ -314,9 +391,10 @@ START_TEST(test_servo_lattice)
     ADEM_OK_OR_FAIL(adem_fixture_servo_stress(servo, &s));
     ADEM_OK_OR_FAIL(adem_fixture_servo_displacement(servo, &d));
     double d_static = lattice_static(&L, kn, ks, kn, sigma * area);
-    fprintf(stderr, "analysis: servo, lattice of %zu balls: stress %.8g Pa (target %g, error "
-            "%.2e), platen %.8g m, static %.8g m (error %.2e)\n", L.n, s, sigma,
-            fabs(s / sigma - 1), d, d_static, fabs(d / d_static - 1));
+    fprintf(stderr,
+            "analysis: servo, lattice of %zu balls: stress %.8g Pa (target %g, error "
+            "%.2e), platen %.8g m, static %.8g m (error %.2e)\n",
+            L.n, s, sigma, fabs(s / sigma - 1), d, d_static, fabs(d / d_static - 1));
     /* after ~35 axial wave periods with local damping the residual motion is < 1e-6 */
     ADEM_ASSERT_REL(s, sigma, 1e-5, "servo at rest on an elastic specimen");
     /* the DEM updates the contact frames (geometric nonlinearity of order the strain, 1e-3)
@@ -339,7 +417,9 @@ START_TEST(test_creep_elastic_limit)
     adem_creep_test_def_init(&d);
     d.diameter = 0.012, d.height = 0.018;
     d.micro = elastic_micro(1e5, 1e5 / 2.7);
-    d.duration = 20.0, d.lambda = 4000.0, d.n_output = 12, d.error_from = 2.0;
+    /* lambda only sets the DEM time here (no dashpots): 500 puts t = 2 s at 12 axial wave
+     * periods, after the loading transient */
+    d.duration = 20.0, d.lambda = 500.0, d.n_output = 12, d.error_from = 2.0;
     d.threads = 1;
     adem_creep_result res;
     ADEM_OK_OR_FAIL(adem_creep_test_run(&res, &d, quiet_progress, NULL));
@@ -349,17 +429,18 @@ START_TEST(test_creep_elastic_limit)
     ck_assert_int_eq(res.bonds, (int64_t)L.nb);
     ADEM_ASSERT_REL(res.height, L.ztop + d.ball_radius, 1e-12, "top of the highest balls");
     /* wall model: the Burger's model in its elastic limit, a normal spring K_mn */
-    double eps_static = lattice_static(&L, 1e5, 1e5 / 2.7, 1e5, d.stress * res.area) /
-                        res.height;
+    double eps_static = lattice_static(&L, 1e5, 1e5 / 2.7, 1e5, d.stress * res.area) / res.height;
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < res.n; ++i)
         if (res.t[i] >= d.error_from) {
             if (res.strain[i] < lo) lo = res.strain[i];
             if (res.strain[i] > hi) hi = res.strain[i];
         }
-    fprintf(stderr, "analysis: elastic creep test, %lld balls: strain %.8e .. %.8e, static "
-            "%.8e (error %.2e); Maxwell modulus of the lattice %.4g E1\n", (long long)res.balls,
-            lo, hi, eps_static, fabs(hi / eps_static - 1), d.stress / (1e5 / 2e-3) / hi);
+    fprintf(stderr,
+            "analysis: elastic creep test, %lld balls: strain %.8e .. %.8e, static "
+            "%.8e (error %.2e); Maxwell modulus of the lattice %.4g E1\n",
+            (long long)res.balls, lo, hi, eps_static, fabs(hi / eps_static - 1),
+            d.stress / (1e5 / 2e-3) / hi);
     /* constant: the servo holds the stress and nothing creeps; after the loading transient the
      * residual oscillation is < 1e-5 of the strain */
     ck_assert_msg((hi - lo) <= 1e-4 * hi, "elastic strain varies by %.3e relative (> 1e-4)",
@@ -384,20 +465,60 @@ START_TEST(test_creep_correction)
     d.threads = 1;
     adem_creep_calibration cal;
     ADEM_OK_OR_FAIL(adem_creep_test_calibrate(&cal, &d, quiet_progress, NULL));
-    fprintf(stderr, "analysis: creep correction, %lld balls, lambda %g: error before max %.4f rms "
+    fprintf(stderr,
+            "analysis: creep correction, %lld balls, lambda %g: error before max %.4f rms "
             "%.4f; after max %.4f rms %.4f; elastic factor %.4f; factors %.4f %.4f %.4f %.4f "
-            "(fit used %d); DEM runs %.1f + %.1f s\n", (long long)cal.before.balls, d.lambda,
-            cal.before.max_rel_error, cal.before.rms_rel_error, cal.after.max_rel_error,
-            cal.after.rms_rel_error, cal.elastic_factor, cal.scale[0], cal.scale[1],
-            cal.scale[2], cal.scale[3], cal.fit_used, cal.before.wall_seconds,
-            cal.after.wall_seconds);
+            "(fit used %d); DEM runs %.1f + %.1f s\n",
+            (long long)cal.before.balls, d.lambda, cal.before.max_rel_error,
+            cal.before.rms_rel_error, cal.after.max_rel_error, cal.after.rms_rel_error,
+            cal.elastic_factor, cal.scale[0], cal.scale[1], cal.scale[2], cal.scale[3],
+            cal.fit_used, cal.before.wall_seconds, cal.after.wall_seconds);
     /* the conversion alone is off by far more than the correction's target */
     ck_assert_msg(cal.before.max_rel_error > 0.05, "before: %.4f", cal.before.max_rel_error);
     /* the target */
-    ck_assert_msg(cal.after.max_rel_error <= 0.02, "after correction: max relative error %.4f "
-                  "exceeds 2 %%", cal.after.max_rel_error);
+    ck_assert_msg(cal.after.max_rel_error <= 0.02,
+                  "after correction: max relative error %.4f "
+                  "exceeds 2 %%",
+                  cal.after.max_rel_error);
     ck_assert_msg(cal.after.mean_stress_error <= 2e-3, "servo: mean stress error %.2e",
                   cal.after.mean_stress_error);
+    adem_creep_calibration_free(&cal);
+}
+END_TEST
+
+START_TEST(test_creep_elastic_correction)
+{
+    /* ADEM_CREEP_CORRECT_ELASTIC: one factor from the elastic run for all eight parameters.
+     * By the correspondence principle it is the whole correction of the quasi-static
+     * response, so the late curve (inertia gone: t >> lambda x wave period) matches. */
+    adem_creep_test_def d;
+    adem_creep_test_def_init(&d);
+    d.diameter = 0.010, d.height = 0.015;
+    d.macro = MASTIC;
+    d.duration = 100.0, d.lambda = 4000.0;
+    d.n_output = 12, d.error_from = 5.0;
+    d.correction = ADEM_CREEP_CORRECT_ELASTIC;
+    d.threads = 1;
+    adem_creep_calibration cal;
+    ADEM_OK_OR_FAIL(adem_creep_test_calibrate(&cal, &d, NULL, NULL));
+    ck_assert_int_eq(cal.fit_used, 0);
+    ck_assert_int_eq(cal.iterations, 0);
+    for (int k = 0; k < 4; ++k)
+        ck_assert(cal.scale[k] == cal.elastic_factor);
+    ADEM_ASSERT_REL(cal.micro_corrected.C_kn, cal.micro_initial.C_kn * cal.elastic_factor, 1e-15,
+                    "every parameter times the factor");
+    double late = 0.0;
+    for (size_t i = 0; i < cal.after.n; ++i)
+        if (cal.after.t[i] >= 50.0) {
+            double e = fabs(cal.after.strain[i] / cal.after.strain_macro[i] - 1.0);
+            if (e > late) late = e;
+        }
+    fprintf(stderr,
+            "analysis: elastic correction: factor %.4f, error before max %.4f, after max "
+            "%.4f (t >= 5 s), %.4f (t >= 50 s)\n",
+            cal.elastic_factor, cal.before.max_rel_error, cal.after.max_rel_error, late);
+    /* lambda x wave period = 1.4 s: at t >= 50 s the inertial lag is < 0.5 % */
+    ck_assert_msg(late <= 0.01, "elastic correction, t >= 50 s: %.4f > 1 %%", late);
     adem_creep_calibration_free(&cal);
 }
 END_TEST
@@ -426,17 +547,39 @@ START_TEST(test_time_scaling)
             double e = fabs(res[k].strain[i] / res[0].strain[i] - 1.0);
             if (e > err[k]) err[k] = e;
         }
-    fprintf(stderr, "analysis: time scaling, max relative error against lambda = 1 over t >= %g "
+    fprintf(stderr,
+            "analysis: time scaling, max relative error against lambda = 1 over t >= %g "
             "s: lambda 4: %.4f, lambda 16: %.4f (steps %lld, %lld, %lld; run %.1f, %.1f, %.1f s)\n",
             d.error_from, err[1], err[2], (long long)res[0].steps, (long long)res[1].steps,
-            (long long)res[2].steps, res[0].wall_seconds, res[1].wall_seconds,
-            res[2].wall_seconds);
+            (long long)res[2].steps, res[0].wall_seconds, res[1].wall_seconds, res[2].wall_seconds);
     /* lambda x the axial wave period: 1.4 ms and 5.4 ms against a 15 ms retardation time */
     ck_assert_msg(err[1] < 0.02, "lambda 4: %.4f >= 2 %%", err[1]);
     ck_assert_msg(err[2] > err[1], "the error must grow with lambda (%.4f <= %.4f)", err[2],
                   err[1]);
     ck_assert_msg(err[2] < 0.10, "lambda 16: %.4f >= 10 %%", err[2]);
-    for (int k = 0; k < 3; ++k) adem_creep_result_free(&res[k]);
+    for (int k = 0; k < 3; ++k)
+        adem_creep_result_free(&res[k]);
+}
+END_TEST
+
+START_TEST(test_creep_threads_identical)
+{
+    /* The engine's promise carries through the servo and the creep test: the same strains,
+     * bit for bit, on 1 and 2 threads. */
+    adem_creep_result r[2];
+    for (int k = 0; k < 2; ++k) {
+        adem_creep_test_def d;
+        adem_creep_test_def_init(&d);
+        d.diameter = 0.010, d.height = 0.015, d.duration = 20.0, d.lambda = 4000.0;
+        d.n_output = 5, d.threads = k + 1;
+        ADEM_OK_OR_FAIL(adem_creep_test_run(&r[k], &d, NULL, NULL));
+    }
+    ck_assert_msg(memcmp(r[0].strain, r[1].strain, r[0].n * sizeof(double)) == 0 &&
+                      memcmp(r[0].stress, r[1].stress, r[0].n * sizeof(double)) == 0,
+                  "1 and 2 threads differ: %.17g vs %.17g", r[0].strain[r[0].n - 1],
+                  r[1].strain[r[1].n - 1]);
+    for (int k = 0; k < 2; ++k)
+        adem_creep_result_free(&r[k]);
 }
 END_TEST
 
@@ -464,12 +607,12 @@ START_TEST(test_servo_bad_input)
     ADEM_ASSERT_FAILS(adem_fixture_servo_create(&fx, w, NULL), ADEM_ERR_NULL, "def");
     bad = sd, bad.version = 0;
     ADEM_ASSERT_FAILS(adem_fixture_servo_create(&fx, w, &bad), ADEM_ERR_UNINIT, "_def_init");
-#define BAD(field, value, needle)                                                         \
-    do {                                                                                  \
-        bad = sd;                                                                         \
-        bad.field = value;                                                                \
-        ADEM_ASSERT_FAILS(adem_fixture_servo_create(&fx, w, &bad), ADEM_ERR_INVALID, needle); \
-        ck_assert_ptr_null(fx);                                                           \
+#define BAD(field, value, needle)                                                                  \
+    do {                                                                                           \
+        bad = sd;                                                                                  \
+        bad.field = value;                                                                         \
+        ADEM_ASSERT_FAILS(adem_fixture_servo_create(&fx, w, &bad), ADEM_ERR_INVALID, needle);      \
+        ck_assert_ptr_null(fx);                                                                    \
     } while (0)
     BAD(mode, (adem_servo_mode)7, "mode = 7");
     BAD(target, NAN, "target = nan");
@@ -545,14 +688,13 @@ START_TEST(test_creep_bad_input)
                       "_def_init");
     static const double times_bad[3] = {1.0, 0.5, 2.0};
     static const double times_late[2] = {1.0, 4000.0};
-#define BAD(field, value, needle)                                                         \
-    do {                                                                                  \
-        bad = d;                                                                          \
-        bad.field = value;                                                                \
-        ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, NULL, NULL), ADEM_ERR_INVALID,  \
-                          needle);                                                        \
-        ADEM_ASSERT_FAILS(adem_creep_test_calibrate(&cal, &bad, NULL, NULL),              \
-                          ADEM_ERR_INVALID, needle);                                      \
+#define BAD(field, value, needle)                                                                  \
+    do {                                                                                           \
+        bad = d;                                                                                   \
+        bad.field = value;                                                                         \
+        ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, NULL, NULL), ADEM_ERR_INVALID, needle);  \
+        ADEM_ASSERT_FAILS(adem_creep_test_calibrate(&cal, &bad, NULL, NULL), ADEM_ERR_INVALID,     \
+                          needle);                                                                 \
     } while (0)
     BAD(ball_radius, 0.0, "ball_radius = 0");
     BAD(diameter, -1.0, "diameter = -1");
@@ -590,10 +732,10 @@ START_TEST(test_creep_bad_input)
     /* a callback that stops the run */
     bad = d;
     bad.diameter = 0.006, bad.height = 0.006, bad.duration = 1.0, bad.lambda = 1e4;
+    bad.error_from = 0.0;
     bad.threads = 1;
-    ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, stop_progress,
-                                          NULL),
-                      ADEM_ERR_CALLBACK, "stopped");
+    ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, stop_progress, NULL), ADEM_ERR_CALLBACK,
+                      "stopped");
     ck_assert_ptr_null(res.t);
 }
 END_TEST
@@ -609,10 +751,13 @@ Suite *analysis_suite(void)
         int timeout;
     } cases[] = {
         {"servo_single_ball", test_servo_single_ball, 60},
+        {"servo_interval_speed_limit", test_servo_interval_speed_limit, 60},
         {"servo_lattice", test_servo_lattice, 120},
         {"creep_elastic_limit", test_creep_elastic_limit, 120},
         {"creep_correction", test_creep_correction, 300},
+        {"creep_elastic_correction", test_creep_elastic_correction, 120},
         {"time_scaling", test_time_scaling, 300},
+        {"creep_threads_identical", test_creep_threads_identical, 60},
         {"servo_bad_input", test_servo_bad_input, 30},
         {"creep_bad_input", test_creep_bad_input, 60},
     };

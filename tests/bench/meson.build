@@ -25,3 +25,8 @@ foreach b : [['bench-settle-10k', 'settle', '10000', '1', 300],
       timeout : b[4], suite : 'bench')
   endif
 endforeach
+
+# Specimen generation: the full AC13 slab and the creep cylinder, time and counts.
+bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-specimen', bench_specimen, args : ['0'], timeout : 600, suite : 'bench')

@@ -26,7 +26,8 @@ static void box_def(adem_specimen_def *d, double lx, double ly, double lz)
 static uint64_t fnv(uint64_t h, const void *p, size_t n)
 {
     const unsigned char *c = p;
-    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 0x100000001b3ull;
+    for (size_t i = 0; i < n; ++i)
+        h = (h ^ c[i]) * 0x100000001b3ull;
     return h;
 }
 
@@ -100,7 +101,8 @@ static double brute_overlap(const adem_specimen *s)
     int64_t *own = malloc((np + 1) * sizeof *own);
     adem_specimen_get_pebbles(s, p, r, own, np, NULL);
     sweep_key *k = malloc((np + 1) * sizeof *k);
-    for (size_t i = 0; i < np; ++i) k[i] = (sweep_key){p[3 * i] - r[i], i};
+    for (size_t i = 0; i < np; ++i)
+        k[i] = (sweep_key){p[3 * i] - r[i], i};
     qsort(k, np, sizeof *k, cmp_key);
     double worst = 0;
     for (size_t a = 0; a < np; ++a) {
@@ -133,7 +135,8 @@ static double mould_excess(const adem_specimen *s, int cyl)
     double *p = malloc((3 * (np + nm) + 1) * sizeof *p), *r = malloc((np + nm + 1) * sizeof *r);
     adem_specimen_get_pebbles(s, p, r, NULL, np, NULL);
     adem_specimen_get_mastic(s, p + 3 * np, nm, NULL);
-    for (size_t i = np; i < np + nm; ++i) r[i] = adem_specimen_mastic_radius(s);
+    for (size_t i = np; i < np + nm; ++i)
+        r[i] = adem_specimen_mastic_radius(s);
     double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 0.5 * (hi[0] - lo[0]);
     for (size_t i = 0; i < np + nm; ++i) {
         const double *x = p + 3 * i;
@@ -141,7 +144,8 @@ static double mould_excess(const adem_specimen *s, int cyl)
             ex = fmax(ex, lo[k] - (x[k] - r[i]));
             ex = fmax(ex, x[k] + r[i] - hi[k]);
         }
-        if (cyl) ex = fmax(ex, sqrt((x[0] - cx) * (x[0] - cx) + (x[1] - cy) * (x[1] - cy)) + r[i] - R);
+        if (cyl)
+            ex = fmax(ex, sqrt((x[0] - cx) * (x[0] - cx) + (x[1] - cy) * (x[1] - cy)) + r[i] - R);
     }
     free(p);
     free(r);
@@ -187,8 +191,10 @@ START_TEST(test_defaults_ac13)
     ADEM_ASSERT_REL(st.aggregate_fraction_target, coarse, 1e-12, "closed-form mix design");
     ADEM_ASSERT_REL(st.mastic_fraction_target, 0.96 - coarse, 1e-12, "1 - coarse - air");
     ADEM_ASSERT_REL(st.mastic_density, rho_m, 1e-12, "fines + binder, no air");
-    ck_assert_msg(fabs(st.mastic_density - 2289) < 1, "AC13 mastic density %g, about 2289 "
-                  "kg/m^3", st.mastic_density);
+    ck_assert_msg(fabs(st.mastic_density - 2289) < 1,
+                  "AC13 mastic density %g, about 2289 "
+                  "kg/m^3",
+                  st.mastic_density);
     adem_specimen_destroy(s);
 }
 END_TEST
@@ -208,13 +214,14 @@ START_TEST(test_gradation)
     for (int i = 0; i < st.n_sieves; ++i) {
         if (st.sieve_size[i] < 2.36e-3 - 1e-12) continue;
         printf("specimen gradation 60x60x50 mm: %6.2f mm coarse passing %6.2f %% (target "
-               "%6.2f), whole %6.2f %% (target %6.2f)\n", st.sieve_size[i] * 1e3,
-               st.coarse_passing_pct[i], st.coarse_passing_target_pct[i], st.passing_pct[i],
-               st.passing_target_pct[i]);
+               "%6.2f), whole %6.2f %% (target %6.2f)\n",
+               st.sieve_size[i] * 1e3, st.coarse_passing_pct[i], st.coarse_passing_target_pct[i],
+               st.passing_pct[i], st.passing_target_pct[i]);
         ck_assert_msg(fabs(st.coarse_passing_pct[i] - st.coarse_passing_target_pct[i]) <= 2.0,
                       "sieve %g mm: coarse passing %g %%, target %g %% (within 2 points: each "
-                      "class stops within half a particle of its mass)", st.sieve_size[i] * 1e3,
-                      st.coarse_passing_pct[i], st.coarse_passing_target_pct[i]);
+                      "class stops within half a particle of its mass)",
+                      st.sieve_size[i] * 1e3, st.coarse_passing_pct[i],
+                      st.coarse_passing_target_pct[i]);
         ck_assert_msg(fabs(st.passing_pct[i] - st.passing_target_pct[i]) <= 2.0,
                       "sieve %g mm: passing %g %%, target %g %%", st.sieve_size[i] * 1e3,
                       st.passing_pct[i], st.passing_target_pct[i]);
@@ -244,9 +251,12 @@ START_TEST(test_gradation)
         adem_specimen_destroy(s);
     }
     printf("specimen gradation: mean worst coarse-sieve error %.3f points (40x40x30 mm), "
-           "%.3f points (80x70x38 mm)\n", small, large);
-    ck_assert_msg(large < small, "worst sieve error %g points for the larger specimen is not "
-                  "below %g for the smaller", large, small);
+           "%.3f points (80x70x38 mm)\n",
+           small, large);
+    ck_assert_msg(large < small,
+                  "worst sieve error %g points for the larger specimen is not "
+                  "below %g for the smaller",
+                  large, small);
 }
 END_TEST
 
@@ -277,23 +287,27 @@ START_TEST(test_air_voids_and_fractions)
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st));
     printf("specimen 50x50x40 mm: air voids %.4f %% (target %.2f), aggregate %.4f (target "
            "%.4f), pebbles %.4f, mastic %.4f, mastic fill ratio %.3f, %lld mastic balls, "
-           "%lld bonds (%lld mastic-mastic, %lld mastic-aggregate)\n", st.air_voids_pct,
-           st.air_voids_target_pct, st.aggregate_fraction, st.aggregate_fraction_target,
-           st.pebble_fraction, st.mastic_fraction, st.mastic_fill_ratio,
-           (long long)st.mastic_balls, (long long)st.bonds, (long long)st.bonds_mastic_mastic,
-           (long long)st.bonds_mastic_aggregate);
-    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "air voids %g %%, target 4 %% within "
-                  "0.2 points", st.air_voids_pct);
+           "%lld bonds (%lld mastic-mastic, %lld mastic-aggregate)\n",
+           st.air_voids_pct, st.air_voids_target_pct, st.aggregate_fraction,
+           st.aggregate_fraction_target, st.pebble_fraction, st.mastic_fraction,
+           st.mastic_fill_ratio, (long long)st.mastic_balls, (long long)st.bonds,
+           (long long)st.bonds_mastic_mastic, (long long)st.bonds_mastic_aggregate);
+    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2,
+                  "air voids %g %%, target 4 %% within "
+                  "0.2 points",
+                  st.air_voids_pct);
     /* Each site is an equal share of the volume the polyhedra leave: the parts add up. */
     double sum = st.aggregate_fraction + st.mastic_fraction + st.air_voids_pct / 100;
-    ck_assert_msg(fabs(sum - 1.0) < 1e-9, "aggregate + mastic + voids = %.15g, expected 1 (by "
-                  "construction, rounding only)", sum);
+    ck_assert_msg(fabs(sum - 1.0) < 1e-9,
+                  "aggregate + mastic + voids = %.15g, expected 1 (by "
+                  "construction, rounding only)",
+                  sum);
     ck_assert_int_eq(st.mastic_balls + st.mastic_deleted, st.mastic_sites);
     ck_assert_int_gt(st.bonds_mastic_mastic, 0);
     ck_assert_int_gt(st.bonds_mastic_aggregate, 0);
     ck_assert_int_eq(st.bonds, st.bonds_mastic_mastic + st.bonds_mastic_aggregate);
-    ck_assert_msg(st.mastic_fill_ratio > 0.1 && st.mastic_fill_ratio <= 1.0,
-                  "mastic fill ratio %g", st.mastic_fill_ratio);
+    ck_assert_msg(st.mastic_fill_ratio > 0.1 && st.mastic_fill_ratio <= 1.0, "mastic fill ratio %g",
+                  st.mastic_fill_ratio);
     ADEM_ASSERT_REL(st.mastic_ball_density * st.mastic_solid_fraction,
                     st.mastic_density * st.mastic_fraction, 1e-9,
                     "ball density carries the mastic continuum's mass");
@@ -382,8 +396,8 @@ static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly,
     ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
     double v[3 * 256], planes[4 * 512];
     int32_t f[3 * 512];
-    ADEM_OK_OR_FAIL(adem_specimen_get_aggregate_shape(s, a, v, sizeof v / sizeof *v, f,
-                                                      sizeof f / sizeof *f));
+    ADEM_OK_OR_FAIL(
+        adem_specimen_get_aggregate_shape(s, a, v, sizeof v / sizeof *v, f, sizeof f / sizeof *f));
     size_t np = 0;
     adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np);
     double *pp = malloc(3 * np * sizeof *pp), *pr = malloc(np * sizeof *pr);
@@ -396,20 +410,22 @@ static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly,
         double nn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                         e1[0] * e2[1] - e1[1] * e2[0]};
         double l = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-        for (int j = 0; j < 3; ++j) planes[4 * k + j] = nn[j] / l;
+        for (int j = 0; j < 3; ++j)
+            planes[4 * k + j] = nn[j] / l;
         planes[4 * k + 3] = (nn[0] * A[0] + nn[1] * A[1] + nn[2] * A[2]) / l;
     }
     *pebbles_inside = 1;
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (int i = 0; i < in.n_vertices; ++i)
-        for (int j = 0; j < 3; ++j) lo[j] = fmin(lo[j], v[3 * i + j]), hi[j] = fmax(hi[j], v[3 * i + j]);
+        for (int j = 0; j < 3; ++j)
+            lo[j] = fmin(lo[j], v[3 * i + j]), hi[j] = fmax(hi[j], v[3 * i + j]);
     for (int p = 0; p < in.n_pebbles; ++p) {
         for (int j = 0; j < 3; ++j)
             lo[j] = fmin(lo[j], P[3 * p + j] - R[p]), hi[j] = fmax(hi[j], P[3 * p + j] + R[p]);
         for (int k = 0; k < in.n_faces; ++k) {
-            double dist = planes[4 * k + 3] - (planes[4 * k] * P[3 * p] +
-                                               planes[4 * k + 1] * P[3 * p + 1] +
-                                               planes[4 * k + 2] * P[3 * p + 2]);
+            double dist =
+                planes[4 * k + 3] - (planes[4 * k] * P[3 * p] + planes[4 * k + 1] * P[3 * p + 1] +
+                                     planes[4 * k + 2] * P[3 * p + 2]);
             if (dist < R[p] - 1e-12 * R[p]) *pebbles_inside = 0;
         }
     }
@@ -476,26 +492,34 @@ START_TEST(test_pebble_volume_error)
             ++nsample;
             ADEM_ASSERT_REL(vp, in.volume, 0.02, "MC volume of the polyhedron (sigma ~0.5 %)");
             if (!fit) {
-                ck_assert_msg(inside, "aggregate %lld: a pebble pokes out of its polyhedron "
-                              "(INSCRIBED)", (long long)a);
+                ck_assert_msg(inside,
+                              "aggregate %lld: a pebble pokes out of its polyhedron "
+                              "(INSCRIBED)",
+                              (long long)a);
                 ck_assert_msg(in.volume_error >= 0, "inscribed volume error %g < 0",
                               in.volume_error);
             }
         }
         printf("specimen pebbles (%s): volume error mean %.4f max %.4f (Monte-Carlo mean of "
                "%d sampled %.4f, worst deviation %.4f); shape error mean %.4f max %.4f; "
-               "%.1f pebbles per aggregate (%d..%d)\n", fit ? "volume-matched" : "inscribed",
-               st.volume_error_mean, st.volume_error_max, nsample, mc_mean / nsample, worst_dev,
-               st.shape_error_mean, st.shape_error_max, st.pebbles_per_aggregate_mean,
-               st.pebbles_per_aggregate_min, st.pebbles_per_aggregate_max);
-        ck_assert_msg(worst_dev <= 0.07, "reported volume error off the Monte-Carlo estimate "
-                      "by %g", worst_dev);
-        ck_assert_msg(fabs(dev_mean / nsample) <= 0.02, "reported volume errors biased by %g "
-                      "against Monte Carlo", dev_mean / nsample);
+               "%.1f pebbles per aggregate (%d..%d)\n",
+               fit ? "volume-matched" : "inscribed", st.volume_error_mean, st.volume_error_max,
+               nsample, mc_mean / nsample, worst_dev, st.shape_error_mean, st.shape_error_max,
+               st.pebbles_per_aggregate_mean, st.pebbles_per_aggregate_min,
+               st.pebbles_per_aggregate_max);
+        ck_assert_msg(worst_dev <= 0.07,
+                      "reported volume error off the Monte-Carlo estimate "
+                      "by %g",
+                      worst_dev);
+        ck_assert_msg(fabs(dev_mean / nsample) <= 0.02,
+                      "reported volume errors biased by %g "
+                      "against Monte Carlo",
+                      dev_mean / nsample);
         ADEM_ASSERT_REL(st.volume_error_mean, mean, 1e-9, "stats mean of the aggregates");
         ADEM_ASSERT_REL(st.volume_error_max, mx, 1e-12, "stats max of the aggregates");
         if (fit) {
-            ck_assert_msg(fabs(st.volume_error_mean) <= 0.01, "volume-matched mean error %g "
+            ck_assert_msg(fabs(st.volume_error_mean) <= 0.01,
+                          "volume-matched mean error %g "
                           "(the fit matches on the grid, within its resolution)",
                           st.volume_error_mean);
             ADEM_ASSERT_REL(st.pebble_fraction, st.aggregate_fraction, 0.02,
@@ -507,9 +531,9 @@ START_TEST(test_pebble_volume_error)
                             "the clump density restores the aggregates' mass");
         }
         ck_assert_msg(st.elongation_mean > 0.55 && st.elongation_mean < 0.9 &&
-                      st.flatness_mean > 0.55 && st.flatness_mean < 0.9,
-                      "shape indices I/L %g, S/I %g near the def's 0.72, 0.70",
-                      st.elongation_mean, st.flatness_mean);
+                          st.flatness_mean > 0.55 && st.flatness_mean < 0.9,
+                      "shape indices I/L %g, S/I %g near the def's 0.72, 0.70", st.elongation_mean,
+                      st.flatness_mean);
         ck_assert_msg(st.angularity_mean > 1.0 && st.angularity_mean < 1.4,
                       "angularity %g: a polyhedron has more area than its ellipsoid",
                       st.angularity_mean);
@@ -557,13 +581,15 @@ START_TEST(test_moulds)
     ADEM_ASSERT_REL(st.mould_volume, 0.25 * 3.14159265358979 * 0.06 * 0.06 * 0.04, 1e-12,
                     "cylinder volume");
     ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "cylinder air voids %g", st.air_voids_pct);
-    ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "cylinder overlap %g", st.max_aggregate_overlap);
+    ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "cylinder overlap %g",
+                  st.max_aggregate_overlap);
     double lo[3], hi[3];
     ADEM_OK_OR_FAIL(adem_specimen_bounds(s, lo, hi));
     ADEM_ASSERT_REL(hi[0], 0.06, 1e-12, "cylinder bounding box [0, D]");
     printf("specimen cylinder 60x40 mm: %lld aggregates, aggregate fraction %.4f (target %.4f), "
-           "air voids %.3f %%\n", (long long)st.aggregates, st.aggregate_fraction,
-           st.aggregate_fraction_target, st.air_voids_pct);
+           "air voids %.3f %%\n",
+           (long long)st.aggregates, st.aggregate_fraction, st.aggregate_fraction_target,
+           st.air_voids_pct);
     adem_specimen_destroy(s);
 
     /* Standard beam 250 x 30 x 35 mm, aggregates only. */
@@ -579,8 +605,9 @@ START_TEST(test_moulds)
     ck_assert_msg(ex <= 1e-12, "beam: a sphere leaves the mould by %g m", ex);
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
     printf("specimen beam: %lld aggregates (%lld unplaced), aggregate fraction %.4f (target "
-           "%.4f)\n", (long long)st.aggregates, (long long)st.aggregates_unplaced,
-           st.aggregate_fraction, st.aggregate_fraction_target);
+           "%.4f)\n",
+           (long long)st.aggregates, (long long)st.aggregates_unplaced, st.aggregate_fraction,
+           st.aggregate_fraction_target);
     adem_specimen_destroy(s);
 
     /* The default slab's mould comes from def_init (the full slab is generated by the
@@ -625,7 +652,8 @@ START_TEST(test_section)
            *pr = malloc(np * sizeof *pr);
     adem_specimen_get_mastic(sec, mp, nm, NULL);
     adem_specimen_get_pebbles(sec, pp, pr, NULL, np, NULL);
-    for (size_t i = 0; i < nm; ++i) ck_assert(fabs(mp[3 * i + 1] - 0.025) <= r * (1 + 1e-12));
+    for (size_t i = 0; i < nm; ++i)
+        ck_assert(fabs(mp[3 * i + 1] - 0.025) <= r * (1 + 1e-12));
     double prot = 0;
     for (size_t i = 0; i < np; ++i) {
         double dist = fabs(pp[3 * i + 1] - 0.025);
@@ -639,16 +667,17 @@ START_TEST(test_section)
     int64_t *bb = malloc((2 * nb + 1) * sizeof *bb);
     adem_specimen_get_bonds(sec, bb, NULL, NULL, nb, NULL);
     int64_t nbody = adem_specimen_aggregate_count(sec) + (int64_t)nm;
-    for (size_t b = 0; b < 2 * nb; ++b) ck_assert(bb[b] >= 0 && bb[b] < nbody);
+    for (size_t b = 0; b < 2 * nb; ++b)
+        ck_assert(bb[b] >= 0 && bb[b] < nbody);
     ck_assert_int_lt(adem_specimen_aggregate_count(sec), adem_specimen_aggregate_count(g_box));
     adem_specimen_stats st, st0;
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(sec, &st));
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st0));
     ADEM_ASSERT_REL(st.mould_volume, 0.05 * 0.04 * 2 * r, 1e-9, "slab volume inside the box");
     printf("specimen section (y, %g mm): %lld aggregates, %zu pebbles, %zu mastic balls, %zu "
-           "bonds, aggregate fraction %.3f (3-D %.3f), protrusion %.2f mm\n", si.thickness * 1e3,
-           (long long)st.aggregates, np, nm, nb, st.aggregate_fraction, st0.aggregate_fraction,
-           si.max_protrusion * 1e3);
+           "bonds, aggregate fraction %.3f (3-D %.3f), protrusion %.2f mm\n",
+           si.thickness * 1e3, (long long)st.aggregates, np, nm, nb, st.aggregate_fraction,
+           st0.aggregate_fraction, si.max_protrusion * 1e3);
     /* A 2 mm slice samples the skeleton: its aggregate area fraction within 0.15 of 3-D. */
     ck_assert_msg(fabs(st.aggregate_fraction - st0.aggregate_fraction) < 0.15,
                   "section aggregate fraction %g vs %g", st.aggregate_fraction,
@@ -737,8 +766,7 @@ START_TEST(test_hdf5_bad_files)
     tmp_path(bad, sizeof bad, "bad.h5");
     ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
     adem_specimen *s = (adem_specimen *)&s;
-    ADEM_ASSERT_FAILS(adem_specimen_load(&s, "/nonexistent/dir/x.h5"), ADEM_ERR_IO,
-                      "cannot open");
+    ADEM_ASSERT_FAILS(adem_specimen_load(&s, "/nonexistent/dir/x.h5"), ADEM_ERR_IO, "cannot open");
     ck_assert_ptr_null(s);
     ADEM_ASSERT_FAILS(adem_specimen_load(NULL, path), ADEM_ERR_NULL, "out");
     ADEM_ASSERT_FAILS(adem_specimen_save(NULL, path), ADEM_ERR_NULL, "spec");
@@ -807,13 +835,13 @@ START_TEST(test_bad_input)
     memset(&d, 0x55, sizeof d);
     ADEM_ASSERT_FAILS(adem_specimen_generate(&s, &d), ADEM_ERR_UNINIT, "0x55555555");
     ck_assert_ptr_null(s);
-#define BAD(stmt, code, needle)                                                        \
-    do {                                                                               \
-        box_def(&d, 0.04, 0.04, 0.03);                                                 \
-        stmt;                                                                          \
-        s = (adem_specimen *)&d;                                                       \
-        ADEM_ASSERT_FAILS(adem_specimen_generate(&s, &d), code, needle);               \
-        ck_assert_ptr_null(s);                                                         \
+#define BAD(stmt, code, needle)                                                                    \
+    do {                                                                                           \
+        box_def(&d, 0.04, 0.04, 0.03);                                                             \
+        stmt;                                                                                      \
+        s = (adem_specimen *)&d;                                                                   \
+        ADEM_ASSERT_FAILS(adem_specimen_generate(&s, &d), code, needle);                           \
+        ck_assert_ptr_null(s);                                                                     \
     } while (0)
     BAD(d.passing_pct[3] = 85.0, ADEM_ERR_INVALID, "non-monotonic gradation");
     BAD(d.passing_pct[1] = 101.0, ADEM_ERR_INVALID, "passing_pct[1] = 101");
@@ -879,8 +907,7 @@ START_TEST(test_bad_input)
                       "cap 1");
     ADEM_ASSERT_FAILS(adem_specimen_get_mastic(s, one, 1, NULL), ADEM_ERR_CAPACITY, "cap 1");
     int64_t ids[2];
-    ADEM_ASSERT_FAILS(adem_specimen_get_world_ids(s, 0, 2, ids, 2), ADEM_ERR_STATE,
-                      "never added");
+    ADEM_ASSERT_FAILS(adem_specimen_get_world_ids(s, 0, 2, ids, 2), ADEM_ERR_STATE, "never added");
     adem_specimen *sec = (adem_specimen *)&d;
     const double p[3] = {0.02, 0.02, 0.015}, n0[3] = {0, 0, 0}, nz[3] = {0, 0, 1},
                  pn[3] = {NAN, 0, 0};
@@ -913,7 +940,8 @@ START_TEST(test_add_to_world)
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
     adem_world_def wd;
     adem_world_def_init(&wd);
-    for (int k = 0; k < 3; ++k) wd.hi[k] = 0.05;
+    for (int k = 0; k < 3; ++k)
+        wd.hi[k] = 0.05;
     adem_world *w = NULL;
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
     adem_material_def md;
@@ -962,37 +990,66 @@ START_TEST(test_compact)
 {
     /* Loose placement 1.3 times the mould height, then gravity and the platen. */
     adem_specimen_def d;
-    box_def(&d, 0.03, 0.03, 0.024);
+    box_def(&d, 0.024, 0.024, 0.02);
     d.packing = ADEM_PACKING_LOOSE;
     d.loose_height_factor = 1.3;
-    d.pebble_max = 8;
+    d.pebble_max = 6;
     adem_specimen *s = generate_ok(&d);
     ck_assert_int_eq(adem_specimen_is_loose(s), 1);
     ck_assert_int_eq(adem_specimen_mastic_count(s), 0);
     double lo[3], hi[3];
     adem_specimen_bounds(s, lo, hi);
-    ADEM_ASSERT_REL(hi[2], 0.024 * 1.3, 1e-12, "loose box");
+    ADEM_ASSERT_REL(hi[2], 0.02 * 1.3, 1e-12, "loose box");
+    adem_specimen_stats st0;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st0));
+    size_t np = 0;
+    adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np);
+    double *p0 = malloc(3 * np * sizeof *p0), *p1 = malloc(3 * np * sizeof *p1),
+           *r = malloc(np * sizeof *r);
+    int64_t *own = malloc(np * sizeof *own);
+    adem_specimen_get_pebbles(s, p0, r, own, np, NULL);
     adem_compact_def cd;
     adem_compact_def_init(&cd);
     cd.platen_speed = 0.5;
-    cd.max_steps = 400000;
+    cd.max_steps = 100000;
     ADEM_OK_OR_FAIL(adem_specimen_compact(s, &cd));
     ck_assert_int_eq(adem_specimen_is_loose(s), 0);
     adem_specimen_bounds(s, lo, hi);
-    ADEM_ASSERT_REL(hi[2], 0.024, 1e-12, "compacted into the mould height");
+    ADEM_ASSERT_REL(hi[2], 0.02, 1e-12, "compacted into the mould height");
     adem_specimen_stats st;
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
-    printf("specimen compaction: %lld steps, aggregate fraction %.4f (target %.4f), overlap "
-           "%.3g m, mould excess %.3g m, air voids %.3f %%\n", (long long)st.compaction_steps,
-           st.aggregate_fraction, st.aggregate_fraction_target, st.max_aggregate_overlap,
-           st.max_mould_excess, st.air_voids_pct);
+    printf("specimen compaction 24x24x20 mm from 1.3 H: %lld steps, aggregate fraction %.4f "
+           "(target %.4f), overlap %.3g m, mould excess %.3g m, air voids %.3f %%, %lld mastic "
+           "balls\n",
+           (long long)st.compaction_steps, st.aggregate_fraction, st.aggregate_fraction_target,
+           st.max_aggregate_overlap, st.max_mould_excess, st.air_voids_pct,
+           (long long)st.mastic_balls);
     ck_assert_int_gt(st.compaction_steps, 0);
-    /* Soft contacts (kn = 2e5 N/m) under the weight of a 24 mm column: overlaps of microns;
-     * 5 % of the smallest aggregate's half thickness (~0.05 mm) bounds them. */
+    /* Soft contacts (kn = 2e5 N/m) under the platen: overlaps of microns; 0.05 mm (a sixth
+     * of the smallest pebble radius) bounds them. */
     ck_assert_msg(st.max_aggregate_overlap < 5e-5, "overlap %g m", st.max_aggregate_overlap);
     ck_assert_msg(st.max_mould_excess < 5e-5, "mould excess %g m", st.max_mould_excess);
     ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "air voids %g", st.air_voids_pct);
     ck_assert_int_gt(st.mastic_balls, 0);
+    ADEM_ASSERT_REL(st.aggregate_fraction, st0.aggregate_fraction, 1e-9,
+                    "same aggregates; a loose specimen's fractions are of its final mould");
+    /* Each aggregate moved rigidly: pebble distances within an aggregate kept (1e-9 m). */
+    adem_specimen_get_pebbles(s, p1, NULL, NULL, np, NULL);
+    double worst = 0;
+    for (size_t i = 1; i < np; ++i) {
+        if (own[i] != own[i - 1]) continue;
+        double d0 = 0, d1 = 0;
+        for (int k = 0; k < 3; ++k) {
+            d0 += (p0[3 * i + k] - p0[3 * i - 3 + k]) * (p0[3 * i + k] - p0[3 * i - 3 + k]);
+            d1 += (p1[3 * i + k] - p1[3 * i - 3 + k]) * (p1[3 * i + k] - p1[3 * i - 3 + k]);
+        }
+        worst = fmax(worst, fabs(sqrt(d0) - sqrt(d1)));
+    }
+    ck_assert_msg(worst < 1e-9, "a clump deformed by %g m", worst);
+    free(p0);
+    free(p1);
+    free(r);
+    free(own);
     adem_specimen_destroy(s);
 }
 END_TEST
