@@ -50,8 +50,9 @@ ADEM_API adem_status adem_fixture_box_create(adem_fixture **out, adem_world *wor
 
 /**
  * Per-step callback of a user fixture. Called once per step after the contact forces and
- * before integration, with the world and the time at the end of the step (and once more
- * when a run sets up the forces of its initial state, with the current time); it may read
+ * before integration, with the world, the time at the end of the step and the step length
+ * (and, whenever the forces of a state are set up before a run or a step estimate, once with
+ * the current time and dt = 0: a controller should skip those calls); it may read
  * state and apply forces (adem_world_set_external_force) or move walls. Return nonzero to
  * stop the run with ADEM_ERR_CALLBACK: the step is completed first.
  */

@@ -539,7 +539,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
         }
     for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0, bp->kst[c] = 0.0;
-    memset(bp->out, 0, pos * PAIR_OUT * sizeof(double)); /* pairs apart keep zero outputs */
+    if (pos) memset(bp->out, 0, pos * PAIR_OUT * sizeof(double)); /* apart: zero outputs */
     for (int b = 0; b < nb; ++b) {
         const adem_contact_model *m = nbk[b].model;
         double (*pcf)(const void *, double, double, double, double) = m->ops->pair_const;

@@ -77,7 +77,7 @@ adem_status world_setup_forces_p(adem_world *w, const step_params *p)
     if (st) return st;
     eval_forces(w, p, 0);
     /* user fixtures contribute to the forces of the initial state as to every step's */
-    if (fs_run_user(w->fs, w, w->time, p->dt))
+    if (fs_run_user(w->fs, w, w->time, 0.0))
         return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at its set-up");
     motion_params mp;
     fill_motion(w, p, &mp);

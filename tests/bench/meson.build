@@ -30,3 +30,8 @@ endforeach
 bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_directories : pub_inc,
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-specimen', bench_specimen, args : ['0'], timeout : 600, suite : 'bench')
+
+# Virtual creep test: run time against error for dt and the time scaling lambda (~8 min).
+bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-creep', bench_creep, timeout : 1200, suite : 'bench')
