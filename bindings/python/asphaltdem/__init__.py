@@ -6,7 +6,8 @@ The C headers (include/asphaltdem/*.h) are the reference; this package mirrors t
 - LinearModel, BurgersModel (contact.h), assigned with World.set_contact_model();
 - Plane, Box, UserFixture (fixture.h), owned by their world;
 - Integrator (integrator.h): run_steps(), run_until() with optional Python callbacks;
-- asphaltdem.material (material.h): the macro Burger's model, when the library has it.
+- asphaltdem.material (material.h): the macro Burger's model, when the library has it;
+- Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections.
 
 Every failing C call raises asphaltdem.Error (a RuntimeError) with .status, .name and the
 library's message. Units are SI throughout. The library is found through ASPHALTDEM_LIBRARY,
@@ -22,14 +23,24 @@ from ._lib import version_number as library_version_number
 from .contact import BurgersModel, ContactModel, LinearModel
 from .fixture import Box, Fixture, Plane, UserFixture
 from .integrator import Integrator
+from .specimen import Specimen
 from .world import CONTACT_DTYPE, FIELDS, World
 
 __version__ = library_version
 
+from . import specimen  # noqa: F401
+
 if has_material:
     from . import material  # noqa: F401
 
+from . import experiment  # noqa: F401
+from .experiment import (Servo, creep_test_calibrate, creep_test_run, experiment_missing,
+                         has_experiment)
+
 __all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel",
-           "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "UserFixture", "World",
+           "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "Specimen",
+           "UserFixture", "World",
            "check_major", "has_material", "library_path", "library_version",
            "library_version_number", "material_missing", "status_name", "status_str"]
+__all__ += ["Servo", "creep_test_calibrate", "creep_test_run", "experiment_missing",
+            "has_experiment"]
