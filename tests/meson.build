@@ -32,7 +32,9 @@ test_runner = executable('adem-tests', ['runner.c', 'testutil.c', suites_h] + te
 
 foreach s : check_suites
   test(s[0], test_runner, args : [s[0]], suite : s[1], timeout : s[2],
-       env : ['CK_DEFAULT_TIMEOUT=' + s[2].to_string(),
+       # passive waiting: meson runs two suites at once on two cores, and spinning OpenMP
+       # threads of one suite would starve the other's (times out under ASan)
+       env : ['CK_DEFAULT_TIMEOUT=' + s[2].to_string(), 'OMP_WAIT_POLICY=PASSIVE',
               'ADEM_SOURCE_ROOT=' + meson.project_source_root()])
 endforeach
 

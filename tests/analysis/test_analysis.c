@@ -757,7 +757,7 @@ Suite *analysis_suite(void)
         {"creep_correction", test_creep_correction, 300},
         {"creep_elastic_correction", test_creep_elastic_correction, 120},
         {"time_scaling", test_time_scaling, 300},
-        {"creep_threads_identical", test_creep_threads_identical, 60},
+        {"creep_threads_identical", test_creep_threads_identical, 300},
         {"servo_bad_input", test_servo_bad_input, 30},
         {"creep_bad_input", test_creep_bad_input, 60},
     };

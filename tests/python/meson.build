@@ -5,7 +5,7 @@ py = find_program('/usr/bin/python3', required : false)
 if py.found()
   test('python', py,
     args : ['-m', 'pytest', '-q', meson.current_source_dir()],
-    env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(),
+    env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(), 'OMP_WAIT_POLICY=PASSIVE',
            'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
            # keep the source tree free of __pycache__ folders
            'PYTHONDONTWRITEBYTECODE=1'],
