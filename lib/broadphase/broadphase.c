@@ -352,8 +352,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         if (!identity) {
             st = store_permute(s, bp->perm);
             if (st) goto fail;
-            for (size_t k = 0; k < ns; ++k) bp->x0[k] = (double)cell_of[bp->perm[k]];
-            for (size_t k = 0; k < ns; ++k) cell_of[k] = (size_t)bp->x0[k];
+            /* sorted by cell: the spheres of cell c are now [cstart[c], cstart[c + 1]) */
+            for (size_t c = 0; c < ncell; ++c)
+                for (size_t k = cstart[c]; k < cstart[c + 1]; ++k) cell_of[k] = c;
         }
     }
     for (size_t i = 0; i < ns; ++i)

@@ -201,6 +201,12 @@ adem_status adem_world_set_contact_model(adem_world *w, int32_t a, int32_t b,
 
 /* ------------------------------------------------------------- bodies */
 
+/* Mass of a ball of radius r of material mat, kg. */
+static double ball_mass(const adem_world *w, int32_t mat, double r)
+{
+    return w->mats[mat].density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+}
+
 static adem_status check_mat(const adem_world *w, int32_t material, const char *fn)
 {
     if (material < 0 || material >= w->nmat)
@@ -254,11 +260,10 @@ adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, cons
     adem_store *s = &w->s;
     if ((st = store_reserve_spheres(s, s->ns + n)) || (st = store_reserve_bodies(s, s->nb + n)))
         return st;
-    double rho = w->mats[material].density;
     if (out_first_id) *out_first_id = (int64_t)s->nb;
     for (size_t k = 0; k < n; ++k) {
         double r = radius[k];
-        double mass = rho * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        double mass = ball_mass(w, material, r);
         size_t b = s->nb++;
         s->bkind[b] = ADEM_BODY_BALL;
         s->bidx[b] = s->ns;
@@ -656,12 +661,7 @@ adem_status adem_world_set_fixed(adem_world *w, int64_t id, int fixed)
         double inv = fixed ? 0.0 : 1.0 / s->cm[k];
         for (size_t p = s->peb_start[k]; p < s->peb_start[k + 1]; ++p) s->inv_mb[s->peb_idx[p]] = inv;
     } else {
-        double m = 1.0 / (s->inv_mb[k] > 0 ? s->inv_mb[k] : 1.0);
-        if (s->inv_mb[k] == 0.0) m = s->m_dyn[k] > 0 ? s->m_dyn[k] : m;
-        double r = s->r[k];
-        /* keep the true mass in m_dyn's place through a recomputation from the material */
-        double rho = w->mats[s->mat[k]].density;
-        m = rho * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+        double r = s->r[k], m = ball_mass(w, s->mat[k], r);
         s->m_dyn[k] = fixed ? 0.0 : m;
         s->inv_m[k] = fixed ? 0.0 : 1.0 / m;
         s->inv_i[k] = fixed ? 0.0 : 1.0 / (0.4 * m * r * r);
@@ -698,7 +698,7 @@ adem_status adem_world_get_stats(const adem_world *w, adem_world_stats *out)
             out->pe_gravity -= m * v3_dot(g, s->cx + 3 * k);
         } else {
             double r = s->r[k];
-            double m = w->mats[s->mat[k]].density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+            double m = ball_mass(w, s->mat[k], r);
             out->ke_trans += 0.5 * m * v3_dot(s->v + 3 * k, s->v + 3 * k);
             out->ke_rot += 0.5 * 0.4 * m * r * r * v3_dot(s->w + 3 * k, s->w + 3 * k);
             out->pe_gravity -= m * v3_dot(g, s->x + 3 * k);
