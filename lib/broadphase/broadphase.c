@@ -9,11 +9,15 @@ typedef struct bp_bucket {
     const adem_contact_model *model;
     size_t off, n;
     double *state;
+    size_t *chunk, nchunk; /* chunk q: pairs [chunk[q], chunk[q + 1]), whole owners */
 } bp_bucket;
+
+/* Pairs per kernel chunk (at least; a chunk ends where an owner does). */
+#define BP_CHUNK 256
 
 typedef struct tl_pairs {
     size_t n, cap;
-    size_t *i, *j;
+    uint32_t *i, *j;
     int32_t *bk;
     int64_t *tag;
 } tl_pairs;
@@ -24,11 +28,14 @@ struct adem_broadphase {
     bp_bucket *bk;
     int nbk;
     size_t np, cap_p;
-    size_t *pi, *pj;
+    uint32_t *pi, *pj; /* side 1 (the owner: lower stable id) and side 2 */
     double *shift; /* NULL without periodic axes */
     int64_t *tag;
-    double *out, *kst, *ov, *pc; /* out: PAIR_OUT doubles per pair, 64-byte aligned */
-    size_t *gstart, *gent, cap_gs, cap_ge;
+    double *out, *kst, *ov, *pc; /* out: PAIR_OUT doubles per pair */
+    size_t *gstart, *gent, cap_gs, cap_ge; /* per sphere: the pairs where it is side 2 */
+    double *own;   /* OWN_W per sphere: sums over the pairs it owns (zero between steps) */
+    uint8_t *near; /* per sphere: 1 if it is in some pair */
+    size_t cap_own;
     double *x0;
     size_t cap_x0;
     size_t *cell_of, *perm, *cell_start, cap_cells, cap_sph;
@@ -67,7 +74,7 @@ adem_status bp_create(adem_broadphase **out)
 
 static void free_buckets(bp_bucket *bk, int n)
 {
-    for (int b = 0; b < n; ++b) free(bk[b].state);
+    for (int b = 0; b < n; ++b) free(bk[b].state), free(bk[b].chunk);
     free(bk);
 }
 
@@ -77,7 +84,7 @@ void bp_destroy(adem_broadphase *bp)
     free_buckets(bp->bk, bp->nbk);
     void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
-                 bp->cell_start, bp->img};
+                 bp->cell_start, bp->img, bp->own, bp->near};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int t = 0; t < bp->ntl; ++t) {
         free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
@@ -123,28 +130,20 @@ static adem_status grow_pairs(adem_broadphase *bp, size_t n, int periodic)
         if (!q_) return ADEM_ERR_NOMEM;                                               \
         bp->f = q_;                                                                   \
     } while (0)
-    G(pi, 1); G(pj, 1); G(tag, 1); G(kst, 1); G(ov, 1); G(pc, 1);
-    {
-        /* one cache line per pair: aligned so that a pair never straddles two lines */
-        double *o = NULL;
-        if (posix_memalign((void **)&o, 64, c * PAIR_OUT * sizeof(double)))
-            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu contact pairs", c);
-        free(bp->out);
-        bp->out = o;
-    }
+    G(pi, 1); G(pj, 1); G(tag, 1); G(kst, 1); G(ov, 1); G(pc, 1); G(out, PAIR_OUT);
     if (periodic) G(shift, 3);
 #undef G
     bp->cap_p = c;
     return ADEM_OK;
 }
 
-static adem_status tl_push(tl_pairs *t, size_t i, size_t j, int32_t b, int64_t tag)
+static adem_status tl_push(tl_pairs *t, uint32_t i, uint32_t j, int32_t b, int64_t tag)
 {
     if (t->n == t->cap) {
         size_t c = t->cap ? 2 * t->cap : 1024;
-        size_t *ni = realloc(t->i, c * sizeof *ni);
+        uint32_t *ni = realloc(t->i, c * sizeof *ni);
         if (ni) t->i = ni;
-        size_t *nj = realloc(t->j, c * sizeof *nj);
+        uint32_t *nj = realloc(t->j, c * sizeof *nj);
         if (nj) t->j = nj;
         int32_t *nb = realloc(t->bk, c * sizeof *nb);
         if (nb) t->bk = nb;
@@ -163,6 +162,59 @@ const double *bp_reference(const adem_broadphase *bp, const adem_store *s)
     return (bp->valid && !s->sphere_order_changed) ? bp->x0 : NULL;
 }
 
+/* Sorts the pairs of each bucket by owner (stably: the search order stays within an owner)
+ * and cuts each bucket into chunks of whole owners, so that a kernel call owns its owners. */
+static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, size_t ns)
+{
+    size_t nmax = 0, smax = 0;
+    for (int b = 0; b < nb; ++b) {
+        if (bk[b].n > nmax) nmax = bk[b].n;
+        size_t ss = bk[b].model->ops->state_size;
+        if (bk[b].n * ss > smax) smax = bk[b].n * ss;
+    }
+    size_t *fill = malloc((ns + 1) * sizeof *fill);
+    uint32_t *ti = malloc((nmax + 1) * sizeof *ti), *tj = malloc((nmax + 1) * sizeof *tj);
+    int64_t *tg = malloc((nmax + 1) * sizeof *tg);
+    double *tst = malloc((smax + 1) * sizeof *tst);
+    adem_status st = ADEM_OK;
+    if (!fill || !ti || !tj || !tg || !tst) {
+        st = adem_fail(ADEM_ERR_NOMEM, "out of memory sorting %zu contact pairs", nmax);
+        goto done;
+    }
+    for (int b = 0; b < nb; ++b) {
+        bp_bucket *B = &bk[b];
+        size_t ss = B->model->ops->state_size, off = B->off, n = B->n;
+        memset(fill, 0, (ns + 1) * sizeof *fill);
+        for (size_t k = 0; k < n; ++k) fill[bp->pi[off + k] + 1]++;
+        for (size_t i = 0; i < ns; ++i) fill[i + 1] += fill[i];
+        for (size_t k = 0; k < n; ++k) {
+            size_t d = fill[bp->pi[off + k]]++;
+            ti[d] = bp->pi[off + k], tj[d] = bp->pj[off + k], tg[d] = bp->tag[off + k];
+            if (ss) memcpy(tst + ss * d, B->state + ss * k, ss * sizeof(double));
+        }
+        memcpy(bp->pi + off, ti, n * sizeof *ti);
+        memcpy(bp->pj + off, tj, n * sizeof *tj);
+        memcpy(bp->tag + off, tg, n * sizeof *tg);
+        if (ss) memcpy(B->state, tst, n * ss * sizeof(double));
+        /* chunks */
+        B->chunk = malloc((n / BP_CHUNK + 2) * sizeof *B->chunk);
+        if (!B->chunk) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu contact pairs", n);
+            goto done;
+        }
+        size_t q = 0;
+        B->chunk[q++] = off;
+        for (size_t k = 1; k < n; ++k)
+            if (off + k - B->chunk[q - 1] >= BP_CHUNK && bp->pi[off + k] != bp->pi[off + k - 1])
+                B->chunk[q++] = off + k;
+        B->chunk[q] = off + n;
+        B->nchunk = n ? q : 0;
+    }
+done:
+    free(fill), free(ti), free(tj), free(tg), free(tst);
+    return st;
+}
+
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double travel2, int *rebuilt)
 {
@@ -175,6 +227,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     }
     int threads = cfg->threads;
     int nm = cfg->nmat;
+    if (ns > (size_t)UINT32_MAX)
+        return adem_fail(ADEM_ERR_CAPACITY, "neighbour search: %zu spheres exceed the limit of "
+                         "%lu", ns, (unsigned long)UINT32_MAX);
 
     /* 1. buckets: distinct models of the table in order of first appearance */
     bp_bucket *nbk = adem_calloc((size_t)nm * nm + 1, sizeof *nbk);
@@ -444,7 +499,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                                 a1 = j, a2 = i;
                                 T[0] = -T[0], T[1] = -T[1], T[2] = -T[2];
                             }
-                            if (tl_push(tl, a1, a2, b, tag_pack(T[0], T[1], T[2]))) oom = 1;
+                            if (tl_push(tl, (uint32_t)a1, (uint32_t)a2, b,
+                                        tag_pack(T[0], T[1], T[2])))
+                                oom = 1;
                         }
                     }
                 }
@@ -493,7 +550,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             if (ob == bp->nbk || bp->bk[ob].model != nbk[b].model) continue;
             int64_t i1 = sid_to_idx[pers_sid[2 * q]], i2 = sid_to_idx[pers_sid[2 * q + 1]];
             if (i1 < 0 || i2 < 0) continue;
-            bp->pi[pos] = (size_t)i1, bp->pj[pos] = (size_t)i2, bp->tag[pos] = bp->tag[c];
+            bp->pi[pos] = (uint32_t)i1, bp->pj[pos] = (uint32_t)i2, bp->tag[pos] = bp->tag[c];
             ++pos;
         }
         nbk[b].n = pos - nbk[b].off;
@@ -532,6 +589,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         nbk[b].n = pos - nbk[b].off;
     }
     bp->np = pos;
+    if ((st = sort_by_owner(bp, nbk, nb, ns))) goto fail;
     if (bp->periodic_any)
         for (size_t c = 0; c < pos; ++c) {
             int T[3];
@@ -564,30 +622,43 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     free(bk_of), free(matched), free(pers), free(pers_sid), free(sid_to_idx);
     nbk = NULL, bk_of = NULL;
 
-    /* 7. per-sphere gather lists: entries 2c (side 1) and 2c + 1 (side 2) in contact order */
+    /* 7. per-sphere gather lists: the pairs where the sphere is side 2, in pair order; the
+     * owner sums; which spheres have neighbours */
     if (ns + 1 > bp->cap_gs) {
         void *a = realloc(bp->gstart, (ns + 1) * sizeof(size_t));
         if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
         bp->gstart = a;
         bp->cap_gs = ns + 1;
     }
-    if (2 * pos + 1 > bp->cap_ge) {
-        void *a = realloc(bp->gent, (2 * pos + 1) * sizeof(size_t));
+    if (pos + 1 > bp->cap_ge) {
+        void *a = realloc(bp->gent, (pos + 1) * sizeof(size_t));
         if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
         bp->gent = a;
-        bp->cap_ge = 2 * pos + 1;
+        bp->cap_ge = pos + 1;
     }
+    if (ns + 1 > bp->cap_own) {
+        size_t c = ns + ns / 4 + 64;
+        double *o = adem_calloc(c * OWN_W, sizeof *o);
+        uint8_t *nr = malloc(c);
+        if (!o || !nr) {
+            free(o), free(nr);
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        }
+        free(bp->own), free(bp->near);
+        bp->own = o, bp->near = nr, bp->cap_own = c;
+    }
+    memset(bp->near, 0, ns);
     memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
-    for (size_t c = 0; c < pos; ++c) bp->gstart[bp->pi[c] + 1]++, bp->gstart[bp->pj[c] + 1]++;
+    for (size_t c = 0; c < pos; ++c) {
+        bp->gstart[bp->pj[c] + 1]++;
+        bp->near[bp->pi[c]] = bp->near[bp->pj[c]] = 1;
+    }
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
     memcpy(fillg, bp->gstart, ns * sizeof(size_t));
-    for (size_t c = 0; c < pos; ++c) {
-        bp->gent[fillg[bp->pi[c]]++] = 2 * c;
-        bp->gent[fillg[bp->pj[c]]++] = 2 * c + 1;
-    }
+    for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = c;
     memcpy(bp->x0, s->x, 3 * ns * sizeof(double));
-    s->nbr_start = bp->gstart;
+    s->near = bp->near;
     s->sphere_order_changed = 0;
     bp->valid = 1;
     bp->rebuilds++;
@@ -599,62 +670,64 @@ fail:
     return st;
 }
 
-ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads)
+ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
+                              int threads)
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
-                     .out = bp->out, .kst = bp->kst, .pc = bp->pc,
-                     .ov = bp->ov};
-    const size_t chunk = 512;
+                     .out = bp->out, .kst = bp->kst, .pc = bp->pc, .ov = bp->ov,
+                     .own = bp->own};
     size_t ns = s->ns;
     const int want_k = ctx->want_stiffness;
     const int sparse = bp->sparse;
+    const int nbk = bp->nbk;
     size_t nact = 0;
 #pragma omp parallel num_threads(threads) firstprivate(pb)
     {
-        for (int b = 0; b < bp->nbk; ++b) {
+        for (int b = 0; b < nbk; ++b) {
             const bp_bucket *B = &bp->bk[b];
             pb.state = B->state;
             pb.state_offset = B->off;
-            size_t nch = (B->n + chunk - 1) / chunk;
             void (*kern)(const void *, const pair_batch *, size_t, size_t,
                          const contact_ctx *) = B->model->ops->pair_kernel;
             const void *par = B->model->params;
+            const size_t *ch = B->chunk;
 #pragma omp for schedule(static) nowait
-            for (size_t q = 0; q < nch; ++q) {
-                size_t c0 = B->off + q * chunk, c1 = c0 + chunk;
-                if (c1 > B->off + B->n) c1 = B->off + B->n;
-                kern(par, &pb, c0, c1, ctx);
+            for (size_t q = 0; q < B->nchunk; ++q) kern(par, &pb, ch[q], ch[q + 1], ctx);
+            /* the next bucket adds to the same owners: after this one, in bucket order */
+            if (nbk > 1) {
+#pragma omp barrier
             }
         }
 #pragma omp barrier
+        const double *restrict out = bp->out, *restrict kst = bp->kst;
+        const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
+        double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
 #pragma omp for schedule(static) reduction(+ : nact)
         for (size_t i = 0; i < ns; ++i) {
-            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0;
-            const size_t e0 = bp->gstart[i], e1 = bp->gstart[i + 1];
+            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+            const size_t e0 = gs[i], e1 = gs[i + 1];
             for (size_t e = e0; e < e1; ++e) {
-                size_t g = bp->gent[e], c = g >> 1;
+                size_t c = ge[e];
                 if (sparse) {
-                    if (bp->kst[c] == 0.0) continue;
+                    if (kst[c] == 0.0) continue;
                     ++nact;
                 }
-                const double *F = bp->out + PAIR_OUT * c, *T = F + 3;
-                double a = F[6 + (g & 1)]; /* lever arm of this side */
-                double sg = (g & 1) ? 1.0 : -1.0;
-                f0 += sg * F[0], f1 += sg * F[1], f2 += sg * F[2];
-                t0 -= a * T[0], t1 -= a * T[1], t2 -= a * T[2];
+                const double *F = out + PAIR_OUT * c;
+                f0 += F[0], f1 += F[1], f2 += F[2];
+                t0 += F[3], t1 += F[4], t2 += F[5];
+                k += kst[c];
             }
-            double *fi = s->f + 3 * i, *ti = s->t + 3 * i;
-            fi[0] = f0, fi[1] = f1, fi[2] = f2;
-            ti[0] = t0, ti[1] = t1, ti[2] = t2;
-            if (want_k) {
-                double k = 0.0;
-                for (size_t e = e0; e < e1; ++e) k += bp->kst[bp->gent[e] >> 1];
-                s->kstiff[i] = k;
-            }
+            double *o = own + OWN_W * i;
+            double *fi = fo + 3 * i, *ti = to + 3 * i;
+            fi[0] = f0 + o[0], fi[1] = f1 + o[1], fi[2] = f2 + o[2];
+            ti[0] = t0 + o[3], ti[1] = t1 + o[4], ti[2] = t2 + o[5];
+            if (want_k) s->kstiff[i] = k + o[6];
+            o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
         }
     }
-    if (sparse) bp->sparse = 4 * nact < 2 * bp->np; /* nact counts both sides */
+    /* nact counts the acting pairs seen from side 2: once each */
+    if (sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
 }
 
@@ -679,7 +752,7 @@ void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user)
 {
     for (size_t c = 0; c < bp->np; ++c) {
         if (!(bp->kst[c] > 0.0)) continue;
-        fn(user, bp->pi[c], bp->pj[c], bp->out + PAIR_OUT * c + 3, bp->out + PAIR_OUT * c, bp->ov[c],
+        fn(user, bp->pi[c], bp->pj[c], bp->out + PAIR_OUT * c, bp->ov[c],
            bp->periodic_any ? bp->shift + 3 * c : NULL);
     }
 }

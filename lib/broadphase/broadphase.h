@@ -52,8 +52,8 @@ size_t bp_active(const adem_broadphase *bp);
 double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s);
 
 /* Visits the active contacts in list order. */
-typedef void (*bp_visit_fn)(void *user, size_t i, size_t j, const double *n_force,
-                            const double *force, double overlap, const double *shift);
+typedef void (*bp_visit_fn)(void *user, size_t i, size_t j, const double *force,
+                            double overlap, const double *shift);
 void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
 
 /* Marks the listed pairs of materials (ma, mb) with gap <= `gap` as bonds. */

@@ -128,6 +128,7 @@ static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t be
     bg_coef cn, cs;
     coef(&p->n, ctx->dt, p->exact, &cn);
     coef(&p->s, ctx->dt, p->exact, &cs);
+    pair_acc acc = {0};
     for (size_t c = begin; c < end; ++c) {
         contact_geom g;
         double a1 = 0, a2 = 0;
@@ -136,7 +137,7 @@ static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t be
         int touching = pair_geometry_ex(b, c, &g, &a1, &a2, needs_all);
         if (!touching && !needs_all) {
             memset(st, 0, BG_STATE * sizeof(double));
-            pair_store_zero(b, c, g.delta);
+            pair_emit_zero(b, c, g.delta);
             continue;
         }
         if (!touching) { /* a bond apart: arms from the radii */
@@ -145,8 +146,9 @@ static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t be
         }
         contact_out o;
         bg_force(p, &cn, &cs, &g, touching, st, ctx, &o);
-        pair_store(b, c, &g, &o, a1, a2);
+        pair_emit(b, c, &acc, o.force, g.n, a1, a2, o.kstiff, g.delta);
     }
+    pair_acc_flush(b, &acc);
 }
 
 static void bg_single(const void *params, const contact_geom *g, double *state,

@@ -37,23 +37,89 @@ typedef struct contact_ctx {
     int want_stiffness;/* 1: sum the contact stiffnesses per sphere (step estimate, scaling) */
 } contact_ctx;
 
-/* Doubles per pair in pair_batch.out. */
-#define PAIR_OUT 8
+/* Doubles per pair in pair_batch.out, and per sphere in pair_batch.own. */
+#define PAIR_OUT 6
+#define OWN_W 8
 
-/* A bucket's pairs and the arrays the pair kernel reads and writes; c in [begin, end). */
+/* A bucket's pairs and the arrays the pair kernel reads and writes; c in [begin, end).
+ *
+ * Within a bucket the pairs are sorted by side 1, their "owner", and a kernel call always
+ * gets whole runs of owners. The kernel sums what each contact does to its owner in
+ * registers, in pair order, and adds the sum to `own` (no other thread touches that owner);
+ * what it does to side 2 goes to `out` and is gathered per sphere after all kernels ran. */
 typedef struct pair_batch {
     const double *x, *v, *w, *r, *inv_mb;  /* sphere arrays */
-    const size_t *pi, *pj;                 /* sphere indices of side 1 and 2 */
+    const uint32_t *pi, *pj;               /* sphere indices of side 1 (owner) and side 2 */
     const double *shift;                   /* 3 per pair (added to x_j - x_i), or NULL */
     double *state;                         /* state_size per pair, bucket-local index */
     size_t state_offset;                   /* global index of the bucket's first pair */
-    double *out;                           /* PAIR_OUT per pair (one cache line): force on
-                                              side 2 [0..2], n x force [3..5], lever arms
-                                              r1 - d/2 [6] and r2 - d/2 [7] */
+    double *out;                           /* PAIR_OUT per pair: force [0..2] and torque
+                                              [3..5] on side 2 (zero when apart) */
     double *kst;                           /* 1 per pair: stiffness, > 0 iff the pair acts */
     double *ov;                            /* 1 per pair: overlap if > 0; < 0 when apart */
     const double *pc;                      /* 1 per pair: the law's pair constant */
+    double *own;                           /* OWN_W per sphere, added to: force [0..2],
+                                              torque [3..5] and stiffness [6] on the owner */
 } pair_batch;
+
+/* The running sums of one owner inside a kernel call. */
+typedef struct pair_acc {
+    uint32_t i;
+    int any;
+    double f[3], t[3], k;
+} pair_acc;
+
+static inline void pair_acc_flush(const pair_batch *b, pair_acc *a)
+{
+    if (!a->any) return;
+    double *o = b->own + (size_t)OWN_W * a->i;
+    o[0] += a->f[0], o[1] += a->f[1], o[2] += a->f[2];
+    o[3] += a->t[0], o[4] += a->t[1], o[5] += a->t[2];
+    o[6] += a->k;
+    a->any = 0;
+}
+
+/* Stores the result of pair c from the force F on side 2 and the torques t1 on side 1 (the
+ * owner) and t2 on side 2, k the stiffness (0: apart) and ov the overlap. */
+static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const double *F,
+                               const double *t1, const double *t2, double k, double ov)
+{
+    uint32_t i = b->pi[c];
+    if (!a->any || a->i != i) {
+        pair_acc_flush(b, a);
+        a->i = i, a->any = 1;
+        a->f[0] = a->f[1] = a->f[2] = a->t[0] = a->t[1] = a->t[2] = a->k = 0.0;
+    }
+    double *o = b->out + PAIR_OUT * c;
+    o[0] = F[0], o[1] = F[1], o[2] = F[2];
+    o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
+    a->f[0] -= F[0], a->f[1] -= F[1], a->f[2] -= F[2];
+    a->t[0] += t1[0], a->t[1] += t1[1], a->t[2] += t1[2];
+    a->k += k;
+    b->kst[c] = k;
+    b->ov[c] = ov;
+}
+
+/* As pair_emit_t, from the unit normal n and the lever arms a1, a2: with T = n x F, the
+ * torque on side 1 (arm a1 n, force -F) is -a1 T, on side 2 (arm -a2 n) -a2 T. */
+static inline void pair_emit(const pair_batch *b, size_t c, pair_acc *a, const double *F,
+                             const double *n, double a1, double a2, double k, double ov)
+{
+    double T0 = n[1] * F[2] - n[2] * F[1], T1 = n[2] * F[0] - n[0] * F[2],
+           T2 = n[0] * F[1] - n[1] * F[0];
+    const double t1[3] = {-(a1 * T0), -(a1 * T1), -(a1 * T2)},
+                 t2[3] = {-(a2 * T0), -(a2 * T1), -(a2 * T2)};
+    pair_emit_t(b, c, a, F, t1, t2, k, ov);
+}
+
+/* Stores "no force" for a pair apart (the owner's sums do not change). */
+static inline void pair_emit_zero(const pair_batch *b, size_t c, double ov)
+{
+    double *o = b->out + PAIR_OUT * c;
+    o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0.0;
+    b->kst[c] = 0.0;
+    b->ov[c] = ov;
+}
 
 typedef struct law_ops {
     adem_contact_law law;
@@ -137,31 +203,6 @@ static inline int pair_geometry(const pair_batch *b, size_t c, contact_geom *g, 
                                 double *a2)
 {
     return pair_geometry_ex(b, c, g, a1, a2, 0);
-}
-
-/* Stores a pair result. */
-static inline void pair_store(const pair_batch *b, size_t c, const contact_geom *g,
-                              const contact_out *o, double a1, double a2)
-{
-    double *F = b->out + PAIR_OUT * c, *T = F + 3;
-    F[0] = o->force[0], F[1] = o->force[1], F[2] = o->force[2];
-    T[0] = g->n[1] * F[2] - g->n[2] * F[1];
-    T[1] = g->n[2] * F[0] - g->n[0] * F[2];
-    T[2] = g->n[0] * F[1] - g->n[1] * F[0];
-    F[6] = a1, F[7] = a2;
-    b->kst[c] = o->kstiff;
-    b->ov[c] = g->delta;
-}
-
-/* Stores "no force" for a pair apart (kst = 0 marks it inactive). */
-static inline void pair_store_zero(const pair_batch *b, size_t c, double delta)
-{
-    if (b->kst[c] != 0.0) { /* zeros are rewritten only when the pair was acting */
-        double *F = b->out + PAIR_OUT * c;
-        for (int k = 0; k < PAIR_OUT; ++k) F[k] = 0.0;
-    }
-    b->kst[c] = 0.0;
-    b->ov[c] = delta;
 }
 
 #endif

@@ -52,7 +52,7 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
     const double tau2 = scale ? (p->dt / p->safety) * (p->dt / p->safety) : 0.0;
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
-    const size_t *restrict NB = s->nbr_start;
+    const uint8_t *restrict NB = s->near;
     int bad = 0;
 #pragma omp parallel num_threads(p->threads) reduction(| : bad)
     {
@@ -102,7 +102,7 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
                  * its radius in one step (no contact is resolved there), or not finite (NaN
                  * fails every comparison) */
                 double r = Rad[i];
-                int near = NB && NB[i + 1] > NB[i];
+                int near = NB && NB[i];
                 int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
                 bad |= fast | jump | !(ww < INFINITY);
             }
@@ -284,7 +284,7 @@ static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t
                              "critical step",
                              (long long)step, b, sp, p->max_speed, x[0], x[1], x[2], p->dt);
         size_t i0 = s->bkind[b] ? s->peb_idx[s->peb_start[k]] : k;
-        int near = s->nbr_start && s->nbr_start[i0 + 1] > s->nbr_start[i0];
+        int near = s->near && s->near[i0];
         if (near && !(sp * p->dt <= 0.5 * rad))
             return adem_fail(ADEM_ERR_UNSTABLE,
                              "step %lld: body %zu moves %g m in one step, more than half its "

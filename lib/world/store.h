@@ -55,9 +55,9 @@ typedef struct adem_store {
     double *bext;          /* 6 nb: external force and torque, or NULL if never set */
     uint8_t *bfixed;       /* nb */
 
-    /* set by the broadphase at each rebuild: sphere i has neighbours in the contact list
-     * iff nbr_start[i + 1] > nbr_start[i] (used by the stability check); NULL before */
-    const size_t *nbr_start;
+    /* set by the broadphase at each rebuild: near[i] = 1 iff sphere i has neighbours in the
+     * contact list (used by the stability check); NULL before */
+    const uint8_t *near;
 
     int64_t next_sid;
     int sphere_order_changed; /* set when spheres were reordered (lists must be rebuilt) */

@@ -742,10 +742,9 @@ typedef struct visit_ctx {
     size_t cap, n;
 } visit_ctx;
 
-static void visit_contact(void *user, size_t i, size_t j, const double *nxf, const double *F,
-                          double ov, const double *shift)
+static void visit_contact(void *user, size_t i, size_t j, const double *F, double ov,
+                          const double *shift)
 {
-    (void)nxf;
     visit_ctx *vc = user;
     const adem_store *s = &vc->w->s;
     if (vc->out && vc->n < vc->cap) {
