@@ -10,6 +10,7 @@ typedef struct bp_bucket {
     size_t off, n;
     double *state;
     size_t *chunk, nchunk; /* chunk q: pairs [chunk[q], chunk[q + 1]), whole owners */
+    size_t *cost[2];       /* estimated cost of each chunk: last step's (read), this one's */
 } bp_bucket;
 
 /* Pairs per kernel chunk (at least; a chunk ends where an owner does). */
@@ -51,6 +52,7 @@ struct adem_broadphase {
      * zero, and the switch depends only on global counts, so results do not depend on the
      * thread count. */
     int sparse, dense_steps;
+    int parity; /* which of bp_bucket.cost is read this step */
 };
 
 #define TAG_BIAS 1024
@@ -74,7 +76,8 @@ adem_status bp_create(adem_broadphase **out)
 
 static void free_buckets(bp_bucket *bk, int n)
 {
-    for (int b = 0; b < n; ++b) free(bk[b].state), free(bk[b].chunk);
+    for (int b = 0; b < n; ++b)
+        free(bk[b].state), free(bk[b].chunk), free(bk[b].cost[0]), free(bk[b].cost[1]);
     free(bk);
 }
 
@@ -198,7 +201,9 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
         if (ss) memcpy(B->state, tst, n * ss * sizeof(double));
         /* chunks */
         B->chunk = malloc((n / BP_CHUNK + 2) * sizeof *B->chunk);
-        if (!B->chunk) {
+        B->cost[0] = malloc((n / BP_CHUNK + 2) * sizeof(size_t));
+        B->cost[1] = malloc((n / BP_CHUNK + 2) * sizeof(size_t));
+        if (!B->chunk || !B->cost[0] || !B->cost[1]) {
             st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu contact pairs", n);
             goto done;
         }
@@ -209,6 +214,8 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
                 B->chunk[q++] = off + k;
         B->chunk[q] = off + n;
         B->nchunk = n ? q : 0;
+        for (size_t k = 0; k < B->nchunk; ++k)
+            B->cost[0][k] = B->cost[1][k] = B->chunk[k + 1] - B->chunk[k];
     }
 done:
     free(fill), free(ti), free(tj), free(tg), free(tst);
@@ -670,6 +677,33 @@ fail:
     return st;
 }
 
+/* Cost of a chunk from the pairs of the last step: a pair that acted costs the whole law, one
+ * apart little more than its distance. */
+#define BP_ACT_COST 6
+
+/* The chunks [*q0, *q1) of thread t of nt: contiguous shares of about equal cost (the same
+ * thread keeps about the same spheres from step to step, which keeps them in its cache). */
+static void cost_share(const size_t *cost, size_t n, int t, int nt, size_t *q0, size_t *q1)
+{
+    size_t total = 0;
+    for (size_t q = 0; q < n; ++q) total += cost[q];
+    double lo = (double)total * t / nt, hi = (double)total * (t + 1) / nt;
+    size_t acc = 0, a = n, b = n;
+    for (size_t q = 0; q < n; ++q) {
+        /* chunk q goes to the thread whose share holds the middle of its cost */
+        double mid = acc + 0.5 * cost[q];
+        if (a == n && mid >= lo) a = q;
+        if (mid >= hi) {
+            b = q;
+            break;
+        }
+        acc += cost[q];
+    }
+    if (t == nt - 1) b = n;
+    if (a > b) a = b;
+    *q0 = a, *q1 = b;
+}
+
 ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
                               int threads)
 {
@@ -682,18 +716,27 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
     const int sparse = bp->sparse;
     const int nbk = bp->nbk;
     size_t nact = 0;
+    const int rd = bp->parity, wr = !rd;
 #pragma omp parallel num_threads(threads) firstprivate(pb)
     {
+        const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
         for (int b = 0; b < nbk; ++b) {
             const bp_bucket *B = &bp->bk[b];
             pb.state = B->state;
             pb.state_offset = B->off;
-            void (*kern)(const void *, const pair_batch *, size_t, size_t,
-                         const contact_ctx *) = B->model->ops->pair_kernel;
+            size_t (*kern)(const void *, const pair_batch *, size_t, size_t,
+                           const contact_ctx *) = B->model->ops->pair_kernel;
             const void *par = B->model->params;
             const size_t *ch = B->chunk;
-#pragma omp for schedule(static) nowait
-            for (size_t q = 0; q < B->nchunk; ++q) kern(par, &pb, ch[q], ch[q + 1], ctx);
+            /* each thread takes a contiguous share of the chunks, balanced by last step's
+             * cost (a settling bed acts at the bottom only); results do not depend on which
+             * thread runs a chunk */
+            size_t q0, q1;
+            cost_share(B->cost[rd], B->nchunk, tid, nth, &q0, &q1);
+            for (size_t q = q0; q < q1; ++q) {
+                size_t act = kern(par, &pb, ch[q], ch[q + 1], ctx);
+                B->cost[wr][q] = ch[q + 1] - ch[q] + BP_ACT_COST * act;
+            }
             /* the next bucket adds to the same owners: after this one, in bucket order */
             if (nbk > 1) {
 #pragma omp barrier
@@ -726,6 +769,7 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
         }
     }
+    bp->parity = wr;
     /* nact counts the acting pairs seen from side 2: once each */
     if (sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;

@@ -117,8 +117,8 @@ static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg
     out->kstiff = 1.0 / cn->cf1 + 1.0 / cs->cf1;
 }
 
-static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t begin, size_t end,
-                           const contact_ctx *ctx)
+static size_t bg_pair_kernel(const void *params, const pair_batch *b_in, size_t begin,
+                             size_t end, const contact_ctx *ctx)
 {
     /* a local copy: stores through out/state cannot alias it, so its pointers stay in
      * registers across the loop */
@@ -129,6 +129,7 @@ static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t be
     coef(&p->n, ctx->dt, p->exact, &cn);
     coef(&p->s, ctx->dt, p->exact, &cs);
     pair_acc acc = {0};
+    size_t acting = 0;
     for (size_t c = begin; c < end; ++c) {
         contact_geom g;
         double a1 = 0, a2 = 0;
@@ -147,8 +148,10 @@ static void bg_pair_kernel(const void *params, const pair_batch *b_in, size_t be
         contact_out o;
         bg_force(p, &cn, &cs, &g, touching, st, ctx, &o);
         pair_emit(b, c, &acc, o.force, g.n, a1, a2, o.kstiff, g.delta);
+        acting += o.kstiff != 0.0;
     }
     pair_acc_flush(b, &acc);
+    return acting;
 }
 
 static void bg_single(const void *params, const contact_geom *g, double *state,

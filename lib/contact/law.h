@@ -126,8 +126,9 @@ typedef struct law_ops {
     const char *name;
     size_t state_size;   /* doubles per contact */
     size_t param_size;   /* bytes of the parameter block */
-    void (*pair_kernel)(const void *params, const pair_batch *b, size_t begin, size_t end,
-                        const contact_ctx *ctx);
+    /* returns the number of pairs of [begin, end) that act */
+    size_t (*pair_kernel)(const void *params, const pair_batch *b, size_t begin, size_t end,
+                          const contact_ctx *ctx);
     void (*single)(const void *params, const contact_geom *g, double *state,
                    const contact_ctx *ctx, contact_out *out);
     /* k_n + k_s of a contact between radii r1 and r2 (r1 = 0: wall), N/m */

@@ -54,10 +54,10 @@ static inline void linear_force(const linear_params *p, const contact_geom *g, d
     out->kstiff = kn + ks;
 }
 
-/* The pair kernel works on blocks of LIN_BLOCK pairs: the sphere data of a block is gathered
- * into lane arrays, the arithmetic then runs lane by lane without branches (the compiler
- * makes SIMD code of it; lanes apart compute a force that is then dropped), and the results
- * are stored pair by pair in order. The rare cases (a contact plane that turned by more than
+/* The pair kernel gathers the data of its pairs into the lane arrays of a block of LIN_BLOCK
+ * pairs; the arithmetic of a block then runs lane by lane without branches (the compiler
+ * makes SIMD code of it; lanes apart give zero), and the results are stored pair by pair in
+ * order. The rare cases (a contact plane that turned by more than
  * ~0.01 rad in one step, a contact sliding at the Coulomb limit) are finished in scalar code
  * for the lanes that need them, so that the common lane costs one square root and two
  * divisions. Each lane does the same IEEE operations, in the same order, as linear_force()
@@ -211,8 +211,54 @@ ALWAYS_INLINE void lin_block(lin_lanes *restrict L, const lin_consts *restrict q
     lin_phase3(L);
 }
 
-ADEM_HOT_CLONES static void linear_pair_kernel(const void *params, const pair_batch *b_in,
-                                               size_t begin, size_t end, const contact_ctx *ctx)
+/* Runs the block on its first nl lanes (the others are padded as far apart) and stores the
+ * results of the pairs idx[0..nl) in order. */
+ALWAYS_INLINE size_t lin_flush(lin_lanes *restrict L, const size_t *idx, int nl,
+                               const lin_consts *q, int update, const pair_batch *b,
+                               pair_acc *acc)
+{
+    for (int l = nl; l < LIN_BLOCK; ++l) {
+        L->dx[l] = 1.0, L->dy[l] = L->dz[l] = 0.0, L->r1[l] = L->r2[l] = 0.25;
+        L->vx[l] = L->vy[l] = L->vz[l] = L->w1x[l] = L->w1y[l] = L->w1z[l] = 0.0;
+        L->w2x[l] = L->w2y[l] = L->w2z[l] = L->fx[l] = L->fy[l] = L->fz[l] = L->cn[l] = 0.0;
+    }
+    if (q->contact_mode) {
+        if (update) lin_block(L, q, 1, 1);
+        else lin_block(L, q, 0, 1);
+    } else {
+        if (update) lin_block(L, q, 1, 0);
+        else lin_block(L, q, 0, 0);
+    }
+    size_t acting = 0;
+    for (int l = 0; l < nl; ++l) {
+        size_t c = idx[l];
+        double *fs = b->state + 3 * (c - b->state_offset);
+        fs[0] = L->fx[l], fs[1] = L->fy[l], fs[2] = L->fz[l];
+        pair_emit_t(b, c, acc, L->F[l], L->t1[l], L->t2[l], L->k[l], L->ov[l]);
+        acting += L->k[l] != 0.0;
+    }
+    return acting;
+}
+
+/* Gathers pair c (i, j, the separation d, the radii) into lane l. */
+ALWAYS_INLINE void lin_fill(lin_lanes *restrict L, int l, const pair_batch *b, size_t c,
+                            size_t i, size_t j, double dx, double dy, double dz, double r1,
+                            double r2)
+{
+    L->dx[l] = dx, L->dy[l] = dy, L->dz[l] = dz, L->r1[l] = r1, L->r2[l] = r2;
+    const double *vi = b->v + 3 * i, *vj = b->v + 3 * j;
+    const double *wi = b->w + 3 * i, *wj = b->w + 3 * j;
+    L->vx[l] = vj[0] - vi[0], L->vy[l] = vj[1] - vi[1], L->vz[l] = vj[2] - vi[2];
+    L->w1x[l] = wi[0], L->w1y[l] = wi[1], L->w1z[l] = wi[2];
+    L->w2x[l] = wj[0], L->w2y[l] = wj[1], L->w2z[l] = wj[2];
+    const double *fs = b->state + 3 * (c - b->state_offset);
+    L->fx[l] = fs[0], L->fy[l] = fs[1], L->fz[l] = fs[2];
+    L->cn[l] = b->pc[c];
+}
+
+ADEM_HOT_CLONES static size_t linear_pair_kernel(const void *params, const pair_batch *b_in,
+                                                 size_t begin, size_t end,
+                                                 const contact_ctx *ctx)
 {
     /* a local copy: stores through out/state cannot alias it, so its pointers stay in
      * registers across the loop */
@@ -222,50 +268,45 @@ ADEM_HOT_CLONES static void linear_pair_kernel(const void *params, const pair_ba
     const lin_consts q = {.kn = p->kn, .ks = p->ks, .ek = p->emod * 3.14159265358979323846,
                           .kratio = p->kratio, .mu = p->mu, .dt = ctx->dt,
                           .contact_mode = p->mode == ADEM_STIFFNESS_CONTACT, .clip = p->clip};
+    const int update = ctx->update;
     lin_lanes L;
+    size_t idx[LIN_BLOCK];
+    int nl = 0;
     pair_acc acc = {0};
-    for (size_t c0 = begin; c0 < end; c0 += LIN_BLOCK) {
-        int nl = end - c0 < LIN_BLOCK ? (int)(end - c0) : LIN_BLOCK;
-        for (int l = 0; l < LIN_BLOCK; ++l) {
-            if (l >= nl) { /* padding: a lane far apart */
-                L.dx[l] = 1.0, L.dy[l] = L.dz[l] = 0.0, L.r1[l] = L.r2[l] = 0.25;
-                L.vx[l] = L.vy[l] = L.vz[l] = L.w1x[l] = L.w1y[l] = L.w1z[l] = 0.0;
-                L.w2x[l] = L.w2y[l] = L.w2z[l] = L.fx[l] = L.fy[l] = L.fz[l] = L.cn[l] = 0.0;
-                continue;
-            }
-            size_t c = c0 + l, i = b->pi[c], j = b->pj[c];
-            const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
-            double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
-            if (b->shift) {
-                const double *sh = b->shift + 3 * c;
-                dx += sh[0], dy += sh[1], dz += sh[2];
-            }
-            L.dx[l] = dx, L.dy[l] = dy, L.dz[l] = dz;
-            L.r1[l] = b->r[i], L.r2[l] = b->r[j];
-            const double *vi = b->v + 3 * i, *vj = b->v + 3 * j;
-            const double *wi = b->w + 3 * i, *wj = b->w + 3 * j;
-            L.vx[l] = vj[0] - vi[0], L.vy[l] = vj[1] - vi[1], L.vz[l] = vj[2] - vi[2];
-            L.w1x[l] = wi[0], L.w1y[l] = wi[1], L.w1z[l] = wi[2];
-            L.w2x[l] = wj[0], L.w2y[l] = wj[1], L.w2z[l] = wj[2];
-            const double *fs = b->state + 3 * (c - b->state_offset);
-            L.fx[l] = fs[0], L.fy[l] = fs[1], L.fz[l] = fs[2];
-            L.cn[l] = b->pc[c];
+    /* Two ways through the pairs, with the same results: where most pairs acted at the last
+     * step (a dense pack), every pair goes through the lanes (the lane arithmetic drops those
+     * apart: no branch to mispredict); where few did (a loose scene), only the pairs in
+     * contact are gathered. The choice depends on the chunk's own state only. */
+    size_t acting = 0;
+    for (size_t c = begin; c < end; ++c) acting += b->kst[c] != 0.0;
+    const int dense = 2 * acting >= end - begin;
+    size_t now = 0;
+    for (size_t c = begin; c < end; ++c) {
+        size_t i = b->pi[c], j = b->pj[c];
+        const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
+        double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
+        if (b->shift) {
+            const double *sh = b->shift + 3 * c;
+            dx += sh[0], dy += sh[1], dz += sh[2];
         }
-        if (q.contact_mode) {
-            if (ctx->update) lin_block(&L, &q, 1, 1);
-            else lin_block(&L, &q, 0, 1);
-        } else {
-            if (ctx->update) lin_block(&L, &q, 1, 0);
-            else lin_block(&L, &q, 0, 0);
-        }
-        for (int l = 0; l < nl; ++l) {
-            size_t c = c0 + l;
+        double r1 = b->r[i], r2 = b->r[j], rs = r1 + r2;
+        if (!dense && !(dx * dx + dy * dy + dz * dz < rs * rs)) {
+            /* apart: the tangential spring is released; a pair that acted is cleared */
             double *fs = b->state + 3 * (c - b->state_offset);
-            fs[0] = L.fx[l], fs[1] = L.fy[l], fs[2] = L.fz[l];
-            pair_emit_t(b, c, &acc, L.F[l], L.t1[l], L.t2[l], L.k[l], L.ov[l]);
+            fs[0] = fs[1] = fs[2] = 0.0;
+            if (b->kst[c] != 0.0) pair_emit_zero(b, c, -1.0);
+            continue;
+        }
+        lin_fill(&L, nl, b, c, i, j, dx, dy, dz, r1, r2);
+        idx[nl++] = c;
+        if (nl == LIN_BLOCK) {
+            now += lin_flush(&L, idx, nl, &q, update, b, &acc);
+            nl = 0;
         }
     }
+    if (nl) now += lin_flush(&L, idx, nl, &q, update, b, &acc);
     pair_acc_flush(b, &acc);
+    return now;
 }
 
 static void linear_single(const void *params, const contact_geom *g, double *state,
