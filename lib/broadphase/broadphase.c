@@ -683,11 +683,15 @@ fail:
 
 /* The chunks [*q0, *q1) of thread t of nt: contiguous shares of about equal cost (the same
  * thread keeps about the same spheres from step to step, which keeps them in its cache). */
-static void cost_share(const size_t *cost, size_t n, int t, int nt, size_t *q0, size_t *q1)
+static void cost_share(const size_t *cost, size_t n, int t, int nt, const adem_split *sp,
+                       size_t *q0, size_t *q1)
 {
     size_t total = 0;
     for (size_t q = 0; q < n; ++q) total += cost[q];
-    double lo = (double)total * t / nt, hi = (double)total * (t + 1) / nt;
+    /* the thread's fraction of the sphere passes (its speed) */
+    double lo, hi;
+    adem_split_frac(sp, t, nt, &lo, &hi);
+    lo *= (double)total, hi *= (double)total;
     size_t acc = 0, a = n, b = n;
     for (size_t q = 0; q < n; ++q) {
         /* chunk q goes to the thread whose share holds the middle of its cost */
@@ -705,7 +709,7 @@ static void cost_share(const size_t *cost, size_t n, int t, int nt, size_t *q0, 
 }
 
 ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
-                              int threads)
+                              int threads, const adem_split *split)
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
@@ -732,7 +736,7 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
              * cost (a settling bed acts at the bottom only); results do not depend on which
              * thread runs a chunk */
             size_t q0, q1;
-            cost_share(B->cost[rd], B->nchunk, tid, nth, &q0, &q1);
+            cost_share(B->cost[rd], B->nchunk, tid, nth, split, &q0, &q1);
             for (size_t q = q0; q < q1; ++q) {
                 size_t act = kern(par, &pb, ch[q], ch[q + 1], ctx);
                 B->cost[wr][q] = ch[q + 1] - ch[q] + BP_ACT_COST * act;
@@ -746,15 +750,16 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
         const double *restrict out = bp->out, *restrict kst = bp->kst;
         const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
         double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
-#pragma omp for schedule(static) reduction(+ : nact)
-        for (size_t i = 0; i < ns; ++i) {
+        size_t i0, i1, my_act = 0;
+        adem_split_range(split, ns, tid, nth, &i0, &i1);
+        for (size_t i = i0; i < i1; ++i) {
             double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
             const size_t e0 = gs[i], e1 = gs[i + 1];
             for (size_t e = e0; e < e1; ++e) {
                 size_t c = ge[e];
                 if (sparse) {
                     if (kst[c] == 0.0) continue;
-                    ++nact;
+                    ++my_act;
                 }
                 const double *F = out + PAIR_OUT * c;
                 f0 += F[0], f1 += F[1], f2 += F[2];
@@ -768,6 +773,8 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             if (want_k) s->kstiff[i] = k + o[6];
             o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
         }
+#pragma omp atomic
+        nact += my_act;
     }
     bp->parity = wr;
     /* nact counts the acting pairs seen from side 2: once each */

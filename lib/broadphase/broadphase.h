@@ -14,6 +14,7 @@
 #define ADEM_BROADPHASE_H
 
 #include "contact/law.h"
+#include "core/split.h"
 #include "world/store.h"
 
 typedef struct adem_broadphase adem_broadphase;
@@ -43,7 +44,8 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
 const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
 /* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff. */
-void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads);
+void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
+               const adem_split *split);
 
 /* Counters. */
 int64_t bp_rebuilds(const adem_broadphase *bp);

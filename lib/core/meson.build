@@ -1,1 +1,1 @@
-adem_sources += files('status.c', 'pairmap.c')
+adem_sources += files('status.c', 'pairmap.c', 'split.c')

@@ -2,6 +2,7 @@
 
 #include <string.h>
 
+#include "core/omp.h"
 #include "core/vec.h"
 
 void motion_ws_free(motion_ws *ws)
@@ -62,8 +63,11 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
         const double *restrict Md = s->m_dyn, *restrict Rad = s->r;
         const double *restrict Im0 = s->inv_m, *restrict Ii0 = s->inv_i;
         const int32_t *restrict Cl = s->clump;
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < ns; ++i) {
+        const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+        size_t s0, s1;
+        adem_split_range(p->split, ns, tid, nth, &s0, &s1);
+        double t_start = adem_omp_time();
+        for (size_t i = s0; i < s1; ++i) {
             double *f = Fo + 3 * i, *t = To + 3 * i, *v = Vs + 3 * i, *w = Ws + 3 * i;
             double m = Md[i];
             if (Cl[i] >= 0) { /* pebbles: summed into their clump below */
@@ -107,6 +111,9 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
                 bad |= fast | jump | !(ww < INFINITY);
             }
         }
+        /* this pass times each thread's share: the split follows the threads' speeds */
+        if (p->split && p->split->nt == nth) p->split->secs[tid] = adem_omp_time() - t_start;
+#pragma omp barrier
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
             double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, K = 0.0;
@@ -172,6 +179,7 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
             }
         }
     }
+    if (p->split) p->split->work = ns;
     if (bad) return diagnose(s, p, step);
     ws->scaled = scale;
     return ADEM_OK;
@@ -205,8 +213,9 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
         const double *restrict X0 = x0;
         const double *restrict Fo = s->f, *restrict To = s->t;
         const double *restrict IM = ws->im, *restrict II = ws->ii;
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < ns; ++i) {
+        size_t i0, i1;
+        adem_split_range(p->split, ns, adem_omp_thread(), adem_omp_nthreads(), &i0, &i1);
+        for (size_t i = i0; i < i1; ++i) {
             double im = IM[i], ii = II[i];
             double d2 = 0.0;
             for (int k = 0; k < 3; ++k) {
@@ -219,6 +228,7 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
             }
             if (!(d2 <= m)) m = d2; /* a NaN counts as "rebuild" and is caught later */
         }
+#pragma omp barrier
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
             double *X = s->cx + 3 * c, *V = s->cv + 3 * c, *L = s->cL + 3 * c;

@@ -4,6 +4,7 @@
 #ifndef ADEM_MOTION_H
 #define ADEM_MOTION_H
 
+#include "core/split.h"
 #include "world/store.h"
 
 typedef struct motion_ws {
@@ -23,6 +24,7 @@ typedef struct motion_params {
     double (*kfloor)(const void *ctx, int32_t mat, double r); /* stiffness floor */
     const void *kfloor_ctx;
     int threads;
+    adem_split *split; /* shares of the sphere passes (NULL: equal); finish times itself */
 } motion_params;
 
 void motion_ws_free(motion_ws *ws);

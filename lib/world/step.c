@@ -20,6 +20,7 @@ static void fill_motion(const adem_world *w, const step_params *p, motion_params
     mp->kfloor = kfloor_cb;
     mp->kfloor_ctx = w;
     mp->threads = world_threads(w);
+    mp->split = (adem_split *)&w->split;
 }
 
 static adem_status resolve_skin(adem_world *w)
@@ -66,7 +67,7 @@ static adem_status eval_forces(adem_world *w, const step_params *p, int update)
     contact_ctx ctx = {.dt = p->dt, .update = update,
                        .want_stiffness = !update || p->density_scaling};
     int threads = world_threads(w);
-    bp_forces(w->bp, &w->s, &ctx, threads);
+    bp_forces(w->bp, &w->s, &ctx, threads, &w->split);
     fs_forces(w->fs, &w->s, &ctx, threads);
     return ADEM_OK;
 }
@@ -101,6 +102,8 @@ adem_status world_step(adem_world *w, const step_params *p)
                          "running on", (long long)w->steps);
     adem_status st;
     if (!w->forces_valid && (st = world_setup_forces_p(w, p))) return st;
+    if (w->split.nt != world_threads(w) && adem_split_reset(&w->split, world_threads(w)))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", world_threads(w));
     motion_params mp;
     fill_motion(w, p, &mp);
     motion_ws *ws = world_ws(w);
@@ -119,6 +122,7 @@ adem_status world_step(adem_world *w, const step_params *p)
      * velocities belong to the same time */
     int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
     st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
+    adem_split_update(&w->split);
     w->steps++;
     w->time += p->dt;
     w->dt_last = p->dt;

@@ -68,6 +68,7 @@ void adem_world_destroy(adem_world *w)
     bp_destroy(w->bp);
     fs_destroy(w->fs);
     motion_ws_free(&w->ws);
+    adem_split_free(&w->split);
     free(w);
 }
 

@@ -31,6 +31,7 @@ struct adem_world {
     int forces_valid;
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */
+    adem_split split;          /* per-thread shares of the per-sphere passes */
 };
 
 /* Mass properties of the union of spheres (clump_mass.c). */

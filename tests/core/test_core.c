@@ -2,6 +2,9 @@
  * NULL conventions (_destroy(NULL) and _def_init(NULL) are no-ops). */
 #include "testutil.h"
 
+#include "core/split.h"
+
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -142,6 +145,57 @@ START_TEST(test_def_init_sets_version)
 }
 END_TEST
 
+
+/* Work shares between threads (core/split.h): ranges tile [0, n) in thread order, equal
+ * before any timing, and move toward the measured speeds (a thread twice as fast ends with
+ * twice the share: 2/3, to 1e-3 after 400 updates of smoothing 0.05); a share never drops
+ * below a quarter of an equal one. */
+START_TEST(test_split_shares)
+{
+    adem_split s = {0};
+    ADEM_OK_OR_FAIL(adem_split_reset(&s, 3));
+    for (size_t n = 0; n < 50; n += 7) {
+        size_t end = 0;
+        for (int t = 0; t < 3; ++t) {
+            size_t a, b;
+            adem_split_range(&s, n, t, 3, &a, &b);
+            ck_assert_uint_eq(a, end);
+            ck_assert(b >= a);
+            end = b;
+        }
+        ck_assert_uint_eq(end, n);
+    }
+    size_t a, b;
+    adem_split_range(&s, 300, 1, 3, &a, &b);
+    ck_assert(a == 100 && b == 200);
+    /* a team of another size gets equal shares */
+    adem_split_range(&s, 100, 1, 2, &a, &b);
+    ck_assert(a == 50 && b == 100);
+    ADEM_OK_OR_FAIL(adem_split_reset(&s, 2));
+    for (int k = 0; k < 400; ++k) {
+        /* thread 0 does 1 item per microsecond, thread 1 two */
+        s.work = 100000;
+        double n0 = s.cut[1] * s.work, n1 = (1.0 - s.cut[1]) * s.work;
+        s.secs[0] = n0 * 1e-6, s.secs[1] = n1 * 0.5e-6;
+        adem_split_update(&s);
+    }
+    ck_assert_msg(fabs(s.cut[1] - 1.0 / 3.0) < 1e-3, "share of the slow thread %.6f", s.cut[1]);
+    /* a thread that seems (nearly) stopped keeps a quarter of an equal share */
+    for (int k = 0; k < 400; ++k) {
+        s.work = 100000;
+        s.secs[0] = s.cut[1] * s.work * 1e-3, s.secs[1] = (1.0 - s.cut[1]) * s.work * 1e-6;
+        adem_split_update(&s);
+    }
+    ck_assert_msg(fabs(s.cut[1] - 0.125) < 1e-9, "floor share %.6f", s.cut[1]);
+    /* too little work to time: no change */
+    double c = s.cut[1];
+    s.work = 10, s.secs[0] = 1.0, s.secs[1] = 1e-9;
+    adem_split_update(&s);
+    ck_assert(s.cut[1] == c);
+    adem_split_free(&s);
+}
+END_TEST
+
 Suite *core_suite(void)
 {
     Suite *s = suite_create("core");
@@ -156,6 +210,7 @@ Suite *core_suite(void)
         {"version", test_version},
         {"null_noops", test_null_noops},
         {"def_init", test_def_init_sets_version},
+        {"split_shares", test_split_shares},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);

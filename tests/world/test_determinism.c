@@ -1,9 +1,11 @@
 /* Results are bit-identical for any thread count (world.h, DESIGN.md section 4): a colliding
- * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1 and 2 threads and
- * with the count changed from 1 to 3 in the middle of a run. */
+ * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1 and 2 threads,
+ * with the count changed from 1 to 3 in the middle of a run, and with 2 threads whose work
+ * shares are fixed far from equal (the shares follow measured thread speeds otherwise). */
 #include "testutil.h"
 
 #include "core/scene.h"
+#include "world/world_priv.h"
 
 Suite *determinism_suite(void);
 
@@ -72,9 +74,17 @@ static adem_world *build(int threads)
     return w;
 }
 
-static scene_figures run_scene(int threads, int switch_to)
+/* skew > 0: 2 threads with fixed shares, thread 0 taking the fraction `skew` of every
+ * sphere pass and of the pair chunks (the shares otherwise follow measured speeds) */
+static scene_figures run_scene(int threads, int switch_to, double skew)
 {
     adem_world *w = build(threads);
+    if (skew > 0.0) {
+        ck_assert_int_eq(threads, 2);
+        ADEM_OK_OR_FAIL(adem_split_reset(&w->split, 2));
+        w->split.cut[1] = skew;
+        w->split.frozen = 1;
+    }
     adem_integrator_def id;
     adem_integrator_def_init(&id);
     id.dt = 1e-5;
@@ -94,9 +104,10 @@ static scene_figures run_scene(int threads, int switch_to)
 
 START_TEST(test_hash_identical_for_thread_counts)
 {
-    scene_figures f1 = run_scene(1, -1);
-    scene_figures f2 = run_scene(2, -1);
-    scene_figures fm = run_scene(1, 3);
+    scene_figures f1 = run_scene(1, -1, 0.0);
+    scene_figures f2 = run_scene(2, -1, 0.0);
+    scene_figures fm = run_scene(1, 3, 0.0);
+    scene_figures fs = run_scene(2, -1, 0.85);
     sc_note("determinism: %lld contact-steps, %lld wall contact-steps, %lld rebuilds; hash "
             "%016llx",
             (long long)f1.contacts, (long long)f1.wall_contacts, (long long)f1.rebuilds,
@@ -112,6 +123,8 @@ START_TEST(test_hash_identical_for_thread_counts)
                   (unsigned long long)f1.hash, (unsigned long long)f2.hash);
     ck_assert_msg(f1.hash == fm.hash, "1 thread %016llx != 1 then 3 threads %016llx",
                   (unsigned long long)f1.hash, (unsigned long long)fm.hash);
+    ck_assert_msg(f1.hash == fs.hash, "1 thread %016llx != 2 threads split 85/15 %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)fs.hash);
     ck_assert_int_eq(f1.contacts, f2.contacts);
     ck_assert_int_eq(f1.contacts, fm.contacts);
     ck_assert_int_eq(f1.rebuilds, f2.rebuilds);

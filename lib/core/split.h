@@ -1,0 +1,62 @@
+/* Contiguous shares of per-sphere work between the threads, sized by each thread's measured
+ * speed.
+ *
+ * Every per-sphere pass of a step (kicks, drift, force gather) gives thread t the same range
+ * of spheres, so a thread keeps working on the data in its own cache, and the ranges follow
+ * the speed each thread shows: on a machine whose cores are not equally fast (a shared cloud
+ * host, performance and efficiency cores) an equal split would leave the fast ones waiting.
+ * No result depends on the split: the per-sphere passes are independent per sphere, and the
+ * pair sums have a fixed order of their own.
+ */
+#ifndef ADEM_SPLIT_H
+#define ADEM_SPLIT_H
+
+#include <stddef.h>
+
+#include <asphaltdem/base.h>
+
+typedef struct adem_split {
+    int nt;        /* threads the shares are for (0: not set up) */
+    double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]) */
+    double *speed; /* nt: smoothed work per second of each thread (0: not measured yet) */
+    double *secs;  /* nt: time of each thread in the measured pass of this step */
+    size_t work;   /* items of the measured pass */
+    int frozen;    /* 1: the shares stay as set (tests) */
+} adem_split;
+
+/* Sets up equal shares for nt threads (keeps the learned speeds if nt is unchanged). */
+adem_status adem_split_reset(adem_split *s, int nt);
+void adem_split_free(adem_split *s);
+
+/* Fractions [*lo, *hi) of the work for thread t of a team of nt; equal shares if the split
+ * is not set up for nt threads. */
+static inline void adem_split_frac(const adem_split *s, int t, int nt, double *lo, double *hi)
+{
+    if (!s || s->nt != nt) {
+        *lo = (double)t / nt, *hi = (double)(t + 1) / nt;
+        return;
+    }
+    *lo = t == 0 ? 0.0 : s->cut[t];
+    *hi = t == nt - 1 ? 1.0 : s->cut[t + 1];
+}
+
+/* Range [*i0, *i1) of n items for thread t of a team of nt; equal shares if the split is
+ * not set up for nt threads. */
+static inline void adem_split_range(const adem_split *s, size_t n, int t, int nt, size_t *i0,
+                                    size_t *i1)
+{
+    if (!s || s->nt != nt) {
+        *i0 = n * (size_t)t / (size_t)nt;
+        *i1 = n * (size_t)(t + 1) / (size_t)nt;
+        return;
+    }
+    *i0 = t == 0 ? 0 : (size_t)(s->cut[t] * (double)n);
+    *i1 = t == nt - 1 ? n : (size_t)(s->cut[t + 1] * (double)n);
+    if (*i1 > n) *i1 = n;
+    if (*i0 > *i1) *i0 = *i1;
+}
+
+/* Moves the shares toward the measured speeds (s->secs for s->work items this step). */
+void adem_split_update(adem_split *s);
+
+#endif
