@@ -721,63 +721,86 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
     const int nbk = bp->nbk;
     size_t nact = 0;
     const int rd = bp->parity, wr = !rd;
-#pragma omp parallel num_threads(threads) firstprivate(pb)
-    {
-        const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+    if (threads == 1) {
+        /* one thread: side 2 is summed as the pairs come (the order of the gather) */
+        memset(s->f, 0, 3 * ns * sizeof(double));
+        memset(s->t, 0, 3 * ns * sizeof(double));
+        if (want_k) memset(s->kstiff, 0, ns * sizeof(double));
+        pb.sf = s->f, pb.st = s->t, pb.sk = want_k ? s->kstiff : NULL;
         for (int b = 0; b < nbk; ++b) {
             const bp_bucket *B = &bp->bk[b];
             pb.state = B->state;
             pb.state_offset = B->off;
-            size_t (*kern)(const void *, const pair_batch *, size_t, size_t,
-                           const contact_ctx *) = B->model->ops->pair_kernel;
-            const void *par = B->model->params;
-            const size_t *ch = B->chunk;
-            /* each thread takes a contiguous share of the chunks, balanced by last step's
-             * cost (a settling bed acts at the bottom only); results do not depend on which
-             * thread runs a chunk */
-            size_t q0, q1;
-            cost_share(B->cost[rd], B->nchunk, tid, nth, split, &q0, &q1);
-            for (size_t q = q0; q < q1; ++q) {
-                size_t act = kern(par, &pb, ch[q], ch[q + 1], ctx);
-                B->cost[wr][q] = ch[q + 1] - ch[q] + BP_ACT_COST * act;
-            }
-            /* the next bucket adds to the same owners: after this one, in bucket order */
-            if (nbk > 1) {
-#pragma omp barrier
+            for (size_t q = 0; q < B->nchunk; ++q) {
+                size_t act = B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
+                                                        B->chunk[q + 1], ctx);
+                B->cost[wr][q] = B->chunk[q + 1] - B->chunk[q] + BP_ACT_COST * act;
+                nact += act;
             }
         }
-#pragma omp barrier
-        const double *restrict out = bp->out, *restrict kst = bp->kst;
-        const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
         double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
-        size_t i0, i1, my_act = 0;
-        adem_split_range(split, ns, tid, nth, &i0, &i1);
-        for (size_t i = i0; i < i1; ++i) {
-            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
-            const size_t e0 = gs[i], e1 = gs[i + 1];
-            for (size_t e = e0; e < e1; ++e) {
-                size_t c = ge[e];
-                if (sparse) {
-                    if (kst[c] == 0.0) continue;
-                    ++my_act;
-                }
-                const double *F = out + PAIR_OUT * c;
-                f0 += F[0], f1 += F[1], f2 += F[2];
-                t0 += F[3], t1 += F[4], t2 += F[5];
-                k += kst[c];
-            }
-            double *o = own + OWN_W * i;
-            double *fi = fo + 3 * i, *ti = to + 3 * i;
-            fi[0] = f0 + o[0], fi[1] = f1 + o[1], fi[2] = f2 + o[2];
-            ti[0] = t0 + o[3], ti[1] = t1 + o[4], ti[2] = t2 + o[5];
-            if (want_k) s->kstiff[i] = k + o[6];
+        for (size_t i = 0; i < ns; ++i) {
+            double *o = own + OWN_W * i, *fi = fo + 3 * i, *ti = to + 3 * i;
+            fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
+            ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
+            if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
             o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
         }
-#pragma omp atomic
-        nact += my_act;
+    } else {
+#pragma omp parallel num_threads(threads) firstprivate(pb) reduction(+ : nact)
+        {
+            const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+            for (int b = 0; b < nbk; ++b) {
+                const bp_bucket *B = &bp->bk[b];
+                pb.state = B->state;
+                pb.state_offset = B->off;
+                size_t (*kern)(const void *, const pair_batch *, size_t, size_t,
+                               const contact_ctx *) = B->model->ops->pair_kernel;
+                const void *par = B->model->params;
+                const size_t *ch = B->chunk;
+                /* each thread takes a contiguous share of the chunks, balanced by last step's
+                 * cost (a settling bed acts at the bottom only); results do not depend on
+                 * which thread runs a chunk */
+                size_t q0, q1;
+                cost_share(B->cost[rd], B->nchunk, tid, nth, split, &q0, &q1);
+                for (size_t q = q0; q < q1; ++q) {
+                    size_t act = kern(par, &pb, ch[q], ch[q + 1], ctx);
+                    B->cost[wr][q] = ch[q + 1] - ch[q] + BP_ACT_COST * act;
+                    nact += act;
+                }
+                /* the next bucket adds to the same owners: after this one, in bucket order */
+                if (nbk > 1) {
+#pragma omp barrier
+                }
+            }
+#pragma omp barrier
+            const double *restrict out = bp->out, *restrict kst = bp->kst;
+            const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
+            double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
+            size_t i0, i1;
+            adem_split_range(split, ns, tid, nth, &i0, &i1);
+            for (size_t i = i0; i < i1; ++i) {
+                double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+                const size_t e0 = gs[i], e1 = gs[i + 1];
+                for (size_t e = e0; e < e1; ++e) {
+                    size_t c = ge[e];
+                    if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
+                    const double *F = out + PAIR_OUT * c;
+                    f0 += F[0], f1 += F[1], f2 += F[2];
+                    t0 += F[3], t1 += F[4], t2 += F[5];
+                    k += kst[c];
+                }
+                double *o = own + OWN_W * i;
+                double *fi = fo + 3 * i, *ti = to + 3 * i;
+                fi[0] = f0 + o[0], fi[1] = f1 + o[1], fi[2] = f2 + o[2];
+                ti[0] = t0 + o[3], ti[1] = t1 + o[4], ti[2] = t2 + o[5];
+                if (want_k) s->kstiff[i] = k + o[6];
+                o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
+            }
+        }
     }
     bp->parity = wr;
-    /* nact counts the acting pairs seen from side 2: once each */
+    /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
     if (sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
 }

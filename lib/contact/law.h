@@ -60,6 +60,9 @@ typedef struct pair_batch {
     const double *pc;                      /* 1 per pair: the law's pair constant */
     double *own;                           /* OWN_W per sphere, added to: force [0..2],
                                               torque [3..5] and stiffness [6] on the owner */
+    /* one thread: what a pair does to side 2 is added here at once (3 per sphere, and 1 for
+     * sk if not NULL), in pair order, instead of being gathered afterwards; NULL otherwise */
+    double *sf, *st, *sk;
 } pair_batch;
 
 /* The running sums of one owner inside a kernel call. */
@@ -92,7 +95,16 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
     }
     double *o = b->out + PAIR_OUT * c;
     o[0] = F[0], o[1] = F[1], o[2] = F[2];
-    o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
+    if (b->sf) {
+        /* the same sums, in the same order, as the gather (which starts from +0 too) */
+        size_t j = b->pj[c];
+        double *f = b->sf + 3 * j, *t = b->st + 3 * j;
+        f[0] += F[0], f[1] += F[1], f[2] += F[2];
+        t[0] += t2[0], t[1] += t2[1], t[2] += t2[2];
+        if (b->sk) b->sk[j] += k;
+    } else {
+        o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
+    }
     a->f[0] -= F[0], a->f[1] -= F[1], a->f[2] -= F[2];
     a->t[0] += t1[0], a->t[1] += t1[1], a->t[2] += t1[2];
     a->k += k;
