@@ -63,6 +63,7 @@ static inline void linear_force(const linear_params *p, const contact_geom *g, d
  * divisions. Each lane does the same IEEE operations, in the same order, as linear_force()
  * and rotate_into_plane(), so a wall contact and a pair contact obey the same arithmetic. */
 #define LIN_BLOCK 16
+#define LIN_PREFETCH 32 /* pairs ahead */
 
 typedef struct lin_lanes {
     double dx[LIN_BLOCK], dy[LIN_BLOCK], dz[LIN_BLOCK], r1[LIN_BLOCK], r2[LIN_BLOCK];
@@ -283,6 +284,13 @@ ADEM_HOT_CLONES static size_t linear_pair_kernel(const void *params, const pair_
     size_t now = 0;
     for (size_t c = begin; c < end; ++c) {
         size_t i = b->pi[c], j = b->pj[c];
+        if (c + LIN_PREFETCH < end) {
+            /* side 2 of a pair further on: its data is spread in memory, the owner's is not */
+            size_t jn = b->pj[c + LIN_PREFETCH];
+            __builtin_prefetch(b->x + 3 * jn);
+            __builtin_prefetch(b->v + 3 * jn);
+            __builtin_prefetch(b->w + 3 * jn);
+        }
         const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
         double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
         if (b->shift) {
