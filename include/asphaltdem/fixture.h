@@ -63,6 +63,25 @@ typedef int (*adem_fixture_fn)(adem_fixture *fixture, adem_world *world, double 
 ADEM_API adem_status adem_fixture_user_create(adem_fixture **out, adem_world *world,
                                               adem_fixture_fn fn, void *user);
 
+/** Releases the `user` data of a user fixture. */
+typedef void (*adem_fixture_free_fn)(void *user);
+
+/**
+ * Makes `free_fn(user)` run once when the user fixture goes: by adem_fixture_destroy() or with
+ * its world (adem_world_destroy() frees every fixture). The world may be half destroyed by
+ * then: free_fn must only release the user data, not call the library. NULL removes the hook.
+ * ADEM_ERR_INVALID for a fixture that is not a user fixture.
+ */
+ADEM_API adem_status adem_fixture_set_user_free(adem_fixture *fixture,
+                                                adem_fixture_free_fn free_fn);
+
+/**
+ * The callback and `user` pointer of a user fixture (either output may be NULL);
+ * ADEM_ERR_INVALID for a fixture that is not a user fixture.
+ */
+ADEM_API adem_status adem_fixture_user_info(const adem_fixture *fixture, adem_fixture_fn *fn,
+                                            void **user);
+
 /** Removes the fixture from its world and frees it. NULL is a no-op. */
 ADEM_API void adem_fixture_destroy(adem_fixture *fixture);
 
