@@ -10,7 +10,6 @@ typedef struct bp_bucket {
     size_t off, n;
     double *state;
     size_t *chunk, nchunk; /* chunk q: pairs [chunk[q], chunk[q + 1]), whole owners */
-    size_t *cost[2];       /* estimated cost of each chunk: last step's (read), this one's */
 } bp_bucket;
 
 /* Pairs per kernel chunk (at least; a chunk ends where an owner does). */
@@ -52,7 +51,6 @@ struct adem_broadphase {
      * zero, and the switch depends only on global counts, so results do not depend on the
      * thread count. */
     int sparse, dense_steps;
-    int parity; /* which of bp_bucket.cost is read this step */
 };
 
 #define TAG_BIAS 1024
@@ -77,7 +75,7 @@ adem_status bp_create(adem_broadphase **out)
 static void free_buckets(bp_bucket *bk, int n)
 {
     for (int b = 0; b < n; ++b)
-        free(bk[b].state), free(bk[b].chunk), free(bk[b].cost[0]), free(bk[b].cost[1]);
+        free(bk[b].state), free(bk[b].chunk);
     free(bk);
 }
 
@@ -201,9 +199,7 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
         if (ss) memcpy(B->state, tst, n * ss * sizeof(double));
         /* chunks */
         B->chunk = malloc((n / BP_CHUNK + 2) * sizeof *B->chunk);
-        B->cost[0] = malloc((n / BP_CHUNK + 2) * sizeof(size_t));
-        B->cost[1] = malloc((n / BP_CHUNK + 2) * sizeof(size_t));
-        if (!B->chunk || !B->cost[0] || !B->cost[1]) {
+        if (!B->chunk) {
             st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu contact pairs", n);
             goto done;
         }
@@ -214,8 +210,6 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
                 B->chunk[q++] = off + k;
         B->chunk[q] = off + n;
         B->nchunk = n ? q : 0;
-        for (size_t k = 0; k < B->nchunk; ++k)
-            B->cost[0][k] = B->cost[1][k] = B->chunk[k + 1] - B->chunk[k];
     }
 done:
     free(fill), free(ti), free(tj), free(tg), free(tst);
@@ -677,39 +671,20 @@ fail:
     return st;
 }
 
-/* Cost of a chunk from the pairs of the last step: a pair that acted costs the whole law, one
- * apart little more than its distance. */
-#define BP_ACT_COST 6
-
-/* The chunks [*q0, *q1) of thread t of nt: contiguous shares of about equal cost (the same
- * thread keeps about the same spheres from step to step, which keeps them in its cache). */
-static void cost_share(const size_t *cost, size_t n, int t, int nt, const adem_split *sp,
-                       size_t *q0, size_t *q1)
+/* First chunk of B whose owner is at or after sphere i. */
+static size_t chunk_at(const adem_broadphase *bp, const bp_bucket *B, size_t i)
 {
-    size_t total = 0;
-    for (size_t q = 0; q < n; ++q) total += cost[q];
-    /* the thread's fraction of the sphere passes (its speed) */
-    double lo, hi;
-    adem_split_frac(sp, t, nt, &lo, &hi);
-    lo *= (double)total, hi *= (double)total;
-    size_t acc = 0, a = n, b = n;
-    for (size_t q = 0; q < n; ++q) {
-        /* chunk q goes to the thread whose share holds the middle of its cost */
-        double mid = acc + 0.5 * cost[q];
-        if (a == n && mid >= lo) a = q;
-        if (mid >= hi) {
-            b = q;
-            break;
-        }
-        acc += cost[q];
+    size_t lo = 0, hi = B->nchunk;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (bp->pi[B->chunk[mid]] < i) lo = mid + 1;
+        else hi = mid;
     }
-    if (t == nt - 1) b = n;
-    if (a > b) a = b;
-    *q0 = a, *q1 = b;
+    return lo;
 }
 
 ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
-                              int threads, const adem_split *split)
+                              int threads, adem_split *split)
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
@@ -720,7 +695,6 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
     const int sparse = bp->sparse;
     const int nbk = bp->nbk;
     size_t nact = 0;
-    const int rd = bp->parity, wr = !rd;
     if (threads == 1) {
         /* one thread: side 2 is summed as the pairs come (the order of the gather) */
         memset(s->f, 0, 3 * ns * sizeof(double));
@@ -732,10 +706,8 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             pb.state = B->state;
             pb.state_offset = B->off;
             for (size_t q = 0; q < B->nchunk; ++q) {
-                size_t act = B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
-                                                        B->chunk[q + 1], ctx);
-                B->cost[wr][q] = B->chunk[q + 1] - B->chunk[q] + BP_ACT_COST * act;
-                nact += act;
+                nact += B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
+                                                   B->chunk[q + 1], ctx);
             }
         }
         double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
@@ -750,6 +722,7 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
 #pragma omp parallel num_threads(threads) firstprivate(pb) reduction(+ : nact)
         {
             const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+            double t_start = adem_omp_time(), t_busy = 0.0;
             for (int b = 0; b < nbk; ++b) {
                 const bp_bucket *B = &bp->bk[b];
                 pb.state = B->state;
@@ -758,22 +731,27 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
                                const contact_ctx *) = B->model->ops->pair_kernel;
                 const void *par = B->model->params;
                 const size_t *ch = B->chunk;
-                /* each thread takes a contiguous share of the chunks, balanced by last step's
-                 * cost (a settling bed acts at the bottom only); results do not depend on
-                 * which thread runs a chunk */
-                size_t q0, q1;
-                cost_share(B->cost[rd], B->nchunk, tid, nth, split, &q0, &q1);
+                /* each thread runs the chunks whose owners are its spheres (the split of
+                 * the sphere passes, which balances the threads' whole steps): the owners'
+                 * data stays in that thread's cache. Results do not depend on which thread
+                 * runs a chunk. */
+                size_t s0, s1;
+                adem_split_range(split, ns, tid, nth, &s0, &s1);
+                size_t q0 = tid == 0 ? 0 : chunk_at(bp, B, s0);
+                size_t q1 = tid == nth - 1 ? B->nchunk : chunk_at(bp, B, s1);
                 for (size_t q = q0; q < q1; ++q) {
-                    size_t act = kern(par, &pb, ch[q], ch[q + 1], ctx);
-                    B->cost[wr][q] = ch[q + 1] - ch[q] + BP_ACT_COST * act;
-                    nact += act;
+                    nact += kern(par, &pb, ch[q], ch[q + 1], ctx);
                 }
                 /* the next bucket adds to the same owners: after this one, in bucket order */
                 if (nbk > 1) {
+                    t_busy += adem_omp_time() - t_start;
 #pragma omp barrier
+                    t_start = adem_omp_time();
                 }
             }
+            t_busy += adem_omp_time() - t_start;
 #pragma omp barrier
+            t_start = adem_omp_time();
             const double *restrict out = bp->out, *restrict kst = bp->kst;
             const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
             double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
@@ -797,9 +775,10 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
                 if (want_k) s->kstiff[i] = k + o[6];
                 o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
             }
+            /* the thread's busy time goes into the balance of the split */
+            if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;
         }
     }
-    bp->parity = wr;
     /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
     if (sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;

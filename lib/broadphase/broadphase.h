@@ -45,7 +45,7 @@ const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
 /* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff. */
 void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
-               const adem_split *split);
+               adem_split *split);
 
 /* Counters. */
 int64_t bp_rebuilds(const adem_broadphase *bp);

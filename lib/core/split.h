@@ -2,8 +2,9 @@
  * speed.
  *
  * Every per-sphere pass of a step (kicks, drift, force gather) gives thread t the same range
- * of spheres, so a thread keeps working on the data in its own cache, and the ranges follow
- * the speed each thread shows: on a machine whose cores are not equally fast (a shared cloud
+ * of spheres, and the pair forces of the pairs those spheres own, so a thread keeps working
+ * on the data in its own cache; the ranges follow the speed each thread shows (its busy time
+ * over the step): on a machine whose cores are not equally fast (a shared cloud
  * host, performance and efficiency cores) an equal split would leave the fast ones waiting.
  * No result depends on the split: the per-sphere passes are independent per sphere, and the
  * pair sums have a fixed order of their own.
@@ -19,8 +20,9 @@ typedef struct adem_split {
     int nt;        /* threads the shares are for (0: not set up) */
     double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]) */
     double *speed; /* nt: smoothed work per second of each thread (0: not measured yet) */
-    double *secs;  /* nt: time of each thread in the measured pass of this step */
-    size_t work;   /* items of the measured pass */
+    double *secs;  /* nt: busy time of each thread in the timed passes of this step (the
+                      sphere passes and the pair forces, which all use the same ranges) */
+    size_t work;   /* spheres of the step */
     int frozen;    /* 1: the shares stay as set (tests) */
 } adem_split;
 
@@ -56,7 +58,8 @@ static inline void adem_split_range(const adem_split *s, size_t n, int t, int nt
     if (*i0 > *i1) *i0 = *i1;
 }
 
-/* Moves the shares toward the measured speeds (s->secs for s->work items this step). */
+/* Moves the shares toward the measured speeds (s->secs for s->work items this step) so
+ * that the threads' busy times come out equal; the times are used once. */
 void adem_split_update(adem_split *s);
 
 #endif

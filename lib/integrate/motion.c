@@ -111,8 +111,8 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
                 bad |= fast | jump | !(ww < INFINITY);
             }
         }
-        /* this pass times each thread's share: the split follows the threads' speeds */
-        if (p->split && p->split->nt == nth) p->split->secs[tid] = adem_omp_time() - t_start;
+        /* each thread times its share: the split follows the threads' speeds */
+        if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
 #pragma omp barrier
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
@@ -213,8 +213,10 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
         const double *restrict X0 = x0;
         const double *restrict Fo = s->f, *restrict To = s->t;
         const double *restrict IM = ws->im, *restrict II = ws->ii;
+        const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
         size_t i0, i1;
-        adem_split_range(p->split, ns, adem_omp_thread(), adem_omp_nthreads(), &i0, &i1);
+        adem_split_range(p->split, ns, tid, nth, &i0, &i1);
+        double t_start = adem_omp_time();
         for (size_t i = i0; i < i1; ++i) {
             double im = IM[i], ii = II[i];
             double d2 = 0.0;
@@ -228,6 +230,7 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
             }
             if (!(d2 <= m)) m = d2; /* a NaN counts as "rebuild" and is caught later */
         }
+        if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
 #pragma omp barrier
 #pragma omp for schedule(static)
         for (size_t c = 0; c < nc; ++c) {
