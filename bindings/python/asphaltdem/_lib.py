@@ -140,6 +140,46 @@ class ClosedError(Error):
         super().__init__(-8, "%s is closed (its world was closed or it was destroyed)" % what)
 
 
+class Handle:
+    """Owns one library object: close() destroys it once (also at the end of a with-block or
+    when the Python object is collected); a closed handle raises ClosedError when used.
+
+    Subclasses set ``_ptr`` and name the library's destroy function in ``_destroy``.
+    """
+
+    _ptr = None
+    _destroy = None
+
+    def _require(self):
+        if self._ptr is None:
+            raise ClosedError(type(self).__name__)
+        return self._ptr
+
+    @property
+    def closed(self):
+        return self._ptr is None
+
+    def close(self):
+        ptr, self._ptr = self._ptr, None
+        if ptr is not None:
+            getattr(lib, self._destroy)(ptr)
+
+    def _may_collect(self):
+        """False while collecting the object must not close it (e.g. inside a run)."""
+        return True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def __del__(self):
+        if getattr(self, "_ptr", None) is not None and not is_finalizing() and self._may_collect():
+            self.close()
+
+
 def check(status):
     """Raises Error for a non-zero status, with the library's message of this thread."""
     if status:

@@ -3,7 +3,7 @@
 import ctypes
 
 from . import _structs as S
-from ._lib import ClosedError, call, is_finalizing, lib
+from ._lib import Handle, call, lib
 
 LAWS = {0: "linear", 1: "burgers"}
 STIFFNESS_MODES = {"contact": 0, "modulus": 1}
@@ -20,41 +20,20 @@ def _mode(table, value, what):
                                                           value)) from None
 
 
-class ContactModel:
+class ContactModel(Handle):
     """An immutable contact-model handle (adem_contact_model).
 
     World.set_contact_model() copies the model into the world, so the handle may be closed
     (or collected) afterwards.
     """
 
-    _ptr = None
-
-    def _require(self):
-        if self._ptr is None:
-            raise ClosedError(type(self).__name__)
-        return self._ptr
+    _destroy = "adem_contact_model_destroy"
 
     @property
     def law(self):
         """'linear' or 'burgers'."""
         code = lib.adem_contact_model_law(self._require())
         return LAWS.get(code, code)
-
-    def close(self):
-        ptr, self._ptr = self._ptr, None
-        if ptr is not None:
-            lib.adem_contact_model_destroy(ptr)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
-    def __del__(self):
-        if not is_finalizing():
-            self.close()
 
 
 class LinearModel(ContactModel):

@@ -3,13 +3,13 @@
 import ctypes
 
 from . import _structs as S
-from ._lib import STEP_FN, ClosedError, Error, call, is_finalizing, lib
+from ._lib import STEP_FN, ClosedError, Error, Handle, call, lib
 
 ADEM_ERR_STATE = -8
 ADEM_ERR_CALLBACK = -16
 
 
-class Integrator:
+class Integrator(Handle):
     """Velocity-Verlet integrator of a world (adem_integrator_def).
 
     Arguments left at None keep the C defaults of adem_integrator_def_init(): dt = 0
@@ -19,6 +19,8 @@ class Integrator:
     The integrator keeps its world object alive; after the world is closed it raises
     ClosedError.
     """
+
+    _destroy = "adem_integrator_destroy"  # frees only: safe after the world is gone
 
     def __init__(self, world, dt=None, safety=None, local_damping=None, density_scaling=None,
                  auto_dt_interval=None, max_speed=None):
@@ -56,21 +58,8 @@ class Integrator:
         d["density_scaling"] = bool(d["density_scaling"])
         return d
 
-    def close(self):
-        ptr, self._ptr = self._ptr, None
-        if ptr is not None:
-            lib.adem_integrator_destroy(ptr)  # frees only: safe after the world is gone
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
-    def __del__(self):
-        if not is_finalizing() and not getattr(self, "_in_run", False):
-            self.close()
+    def _may_collect(self):
+        return not getattr(self, "_in_run", False)
 
     @property
     def dt(self):

@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import ClosedError, Error, call, dptr, is_finalizing, lib
+from ._lib import Error, Handle, call, dptr, lib
 from ._lib import check as _check
 from .world import input_array
 
@@ -65,14 +65,14 @@ def creep_analytic(p, sigma0, t):
     return out
 
 
-class StressHistory:
+class StressHistory(Handle):
     """A piecewise linear stress history (adem_stress_history): knots (t, sigma) in s and Pa.
 
     Build it from knots, ``StressHistory(t, sigma)``, or with the class methods ramp_hold(),
     creep_recovery() and cyclic().
     """
 
-    _ptr = None
+    _destroy = "adem_stress_history_destroy"
 
     def __init__(self, t, sigma):
         tt = _times(t)
@@ -123,27 +123,6 @@ class StressHistory:
                     raise ValueError("%s = %r must be >= 0" % (name, v))
                 setattr(d, name, int(v))
         return cls._wrap(lib.adem_stress_history_cyclic, ctypes.byref(d))
-
-    def _require(self):
-        if self._ptr is None:
-            raise ClosedError("StressHistory")
-        return self._ptr
-
-    def close(self):
-        ptr, self._ptr = self._ptr, None
-        if ptr is not None:
-            lib.adem_stress_history_destroy(ptr)
-
-    def __del__(self):
-        if not is_finalizing():
-            self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __len__(self):
         return lib.adem_stress_history_count(self._require())

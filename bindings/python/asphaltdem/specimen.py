@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 from . import _structs as S
-from ._lib import ClosedError, as_vec, call, dptr, is_finalizing, lib
+from ._lib import Handle, as_vec, call, dptr, lib
 
 _u32, _u64, _i32, _i64, _i, _d, _sz, _vp = (ctypes.c_uint32, ctypes.c_uint64, ctypes.c_int32,
                                             ctypes.c_int64, ctypes.c_int, ctypes.c_double,
@@ -214,13 +214,15 @@ def default_compact_def(**fields):
     return _set_fields(d, fields)
 
 
-class Specimen:
+class Specimen(Handle):
     """A virtual specimen (adem_specimen): pure geometry, independent of any world.
 
     Make one with Specimen.generate(**def_fields) (the fields of adem_specimen_def; those
     not given keep the C defaults; enums accept ints or names such as mould='box'), or
     Specimen.load(path). close() (or a ``with`` block, or garbage collection) destroys it.
     """
+
+    _destroy = "adem_specimen_destroy"
 
     _ptr = None
 
@@ -249,31 +251,6 @@ class Specimen:
         return cls._wrap(lib.adem_specimen_load, os.fsencode(path))
 
     # ------------------------------------------------------------ life cycle
-
-    def _require(self):
-        if self._ptr is None:
-            raise ClosedError("Specimen")
-        return self._ptr
-
-    @property
-    def closed(self):
-        return self._ptr is None
-
-    def close(self):
-        ptr, self._ptr = self._ptr, None
-        if ptr is not None:
-            lib.adem_specimen_destroy(ptr)
-
-    def __del__(self):
-        if not is_finalizing():
-            self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __repr__(self):
         if self._ptr is None:

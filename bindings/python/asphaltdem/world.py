@@ -5,7 +5,7 @@ import ctypes
 import numpy as np
 
 from . import _structs as S
-from ._lib import ClosedError, Error, as_vec, call, check, dptr, is_finalizing, lib
+from ._lib import Error, Handle, as_vec, call, check, dptr, is_finalizing, lib
 
 ADEM_ERR_STATE = -8
 ADEM_ERR_CAPACITY = -6
@@ -59,7 +59,7 @@ def check_out(out, shape, what="out"):
     return out
 
 
-class World:
+class World(Handle):
     """A simulation world (adem_world).
 
     Keyword arguments are the fields of adem_world_def; those left at None keep the C default
@@ -113,15 +113,6 @@ class World:
 
     # ------------------------------------------------------------ life cycle
 
-    def _require(self):
-        if self._ptr is None:
-            raise ClosedError("World")
-        return self._ptr
-
-    @property
-    def closed(self):
-        return self._ptr is None
-
     def close(self):
         """Destroys the C world and all its fixtures. Idempotent; not allowed during a run."""
         if self._ptr is None:
@@ -134,13 +125,6 @@ class World:
         self._fixtures = []
         ptr, self._ptr = self._ptr, None
         lib.adem_world_destroy(ptr)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
     def __del__(self):
         if getattr(self, "_ptr", None) is not None and not is_finalizing():
