@@ -93,8 +93,11 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
         a->i = i, a->any = 1;
         a->f[0] = a->f[1] = a->f[2] = a->t[0] = a->t[1] = a->t[2] = a->k = 0.0;
     }
+    /* out is complete in both ways of summing: a run may change its thread count, and a
+     * pair that stops acting is not written again */
     double *o = b->out + PAIR_OUT * c;
     o[0] = F[0], o[1] = F[1], o[2] = F[2];
+    o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
     if (b->sf) {
         /* the same sums, in the same order, as the gather (which starts from +0 too) */
         size_t j = b->pj[c];
@@ -102,8 +105,6 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
         f[0] += F[0], f[1] += F[1], f[2] += F[2];
         t[0] += t2[0], t[1] += t2[1], t[2] += t2[2];
         if (b->sk) b->sk[j] += k;
-    } else {
-        o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
     }
     a->f[0] -= F[0], a->f[1] -= F[1], a->f[2] -= F[2];
     a->t[0] += t1[0], a->t[1] += t1[1], a->t[2] += t1[2];

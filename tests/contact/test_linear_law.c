@@ -6,6 +6,7 @@
 
 #include <string.h>
 
+#include "contact/law.h"
 #include "core/scene.h"
 
 Suite *linear_law_suite(void);
@@ -350,6 +351,147 @@ START_TEST(test_modulus_mode_stiffness)
 }
 END_TEST
 
+
+/* ---- the SIMD pair kernel against the scalar law ---------------------------------------- */
+
+/* The pair kernel (blocks of lanes, branch-free arithmetic, rare cases finished per lane) and
+ * the scalar law of wall contacts (`single`) must be the same function. 70 sphere pairs with
+ * random overlaps, velocities and spins, friction 0.2, moved freely for 40 steps: about 70 %
+ * touch, contacts slide, and the fast ones turn their contact plane by up to ~0.1 rad a step
+ * (the exact rotation factor instead of its series). Both are run on the same geometry and
+ * history every step, in both stiffness modes and with clipping; the force on side 2, the
+ * torques on both sides (side 1: the owner sums), the stiffness, the overlap and the stored
+ * shear force must agree to 1e-13 of the force scale (observed: bit-identical with GCC, which
+ * keeps the same IEEE operations in the same order; a compiler that fused a multiply-add in
+ * one of them would differ by an ulp or so). */
+#define KP 70
+static void kernel_vs_single(const adem_linear_def *ld, int *n_touch, int *n_slip,
+                             int *n_turn)
+{
+    adem_contact_model *cm = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&cm, ld));
+    const law_ops *ops = cm->ops;
+    enum { NS = 2 * KP };
+    double x[3 * NS], v[3 * NS], w[3 * NS], r[NS], imb[NS];
+    uint32_t pi[KP], pj[KP];
+    double out[PAIR_OUT * KP], kst[KP], ov[KP], pc[KP], st[3 * KP], ref_st[3 * KP],
+        own[OWN_W * NS], sf[3 * NS], stq[3 * NS];
+    uint64_t seed = 11;
+    for (int k = 0; k < KP; ++k) {
+        int a = 2 * k, b = 2 * k + 1;
+        r[a] = 0.004 + 0.004 * sc_rand(&seed), r[b] = 0.004 + 0.004 * sc_rand(&seed);
+        imb[a] = 1.0 / (0.001 + 0.01 * sc_rand(&seed)), imb[b] = 1.0 / (0.001 + 0.01 * sc_rand(&seed));
+        double dir[3] = {sc_rand(&seed) - 0.5, sc_rand(&seed) - 0.5, sc_rand(&seed) - 0.5};
+        double dn = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        /* centre distance: 30 % of the pairs apart (gap up to 5 % of the radii) */
+        double dist = (r[a] + r[b]) * (sc_rand(&seed) < 0.7 ? 1.0 - 0.02 * sc_rand(&seed)
+                                                             : 1.0 + 0.05 * sc_rand(&seed));
+        double fast = k % 5 == 0 ? 20.0 : 0.2; /* every fifth pair spins its plane fast */
+        for (int d = 0; d < 3; ++d) {
+            x[3 * a + d] = 0.1 * k + 0.01 * d;
+            x[3 * b + d] = x[3 * a + d] + dist * dir[d] / dn;
+            v[3 * a + d] = fast * (sc_rand(&seed) - 0.5), v[3 * b + d] = fast * (sc_rand(&seed) - 0.5);
+            w[3 * a + d] = 100.0 * (sc_rand(&seed) - 0.5), w[3 * b + d] = 100.0 * (sc_rand(&seed) - 0.5);
+        }
+        pi[k] = (uint32_t)a, pj[k] = (uint32_t)b;
+        pc[k] = ops->pair_const(cm->params, r[a], r[b], imb[a], imb[b]);
+    }
+    memset(out, 0, sizeof out), memset(kst, 0, sizeof kst), memset(st, 0, sizeof st);
+    memset(ref_st, 0, sizeof ref_st), memset(own, 0, sizeof own);
+    for (int k = 0; k < KP; ++k) ov[k] = -1.0;
+    const double dt = 1e-4;
+    double worst = 0.0, fscale = 0.0;
+    for (int step = 0; step < 40; ++step) {
+        contact_ctx ctx = {.dt = dt, .update = step > 0, .want_stiffness = 1};
+        /* one thread's way (side 2 summed at once) on odd steps, the gather's on even ones */
+        memset(sf, 0, sizeof sf), memset(stq, 0, sizeof stq);
+        pair_batch pb = {.x = x, .v = v, .w = w, .r = r, .inv_mb = imb, .pi = pi, .pj = pj,
+                         .state = st, .out = out, .kst = kst, .ov = ov, .pc = pc, .own = own,
+                         .sf = step % 2 ? sf : NULL, .st = step % 2 ? stq : NULL};
+        size_t act = ops->pair_kernel(cm->params, &pb, 0, KP, &ctx);
+        size_t ref_act = 0;
+        for (int k = 0; k < KP; ++k) {
+            size_t i = pi[k], j = pj[k];
+            contact_geom g;
+            double d[3], d2 = 0.0;
+            for (int q = 0; q < 3; ++q) d[q] = x[3 * j + q] - x[3 * i + q], d2 += d[q] * d[q];
+            double dist = sqrt(d2);
+            g.delta = r[i] + r[j] - dist;
+            for (int q = 0; q < 3; ++q) g.n[q] = d[q] * (1.0 / dist);
+            double a1 = r[i] - 0.5 * g.delta, a2 = r[j] - 0.5 * g.delta;
+            double ws[3] = {a1 * w[3 * i] + a2 * w[3 * j], a1 * w[3 * i + 1] + a2 * w[3 * j + 1],
+                            a1 * w[3 * i + 2] + a2 * w[3 * j + 2]};
+            const double *n = g.n;
+            g.vr[0] = v[3 * j] - v[3 * i] - (ws[1] * n[2] - ws[2] * n[1]);
+            g.vr[1] = v[3 * j + 1] - v[3 * i + 1] - (ws[2] * n[0] - ws[0] * n[2]);
+            g.vr[2] = v[3 * j + 2] - v[3 * i + 2] - (ws[0] * n[1] - ws[1] * n[0]);
+            g.r1 = r[i], g.r2 = r[j], g.inv_m1 = imb[i], g.inv_m2 = imb[j], g.wall = 0;
+            double before[3] = {ref_st[3 * k], ref_st[3 * k + 1], ref_st[3 * k + 2]};
+            contact_out o;
+            ops->single(cm->params, &g, ref_st + 3 * k, &ctx, &o);
+            if (g.delta > 0.0) {
+                ++ref_act, ++*n_touch;
+                /* slid: the shear force sits on the Coulomb limit */
+                double fn = o.force[0] * n[0] + o.force[1] * n[1] + o.force[2] * n[2];
+                double fs2 = 0.0;
+                for (int q = 0; q < 3; ++q) fs2 += ref_st[3 * k + q] * ref_st[3 * k + q];
+                if (ctx.update && fs2 > 0 && fabs(sqrt(fs2) - ld->friction * fabs(fn)) <
+                                                 1e-12 * fabs(fn))
+                    ++*n_slip;
+                /* turned: the old shear force had a normal part beyond the series' reach */
+                double b2 = 0.0, bn = 0.0;
+                for (int q = 0; q < 3; ++q) b2 += before[q] * before[q], bn += before[q] * n[q];
+                if (ctx.update && b2 > 0 && bn * bn >= 1e-4 * b2) ++*n_turn;
+            }
+            double T[3] = {n[1] * o.force[2] - n[2] * o.force[1],
+                           n[2] * o.force[0] - n[0] * o.force[2],
+                           n[0] * o.force[1] - n[1] * o.force[0]};
+            const double *F = out + PAIR_OUT * k, *O = own + OWN_W * i;
+            const double *t2 = step % 2 ? stq + 3 * j : F + 3;
+            const double *f2 = step % 2 ? sf + 3 * j : F;
+            for (int q = 0; q < 3; ++q) {
+                fscale = fmax(fscale, fabs(o.force[q]));
+                worst = fmax(worst, fabs(f2[q] - o.force[q]));          /* on side 2 */
+                worst = fmax(worst, fabs(F[q] - o.force[q]));           /* reported */
+                worst = fmax(worst, fabs(O[q] + o.force[q]));           /* on side 1 */
+                worst = fmax(worst, fabs(O[3 + q] + a1 * T[q]) / r[i]); /* torques / arm */
+                worst = fmax(worst, fabs(t2[q] + a2 * T[q]) / r[j]);
+                worst = fmax(worst, fabs(st[3 * k + q] - ref_st[3 * k + q]));
+            }
+            ck_assert_msg(kst[k] == o.kstiff && O[6] == o.kstiff, "stiffness of pair %d", k);
+            ck_assert_msg(g.delta > 0.0 ? ov[k] == g.delta : ov[k] < 0.0, "overlap of pair %d",
+                          k);
+        }
+        ck_assert_uint_eq(act, ref_act);
+        memset(own, 0, sizeof own);
+        for (int q = 0; q < 3 * NS; ++q) x[q] += dt * v[q]; /* free flight */
+    }
+    ck_assert_msg(worst <= 1e-13 * fscale, "kernel and scalar law differ by %.3e N (forces "
+                  "up to %.3e N)", worst, fscale);
+    sc_note("pair kernel vs scalar law: max difference %.3e N of %.3e N", worst, fscale);
+    adem_contact_model_destroy(cm);
+}
+
+START_TEST(test_pair_kernel_matches_scalar_law)
+{
+    int touch = 0, slip = 0, turn = 0;
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.friction = 0.2, ld.damping = 0.3;
+    kernel_vs_single(&ld, &touch, &slip, &turn);
+    ld.clip_attraction = 1;
+    kernel_vs_single(&ld, &touch, &slip, &turn);
+    ld.clip_attraction = 0;
+    ld.stiffness_mode = ADEM_STIFFNESS_MODULUS, ld.emod = 1e8;
+    kernel_vs_single(&ld, &touch, &slip, &turn);
+    sc_note("pair kernel vs scalar law: %d contact-steps, %d sliding, %d with the exact "
+            "rotation", touch, slip, turn);
+    /* every branch was taken often enough to matter */
+    ck_assert_msg(touch > 3000 && slip > 300 && turn > 30,
+                  "touching %d, sliding %d, exact rotations %d", touch, slip, turn);
+}
+END_TEST
+
 Suite *linear_law_suite(void)
 {
     Suite *s = suite_create("linear_law");
@@ -364,6 +506,7 @@ Suite *linear_law_suite(void)
         {"clip_attraction", test_clip_attraction},
         {"coulomb_limit", test_coulomb_limit_in_sheared_contact},
         {"modulus_mode", test_modulus_mode_stiffness},
+        {"pair_kernel_matches_scalar_law", test_pair_kernel_matches_scalar_law},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);

@@ -1,6 +1,7 @@
 /* Results are bit-identical for any thread count (world.h, DESIGN.md section 4): a colliding
  * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1 and 2 threads,
- * with the count changed from 1 to 3 in the middle of a run, and with 2 threads whose work
+ * with the count changed from 1 to 3 and from 2 to 1 in the middle of a run (one thread sums
+ * the pair forces another way than several), and with 2 threads whose work
  * shares are fixed far from equal (the shares follow measured thread speeds otherwise). */
 #include "testutil.h"
 
@@ -108,6 +109,7 @@ START_TEST(test_hash_identical_for_thread_counts)
     scene_figures f2 = run_scene(2, -1, 0.0);
     scene_figures fm = run_scene(1, 3, 0.0);
     scene_figures fs = run_scene(2, -1, 0.85);
+    scene_figures fd = run_scene(2, 1, 0.0);
     sc_note("determinism: %lld contact-steps, %lld wall contact-steps, %lld rebuilds; hash "
             "%016llx",
             (long long)f1.contacts, (long long)f1.wall_contacts, (long long)f1.rebuilds,
@@ -125,6 +127,8 @@ START_TEST(test_hash_identical_for_thread_counts)
                   (unsigned long long)f1.hash, (unsigned long long)fm.hash);
     ck_assert_msg(f1.hash == fs.hash, "1 thread %016llx != 2 threads split 85/15 %016llx",
                   (unsigned long long)f1.hash, (unsigned long long)fs.hash);
+    ck_assert_msg(f1.hash == fd.hash, "1 thread %016llx != 2 then 1 thread %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)fd.hash);
     ck_assert_int_eq(f1.contacts, f2.contacts);
     ck_assert_int_eq(f1.contacts, fm.contacts);
     ck_assert_int_eq(f1.rebuilds, f2.rebuilds);
