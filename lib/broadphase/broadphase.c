@@ -185,18 +185,20 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
     for (int b = 0; b < nb; ++b) {
         bp_bucket *B = &bk[b];
         size_t ss = B->model->ops->state_size, off = B->off, n = B->n;
-        memset(fill, 0, (ns + 1) * sizeof *fill);
-        for (size_t k = 0; k < n; ++k) fill[bp->pi[off + k] + 1]++;
-        for (size_t i = 0; i < ns; ++i) fill[i + 1] += fill[i];
-        for (size_t k = 0; k < n; ++k) {
-            size_t d = fill[bp->pi[off + k]]++;
-            ti[d] = bp->pi[off + k], tj[d] = bp->pj[off + k], tg[d] = bp->tag[off + k];
-            if (ss) memcpy(tst + ss * d, B->state + ss * k, ss * sizeof(double));
+        if (n) { /* (no pairs: the arrays may not exist yet) */
+            memset(fill, 0, (ns + 1) * sizeof *fill);
+            for (size_t k = 0; k < n; ++k) fill[bp->pi[off + k] + 1]++;
+            for (size_t i = 0; i < ns; ++i) fill[i + 1] += fill[i];
+            for (size_t k = 0; k < n; ++k) {
+                size_t d = fill[bp->pi[off + k]]++;
+                ti[d] = bp->pi[off + k], tj[d] = bp->pj[off + k], tg[d] = bp->tag[off + k];
+                if (ss) memcpy(tst + ss * d, B->state + ss * k, ss * sizeof(double));
+            }
+            memcpy(bp->pi + off, ti, n * sizeof *ti);
+            memcpy(bp->pj + off, tj, n * sizeof *tj);
+            memcpy(bp->tag + off, tg, n * sizeof *tg);
+            if (ss) memcpy(B->state, tst, n * ss * sizeof(double));
         }
-        memcpy(bp->pi + off, ti, n * sizeof *ti);
-        memcpy(bp->pj + off, tj, n * sizeof *tj);
-        memcpy(bp->tag + off, tg, n * sizeof *tg);
-        if (ss) memcpy(B->state, tst, n * ss * sizeof(double));
         /* chunks */
         B->chunk = malloc((n / BP_CHUNK + 2) * sizeof *B->chunk);
         if (!B->chunk) {

@@ -71,7 +71,7 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
             double *f = Fo + 3 * i, *t = To + 3 * i, *v = Vs + 3 * i, *w = Ws + 3 * i;
             double m = Md[i];
             if (Cl[i] >= 0) { /* pebbles: summed into their clump below */
-                IM[i] = II[i] = 0.0;
+                if (scale) IM[i] = II[i] = 0.0;
                 continue;
             }
             double f0 = f[0] + m * g0, f1 = f[1] + m * g1, f2 = f[2] + m * g2;
@@ -95,7 +95,8 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
             } else {
                 im = Im0[i], ii = Ii0[i];
             }
-            IM[i] = im, II[i] = ii;
+            /* without density scaling the kicks read inv_m and inv_i themselves */
+            if (scale) IM[i] = im, II[i] = ii;
             if (kick) {
                 /* second half kick, fused with the force completion (one pass) */
                 double v0 = v[0] + hdt * f0 * im, v1 = v[1] + hdt * f1 * im, v2 = v[2] + hdt * f2 * im;
@@ -212,7 +213,9 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
         double *restrict Xs = s->x, *restrict Vs = s->v, *restrict Ws = s->w;
         const double *restrict X0 = x0;
         const double *restrict Fo = s->f, *restrict To = s->t;
-        const double *restrict IM = ws->im, *restrict II = ws->ii;
+        /* the masses of the last force completion: scaled, or the bodies' own */
+        const double *restrict IM = ws->scaled ? ws->im : s->inv_m;
+        const double *restrict II = ws->scaled ? ws->ii : s->inv_i;
         const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
         size_t i0, i1;
         adem_split_range(p->split, ns, tid, nth, &i0, &i1);
