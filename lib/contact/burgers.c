@@ -22,6 +22,7 @@ enum { BG_BONDED = 1, BG_BROKEN = 2, BG_TOUCHED = 4 }; /* TOUCHED: ADEM_TENSION_
 
 typedef struct bg_coef {
     double E, a, b, cf1, cf0; /* cf1 = 1/K_m + dt/(2 C_m) + a, cf0 = 1/K_m - dt/(2 C_m) - b */
+    double om, inv_cf1;       /* 1 - E and 1 / cf1: the step multiplies instead of dividing */
 } bg_coef;
 
 static void coef(const bg_branch *p, double dt, int exact, bg_coef *c)
@@ -48,19 +49,21 @@ static void coef(const bg_branch *p, double dt, int exact, bg_coef *c)
     }
     c->cf1 = im + dm + c->a;
     c->cf0 = im - dm - c->b;
+    c->om = 1.0 - c->E;
+    c->inv_cf1 = 1.0 / c->cf1;
 }
 
 /* Advances one branch (scalar component) by the displacement increment du. */
 static inline double advance(const bg_coef *c, double du, double *F, double *uk)
 {
     double F0 = *F;
-    double F1 = (du + (1.0 - c->E) * *uk + c->cf0 * F0) / c->cf1;
+    double F1 = (du + c->om * *uk + c->cf0 * F0) * c->inv_cf1;
     *uk = c->E * *uk + c->a * F1 + c->b * F0;
     *F = F1;
     return F1;
 }
 
-static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg_coef *cs,
+static inline __attribute__((always_inline)) void bg_force(const burgers_params *p, const bg_coef *cn, const bg_coef *cs,
                             const contact_geom *g, int touching, double *st,
                             const contact_ctx *ctx, contact_out *out)
 {
@@ -88,10 +91,9 @@ static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg
         rotate_into_plane(uks, n);
         double vn = v3_dot(g->vr, n), dt = ctx->dt;
         for (int k = 0; k < 3; ++k) advance(cs, (g->vr[k] - vn * n[k]) * dt, &Fs[k], &uks[k]);
-        if (bonded) {
-            double fs = sqrt(v3_dot(Fs, Fs));
+        if (bonded && (p->tensile > 0.0 || p->shear > 0.0)) {
             if ((p->tensile > 0.0 && -st[BG_FN] > p->tensile) ||
-                (p->shear > 0.0 && fs > p->shear)) {
+                (p->shear > 0.0 && v3_dot(Fs, Fs) > p->shear * p->shear)) {
                 st[BG_FLAGS] = (double)(flags | BG_BROKEN);
                 bonded = 0;
             }
@@ -117,8 +119,8 @@ static inline void bg_force(const burgers_params *p, const bg_coef *cn, const bg
     out->kstiff = 1.0 / cn->cf1 + 1.0 / cs->cf1;
 }
 
-static size_t bg_pair_kernel(const void *params, const pair_batch *b_in, size_t begin,
-                             size_t end, const contact_ctx *ctx)
+ADEM_HOT_CLONES static size_t bg_pair_kernel(const void *params, const pair_batch *b_in,
+                                             size_t begin, size_t end, const contact_ctx *ctx)
 {
     /* a local copy: stores through out/state cannot alias it, so its pointers stay in
      * registers across the loop */

@@ -13,4 +13,18 @@ static inline int adem_omp_nthreads(void) { return 1; }
 static inline int adem_omp_max(void) { return 1; }
 static inline double adem_omp_time(void) { return 0.0; }
 #endif
+
+/* Runs fn(arg) on a team of n threads, or (n <= 1) directly on the calling thread without an
+ * OpenMP region: a team of one still pays a futex system call at each of its barriers (about
+ * a microsecond on a virtual machine, a sixth of a step of a 200-ball creep test). The
+ * worksharing constructs inside fn then run as orphaned ones: alone, without barriers. */
+static inline void adem_omp_run(int n, void (*fn)(void *), void *arg)
+{
+    if (n <= 1) {
+        fn(arg);
+        return;
+    }
+#pragma omp parallel num_threads(n)
+    fn(arg);
+}
 #endif

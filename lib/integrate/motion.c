@@ -24,28 +24,23 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
 
-ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
-                                                 const motion_params *p, int kick, int64_t step)
+typedef struct finish_job {
+    adem_store *s;
+    motion_ws *ws;
+    const motion_params *p;
+    int kick;
+    int bad; /* set if a body diverged */
+} finish_job;
+
+/* The per-thread part of motion_finish_forces (run by adem_omp_run). */
+ADEM_HOT_CLONES static void finish_body(void *arg)
 {
+    finish_job *job = arg;
+    adem_store *s = job->s;
+    motion_ws *ws = job->ws;
+    const motion_params *p = job->p;
+    const int kick = job->kick;
     size_t ns = s->ns, nc = s->nc;
-    if (ns > ws->cap_s) {
-        size_t c = ns + ns / 4 + 16;
-        double *a = realloc(ws->im, c * sizeof *a);
-        if (a) ws->im = a;
-        double *b = realloc(ws->ii, c * sizeof *b);
-        if (b) ws->ii = b;
-        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
-        ws->cap_s = c;
-    }
-    if (nc > ws->cap_c) {
-        size_t c = nc + nc / 4 + 16;
-        double *a = realloc(ws->cim, c * sizeof *a);
-        if (a) ws->cim = a;
-        double *b = realloc(ws->cis, c * sizeof *b);
-        if (b) ws->cis = b;
-        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
-        ws->cap_c = c;
-    }
     const double g0 = p->gravity[0], g1 = p->gravity[1], g2 = p->gravity[2];
     const double alpha = p->alpha;
     const double *ext = s->bext;
@@ -55,7 +50,6 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
     const double vmax2 = p->max_speed * p->max_speed;
     const uint8_t *restrict NB = s->near;
     int bad = 0;
-#pragma omp parallel num_threads(p->threads) reduction(| : bad)
     {
         /* restrict copies: the stores below cannot alias the arrays they read */
         double *restrict Fo = s->f, *restrict To = s->t, *restrict Vs = s->v, *restrict Ws = s->w;
@@ -180,11 +174,42 @@ ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
             }
         }
     }
+    if (bad) {
+#pragma omp atomic
+        job->bad |= 1;
+    }
+}
+
+ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
+                                                 const motion_params *p, int kick, int64_t step)
+{
+    size_t ns = s->ns, nc = s->nc;
+    if (ns > ws->cap_s) {
+        size_t c = ns + ns / 4 + 16;
+        double *a = realloc(ws->im, c * sizeof *a);
+        if (a) ws->im = a;
+        double *b = realloc(ws->ii, c * sizeof *b);
+        if (b) ws->ii = b;
+        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        ws->cap_s = c;
+    }
+    if (nc > ws->cap_c) {
+        size_t c = nc + nc / 4 + 16;
+        double *a = realloc(ws->cim, c * sizeof *a);
+        if (a) ws->cim = a;
+        double *b = realloc(ws->cis, c * sizeof *b);
+        if (b) ws->cis = b;
+        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
+        ws->cap_c = c;
+    }
+    finish_job job = {s, ws, p, kick, 0};
+    adem_omp_run(p->threads, finish_body, &job);
     if (p->split) p->split->work = ns;
-    if (bad) return diagnose(s, p, step);
-    ws->scaled = scale;
+    if (job.bad) return diagnose(s, p, step);
+    ws->scaled = p->density_scaling;
     return ADEM_OK;
 }
+
 
 /* One exact rotation of the body about principal axis k by the angle h Lb[k] / I[k]. */
 static inline void rot_axis(double *q, double *Lb, const double *I, int k, double h)
@@ -202,13 +227,25 @@ static inline void rot_axis(double *q, double *Lb, const double *I, int k, doubl
     for (int m = 0; m < 4; ++m) q[m] = nq[m];
 }
 
-ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
-                                         const motion_params *p, const double *x0)
+typedef struct half_job {
+    adem_store *s;
+    const motion_ws *ws;
+    const motion_params *p;
+    const double *x0;
+    double m; /* largest squared displacement since x0 over the threads */
+} half_job;
+
+/* The per-thread part of motion_first_half (run by adem_omp_run). */
+ADEM_HOT_CLONES static void half_body(void *arg)
 {
-    double m = 0.0; /* largest squared displacement since x0 */
+    half_job *job = arg;
+    adem_store *s = job->s;
+    const motion_ws *ws = job->ws;
+    const motion_params *p = job->p;
+    const double *x0 = job->x0;
+    double m = 0.0; /* this thread's largest squared displacement */
     const double dt = p->dt, hdt = 0.5 * dt;
     size_t ns = s->ns, nc = s->nc;
-#pragma omp parallel num_threads(p->threads) reduction(max : m)
     {
         double *restrict Xs = s->x, *restrict Vs = s->v, *restrict Ws = s->w;
         const double *restrict X0 = x0;
@@ -275,7 +312,16 @@ ADEM_HOT_CLONES double motion_first_half(adem_store *s, const motion_ws *ws,
                 }
         }
     }
-    return m;
+#pragma omp critical(adem_half_max)
+    if (!(m <= job->m)) job->m = m; /* a NaN stays (it means "rebuild") */
+}
+
+double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+                         const double *x0)
+{
+    half_job job = {s, ws, p, x0, 0.0};
+    adem_omp_run(p->threads, half_body, &job);
+    return job.m;
 }
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step)
