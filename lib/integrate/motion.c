@@ -108,8 +108,9 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
         }
         /* each thread times its share: the split follows the threads' speeds */
         if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
-#pragma omp barrier
-#pragma omp for schedule(static)
+        /* the clumps read what the pebbles got from the pair forces, which the loop above
+         * does not touch: no barrier; the end of the region is one */
+#pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; ++c) {
             double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, K = 0.0;
             const double *X = s->cx + 3 * c;
@@ -271,8 +272,11 @@ ADEM_HOT_CLONES static void half_body(void *arg)
             if (!(d2 <= m)) m = d2; /* a NaN counts as "rebuild" and is caught later */
         }
         if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
+        /* the clumps move their pebbles, which the loop above drifted */
+        if (nc) {
 #pragma omp barrier
-#pragma omp for schedule(static)
+        }
+#pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; ++c) {
             double *X = s->cx + 3 * c, *V = s->cv + 3 * c, *L = s->cL + 3 * c;
             const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
