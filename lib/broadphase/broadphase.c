@@ -32,7 +32,8 @@ struct adem_broadphase {
     double *shift; /* NULL without periodic axes */
     int64_t *tag;
     double *out, *kst, *ov, *pc; /* out: PAIR_OUT doubles per pair */
-    size_t *gstart, *gent, cap_gs, cap_ge; /* per sphere: the pairs where it is side 2 */
+    size_t *gstart, cap_gs, cap_ge; /* per sphere: the pairs where it is side 2, */
+    uint32_t *gent;                 /* in pair order */
     double *own;   /* OWN_W per sphere: sums over the pairs it owns (zero between steps) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
     size_t cap_own;
@@ -634,7 +635,10 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         bp->cap_gs = ns + 1;
     }
     if (pos + 1 > bp->cap_ge) {
-        void *a = realloc(bp->gent, (pos + 1) * sizeof(size_t));
+        if (pos > (size_t)UINT32_MAX)
+            return adem_fail(ADEM_ERR_CAPACITY, "%zu contact pairs exceed the limit of %lu", pos,
+                             (unsigned long)UINT32_MAX);
+        void *a = realloc(bp->gent, (pos + 1) * sizeof(uint32_t));
         if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
         bp->gent = a;
         bp->cap_ge = pos + 1;
@@ -659,7 +663,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
     memcpy(fillg, bp->gstart, ns * sizeof(size_t));
-    for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = c;
+    for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = (uint32_t)c;
     memcpy(bp->x0, s->x, 3 * ns * sizeof(double));
     s->near = bp->near;
     s->sphere_order_changed = 0;
@@ -755,7 +759,8 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
 #pragma omp barrier
             t_start = adem_omp_time();
             const double *restrict out = bp->out, *restrict kst = bp->kst;
-            const size_t *restrict gs = bp->gstart, *restrict ge = bp->gent;
+            const size_t *restrict gs = bp->gstart;
+            const uint32_t *restrict ge = bp->gent;
             double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
             size_t i0, i1;
             adem_split_range(split, ns, tid, nth, &i0, &i1);
