@@ -214,6 +214,28 @@ typedef struct adem_world_stats {
 ADEM_API adem_status adem_world_get_stats(const adem_world *world, adem_world_stats *out);
 
 /**
+ * Wall-clock time spent in each part of the steps taken so far (or since the last
+ * adem_world_reset_timings()), in seconds: where a run's time goes, as the breakdown LAMMPS
+ * prints at the end of a run. The parts add up to `total` but for the bookkeeping between
+ * them. Measured on the calling thread (a part run by several threads counts once).
+ */
+typedef struct adem_world_timings {
+    double integrate; /**< kicks, drift, force completion, stability check */
+    double neighbour; /**< neighbour-list checks and rebuilds (with the reordering) */
+    double pair;      /**< sphere-sphere contact forces and their sums per sphere */
+    double wall;      /**< sphere-wall contact forces */
+    double fixture;   /**< wall motion and user fixtures (their callbacks included) */
+    double total;     /**< whole steps */
+    int64_t steps;    /**< steps timed */
+} adem_world_timings;
+
+/** Copies the timings (see adem_world_timings) into `out`. */
+ADEM_API adem_status adem_world_get_timings(const adem_world *world, adem_world_timings *out);
+
+/** Sets the timings back to zero (for instance after a warm-up). */
+ADEM_API adem_status adem_world_reset_timings(adem_world *world);
+
+/**
  * 64-bit FNV-1a hash of the exact bits of positions, velocities, angular velocities and
  * orientations of all bodies in id order: equal hashes mean bit-identical states.
  */

@@ -11,7 +11,13 @@ static inline double adem_omp_time(void) { return omp_get_wtime(); }
 static inline int adem_omp_thread(void) { return 0; }
 static inline int adem_omp_nthreads(void) { return 1; }
 static inline int adem_omp_max(void) { return 1; }
-static inline double adem_omp_time(void) { return 0.0; }
+#include <time.h>
+static inline double adem_omp_time(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 #endif
 
 /* Runs fn(arg) on a team of n threads, or (n <= 1) directly on the calling thread without an

@@ -1,6 +1,7 @@
 /* The step loop: contact detection -> contact forces -> fixtures -> integration. */
 #include "world/world_priv.h"
 
+#include "core/omp.h"
 #include "integrate/motion.h"
 #include "world/world_link.h"
 
@@ -111,18 +112,36 @@ adem_status world_step(adem_world *w, const step_params *p)
         /* the kicks need the masses of this mode: redo the completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
     }
+    adem_world_timings *tm = &w->timing;
+    double t0 = adem_omp_time();
     double travel2 = motion_first_half(&w->s, ws, &mp, bp_reference(w->bp, &w->s));
+    double t1 = adem_omp_time();
     double travel = fs_move(w->fs, p->dt);
+    double t2 = adem_omp_time();
     if ((st = update_lists(w, travel, bp_reference(w->bp, &w->s) ? travel2 : -1.0))) {
         w->unstable = st == ADEM_ERR_UNSTABLE;
         return st;
     }
-    eval_forces(w, p, 1);
+    double t3 = adem_omp_time();
+    contact_ctx ctx = {.dt = p->dt, .update = 1, .want_stiffness = p->density_scaling};
+    bp_forces(w->bp, &w->s, &ctx, world_threads(w), &w->split);
+    double t4 = adem_omp_time();
+    fs_forces(w->fs, &w->s, &ctx, world_threads(w));
+    double t5 = adem_omp_time();
     /* a user fixture that asks to stop still lets this step complete, so that positions and
      * velocities belong to the same time */
     int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
+    double t6 = adem_omp_time();
     st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
     adem_split_update(&w->split);
+    double t7 = adem_omp_time();
+    tm->integrate += (t1 - t0) + (t7 - t6);
+    tm->fixture += (t2 - t1) + (t6 - t5);
+    tm->neighbour += t3 - t2;
+    tm->pair += t4 - t3;
+    tm->wall += t5 - t4;
+    tm->total += t7 - t0;
+    tm->steps++;
     w->steps++;
     w->time += p->dt;
     w->dt_last = p->dt;

@@ -674,6 +674,21 @@ adem_status adem_world_set_fixed(adem_world *w, int64_t id, int fixed)
 
 /* ------------------------------------------------------------- stats and hash */
 
+adem_status adem_world_get_timings(const adem_world *w, adem_world_timings *out)
+{
+    ADEM_CHECK_NULL(w);
+    ADEM_CHECK_NULL(out);
+    *out = w->timing;
+    return ADEM_OK;
+}
+
+adem_status adem_world_reset_timings(adem_world *w)
+{
+    ADEM_CHECK_NULL(w);
+    memset(&w->timing, 0, sizeof w->timing);
+    return ADEM_OK;
+}
+
 adem_status adem_world_get_stats(const adem_world *w, adem_world_stats *out)
 {
     ADEM_CHECK_NULL(w);

@@ -32,6 +32,7 @@ struct adem_world {
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */
     adem_split split;          /* per-thread shares of the per-sphere passes */
+    adem_world_timings timing; /* where the steps' time went */
 };
 
 /* Mass properties of the union of spheres (clump_mass.c). */

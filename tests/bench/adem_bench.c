@@ -303,6 +303,7 @@ int main(int argc, char **argv)
         double t_setup = now_s() - t0;
 
         double c0 = cpu_s();
+        CHECK(adem_world_reset_timings(w));
         t0 = now_s();
         CHECK(adem_integrator_run_steps(it, steps, NULL, NULL));
         double secs = now_s() - t0;
@@ -324,6 +325,18 @@ int main(int argc, char **argv)
                     path, t_read, t_setup, dtc, s0.ke_trans, 2.0 * (double)s0.contacts / sc.n,
                     (long long)(s.rebuilds - s0.rebuilds), (long long)s.neighbour_pairs,
                     (long long)s.wall_contacts);
+        adem_world_timings tm;
+        CHECK(adem_world_get_timings(w, &tm));
+        if (!quiet && tm.total > 0)
+            fprintf(stderr,
+                    "adem-bench: time of the steps: integrate %.1f %%, neighbour %.1f %%, pair "
+                    "%.1f %%, wall %.1f %%, fixture %.1f %%, other %.1f %% (%.2f us/step)\n",
+                    100 * tm.integrate / tm.total, 100 * tm.neighbour / tm.total,
+                    100 * tm.pair / tm.total, 100 * tm.wall / tm.total,
+                    100 * tm.fixture / tm.total,
+                    100 * (tm.total - tm.integrate - tm.neighbour - tm.pair - tm.wall -
+                           tm.fixture) / tm.total,
+                    1e6 * tm.total / (double)tm.steps);
         /* always (also with --quiet): compare_lammps.sh reads it to see contention */
         fprintf(stderr, "adem-bench: cpu_seconds=%.4f cpu_use=%.1f%% (all threads, spin-waits "
                 "included; 100%% x threads = no contention)\n", cpu, 100.0 * cpu / secs);

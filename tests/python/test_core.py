@@ -435,6 +435,18 @@ def test_settle_in_box_floor_carries_the_weight():
     assert w.stats()["contacts"] > 0
 
 
+def test_timings_breakdown():
+    w, _box = _settle_world()
+    it = adem.Integrator(w, local_damping=0.7)
+    assert w.timings()["steps"] == 0
+    it.run_steps(500)
+    t = w.timings(reset=True)
+    assert t["steps"] == 500
+    parts = t["integrate"] + t["neighbour"] + t["pair"] + t["wall"] + t["fixture"]
+    assert t["pair"] > 0 and t["integrate"] > 0 and 0.5 * t["total"] <= parts <= t["total"]
+    assert w.timings()["steps"] == 0 and w.timings()["total"] == 0.0
+
+
 def test_results_do_not_depend_on_threads():
     hashes = []
     for threads in (1, 3):

@@ -357,6 +357,56 @@ START_TEST(test_stats_contacts_bad)
 }
 END_TEST
 
+
+/* The timing breakdown (world.h): zero before any step; after steps with pair and wall
+ * contacts every part is >= 0, the parts that ran (integration, pair forces, walls) are > 0,
+ * and the parts add up to at most the total (the bookkeeping between them is the rest: here
+ * under half of it); a reset zeroes it; NULL arguments fail. */
+START_TEST(test_timings)
+{
+    const double g[3] = {0, 0, -9.81}, lo[3] = {0, 0, 0}, hi[3] = {0.1, 0.1, 0.1};
+    adem_world *w = sc_world(g, lo, hi);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(1e5, 4e4, 0.5, 0.3));
+    adem_fixture *box = NULL;
+    ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, lo, hi, m));
+    double p[3 * 27], r[27];
+    for (int k = 0; k < 27; ++k) {
+        p[3 * k] = 0.02 + 0.03 * (k % 3), p[3 * k + 1] = 0.02 + 0.03 * (k / 3 % 3);
+        p[3 * k + 2] = 0.01 + 0.02 * (k / 9) - 1e-7; /* stacks resting on the floor */
+        r[k] = 0.01;
+    }
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 27, p, r, NULL));
+    adem_world_timings tm;
+    ADEM_ASSERT_FAILS(adem_world_get_timings(NULL, &tm), ADEM_ERR_NULL, "world");
+    ADEM_ASSERT_FAILS(adem_world_get_timings(w, NULL), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_world_reset_timings(NULL), ADEM_ERR_NULL, "world");
+    ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
+    ck_assert(tm.steps == 0 && tm.total == 0.0 && tm.pair == 0.0);
+    adem_integrator *it = sc_integrator(w, 1e-5, 0.0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 2000, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
+    adem_world_stats st = sc_stats(w);
+    ck_assert_msg(st.contacts > 0 && st.wall_contacts > 0, "contacts %lld, wall %lld",
+                  (long long)st.contacts, (long long)st.wall_contacts);
+    ck_assert_int_eq(tm.steps, 2000);
+    double parts = tm.integrate + tm.neighbour + tm.pair + tm.wall + tm.fixture;
+    ck_assert(tm.integrate > 0 && tm.pair > 0 && tm.wall > 0);
+    ck_assert(tm.neighbour >= 0 && tm.fixture >= 0);
+    ck_assert_msg(parts <= tm.total * (1 + 1e-12) && parts >= 0.5 * tm.total,
+                  "parts %.3e s, total %.3e s", parts, tm.total);
+    sc_note("timings: %.2f us/step: integrate %.2f, neighbour %.2f, pair %.2f, wall %.2f, "
+            "fixture %.2f", 1e6 * tm.total / tm.steps, 1e6 * tm.integrate / tm.steps,
+            1e6 * tm.neighbour / tm.steps, 1e6 * tm.pair / tm.steps, 1e6 * tm.wall / tm.steps,
+            1e6 * tm.fixture / tm.steps);
+    ADEM_OK_OR_FAIL(adem_world_reset_timings(w));
+    ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
+    ck_assert(tm.steps == 0 && tm.total == 0.0 && tm.integrate == 0.0);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
 /* Two balls pressed together: get_contacts reports one contact with ERR_CAPACITY for cap 0
  * and the geometry of contact.h (normal from side 0 to side 1, point at r1 - d/2). */
 START_TEST(test_contacts_capacity_and_geometry)
@@ -404,6 +454,7 @@ Suite *world_suite(void)
         {"state_roundtrip", test_state_roundtrip},
         {"external_fixed_bad", test_external_fixed_bad},
         {"stats_contacts_bad", test_stats_contacts_bad},
+        {"timings", test_timings},
         {"contacts_capacity_geometry", test_contacts_capacity_and_geometry},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {

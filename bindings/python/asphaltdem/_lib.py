@@ -235,6 +235,8 @@ _PROTOS = {
     "adem_world_set_external_force": (_i, [_vp, _i64, c_double_p, c_double_p]),
     "adem_world_set_fixed": (_i, [_vp, _i64, _i]),
     "adem_world_get_stats": (_i, [_vp, _ptr(S.WorldStats)]),
+    "adem_world_get_timings": (_i, [_vp, _ptr(S.WorldTimings)]),
+    "adem_world_reset_timings": (_i, [_vp]),
     "adem_world_state_hash": (_u64, [_vp]),
     "adem_world_get_contacts": (_i, [_vp, _vp, _sz, c_size_t_p]),
     # contact.h

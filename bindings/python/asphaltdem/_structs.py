@@ -59,6 +59,11 @@ class WorldStats(_Struct):
                 ("pe_elastic", _d), ("dt_last", _d)]
 
 
+class WorldTimings(_Struct):
+    _fields_ = [("integrate", _d), ("neighbour", _d), ("pair", _d), ("wall", _d),
+                ("fixture", _d), ("total", _d), ("steps", _i64)]
+
+
 class ContactInfo(_Struct):
     _fields_ = [("body", _i64 * 2), ("material", _i32 * 2), ("point", _d * 3),
                 ("normal", _d * 3), ("force", _d * 3), ("overlap", _d)]

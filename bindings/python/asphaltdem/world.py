@@ -306,6 +306,16 @@ class World(Handle):
         call(lib.adem_world_get_stats, self._require(), ctypes.byref(s))
         return s.as_dict()
 
+    def timings(self, reset=False):
+        """Wall-clock seconds spent in each part of the steps so far (adem_world_timings:
+        integrate, neighbour, pair, wall, fixture, total, steps) as a dict; with reset=True
+        the counters start again from zero afterwards."""
+        t = S.WorldTimings()
+        call(lib.adem_world_get_timings, self._require(), ctypes.byref(t))
+        if reset:
+            call(lib.adem_world_reset_timings, self._require())
+        return t.as_dict()
+
     def state_hash(self):
         """FNV-1a hash of the exact bits of the state (equal hashes: bit-identical states)."""
         return int(lib.adem_world_state_hash(self._require()))
