@@ -181,28 +181,28 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
     }
 }
 
-ADEM_HOT_CLONES adem_status motion_finish_forces(adem_store *s, motion_ws *ws,
-                                                 const motion_params *p, int kick, int64_t step)
+/* Grows two workspace arrays to hold n entries. */
+static int grow2(double **a, double **b, size_t *cap, size_t n)
+{
+    if (n <= *cap) return 0;
+    size_t c = n + n / 4 + 16;
+    double *na = realloc(*a, c * sizeof *na);
+    if (na) *a = na;
+    double *nb = realloc(*b, c * sizeof *nb);
+    if (nb) *b = nb;
+    if (!na || !nb) return 1;
+    *cap = c;
+    return 0;
+}
+
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
+                                 int64_t step)
 {
     size_t ns = s->ns, nc = s->nc;
-    if (ns > ws->cap_s) {
-        size_t c = ns + ns / 4 + 16;
-        double *a = realloc(ws->im, c * sizeof *a);
-        if (a) ws->im = a;
-        double *b = realloc(ws->ii, c * sizeof *b);
-        if (b) ws->ii = b;
-        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
-        ws->cap_s = c;
-    }
-    if (nc > ws->cap_c) {
-        size_t c = nc + nc / 4 + 16;
-        double *a = realloc(ws->cim, c * sizeof *a);
-        if (a) ws->cim = a;
-        double *b = realloc(ws->cis, c * sizeof *b);
-        if (b) ws->cis = b;
-        if (!a || !b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
-        ws->cap_c = c;
-    }
+    if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+    if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
     finish_job job = {s, ws, p, kick, 0};
     adem_omp_run(p->threads, finish_body, &job);
     if (p->split) p->split->work = ns;
