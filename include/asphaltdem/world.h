@@ -227,6 +227,12 @@ typedef struct adem_world_timings {
     double fixture;   /**< wall motion and user fixtures (their callbacks included) */
     double total;     /**< whole steps */
     int64_t steps;    /**< steps timed */
+    double busy;      /**< per step, the mean over the threads of the time each worked in
+                           the parts shared between threads (sphere passes, pair forces);
+                           summed over the steps */
+    double busy_max;  /**< the same for the busiest thread of each step: busy_max / busy - 1
+                           is the load imbalance; total - busy_max the time no thread could
+                           share (serial parts, barriers, waking threads) */
 } adem_world_timings;
 
 /** Copies the timings (see adem_world_timings) into `out`. */

@@ -702,6 +702,7 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
     const int nbk = bp->nbk;
     size_t nact = 0;
     if (threads == 1) {
+        double t_start = adem_omp_time();
         /* one thread: side 2 is summed as the pairs come (the order of the gather) */
         memset(s->f, 0, 3 * ns * sizeof(double));
         memset(s->t, 0, 3 * ns * sizeof(double));
@@ -724,6 +725,7 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
             if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
             o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
         }
+        if (split && split->nt == 1) split->secs[0] += adem_omp_time() - t_start;
     } else {
 #pragma omp parallel num_threads(threads) firstprivate(pb) reduction(+ : nact)
         {

@@ -34,9 +34,17 @@ void adem_split_free(adem_split *s)
 void adem_split_update(adem_split *s)
 {
     int nt = s->nt;
+    if (nt >= 1) { /* the balance seen this step, for adem_world_timings */
+        double sum = 0.0, mx = 0.0;
+        for (int t = 0; t < nt; ++t) sum += s->secs[t], mx = s->secs[t] > mx ? s->secs[t] : mx;
+        s->busy += sum / nt, s->busy_max += mx;
+    }
     if (s->frozen) return;
     /* too little work to time (clock resolution, the cost of waking a thread) */
-    if (nt < 2 || s->work < 256 * (size_t)nt) return;
+    if (nt < 2 || s->work < 256 * (size_t)nt) {
+        for (int t = 0; t < nt; ++t) s->secs[t] = 0.0;
+        return;
+    }
     /* a share is kept from shrinking below a quarter of an equal one: a thread that was
      * interrupted once must not be starved (and its speed must stay measurable) */
     const double smooth = 0.05, floor_share = 0.25 / nt;

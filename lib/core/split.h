@@ -24,6 +24,7 @@ typedef struct adem_split {
                       sphere passes and the pair forces, which all use the same ranges) */
     size_t work;   /* spheres of the step */
     int frozen;    /* 1: the shares stay as set (tests) */
+    double busy, busy_max; /* sums over the steps of the mean and the largest busy time */
 } adem_split;
 
 /* Sets up equal shares for nt threads (keeps the learned speeds if nt is unchanged). */

@@ -679,6 +679,7 @@ adem_status adem_world_get_timings(const adem_world *w, adem_world_timings *out)
     ADEM_CHECK_NULL(w);
     ADEM_CHECK_NULL(out);
     *out = w->timing;
+    out->busy = w->split.busy, out->busy_max = w->split.busy_max;
     return ADEM_OK;
 }
 
@@ -686,6 +687,7 @@ adem_status adem_world_reset_timings(adem_world *w)
 {
     ADEM_CHECK_NULL(w);
     memset(&w->timing, 0, sizeof w->timing);
+    w->split.busy = w->split.busy_max = 0.0;
     return ADEM_OK;
 }
 

@@ -337,6 +337,12 @@ int main(int argc, char **argv)
                     100 * (tm.total - tm.integrate - tm.neighbour - tm.pair - tm.wall -
                            tm.fixture) / tm.total,
                     1e6 * tm.total / (double)tm.steps);
+        if (!quiet && tm.busy > 0)
+            fprintf(stderr,
+                    "adem-bench: threads busy %.1f %% of the steps on average, the busiest "
+                    "%.1f %% (imbalance %.1f %%)\n",
+                    100 * tm.busy / tm.total, 100 * tm.busy_max / tm.total,
+                    100 * (tm.busy_max / tm.busy - 1));
         /* always (also with --quiet): compare_lammps.sh reads it to see contention */
         fprintf(stderr, "adem-bench: cpu_seconds=%.4f cpu_use=%.1f%% (all threads, spin-waits "
                 "included; 100%% x threads = no contention)\n", cpu, 100.0 * cpu / secs);

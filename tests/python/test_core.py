@@ -444,6 +444,7 @@ def test_timings_breakdown():
     assert t["steps"] == 500
     parts = t["integrate"] + t["neighbour"] + t["pair"] + t["wall"] + t["fixture"]
     assert t["pair"] > 0 and t["integrate"] > 0 and 0.5 * t["total"] <= parts <= t["total"]
+    assert 0 < t["busy"] <= t["busy_max"] <= t["total"]
     assert w.timings()["steps"] == 0 and w.timings()["total"] == 0.0
 
 

@@ -395,13 +395,22 @@ START_TEST(test_timings)
     ck_assert(tm.neighbour >= 0 && tm.fixture >= 0);
     ck_assert_msg(parts <= tm.total * (1 + 1e-12) && parts >= 0.5 * tm.total,
                   "parts %.3e s, total %.3e s", parts, tm.total);
+    /* one thread: its busy time is the mean and the largest, within the steps' time */
+    ck_assert_msg(tm.busy > 0 && tm.busy == tm.busy_max && tm.busy <= tm.total,
+                  "busy %.3e, busiest %.3e, total %.3e s", tm.busy, tm.busy_max, tm.total);
     sc_note("timings: %.2f us/step: integrate %.2f, neighbour %.2f, pair %.2f, wall %.2f, "
             "fixture %.2f", 1e6 * tm.total / tm.steps, 1e6 * tm.integrate / tm.steps,
             1e6 * tm.neighbour / tm.steps, 1e6 * tm.pair / tm.steps, 1e6 * tm.wall / tm.steps,
             1e6 * tm.fixture / tm.steps);
     ADEM_OK_OR_FAIL(adem_world_reset_timings(w));
     ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
-    ck_assert(tm.steps == 0 && tm.total == 0.0 && tm.integrate == 0.0);
+    ck_assert(tm.steps == 0 && tm.total == 0.0 && tm.integrate == 0.0 && tm.busy == 0.0);
+    /* two threads: the busiest works at least the mean */
+    ADEM_OK_OR_FAIL(adem_world_set_threads(w, 2));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
+    ck_assert_msg(tm.busy > 0 && tm.busy_max >= tm.busy && tm.busy_max <= tm.total,
+                  "busy %.3e, busiest %.3e, total %.3e s", tm.busy, tm.busy_max, tm.total);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
 }

@@ -61,7 +61,8 @@ class WorldStats(_Struct):
 
 class WorldTimings(_Struct):
     _fields_ = [("integrate", _d), ("neighbour", _d), ("pair", _d), ("wall", _d),
-                ("fixture", _d), ("total", _d), ("steps", _i64)]
+                ("fixture", _d), ("total", _d), ("steps", _i64), ("busy", _d),
+                ("busy_max", _d)]
 
 
 class ContactInfo(_Struct):

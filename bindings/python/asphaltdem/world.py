@@ -308,8 +308,9 @@ class World(Handle):
 
     def timings(self, reset=False):
         """Wall-clock seconds spent in each part of the steps so far (adem_world_timings:
-        integrate, neighbour, pair, wall, fixture, total, steps) as a dict; with reset=True
-        the counters start again from zero afterwards."""
+        integrate, neighbour, pair, wall, fixture, total, steps, and busy / busy_max: the
+        mean and the largest thread's working time) as a dict; with reset=True the counters
+        start again from zero afterwards."""
         t = S.WorldTimings()
         call(lib.adem_world_get_timings, self._require(), ctypes.byref(t))
         if reset:
