@@ -22,6 +22,8 @@ typedef struct contact_geom {
     double r1, r2;     /* radii (r1 = 0 for a wall) */
     double inv_m1, inv_m2; /* inverse body masses (0 = infinite: wall or fixed body) */
     int wall;          /* 1 if side 1 is a wall */
+    double pc;         /* the law's pair constant of this contact (law_ops.pair_const) if the
+                          caller keeps it, else NaN (the law computes it) */
 } contact_geom;
 
 /* What the law returns for one contact. */
@@ -210,6 +212,7 @@ static inline int pair_geometry_ex(const pair_batch *b, size_t c, contact_geom *
     g->inv_m1 = b->inv_mb[i];
     g->inv_m2 = b->inv_mb[j];
     g->wall = 0;
+    g->pc = b->pc[c];
     return touching;
 }
 

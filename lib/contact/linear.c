@@ -328,7 +328,9 @@ static void linear_single(const void *params, const contact_geom *g, double *sta
     const linear_params *p = params;
     double kn, ks;
     linear_stiff(p, g->r1, g->r2, &kn, &ks);
-    linear_force(p, g, linear_cn(p, kn, g->inv_m1, g->inv_m2), state, ctx, out);
+    /* the damping coefficient: kept by the caller (walls keep it per contact), or computed */
+    double cn = g->pc == g->pc ? g->pc : linear_cn(p, kn, g->inv_m1, g->inv_m2);
+    linear_force(p, g, cn, state, ctx, out);
 }
 
 static double linear_pair_const(const void *params, double r1, double r2, double im1,

@@ -194,6 +194,7 @@ static void law_eval(const drv *d, double *st, double dn, double ds, double *fn,
     g.vr[2] = -dn / d->dt; /* the overlap grows when side 2 moves towards side 1 */
     g.r1 = g.r2 = 1e-3;
     g.inv_m1 = g.inv_m2 = 1.0;
+    g.pc = NAN; /* no kept pair constant */
     contact_ctx ctx = {.dt = d->dt, .update = 1};
     contact_out o;
     adem_burgers_ops.single(d->m->params, &g, st, &ctx, &o);

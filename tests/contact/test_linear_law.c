@@ -426,6 +426,7 @@ static void kernel_vs_single(const adem_linear_def *ld, int *n_touch, int *n_sli
             g.vr[1] = v[3 * j + 1] - v[3 * i + 1] - (ws[2] * n[0] - ws[0] * n[2]);
             g.vr[2] = v[3 * j + 2] - v[3 * i + 2] - (ws[0] * n[1] - ws[1] * n[0]);
             g.r1 = r[i], g.r2 = r[j], g.inv_m1 = imb[i], g.inv_m2 = imb[j], g.wall = 0;
+            g.pc = NAN; /* the scalar law computes its damping coefficient itself */
             double before[3] = {ref_st[3 * k], ref_st[3 * k + 1], ref_st[3 * k + 2]};
             contact_out o;
             ops->single(cm->params, &g, ref_st + 3 * k, &ctx, &o);
