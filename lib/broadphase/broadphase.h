@@ -5,9 +5,14 @@
  * build (walls add their own travel). At each rebuild the spheres are reordered by cell (a
  * cache-friendly order; body ids do not change), the pairs are sorted into one bucket per
  * contact model, and each pair's history is carried over from the previous list by its key
- * (the two stable sphere ids and the periodic image). Forces are computed per contact into
- * contact arrays and then gathered per sphere in a fixed order, which makes the sums
- * independent of the thread count. Positions are kept unwrapped across periodic boundaries;
+ * (the two stable sphere ids and the periodic image). Within a bucket the pairs are sorted by
+ * side 1, their owner (the sphere of lower stable id). Each thread computes the pairs whose
+ * owners lie in its range of spheres (core/split); a kernel sums what a pair does to its owner
+ * in pair order into the owner's row of `own`, and what it does to side 2 into the pair's
+ * output row. The force on a sphere is then (side-2 rows of its pairs, summed in pair order)
+ * + (its own row): with one thread the side-2 rows are summed as the pairs come, with several
+ * they are gathered after a barrier, in the same order, so the result is bit-identical for
+ * any thread count and any split. Positions are kept unwrapped across periodic boundaries;
  * the image of a pair is part of the pair.
  */
 #ifndef ADEM_BROADPHASE_H
