@@ -63,9 +63,9 @@ static inline double advance(const bg_coef *c, double du, double *F, double *uk)
     return F1;
 }
 
-static inline __attribute__((always_inline)) void bg_force(const burgers_params *p, const bg_coef *cn, const bg_coef *cs,
-                            const contact_geom *g, int touching, double *st,
-                            const contact_ctx *ctx, contact_out *out)
+ADEM_INLINE void bg_force(const burgers_params *p, const bg_coef *cn, const bg_coef *cs,
+                          const contact_geom *g, int touching, double *st,
+                          const contact_ctx *ctx, contact_out *out)
 {
     int flags = (int)st[BG_FLAGS];
     int bonded = (flags & BG_BONDED) && !(flags & BG_BROKEN);

@@ -57,11 +57,11 @@ static inline void linear_force(const linear_params *p, const contact_geom *g, d
 /* The pair kernel gathers the data of its pairs into the lane arrays of a block of LIN_BLOCK
  * pairs; the arithmetic of a block then runs lane by lane without branches (the compiler
  * makes SIMD code of it; lanes apart give zero), and the results are stored pair by pair in
- * order. The rare cases (a contact plane that turned by more than
- * ~0.01 rad in one step, a contact sliding at the Coulomb limit) are finished in scalar code
- * for the lanes that need them, so that the common lane costs one square root and two
- * divisions. Each lane does the same IEEE operations, in the same order, as linear_force()
- * and rotate_into_plane(), so a wall contact and a pair contact obey the same arithmetic. */
+ * order. The rare cases (a contact plane that turned by more than ~0.01 rad in one step, a
+ * contact sliding at the Coulomb limit) are finished in scalar code for the lanes that need
+ * them, so that the common lane costs one square root and two divisions. Each lane does the
+ * same IEEE operations, in the same order, as linear_force() and rotate_into_plane(), so a
+ * wall contact and a pair contact obey the same arithmetic. */
 #define LIN_BLOCK 16
 #define LIN_PREFETCH 32 /* pairs ahead */
 
@@ -88,11 +88,9 @@ typedef struct lin_consts {
     int contact_mode, clip;
 } lin_consts;
 
-#define ALWAYS_INLINE static inline __attribute__((always_inline))
-
 /* Phase 1: geometry, relative velocity, normal force; the shear force projected into the
  * new tangent plane with the series factor (rare[l]: the series is not enough). */
-ALWAYS_INLINE int lin_phase1(lin_lanes *restrict L, const lin_consts *restrict q,
+ADEM_INLINE int lin_phase1(lin_lanes *restrict L, const lin_consts *restrict q,
                              const int update, const int cmode)
 {
     const double fn_floor = q->clip ? 0.0 : -INFINITY; /* clip_attraction: 0, else -inf */
@@ -151,7 +149,7 @@ ALWAYS_INLINE int lin_phase1(lin_lanes *restrict L, const lin_consts *restrict q
 }
 
 /* Phase 2: the shear force scaled back to its size, its increment, the Coulomb test. */
-ALWAYS_INLINE int lin_phase2(lin_lanes *restrict L, const lin_consts *restrict q)
+ADEM_INLINE int lin_phase2(lin_lanes *restrict L, const lin_consts *restrict q)
 {
     const double mu = q->mu, dt = q->dt;
     int any = 0;
@@ -175,7 +173,7 @@ ALWAYS_INLINE int lin_phase2(lin_lanes *restrict L, const lin_consts *restrict q
 
 /* Phase 3: the force on side 2 and the torques; lanes apart give nothing and forget their
  * shear force. */
-ALWAYS_INLINE void lin_phase3(lin_lanes *restrict L)
+ADEM_INLINE void lin_phase3(lin_lanes *restrict L)
 {
 #pragma omp simd
     for (int l = 0; l < LIN_BLOCK; ++l) {
@@ -194,7 +192,7 @@ ALWAYS_INLINE void lin_phase3(lin_lanes *restrict L)
     }
 }
 
-ALWAYS_INLINE void lin_block(lin_lanes *restrict L, const lin_consts *restrict q,
+ADEM_INLINE void lin_block(lin_lanes *restrict L, const lin_consts *restrict q,
                              const int update, const int cmode)
 {
     int rare = lin_phase1(L, q, update, cmode);
@@ -214,7 +212,7 @@ ALWAYS_INLINE void lin_block(lin_lanes *restrict L, const lin_consts *restrict q
 
 /* Runs the block on its first nl lanes (the others are padded as far apart) and stores the
  * results of the pairs idx[0..nl) in order. */
-ALWAYS_INLINE size_t lin_flush(lin_lanes *restrict L, const size_t *idx, int nl,
+ADEM_INLINE size_t lin_flush(lin_lanes *restrict L, const size_t *idx, int nl,
                                const lin_consts *q, int update, const pair_batch *b,
                                pair_acc *acc)
 {
@@ -242,7 +240,7 @@ ALWAYS_INLINE size_t lin_flush(lin_lanes *restrict L, const size_t *idx, int nl,
 }
 
 /* Gathers pair c (i, j, the separation d, the radii) into lane l. */
-ALWAYS_INLINE void lin_fill(lin_lanes *restrict L, int l, const pair_batch *b, size_t c,
+ADEM_INLINE void lin_fill(lin_lanes *restrict L, int l, const pair_batch *b, size_t c,
                             size_t i, size_t j, double dx, double dy, double dz, double r1,
                             double r2)
 {
@@ -287,9 +285,9 @@ ADEM_HOT_CLONES static size_t linear_pair_kernel(const void *params, const pair_
         if (c + LIN_PREFETCH < end) {
             /* side 2 of a pair further on: its data is spread in memory, the owner's is not */
             size_t jn = b->pj[c + LIN_PREFETCH];
-            __builtin_prefetch(b->x + 3 * jn);
-            __builtin_prefetch(b->v + 3 * jn);
-            __builtin_prefetch(b->w + 3 * jn);
+            ADEM_PREFETCH(b->x + 3 * jn);
+            ADEM_PREFETCH(b->v + 3 * jn);
+            ADEM_PREFETCH(b->w + 3 * jn);
         }
         const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
         double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];

@@ -9,8 +9,14 @@
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ADEM_PRINTF(a, b) __attribute__((format(printf, a, b)))
+/* a static inline function that is always inlined (hot kernels built from small parts) */
+#define ADEM_INLINE static inline __attribute__((always_inline))
+/* a hint to fetch the cache line of p for reading */
+#define ADEM_PREFETCH(p) __builtin_prefetch(p)
 #else
 #define ADEM_PRINTF(a, b)
+#define ADEM_INLINE static inline
+#define ADEM_PREFETCH(p) ((void)(p))
 #endif
 
 /* Hot kernels are compiled three times on x86-64 (baseline, x86-64-v3: AVX2, x86-64-v4:
