@@ -9,7 +9,7 @@ cc = meson.get_compiler('c')
 ver = meson.project_version().split('.')
 adem_major = ver[0]
 
-add_project_arguments(cc.get_supported_arguments(['-D_POSIX_C_SOURCE=200809L', '-fno-math-errno', '-fno-trapping-math',
+add_project_arguments(cc.get_supported_arguments(['-D_POSIX_C_SOURCE=200809L', '-fno-math-errno', '-fno-trapping-math', '-ffp-contract=off',
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wno-unknown-pragmas']),
   language : 'c')
 
