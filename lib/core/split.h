@@ -31,18 +31,6 @@ typedef struct adem_split {
 adem_status adem_split_reset(adem_split *s, int nt);
 void adem_split_free(adem_split *s);
 
-/* Fractions [*lo, *hi) of the work for thread t of a team of nt; equal shares if the split
- * is not set up for nt threads. */
-static inline void adem_split_frac(const adem_split *s, int t, int nt, double *lo, double *hi)
-{
-    if (!s || s->nt != nt) {
-        *lo = (double)t / nt, *hi = (double)(t + 1) / nt;
-        return;
-    }
-    *lo = t == 0 ? 0.0 : s->cut[t];
-    *hi = t == nt - 1 ? 1.0 : s->cut[t + 1];
-}
-
 /* Range [*i0, *i1) of n items for thread t of a team of nt; equal shares if the split is
  * not set up for nt threads. */
 static inline void adem_split_range(const adem_split *s, size_t n, int t, int nt, size_t *i0,

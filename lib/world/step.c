@@ -10,7 +10,7 @@ static double kfloor_cb(const void *ctx, int32_t mat, double r)
     return world_max_stiffness(ctx, mat, r);
 }
 
-static void fill_motion(const adem_world *w, const step_params *p, motion_params *mp)
+static void fill_motion(adem_world *w, const step_params *p, motion_params *mp)
 {
     mp->dt = p->dt;
     mp->alpha = p->alpha;
@@ -21,7 +21,7 @@ static void fill_motion(const adem_world *w, const step_params *p, motion_params
     mp->kfloor = kfloor_cb;
     mp->kfloor_ctx = w;
     mp->threads = world_threads(w);
-    mp->split = (adem_split *)&w->split;
+    mp->split = &w->split;
 }
 
 static adem_status resolve_skin(adem_world *w)
@@ -63,26 +63,29 @@ static adem_status update_lists(adem_world *w, double wall_travel, double travel
 /* The motion workspace lives with the world (scaled masses of the current step). */
 static motion_ws *world_ws(adem_world *w) { return &w->ws; }
 
-static adem_status eval_forces(adem_world *w, const step_params *p, int update)
+/* Pair then wall forces; *t_pairs_done (if not NULL) gets the time between the two. The
+ * split is timed by steps only (NULL: equal shares, untimed). */
+static void eval_forces(adem_world *w, const contact_ctx *ctx, adem_split *split,
+                        double *t_pairs_done)
 {
-    contact_ctx ctx = {.dt = p->dt, .update = update,
-                       .want_stiffness = !update || p->density_scaling};
     int threads = world_threads(w);
-    bp_forces(w->bp, &w->s, &ctx, threads, &w->split);
-    fs_forces(w->fs, &w->s, &ctx, threads);
-    return ADEM_OK;
+    bp_forces(w->bp, &w->s, ctx, threads, split);
+    if (t_pairs_done) *t_pairs_done = adem_omp_time();
+    fs_forces(w->fs, &w->s, ctx, threads);
 }
 
 adem_status world_setup_forces_p(adem_world *w, const step_params *p)
 {
     adem_status st = update_lists(w, 0.0, -1.0);
     if (st) return st;
-    eval_forces(w, p, 0);
+    contact_ctx ctx = {.dt = p->dt, .update = 0, .want_stiffness = 1};
+    eval_forces(w, &ctx, NULL, NULL);
     /* user fixtures contribute to the forces of the initial state as to every step's */
     if (fs_run_user(w->fs, w, w->time, 0.0))
         return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at its set-up");
     motion_params mp;
     fill_motion(w, p, &mp);
+    mp.split = NULL; /* a set-up is not a step: it does not move the shares */
     st = motion_finish_forces(&w->s, world_ws(w), &mp, 0, 0);
     if (st) return st;
     w->forces_valid = 1;
@@ -124,9 +127,8 @@ adem_status world_step(adem_world *w, const step_params *p)
     }
     double t3 = adem_omp_time();
     contact_ctx ctx = {.dt = p->dt, .update = 1, .want_stiffness = p->density_scaling};
-    bp_forces(w->bp, &w->s, &ctx, world_threads(w), &w->split);
-    double t4 = adem_omp_time();
-    fs_forces(w->fs, &w->s, &ctx, world_threads(w));
+    double t4;
+    eval_forces(w, &ctx, &w->split, &t4);
     double t5 = adem_omp_time();
     /* a user fixture that asks to stop still lets this step complete, so that positions and
      * velocities belong to the same time */

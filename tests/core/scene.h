@@ -128,4 +128,30 @@ static inline double sc_dot(const double *a, const double *b)
 
 static inline double sc_norm(const double *a) { return sqrt(sc_dot(a, a)); }
 
+/* 125 balls (radii 8-9.5 mm, 2650 kg/m3) on a 5 x 5 x 5 lattice in a 0.1 m box under gravity,
+ * random velocities up to 0.3 m/s, linear springs k_n = kn without shear, damping or friction
+ * (an undamped pack for energy tests). *tc (if not NULL): the contact time of the lightest
+ * possible pair, pi / sqrt(kn / (m_min / 2)). */
+static inline adem_world *sc_bouncing_pack(uint64_t seed, double kn, double *tc)
+{
+    const double g[3] = {0, 0, -9.81}, lo[3] = {0, 0, 0}, hi[3] = {0.1, 0.1, 0.1};
+    adem_world *w = sc_world(g, lo, hi);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(kn, 0.0, 0.0, 0.0));
+    adem_fixture *box = NULL;
+    ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, lo, hi, m));
+    double p[375], r[125], v[375];
+    for (int k = 0; k < 125; ++k) {
+        p[3 * k] = 0.01 + 0.02 * (k % 5), p[3 * k + 1] = 0.01 + 0.02 * (k / 5 % 5);
+        p[3 * k + 2] = 0.01 + 0.02 * (k / 25);
+        r[k] = 0.008 + 0.0015 * sc_rand(&seed);
+        for (int d = 0; d < 3; ++d) v[3 * k + d] = 0.6 * (sc_rand(&seed) - 0.5);
+    }
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 125, p, r, NULL));
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 125, v));
+    double mmin = 2650.0 * 4.0 / 3.0 * SC_PI * 0.008 * 0.008 * 0.008;
+    if (tc) *tc = SC_PI / sqrt(kn / (0.5 * mmin));
+    return w;
+}
+
 #endif

@@ -34,25 +34,9 @@ static int log_e(adem_world *w, int64_t step, double time, void *user)
  * relative to the initial kinetic energy. */
 static void pack_energy(double div, double tcs, double *worst, double *drift)
 {
-    const double g[3] = {0, 0, -9.81}, lo[3] = {0, 0, 0}, hi[3] = {0.1, 0.1, 0.1};
-    adem_world *w = sc_world(g, lo, hi);
-    int32_t m = sc_material(w, 2650.0);
-    const double kn = 1e4;
-    sc_assign(w, m, m, sc_linear(kn, 0.0, 0.0, 0.0));
-    adem_fixture *box = NULL;
-    ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, lo, hi, m));
-    uint64_t seed = 7;
-    double p[375], r[125], v[375];
-    for (int k = 0; k < 125; ++k) {
-        p[3 * k] = 0.01 + 0.02 * (k % 5), p[3 * k + 1] = 0.01 + 0.02 * (k / 5 % 5);
-        p[3 * k + 2] = 0.01 + 0.02 * (k / 25);
-        r[k] = 0.008 + 0.0015 * sc_rand(&seed);
-        for (int d = 0; d < 3; ++d) v[3 * k + d] = 0.6 * (sc_rand(&seed) - 0.5);
-    }
-    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 125, p, r, NULL));
-    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, 0, 125, v));
-    double mmin = 2650.0 * 4.0 / 3.0 * SC_PI * 0.008 * 0.008 * 0.008;
-    double tc = SC_PI / sqrt(kn / (0.5 * mmin)), dt = tc / div;
+    double tc;
+    adem_world *w = sc_bouncing_pack(7, 1e4, &tc);
+    double dt = tc / div;
     adem_integrator *it = sc_integrator(w, dt, 0.0);
     adem_world_stats st0 = sc_stats(w);
     elog l = {0};
