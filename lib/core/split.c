@@ -39,7 +39,10 @@ void adem_split_update(adem_split *s)
         for (int t = 0; t < nt; ++t) sum += s->secs[t], mx = s->secs[t] > mx ? s->secs[t] : mx;
         s->busy += sum / nt, s->busy_max += mx;
     }
-    if (s->frozen) return;
+    if (s->frozen) { /* the times are still used once (the balance above reads them) */
+        for (int t = 0; t < nt; ++t) s->secs[t] = 0.0;
+        return;
+    }
     /* too little work to time (clock resolution, the cost of waking a thread) */
     if (nt < 2 || s->work < 256 * (size_t)nt) {
         for (int t = 0; t < nt; ++t) s->secs[t] = 0.0;

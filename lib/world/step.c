@@ -71,7 +71,7 @@ static void eval_forces(adem_world *w, const contact_ctx *ctx, adem_split *split
     int threads = world_threads(w);
     bp_forces(w->bp, &w->s, ctx, threads, split);
     if (t_pairs_done) *t_pairs_done = adem_omp_time();
-    fs_forces(w->fs, &w->s, ctx, threads);
+    fs_forces(w->fs, &w->s, ctx, threads, split);
 }
 
 adem_status world_setup_forces_p(adem_world *w, const step_params *p)

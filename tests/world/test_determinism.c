@@ -98,6 +98,12 @@ static scene_figures run_scene(int threads, int switch_to, double skew)
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, count_contacts, &f));
     f.hash = adem_world_state_hash(w);
     f.rebuilds = sc_stats(w).rebuilds;
+    /* the threads' busy times are parts of the steps, with fixed shares too (each step's
+     * times are used once; frozen shares once let them pile up) */
+    adem_world_timings tm;
+    ADEM_OK_OR_FAIL(adem_world_get_timings(w, &tm));
+    ck_assert_msg(tm.busy > 0.0 && tm.busy <= tm.busy_max && tm.busy_max <= tm.total,
+                  "busy %g, busiest %g, total %g s", tm.busy, tm.busy_max, tm.total);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
     return f;
