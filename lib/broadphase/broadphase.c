@@ -35,6 +35,8 @@ struct adem_broadphase {
     size_t *gstart, cap_gs, cap_ge; /* per sphere: the pairs where it is side 2, */
     uint32_t *gent;                 /* in pair order */
     double *own;   /* OWN_W per sphere: sums over the pairs it owns (zero between steps) */
+    uint32_t *span; /* 2 per sphere: lowest and highest of its index and its pairs' owners'
+                       where it is side 2 (pair_batch.span) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
     size_t cap_own;
     double *x0;
@@ -86,7 +88,7 @@ void bp_destroy(adem_broadphase *bp)
     free_buckets(bp->bk, bp->nbk);
     void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
-                 bp->cell_start, bp->img, bp->own, bp->near};
+                 bp->cell_start, bp->img, bp->own, bp->near, bp->span};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int t = 0; t < bp->ntl; ++t) {
         free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
@@ -647,18 +649,23 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         size_t c = ns + ns / 4 + 64;
         double *o = adem_calloc(c * OWN_W, sizeof *o);
         uint8_t *nr = malloc(c);
-        if (!o || !nr) {
-            free(o), free(nr);
+        uint32_t *sp = malloc(2 * c * sizeof *sp);
+        if (!o || !nr || !sp) {
+            free(o), free(nr), free(sp);
             return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
         }
-        free(bp->own), free(bp->near);
-        bp->own = o, bp->near = nr, bp->cap_own = c;
+        free(bp->own), free(bp->near), free(bp->span);
+        bp->own = o, bp->near = nr, bp->span = sp, bp->cap_own = c;
     }
+    for (size_t i = 0; i < ns; ++i) bp->span[2 * i] = bp->span[2 * i + 1] = (uint32_t)i;
     memset(bp->near, 0, ns);
     memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
     for (size_t c = 0; c < pos; ++c) {
-        bp->gstart[bp->pj[c] + 1]++;
-        bp->near[bp->pi[c]] = bp->near[bp->pj[c]] = 1;
+        uint32_t i = bp->pi[c], j = bp->pj[c];
+        bp->gstart[j + 1]++;
+        bp->near[i] = bp->near[j] = 1;
+        if (i < bp->span[2 * j]) bp->span[2 * j] = i;
+        if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
     }
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
@@ -677,16 +684,43 @@ fail:
     return st;
 }
 
-/* First chunk of B whose owner is at or after sphere i. */
-static size_t chunk_at(const adem_broadphase *bp, const bp_bucket *B, size_t i)
+/* First pair of bucket B whose owner is at or after sphere i (B->off + B->n if none). */
+static size_t pair_at(const adem_broadphase *bp, const bp_bucket *B, size_t i)
 {
-    size_t lo = 0, hi = B->nchunk;
+    size_t lo = B->off, hi = B->off + B->n;
     while (lo < hi) {
         size_t mid = lo + (hi - lo) / 2;
-        if (bp->pi[B->chunk[mid]] < i) lo = mid + 1;
+        if (bp->pi[mid] < i) lo = mid + 1;
         else hi = mid;
     }
     return lo;
+}
+
+/* Runs the kernel of bucket B over its pairs [p0, p1) (whole owners), cut where the chunks
+ * end; returns the pairs that act. A kernel's results do not depend on where a call begins
+ * or ends as long as it gets whole owners. */
+static size_t run_pairs(const adem_broadphase *bp, const bp_bucket *B, const pair_batch *pb,
+                        size_t p0, size_t p1, const contact_ctx *ctx)
+{
+    size_t (*kern)(const void *, const pair_batch *, size_t, size_t, const contact_ctx *) =
+        B->model->ops->pair_kernel;
+    const void *par = B->model->params;
+    const size_t *ch = B->chunk;
+    /* the chunk that holds p0: the last q with ch[q] <= p0 */
+    size_t lo = 0, hi = B->nchunk;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (ch[mid + 1] <= p0) lo = mid + 1;
+        else hi = mid;
+    }
+    size_t nact = 0;
+    for (size_t q = lo, c = p0; c < p1; ++q) {
+        size_t e = ch[q + 1] < p1 ? ch[q + 1] : p1;
+        nact += kern(par, pb, c, e, ctx);
+        c = e;
+    }
+    (void)bp;
+    return nact;
 }
 
 ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
@@ -730,58 +764,58 @@ ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact
 #pragma omp parallel num_threads(threads) firstprivate(pb) reduction(+ : nact)
         {
             const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
-            double t_start = adem_omp_time(), t_busy = 0.0;
+            double t_start = adem_omp_time();
+            /* Each thread runs the pairs whose owners are its spheres (the split of the sphere
+             * passes, which balances the threads' whole steps), so the owners' data stays in
+             * its cache, and adds side 2 at once where every pair acting on that sphere is its
+             * own (pair_batch.span): the sums, term by term, of one thread. The other spheres
+             * (those near the ends of the range) gather after the barrier. */
+            size_t i0, i1;
+            adem_split_range(split, ns, tid, nth, &i0, &i1);
+            double *restrict fo = s->f, *restrict to = s->t;
+            if (i1 > i0) {
+                memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+                memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+                if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
+            }
+            pb.sf = fo, pb.st = to, pb.sk = want_k ? s->kstiff : NULL;
+            pb.span = bp->span, pb.lo = (uint32_t)i0, pb.hi = (uint32_t)i1;
+            /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
             for (int b = 0; b < nbk; ++b) {
                 const bp_bucket *B = &bp->bk[b];
                 pb.state = B->state;
                 pb.state_offset = B->off;
-                size_t (*kern)(const void *, const pair_batch *, size_t, size_t,
-                               const contact_ctx *) = B->model->ops->pair_kernel;
-                const void *par = B->model->params;
-                const size_t *ch = B->chunk;
-                /* each thread runs the chunks whose owners are its spheres (the split of
-                 * the sphere passes, which balances the threads' whole steps): the owners'
-                 * data stays in that thread's cache. Results do not depend on which thread
-                 * runs a chunk. */
-                size_t s0, s1;
-                adem_split_range(split, ns, tid, nth, &s0, &s1);
-                size_t q0 = tid == 0 ? 0 : chunk_at(bp, B, s0);
-                size_t q1 = tid == nth - 1 ? B->nchunk : chunk_at(bp, B, s1);
-                for (size_t q = q0; q < q1; ++q) {
-                    nact += kern(par, &pb, ch[q], ch[q + 1], ctx);
-                }
-                /* the next bucket adds to the same owners: after this one, in bucket order */
-                if (nbk > 1) {
-                    t_busy += adem_omp_time() - t_start;
-#pragma omp barrier
-                    t_start = adem_omp_time();
-                }
+                size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
+                size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
+                nact += run_pairs(bp, B, &pb, p0, p1, ctx);
             }
-            t_busy += adem_omp_time() - t_start;
+            double t_busy = adem_omp_time() - t_start;
 #pragma omp barrier
             t_start = adem_omp_time();
             const double *restrict out = bp->out, *restrict kst = bp->kst;
             const size_t *restrict gs = bp->gstart;
-            const uint32_t *restrict ge = bp->gent;
-            double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
-            size_t i0, i1;
-            adem_split_range(split, ns, tid, nth, &i0, &i1);
+            const uint32_t *restrict ge = bp->gent, *restrict span = bp->span;
+            double *restrict own = bp->own;
             for (size_t i = i0; i < i1; ++i) {
-                double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
-                const size_t e0 = gs[i], e1 = gs[i + 1];
-                for (size_t e = e0; e < e1; ++e) {
-                    size_t c = ge[e];
-                    if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
-                    const double *F = out + PAIR_OUT * c;
-                    f0 += F[0], f1 += F[1], f2 += F[2];
-                    t0 += F[3], t1 += F[4], t2 += F[5];
-                    k += kst[c];
+                double *fi = fo + 3 * i, *ti = to + 3 * i;
+                if (!(span[2 * i] >= i0 && span[2 * i + 1] < i1)) {
+                    double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+                    const size_t e0 = gs[i], e1 = gs[i + 1];
+                    for (size_t e = e0; e < e1; ++e) {
+                        size_t c = ge[e];
+                        if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
+                        const double *F = out + PAIR_OUT * c;
+                        f0 += F[0], f1 += F[1], f2 += F[2];
+                        t0 += F[3], t1 += F[4], t2 += F[5];
+                        k += kst[c];
+                    }
+                    fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
+                    if (want_k) s->kstiff[i] = k;
                 }
                 double *o = own + OWN_W * i;
-                double *fi = fo + 3 * i, *ti = to + 3 * i;
-                fi[0] = f0 + o[0], fi[1] = f1 + o[1], fi[2] = f2 + o[2];
-                ti[0] = t0 + o[3], ti[1] = t1 + o[4], ti[2] = t2 + o[5];
-                if (want_k) s->kstiff[i] = k + o[6];
+                fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
+                ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
+                if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
                 o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
             }
             /* the thread's busy time goes into the balance of the split */

@@ -48,7 +48,8 @@ typedef struct contact_ctx {
  * Within a bucket the pairs are sorted by side 1, their "owner", and a kernel call always
  * gets whole runs of owners. The kernel sums what each contact does to its owner in
  * registers, in pair order, and adds the sum to `own` (no other thread touches that owner);
- * what it does to side 2 goes to `out` and is gathered per sphere after all kernels ran. */
+ * what it does to side 2 goes to `out`, and is also added at once where side 2 is local
+ * (below); the other spheres gather it per sphere after all kernels ran. */
 typedef struct pair_batch {
     const double *x, *v, *w, *r, *inv_mb;  /* sphere arrays */
     const uint32_t *pi, *pj;               /* sphere indices of side 1 (owner) and side 2 */
@@ -62,9 +63,16 @@ typedef struct pair_batch {
     const double *pc;                      /* 1 per pair: the law's pair constant */
     double *own;                           /* OWN_W per sphere, added to: force [0..2],
                                               torque [3..5] and stiffness [6] on the owner */
-    /* one thread: what a pair does to side 2 is added here at once (3 per sphere, and 1 for
-     * sk if not NULL), in pair order, instead of being gathered afterwards; NULL otherwise */
+    /* what a pair does to side 2 is added here at once (3 per sphere, and 1 for sk if not
+     * NULL), in pair order, where side 2 is "local"; otherwise (and always when sf is NULL) it
+     * is gathered from out afterwards. Side 2 j is local if span is NULL (one thread), or if
+     * span[2j] >= lo and span[2j + 1] < hi: span holds the lowest and the highest index among
+     * j and the owners of all pairs where j is side 2, and [lo, hi) is the calling thread's
+     * range of spheres and owners. Then every pair that acts on j runs on this thread, in pair
+     * order, and the direct sum is the gather's, term by term. */
     double *sf, *st, *sk;
+    const uint32_t *span;
+    uint32_t lo, hi;
 } pair_batch;
 
 /* The running sums of one owner inside a kernel call. */
@@ -100,9 +108,9 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
     double *o = b->out + PAIR_OUT * c;
     o[0] = F[0], o[1] = F[1], o[2] = F[2];
     o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
-    if (b->sf) {
+    size_t j = b->pj[c];
+    if (b->sf && (!b->span || (b->span[2 * j] >= b->lo && b->span[2 * j + 1] < b->hi))) {
         /* the same sums, in the same order, as the gather (which starts from +0 too) */
-        size_t j = b->pj[c];
         double *f = b->sf + 3 * j, *t = b->st + 3 * j;
         f[0] += F[0], f[1] += F[1], f[2] += F[2];
         t[0] += t2[0], t[1] += t2[1], t[2] += t2[2];
