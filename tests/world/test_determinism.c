@@ -2,7 +2,8 @@
  * pack of ~2000 balls and a few clumps in a box, 1000 steps, hashed with 1 and 2 threads,
  * with the count changed from 1 to 3 and from 2 to 1 in the middle of a run (one thread sums
  * the pair forces another way than several), and with 2 threads whose work
- * shares are fixed far from equal (the shares follow measured thread speeds otherwise). */
+ * shares are fixed far from equal (the shares follow measured thread speeds otherwise); and
+ * the same with two materials and three contact models (three pair buckets). */
 #include "testutil.h"
 
 #include "core/scene.h"
@@ -31,6 +32,11 @@ static int count_contacts(adem_world *w, int64_t step, double time, void *user)
     return 0;
 }
 
+/* 1: two materials (alternate lattice sites) with three linear models, so that the pairs
+ * run in three buckets, one after the other (aggregate-aggregate, aggregate-mastic and
+ * mastic-mastic in a specimen) */
+static int two_models;
+
 static adem_world *build(int threads)
 {
     adem_world_def wd;
@@ -43,6 +49,12 @@ static adem_world *build(int threads)
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
     int32_t m = sc_material(w, 2650.0);
     sc_assign(w, m, m, sc_linear(2e4, 8e3, 0.5, 0.1));
+    int32_t m2 = m;
+    if (two_models) {
+        m2 = sc_material(w, 2300.0);
+        sc_assign(w, m, m2, sc_linear(1.5e4, 5e3, 0.4, 0.15));
+        sc_assign(w, m2, m2, sc_linear(1e4, 4e3, 0.3, 0.2));
+    }
     adem_fixture *box = NULL;
     ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, wd.lo, wd.hi, m));
     uint64_t seed = 12345;
@@ -67,7 +79,7 @@ static adem_world *build(int threads)
                 }
                 double r = 0.0034 + 0.0006 * sc_rand(&seed);
                 int64_t id;
-                ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, c, r, &id));
+                ADEM_OK_OR_FAIL(adem_world_add_ball(w, (ix + iy + iz) % 2 ? m2 : m, c, r, &id));
                 double v[3];
                 for (int k = 0; k < 3; ++k) v[k] = 2.0 * (sc_rand(&seed) - 0.5);
                 sc_set3(w, ADEM_STATE_VELOCITY, id, v);
@@ -141,6 +153,30 @@ START_TEST(test_hash_identical_for_thread_counts)
 }
 END_TEST
 
+/* Three buckets: each thread runs its owners' pairs in every bucket without a barrier
+ * between buckets; the sums must still come out in bucket order. */
+START_TEST(test_hash_identical_three_models)
+{
+    two_models = 1;
+    scene_figures f1 = run_scene(1, -1, 0.0);
+    scene_figures f2 = run_scene(2, -1, 0.0);
+    scene_figures fs = run_scene(2, -1, 0.3);
+    scene_figures f3 = run_scene(3, -1, 0.0);
+    two_models = 0;
+    sc_note("determinism, three models: %lld contact-steps, %lld rebuilds; hash %016llx",
+            (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
+    ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
+    ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
+    ck_assert_msg(f1.hash == f2.hash, "1 thread %016llx != 2 threads %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)f2.hash);
+    ck_assert_msg(f1.hash == fs.hash, "1 thread %016llx != 2 threads split 30/70 %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)fs.hash);
+    ck_assert_msg(f1.hash == f3.hash, "1 thread %016llx != 3 threads %016llx",
+                  (unsigned long long)f1.hash, (unsigned long long)f3.hash);
+    ck_assert_int_eq(f1.contacts, f3.contacts);
+}
+END_TEST
+
 START_TEST(test_hash_sensitive)
 {
     /* the hash sees a one-ulp change of one velocity (else the test above proves nothing) */
@@ -161,6 +197,7 @@ Suite *determinism_suite(void)
     TCase *tc = tcase_create("thread_counts");
     tcase_set_timeout(tc, 300); /* 3 runs of 2e6 ball-steps; ~30 s under ASan on 2 cores */
     tcase_add_test(tc, test_hash_identical_for_thread_counts);
+    tcase_add_test(tc, test_hash_identical_three_models);
     suite_add_tcase(s, tc);
     tc = tcase_create("hash_sensitive");
     tcase_add_test(tc, test_hash_sensitive);
