@@ -723,108 +723,137 @@ static size_t run_pairs(const adem_broadphase *bp, const bp_bucket *B, const pai
     return nact;
 }
 
-ADEM_HOT_CLONES void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
-                              int threads, adem_split *split)
+/* One thread alone: side 2 is summed as the pairs come (the order of the gather). */
+static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
+                           adem_split *split, pair_batch pb)
+{
+    size_t ns = s->ns, nact = 0;
+    const int want_k = ctx->want_stiffness;
+    double t_start = adem_omp_time();
+    memset(s->f, 0, 3 * ns * sizeof(double));
+    memset(s->t, 0, 3 * ns * sizeof(double));
+    if (want_k) memset(s->kstiff, 0, ns * sizeof(double));
+    pb.sf = s->f, pb.st = s->t, pb.sk = want_k ? s->kstiff : NULL;
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        pb.state = B->state;
+        pb.state_offset = B->off;
+        for (size_t q = 0; q < B->nchunk; ++q)
+            nact += B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
+                                               B->chunk[q + 1], ctx);
+    }
+    double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
+    for (size_t i = 0; i < ns; ++i) {
+        double *o = own + OWN_W * i, *fi = fo + 3 * i, *ti = to + 3 * i;
+        fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
+        ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
+        if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
+        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
+    }
+    if (split && split->nt == 1) split->secs[0] += adem_omp_time() - t_start;
+    return nact;
+}
+
+ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
+                                      const contact_ctx *ctx, adem_split *split)
 {
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
                      .out = bp->out, .kst = bp->kst, .pc = bp->pc, .ov = bp->ov,
                      .own = bp->own};
-    size_t ns = s->ns;
+    const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+    if (nth == 1) return forces_alone(bp, s, ctx, split, pb);
+    size_t ns = s->ns, nact = 0;
     const int want_k = ctx->want_stiffness;
     const int sparse = bp->sparse;
-    const int nbk = bp->nbk;
-    size_t nact = 0;
-    if (threads == 1) {
-        double t_start = adem_omp_time();
-        /* one thread: side 2 is summed as the pairs come (the order of the gather) */
-        memset(s->f, 0, 3 * ns * sizeof(double));
-        memset(s->t, 0, 3 * ns * sizeof(double));
-        if (want_k) memset(s->kstiff, 0, ns * sizeof(double));
-        pb.sf = s->f, pb.st = s->t, pb.sk = want_k ? s->kstiff : NULL;
-        for (int b = 0; b < nbk; ++b) {
-            const bp_bucket *B = &bp->bk[b];
-            pb.state = B->state;
-            pb.state_offset = B->off;
-            for (size_t q = 0; q < B->nchunk; ++q) {
-                nact += B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
-                                                   B->chunk[q + 1], ctx);
-            }
-        }
-        double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
-        for (size_t i = 0; i < ns; ++i) {
-            double *o = own + OWN_W * i, *fi = fo + 3 * i, *ti = to + 3 * i;
-            fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
-            ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
-            if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
-            o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
-        }
-        if (split && split->nt == 1) split->secs[0] += adem_omp_time() - t_start;
-    } else {
-#pragma omp parallel num_threads(threads) firstprivate(pb) reduction(+ : nact)
-        {
-            const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
-            double t_start = adem_omp_time();
-            /* Each thread runs the pairs whose owners are its spheres (the split of the sphere
-             * passes, which balances the threads' whole steps), so the owners' data stays in
-             * its cache, and adds side 2 at once where every pair acting on that sphere is its
-             * own (pair_batch.span): the sums, term by term, of one thread. The other spheres
-             * (those near the ends of the range) gather after the barrier. */
-            size_t i0, i1;
-            adem_split_range(split, ns, tid, nth, &i0, &i1);
-            double *restrict fo = s->f, *restrict to = s->t;
-            if (i1 > i0) {
-                memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
-                memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
-                if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
-            }
-            pb.sf = fo, pb.st = to, pb.sk = want_k ? s->kstiff : NULL;
-            pb.span = bp->span, pb.lo = (uint32_t)i0, pb.hi = (uint32_t)i1;
-            /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
-            for (int b = 0; b < nbk; ++b) {
-                const bp_bucket *B = &bp->bk[b];
-                pb.state = B->state;
-                pb.state_offset = B->off;
-                size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
-                size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
-                nact += run_pairs(bp, B, &pb, p0, p1, ctx);
-            }
-            double t_busy = adem_omp_time() - t_start;
-#pragma omp barrier
-            t_start = adem_omp_time();
-            const double *restrict out = bp->out, *restrict kst = bp->kst;
-            const size_t *restrict gs = bp->gstart;
-            const uint32_t *restrict ge = bp->gent, *restrict span = bp->span;
-            double *restrict own = bp->own;
-            for (size_t i = i0; i < i1; ++i) {
-                double *fi = fo + 3 * i, *ti = to + 3 * i;
-                if (!(span[2 * i] >= i0 && span[2 * i + 1] < i1)) {
-                    double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
-                    const size_t e0 = gs[i], e1 = gs[i + 1];
-                    for (size_t e = e0; e < e1; ++e) {
-                        size_t c = ge[e];
-                        if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
-                        const double *F = out + PAIR_OUT * c;
-                        f0 += F[0], f1 += F[1], f2 += F[2];
-                        t0 += F[3], t1 += F[4], t2 += F[5];
-                        k += kst[c];
-                    }
-                    fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
-                    if (want_k) s->kstiff[i] = k;
-                }
-                double *o = own + OWN_W * i;
-                fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
-                ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
-                if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
-                o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
-            }
-            /* the thread's busy time goes into the balance of the split */
-            if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;
-        }
+    double t_start = adem_omp_time();
+    /* Each thread runs the pairs whose owners are its spheres (the split of the sphere
+     * passes, which balances the threads' whole steps), so the owners' data stays in its
+     * cache, and adds side 2 at once where every pair acting on that sphere is its own
+     * (pair_batch.span): the sums, term by term, of one thread. The other spheres (those near
+     * the ends of the range) gather after the barrier. */
+    size_t i0, i1;
+    adem_split_range(split, ns, tid, nth, &i0, &i1);
+    double *restrict fo = s->f, *restrict to = s->t;
+    if (i1 > i0) {
+        memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
     }
+    pb.sf = fo, pb.st = to, pb.sk = want_k ? s->kstiff : NULL;
+    pb.span = bp->span, pb.lo = (uint32_t)i0, pb.hi = (uint32_t)i1;
+    /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        pb.state = B->state;
+        pb.state_offset = B->off;
+        size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
+        size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
+        nact += run_pairs(bp, B, &pb, p0, p1, ctx);
+    }
+    double t_busy = adem_omp_time() - t_start;
+#pragma omp barrier
+    t_start = adem_omp_time();
+    const double *restrict out = bp->out, *restrict kst = bp->kst;
+    const size_t *restrict gs = bp->gstart;
+    const uint32_t *restrict ge = bp->gent, *restrict span = bp->span;
+    double *restrict own = bp->own;
+    for (size_t i = i0; i < i1; ++i) {
+        double *fi = fo + 3 * i, *ti = to + 3 * i;
+        if (!(span[2 * i] >= i0 && span[2 * i + 1] < i1)) {
+            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+            const size_t e0 = gs[i], e1 = gs[i + 1];
+            for (size_t e = e0; e < e1; ++e) {
+                size_t c = ge[e];
+                if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
+                const double *F = out + PAIR_OUT * c;
+                f0 += F[0], f1 += F[1], f2 += F[2];
+                t0 += F[3], t1 += F[4], t2 += F[5];
+                k += kst[c];
+            }
+            fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
+            if (want_k) s->kstiff[i] = k;
+        }
+        double *o = own + OWN_W * i;
+        fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
+        ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
+        if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
+        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
+    }
+    /* the thread's busy time goes into the balance of the split */
+    if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;
+    return nact;
+}
+
+void bp_forces_end(adem_broadphase *bp, size_t nact)
+{
     /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
-    if (sparse) bp->sparse = 4 * nact < bp->np;
+    if (bp->sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
+}
+
+typedef struct forces_job {
+    adem_broadphase *bp;
+    adem_store *s;
+    const contact_ctx *ctx;
+    adem_split *split;
+    size_t nact;
+} forces_job;
+
+static void forces_body(void *arg)
+{
+    forces_job *job = arg;
+    size_t n = bp_forces_team(job->bp, job->s, job->ctx, job->split);
+#pragma omp atomic
+    job->nact += n;
+}
+
+void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
+               adem_split *split)
+{
+    forces_job job = {bp, s, ctx, split, 0};
+    adem_omp_run(threads, forces_body, &job);
+    bp_forces_end(bp, job.nact);
 }
 
 double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)

@@ -48,9 +48,19 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
 /* Sphere positions at the last build (3 per sphere), or NULL if the list is invalid. */
 const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
-/* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff. */
+/* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff, on
+ * `threads` threads; thread t takes its range of spheres in split (NULL: equal shares) and
+ * adds its busy time to split->secs[t]. */
 void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
                adem_split *split);
+
+/* bp_forces in parts, for a caller that runs its own team of threads: every thread of the
+ * team calls bp_forces_team (one thread alone may call it outside a team), which holds one
+ * barrier of the team and returns how many of the thread's pairs act; then one thread
+ * calls bp_forces_end with the sum over the threads. */
+size_t bp_forces_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
+                      adem_split *split);
+void bp_forces_end(adem_broadphase *bp, size_t nact);
 
 /* Counters. */
 int64_t bp_rebuilds(const adem_broadphase *bp);

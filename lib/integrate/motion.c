@@ -24,18 +24,10 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
 
-typedef struct finish_job {
-    adem_store *s;
-    motion_ws *ws;
-    const motion_params *p;
-    int kick;
-    int bad; /* set if a body diverged */
-} finish_job;
-
-/* The per-thread part of motion_finish_forces (run by adem_omp_run). */
+/* The per-thread part of motion_finish_forces (motion_finish_team). */
 ADEM_HOT_CLONES static void finish_body(void *arg)
 {
-    finish_job *job = arg;
+    motion_finish_job *job = arg;
     adem_store *s = job->s;
     motion_ws *ws = job->ws;
     const motion_params *p = job->p;
@@ -108,8 +100,12 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
         }
         /* each thread times its share: the split follows the threads' speeds */
         if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
-        /* the clumps read what the pebbles got from the pair forces, which the loop above
-         * does not touch: no barrier; the end of the region is one */
+        /* the clumps read what the pebbles got from the pair and wall forces (the loop above
+         * does not touch them): all threads must be done with those, which the caller may
+         * have computed in the same team; the end of the region is a barrier */
+        if (nc) {
+#pragma omp barrier
+        }
 #pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; ++c) {
             double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, K = 0.0;
@@ -195,20 +191,37 @@ static int grow2(double **a, double **b, size_t *cap, size_t n)
     return 0;
 }
 
-adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
-                                 int64_t step)
+adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
+                                const motion_params *p, int kick)
 {
     size_t ns = s->ns, nc = s->nc;
+    *job = (motion_finish_job){s, ws, p, kick, 0};
     if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
-    finish_job job = {s, ws, p, kick, 0};
-    adem_omp_run(p->threads, finish_body, &job);
-    if (p->split) p->split->work = ns;
-    if (job.bad) return diagnose(s, p, step);
-    ws->scaled = p->density_scaling;
     return ADEM_OK;
+}
+
+void motion_finish_team(motion_finish_job *job) { finish_body(job); }
+
+adem_status motion_finish_end(motion_finish_job *job, int64_t step)
+{
+    const motion_params *p = job->p;
+    if (p->split) p->split->work = job->s->ns;
+    if (job->bad) return diagnose(job->s, p, step);
+    job->ws->scaled = p->density_scaling;
+    return ADEM_OK;
+}
+
+adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
+                                 int64_t step)
+{
+    motion_finish_job job;
+    adem_status st = motion_finish_begin(&job, s, ws, p, kick);
+    if (st) return st;
+    adem_omp_run(p->threads, finish_body, &job);
+    return motion_finish_end(&job, step);
 }
 
 

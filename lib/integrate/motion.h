@@ -37,6 +37,22 @@ void motion_ws_free(motion_ws *ws);
 adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
                                  int64_t step);
 
+/* motion_finish_forces in three parts, for a caller that runs the force evaluation and the
+ * completion in one team of threads: _begin (one thread, before), _team (every thread of
+ * the team, or one thread alone without a team; it holds one barrier of the team if there
+ * are clumps: their pebbles' forces must be complete) and _end (one thread, after). */
+typedef struct motion_finish_job {
+    adem_store *s;
+    motion_ws *ws;
+    const motion_params *p;
+    int kick;
+    int bad; /* set if a body diverged */
+} motion_finish_job;
+adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
+                                const motion_params *p, int kick);
+void motion_finish_team(motion_finish_job *job);
+adem_status motion_finish_end(motion_finish_job *job, int64_t step);
+
 /* First half kick and drift (balls and clumps, pebbles follow their clumps). Returns the
  * largest squared displacement of a sphere from x0 (3 per sphere; NULL: returns 0). */
 double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,

@@ -98,6 +98,31 @@ adem_status world_setup_forces(adem_world *w)
     return world_setup_forces_p(w, &p);
 }
 
+/* One team for the forces and their completion (no user fixture runs in between): pair
+ * forces (one barrier), wall forces of each thread's own spheres, then the completion and
+ * second half kick of the same spheres; thread 0 notes when its parts ended. */
+typedef struct step_team_job {
+    adem_world *w;
+    const contact_ctx *ctx;
+    motion_finish_job *fin;
+    size_t nact;
+    double t_pairs, t_walls;
+} step_team_job;
+
+static void step_team(void *arg)
+{
+    step_team_job *job = arg;
+    adem_world *w = job->w;
+    size_t n = bp_forces_team(w->bp, &w->s, job->ctx, &w->split);
+    double t4 = adem_omp_time();
+    fs_forces_team(w->fs, &w->s, job->ctx, &w->split);
+    double t5 = adem_omp_time();
+    motion_finish_team(job->fin);
+#pragma omp atomic
+    job->nact += n;
+    if (adem_omp_thread() == 0) job->t_pairs = t4, job->t_walls = t5;
+}
+
 adem_status world_step(adem_world *w, const step_params *p)
 {
     if (w->unstable)
@@ -127,16 +152,28 @@ adem_status world_step(adem_world *w, const step_params *p)
     }
     double t3 = adem_omp_time();
     contact_ctx ctx = {.dt = p->dt, .update = 1, .want_stiffness = p->density_scaling};
-    double t4;
-    eval_forces(w, &ctx, &w->split, &t4);
-    double t5 = adem_omp_time();
-    /* a user fixture that asks to stop still lets this step complete, so that positions and
-     * velocities belong to the same time */
-    int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
-    double t6 = adem_omp_time();
-    st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
+    double t4, t5, t6, t7;
+    int stop = 0;
+    if (!fs_has_user(w->fs)) {
+        motion_finish_job fin;
+        if ((st = motion_finish_begin(&fin, &w->s, ws, &mp, 1))) return st;
+        step_team_job job = {w, &ctx, &fin, 0, 0.0, 0.0};
+        adem_omp_run(world_threads(w), step_team, &job);
+        bp_forces_end(w->bp, job.nact);
+        fs_reactions(w->fs);
+        t4 = job.t_pairs, t5 = t6 = job.t_walls;
+        st = motion_finish_end(&fin, w->steps + 1);
+    } else {
+        eval_forces(w, &ctx, &w->split, &t4);
+        t5 = adem_omp_time();
+        /* a user fixture that asks to stop still lets this step complete, so that positions
+         * and velocities belong to the same time; user code runs outside any team */
+        stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
+        t6 = adem_omp_time();
+        st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
+    }
     adem_split_update(&w->split);
-    double t7 = adem_omp_time();
+    t7 = adem_omp_time();
     tm->integrate += (t1 - t0) + (t7 - t6);
     tm->fixture += (t2 - t1) + (t6 - t5);
     tm->neighbour += t3 - t2;
