@@ -3,7 +3,8 @@
  * with the count changed from 1 to 3 and from 2 to 1 in the middle of a run (one thread sums
  * the pair forces another way than several), and with 2 threads whose work
  * shares are fixed far from equal (the shares follow measured thread speeds otherwise); and
- * the same with two materials and three contact models (three pair buckets). */
+ * the same with two materials and three contact models (three pair buckets), with and
+ * without a user fixture (which makes the step run its forces and their completion apart). */
 #include "testutil.h"
 
 #include "core/scene.h"
@@ -36,6 +37,17 @@ static int count_contacts(adem_world *w, int64_t step, double time, void *user)
  * run in three buckets, one after the other (aggregate-aggregate, aggregate-mastic and
  * mastic-mastic in a specimen) */
 static int two_models;
+
+/* 1: a user fixture that only counts its calls, so that the step runs its forces and their
+ * completion apart (user fixtures run between them, outside any team of threads) */
+static int with_user;
+
+static int count_calls(adem_fixture *fx, adem_world *w, double time, double dt, void *user)
+{
+    (void)fx, (void)w, (void)time, (void)dt;
+    ++*(int64_t *)user;
+    return 0;
+}
 
 static adem_world *build(int threads)
 {
@@ -105,11 +117,17 @@ static scene_figures run_scene(int threads, int switch_to, double skew)
     adem_integrator *it = NULL;
     ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
     scene_figures f = {0, 0, 0, 0};
+    int64_t calls = 0;
+    if (with_user) {
+        adem_fixture *fx = NULL;
+        ADEM_OK_OR_FAIL(adem_fixture_user_create(&fx, w, count_calls, &calls));
+    }
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, count_contacts, &f));
     if (switch_to >= 0) ADEM_OK_OR_FAIL(adem_world_set_threads(w, switch_to));
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 500, count_contacts, &f));
     f.hash = adem_world_state_hash(w);
     f.rebuilds = sc_stats(w).rebuilds;
+    if (with_user) ck_assert_msg(calls >= 1000, "the user fixture ran %lld times", (long long)calls);
     /* the threads' busy times are parts of the steps, with fixed shares too (each step's
      * times are used once; frozen shares once let them pile up) */
     adem_world_timings tm;
@@ -162,7 +180,15 @@ START_TEST(test_hash_identical_three_models)
     scene_figures f2 = run_scene(2, -1, 0.0);
     scene_figures fs = run_scene(2, -1, 0.3);
     scene_figures f3 = run_scene(3, -1, 0.0);
+    with_user = 1; /* forces and completion apart: the same results */
+    scene_figures u1 = run_scene(1, -1, 0.0);
+    scene_figures u2 = run_scene(2, -1, 0.0);
+    with_user = 0;
     two_models = 0;
+    ck_assert_msg(f1.hash == u1.hash && f1.hash == u2.hash,
+                  "with a user fixture: 1 thread %016llx, 2 threads %016llx, none %016llx",
+                  (unsigned long long)u1.hash, (unsigned long long)u2.hash,
+                  (unsigned long long)f1.hash);
     sc_note("determinism, three models: %lld contact-steps, %lld rebuilds; hash %016llx",
             (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
     ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
