@@ -195,7 +195,7 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
             for (size_t k = 0; k < n; ++k) {
                 size_t d = fill[bp->pi[off + k]]++;
                 ti[d] = bp->pi[off + k], tj[d] = bp->pj[off + k], tg[d] = bp->tag[off + k];
-                if (ss) memcpy(tst + ss * d, B->state + ss * k, ss * sizeof(double));
+                for (size_t q = 0; q < ss; ++q) tst[ss * d + q] = B->state[ss * k + q];
             }
             memcpy(bp->pi + off, ti, n * sizeof *ti);
             memcpy(bp->pj + off, tj, n * sizeof *tj);
@@ -479,11 +479,10 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                          * different image shifts: each (cell, shift) is a distinct image */
                         size_t q = ((size_t)qz * nc[1] + qy) * nc[0] + qx;
                         int tg[3] = {sx, sy, sz};
-                        for (size_t j = cstart[q]; j < cstart[q + 1]; ++j) {
-                            int same = j == i;
-                            if (j < i) continue;
-                            if (same && !(sx || sy || sz)) continue;
-                            if (same) continue; /* a sphere never touches its own image */
+                        /* each pair once, from its lower index: j > i (a sphere never
+                         * touches its own image) */
+                        for (size_t j = cstart[q] > i ? cstart[q] : i + 1; j < cstart[q + 1];
+                             ++j) {
                             if (gi >= 0 && s->clump[j] == gi) continue;
                             int32_t b = bk_of[mi * nm + s->mat[j]];
                             if (b < 0) continue;

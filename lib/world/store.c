@@ -97,15 +97,35 @@ void store_free(adem_store *s)
     memset(s, 0, sizeof *s);
 }
 
-static adem_status permute_array(void *base, size_t elem, size_t n, const size_t *perm)
+/* base[k] = old base[perm[k]], through tmp (n * elem bytes); typed loops for the sizes the
+ * store uses (a memcpy call per element cost more than the copy) */
+static void permute_array(void *base, size_t elem, size_t n, const size_t *perm, void *tmp)
 {
-    char *tmp = malloc(n * elem + 1);
-    if (!tmp) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
-    const char *src = base;
-    for (size_t k = 0; k < n; ++k) memcpy(tmp + k * elem, src + perm[k] * elem, elem);
+    if (elem == 3 * sizeof(double)) {
+        const double *src = base;
+        double *t = tmp;
+        for (size_t k = 0; k < n; ++k) {
+            const double *a = src + 3 * perm[k];
+            t[3 * k] = a[0], t[3 * k + 1] = a[1], t[3 * k + 2] = a[2];
+        }
+    } else if (elem == sizeof(double)) {
+        const double *src = base;
+        double *t = tmp;
+        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
+    } else if (elem == sizeof(int64_t)) {
+        const int64_t *src = base;
+        int64_t *t = tmp;
+        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
+    } else if (elem == sizeof(int32_t)) {
+        const int32_t *src = base;
+        int32_t *t = tmp;
+        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
+    } else {
+        const char *src = base;
+        char *t = tmp;
+        for (size_t k = 0; k < n; ++k) memcpy(t + k * elem, src + perm[k] * elem, elem);
+    }
     memcpy(base, tmp, n * elem);
-    free(tmp);
-    return ADEM_OK;
 }
 
 adem_status store_permute(adem_store *s, const size_t *perm)
@@ -121,10 +141,12 @@ adem_status store_permute(adem_store *s, const size_t *perm)
         {s->clump, sizeof(int32_t)},  {s->sid, sizeof(int64_t)},
         {s->body, sizeof(int64_t)},
     };
+    void *tmp = malloc(3 * sizeof(double) * n + 1); /* the largest element */
+    if (!tmp) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
     for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
-        adem_status st = permute_array(arrs[a].p, arrs[a].elem, n, perm);
-        if (st) return st;
+        permute_array(arrs[a].p, arrs[a].elem, n, perm, tmp);
     }
+    free(tmp);
     /* inverse permutation: old index -> new index */
     size_t *inv = malloc((n + 1) * sizeof *inv);
     if (!inv) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
