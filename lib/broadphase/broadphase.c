@@ -34,7 +34,9 @@ struct adem_broadphase {
     double *out, *kst, *ov, *pc; /* out: PAIR_OUT doubles per pair */
     size_t *gstart, cap_gs, cap_ge; /* per sphere: the pairs where it is side 2, */
     uint32_t *gent;                 /* in pair order */
-    double *own;   /* OWN_W per sphere: sums over the pairs it owns (zero between steps) */
+    double *own;   /* per bucket, OWN_W per sphere (pair_batch.own; all markers zero
+                      between force evaluations) */
+    size_t cap_ownb, own_stride; /* spheres x buckets allocated; spheres per bucket block */
     uint32_t *span; /* 2 per sphere: lowest and highest of its index and its pairs' owners'
                        where it is side 2 (pair_batch.span) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
@@ -646,16 +648,25 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     }
     if (ns + 1 > bp->cap_own) {
         size_t c = ns + ns / 4 + 64;
-        double *o = adem_calloc(c * OWN_W, sizeof *o);
         uint8_t *nr = malloc(c);
         uint32_t *sp = malloc(2 * c * sizeof *sp);
-        if (!o || !nr || !sp) {
-            free(o), free(nr), free(sp);
+        if (!nr || !sp) {
+            free(nr), free(sp);
             return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
         }
-        free(bp->own), free(bp->near), free(bp->span);
-        bp->own = o, bp->near = nr, bp->span = sp, bp->cap_own = c;
+        free(bp->near), free(bp->span);
+        bp->near = nr, bp->span = sp, bp->cap_own = c;
     }
+    /* the run sums of the owners a thread does not add at once: one block per bucket (zero
+     * pages until used: only spheres near the ends of the threads' ranges are) */
+    size_t nown = (ns + 1) * (size_t)(nb > 0 ? nb : 1);
+    if (nown > bp->cap_ownb) {
+        double *o = adem_calloc(nown * OWN_W, sizeof *o);
+        if (!o) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        free(bp->own);
+        bp->own = o, bp->cap_ownb = nown;
+    }
+    bp->own_stride = ns + 1;
     for (size_t i = 0; i < ns; ++i) bp->span[2 * i] = bp->span[2 * i + 1] = (uint32_t)i;
     memset(bp->near, 0, ns);
     memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
@@ -722,7 +733,7 @@ static size_t run_pairs(const adem_broadphase *bp, const bp_bucket *B, const pai
     return nact;
 }
 
-/* One thread alone: side 2 is summed as the pairs come (the order of the gather). */
+/* One thread alone: every sum is made as the pairs come (pair_batch). */
 static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
                            adem_split *split, pair_batch pb)
 {
@@ -741,14 +752,6 @@ static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx
             nact += B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
                                                B->chunk[q + 1], ctx);
     }
-    double *restrict own = bp->own, *restrict fo = s->f, *restrict to = s->t;
-    for (size_t i = 0; i < ns; ++i) {
-        double *o = own + OWN_W * i, *fi = fo + 3 * i, *ti = to + 3 * i;
-        fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
-        ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
-        if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
-        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
-    }
     if (split && split->nt == 1) split->secs[0] += adem_omp_time() - t_start;
     return nact;
 }
@@ -759,7 +762,7 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
                      .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
                      .out = bp->out, .kst = bp->kst, .pc = bp->pc, .ov = bp->ov,
-                     .own = bp->own};
+                     .own = bp->own, .sf = s->f, .st = s->t};
     const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
     if (nth == 1) return forces_alone(bp, s, ctx, split, pb);
     size_t ns = s->ns, nact = 0;
@@ -768,9 +771,9 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     double t_start = adem_omp_time();
     /* Each thread runs the pairs whose owners are its spheres (the split of the sphere
      * passes, which balances the threads' whole steps), so the owners' data stays in its
-     * cache, and adds side 2 at once where every pair acting on that sphere is its own
-     * (pair_batch.span): the sums, term by term, of one thread. The other spheres (those near
-     * the ends of the range) gather after the barrier. */
+     * cache, and adds at once what goes to its local spheres (pair_batch): the sums, term by
+     * term, of one thread. The other spheres (near the ends of the range) are summed after
+     * the barrier, in the same order. */
     size_t i0, i1;
     adem_split_range(split, ns, tid, nth, &i0, &i1);
     double *restrict fo = s->f, *restrict to = s->t;
@@ -779,13 +782,15 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
         memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
         if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
     }
-    pb.sf = fo, pb.st = to, pb.sk = want_k ? s->kstiff : NULL;
+    pb.sk = want_k ? s->kstiff : NULL;
     pb.span = bp->span, pb.lo = (uint32_t)i0, pb.hi = (uint32_t)i1;
+    const size_t ostride = OWN_W * bp->own_stride;
     /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
     for (int b = 0; b < bp->nbk; ++b) {
         const bp_bucket *B = &bp->bk[b];
         pb.state = B->state;
         pb.state_offset = B->off;
+        pb.own = bp->own + ostride * (size_t)b;
         size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
         size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
         nact += run_pairs(bp, B, &pb, p0, p1, ctx);
@@ -796,13 +801,19 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     const double *restrict out = bp->out, *restrict kst = bp->kst;
     const size_t *restrict gs = bp->gstart;
     const uint32_t *restrict ge = bp->gent, *restrict span = bp->span;
-    double *restrict own = bp->own;
+    const int nbk = bp->nbk;
     for (size_t i = i0; i < i1; ++i) {
-        double *fi = fo + 3 * i, *ti = to + 3 * i;
-        if (!(span[2 * i] >= i0 && span[2 * i + 1] < i1)) {
-            double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
-            const size_t e0 = gs[i], e1 = gs[i + 1];
-            for (size_t e = e0; e < e1; ++e) {
+        if (span[2 * i] >= i0 && span[2 * i + 1] < i1) continue; /* local: done */
+        /* side 2 of its pairs in pair order, each bucket's run sum (if it owns a run there)
+         * where the run is: the order in which one thread adds them */
+        double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+        size_t e = gs[i];
+        const size_t e1 = gs[i + 1];
+        for (int b = 0; b <= nbk; ++b) {
+            double *o = b < nbk ? bp->own + ostride * (size_t)b + OWN_W * i : NULL;
+            size_t upto = o && o[7] > 0.0 ? (size_t)o[7] - 1 : SIZE_MAX;
+            if (b < nbk && upto == SIZE_MAX) continue;
+            for (; e < e1 && ge[e] < upto; ++e) {
                 size_t c = ge[e];
                 if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
                 const double *F = out + PAIR_OUT * c;
@@ -810,14 +821,15 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
                 t0 += F[3], t1 += F[4], t2 += F[5];
                 k += kst[c];
             }
-            fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
-            if (want_k) s->kstiff[i] = k;
+            if (!o) break;
+            f0 += o[0], f1 += o[1], f2 += o[2];
+            t0 += o[3], t1 += o[4], t2 += o[5];
+            k += o[6];
+            o[7] = 0.0;
         }
-        double *o = own + OWN_W * i;
-        fi[0] = fi[0] + o[0], fi[1] = fi[1] + o[1], fi[2] = fi[2] + o[2];
-        ti[0] = ti[0] + o[3], ti[1] = ti[1] + o[4], ti[2] = ti[2] + o[5];
-        if (want_k) s->kstiff[i] = s->kstiff[i] + o[6];
-        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = o[6] = 0.0;
+        double *fi = fo + 3 * i, *ti = to + 3 * i;
+        fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
+        if (want_k) s->kstiff[i] = k;
     }
     /* the thread's busy time goes into the balance of the split */
     if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;

@@ -46,10 +46,16 @@ typedef struct contact_ctx {
 /* A bucket's pairs and the arrays the pair kernel reads and writes; c in [begin, end).
  *
  * Within a bucket the pairs are sorted by side 1, their "owner", and a kernel call always
- * gets whole runs of owners. The kernel sums what each contact does to its owner in
- * registers, in pair order, and adds the sum to `own` (no other thread touches that owner);
- * what it does to side 2 goes to `out`, and is also added at once where side 2 is local
- * (below); the other spheres gather it per sphere after all kernels ran. */
+ * gets whole runs of owners. The sum a sphere's force is made of has one order, whatever
+ * the threads: the pairs in order (bucket after bucket), each adding what it does to its
+ * side 2 where it comes, and each run of pairs of one owner adding, at its end, the sum (in
+ * registers, in pair order) of what they do to that owner. One thread (span NULL) adds all
+ * that at once into sf, st, sk. With several threads, thread t runs the owners [lo, hi) and
+ * adds at once only what goes to "local" spheres: sphere i is local if span[2i] >= lo and
+ * span[2i + 1] < hi, where span holds the lowest and the highest index among i and the
+ * owners of all pairs where i is side 2; then every term of i's sum comes from this thread,
+ * in order. For the others, side 2 goes to out only and an owner's run sum to `own`, and
+ * they are summed in the same order afterwards (bp_forces). */
 typedef struct pair_batch {
     const double *x, *v, *w, *r, *inv_mb;  /* sphere arrays */
     const uint32_t *pi, *pj;               /* sphere indices of side 1 (owner) and side 2 */
@@ -57,39 +63,49 @@ typedef struct pair_batch {
     double *state;                         /* state_size per pair, bucket-local index */
     size_t state_offset;                   /* global index of the bucket's first pair */
     double *out;                           /* PAIR_OUT per pair: force [0..2] and torque
-                                              [3..5] on side 2 (zero when apart) */
+                                              [3..5] on side 2 (zero when apart), always */
     double *kst;                           /* 1 per pair: stiffness, > 0 iff the pair acts */
     double *ov;                            /* 1 per pair: overlap if > 0; < 0 when apart */
     const double *pc;                      /* 1 per pair: the law's pair constant */
-    double *own;                           /* OWN_W per sphere, added to: force [0..2],
-                                              torque [3..5] and stiffness [6] on the owner */
-    /* what a pair does to side 2 is added here at once (3 per sphere, and 1 for sk if not
-     * NULL), in pair order, where side 2 is "local"; otherwise (and always when sf is NULL) it
-     * is gathered from out afterwards. Side 2 j is local if span is NULL (one thread), or if
-     * span[2j] >= lo and span[2j + 1] < hi: span holds the lowest and the highest index among
-     * j and the owners of all pairs where j is side 2, and [lo, hi) is the calling thread's
-     * range of spheres and owners. Then every pair that acts on j runs on this thread, in pair
-     * order, and the direct sum is the gather's, term by term. */
-    double *sf, *st, *sk;
+    double *own;                           /* OWN_W per sphere, this bucket's block: the run
+                                              sum of a non-local owner, force [0..2], torque
+                                              [3..5], stiffness [6], and [7] = 1 + the run's
+                                              first pair (0: no run stored) */
+    double *sf, *st, *sk;                  /* force, torque (3 per sphere) and stiffness (1;
+                                              NULL: not summed) added to at once */
     const uint32_t *span;
     uint32_t lo, hi;
 } pair_batch;
+
+static inline int pair_local(const pair_batch *b, size_t i)
+{
+    return !b->span || (b->span[2 * i] >= b->lo && b->span[2 * i + 1] < b->hi);
+}
 
 /* The running sums of one owner inside a kernel call. */
 typedef struct pair_acc {
     uint32_t i;
     int any;
+    size_t c0; /* the run's first pair */
     double f[3], t[3], k;
 } pair_acc;
 
 static inline void pair_acc_flush(const pair_batch *b, pair_acc *a)
 {
     if (!a->any) return;
-    double *o = b->own + (size_t)OWN_W * a->i;
-    o[0] += a->f[0], o[1] += a->f[1], o[2] += a->f[2];
-    o[3] += a->t[0], o[4] += a->t[1], o[5] += a->t[2];
-    o[6] += a->k;
     a->any = 0;
+    if (pair_local(b, a->i)) {
+        double *f = b->sf + 3 * (size_t)a->i, *t = b->st + 3 * (size_t)a->i;
+        f[0] += a->f[0], f[1] += a->f[1], f[2] += a->f[2];
+        t[0] += a->t[0], t[1] += a->t[1], t[2] += a->t[2];
+        if (b->sk) b->sk[a->i] += a->k;
+        return;
+    }
+    double *o = b->own + (size_t)OWN_W * a->i;
+    o[0] = a->f[0], o[1] = a->f[1], o[2] = a->f[2];
+    o[3] = a->t[0], o[4] = a->t[1], o[5] = a->t[2];
+    o[6] = a->k;
+    o[7] = (double)(a->c0 + 1);
 }
 
 /* Stores the result of pair c from the force F on side 2 and the torques t1 on side 1 (the
@@ -100,7 +116,7 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
     uint32_t i = b->pi[c];
     if (!a->any || a->i != i) {
         pair_acc_flush(b, a);
-        a->i = i, a->any = 1;
+        a->i = i, a->any = 1, a->c0 = c;
         a->f[0] = a->f[1] = a->f[2] = a->t[0] = a->t[1] = a->t[2] = a->k = 0.0;
     }
     /* out is complete in both ways of summing: a run may change its thread count, and a
@@ -109,7 +125,7 @@ static inline void pair_emit_t(const pair_batch *b, size_t c, pair_acc *a, const
     o[0] = F[0], o[1] = F[1], o[2] = F[2];
     o[3] = t2[0], o[4] = t2[1], o[5] = t2[2];
     size_t j = b->pj[c];
-    if (b->sf && (!b->span || (b->span[2 * j] >= b->lo && b->span[2 * j + 1] < b->hi))) {
+    if (pair_local(b, j)) {
         /* the same sums, in the same order, as the gather (which starts from +0 too) */
         double *f = b->sf + 3 * j, *t = b->st + 3 * j;
         f[0] += F[0], f[1] += F[1], f[2] += F[2];

@@ -375,7 +375,9 @@ static void kernel_vs_single(const adem_linear_def *ld, int *n_touch, int *n_sli
     double x[3 * NS], v[3 * NS], w[3 * NS], r[NS], imb[NS];
     uint32_t pi[KP], pj[KP];
     double out[PAIR_OUT * KP], kst[KP], ov[KP], pc[KP], st[3 * KP], ref_st[3 * KP],
-        own[OWN_W * NS], sf[3 * NS], stq[3 * NS];
+        own[OWN_W * NS], sf[3 * NS], stq[3 * NS], skq[NS];
+    uint32_t span[2 * NS];
+    for (int q = 0; q < NS; ++q) span[2 * q] = 0, span[2 * q + 1] = NS - 1;
     uint64_t seed = 11;
     for (int k = 0; k < KP; ++k) {
         int a = 2 * k, b = 2 * k + 1;
@@ -403,11 +405,15 @@ static void kernel_vs_single(const adem_linear_def *ld, int *n_touch, int *n_sli
     double worst = 0.0, fscale = 0.0;
     for (int step = 0; step < 40; ++step) {
         contact_ctx ctx = {.dt = dt, .update = step > 0, .want_stiffness = 1};
-        /* one thread's way (side 2 summed at once) on odd steps, the gather's on even ones */
-        memset(sf, 0, sizeof sf), memset(stq, 0, sizeof stq);
+        /* one thread's way (every sum made at once) on odd steps; on even ones no sphere is
+         * local (span: every sphere's owners reach beyond the thread's empty range), so the
+         * owners' run sums go to own and side 2 to out only */
+        const int direct = step % 2;
+        memset(sf, 0, sizeof sf), memset(stq, 0, sizeof stq), memset(skq, 0, sizeof skq);
         pair_batch pb = {.x = x, .v = v, .w = w, .r = r, .inv_mb = imb, .pi = pi, .pj = pj,
                          .state = st, .out = out, .kst = kst, .ov = ov, .pc = pc, .own = own,
-                         .sf = step % 2 ? sf : NULL, .st = step % 2 ? stq : NULL};
+                         .sf = sf, .st = stq, .sk = skq, .span = direct ? NULL : span,
+                         .lo = 0, .hi = 0};
         size_t act = ops->pair_kernel(cm->params, &pb, 0, KP, &ctx);
         size_t ref_act = 0;
         for (int k = 0; k < KP; ++k) {
@@ -447,19 +453,35 @@ static void kernel_vs_single(const adem_linear_def *ld, int *n_touch, int *n_sli
             double T[3] = {n[1] * o.force[2] - n[2] * o.force[1],
                            n[2] * o.force[0] - n[0] * o.force[2],
                            n[0] * o.force[1] - n[1] * o.force[0]};
-            const double *F = out + PAIR_OUT * k, *O = own + OWN_W * i;
-            const double *t2 = step % 2 ? stq + 3 * j : F + 3;
-            const double *f2 = step % 2 ? sf + 3 * j : F;
+            const double *F = out + PAIR_OUT * k;
+            /* the owner's sums: at once into sf, st, sk, or its run sum in own */
+            const double *O1 = direct ? sf + 3 * i : own + OWN_W * i;
+            const double *T1 = direct ? stq + 3 * i : own + OWN_W * i + 3;
+            const double K1 = direct ? skq[i] : own[OWN_W * i + 6];
+            const double *t2 = direct ? stq + 3 * j : F + 3;
+            const double *f2 = direct ? sf + 3 * j : F;
             for (int q = 0; q < 3; ++q) {
                 fscale = fmax(fscale, fabs(o.force[q]));
                 worst = fmax(worst, fabs(f2[q] - o.force[q]));          /* on side 2 */
                 worst = fmax(worst, fabs(F[q] - o.force[q]));           /* reported */
-                worst = fmax(worst, fabs(O[q] + o.force[q]));           /* on side 1 */
-                worst = fmax(worst, fabs(O[3 + q] + a1 * T[q]) / r[i]); /* torques / arm */
+                worst = fmax(worst, fabs(O1[q] + o.force[q]));          /* on side 1 */
+                worst = fmax(worst, fabs(T1[q] + a1 * T[q]) / r[i]);    /* torques / arm */
                 worst = fmax(worst, fabs(t2[q] + a2 * T[q]) / r[j]);
                 worst = fmax(worst, fabs(st[3 * k + q] - ref_st[3 * k + q]));
             }
-            ck_assert_msg(kst[k] == o.kstiff && O[6] == o.kstiff, "stiffness of pair %d", k);
+            ck_assert_msg(kst[k] == o.kstiff && K1 == o.kstiff, "stiffness of pair %d", k);
+            if (direct) {
+                ck_assert_msg(skq[j] == o.kstiff, "side-2 stiffness of pair %d", k);
+            } else {
+                /* a run is stored with its first pair (each owner has one pair here; a pair
+                 * apart in a block of touching ones may store a run of zeros); nothing is
+                 * summed at once */
+                double mark = own[OWN_W * i + 7];
+                ck_assert_msg(mark == k + 1.0 || (g.delta <= 0.0 && mark == 0.0),
+                              "run marker %g of pair %d", mark, k);
+                ck_assert_msg(sf[3 * j] == 0.0 && skq[j] == 0.0, "side 2 of pair %d summed at "
+                              "once although not local", k);
+            }
             ck_assert_msg(g.delta > 0.0 ? ov[k] == g.delta : ov[k] < 0.0, "overlap of pair %d",
                           k);
         }
