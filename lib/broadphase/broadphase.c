@@ -224,13 +224,16 @@ done:
 }
 
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
-                      double extra_travel, double travel2, int *rebuilt)
+                      double extra_travel, double bound2, int *rebuilt, double *exact2)
 {
     *rebuilt = 0;
+    *exact2 = -1.0;
     size_t ns = s->ns;
     if (bp->valid && !s->sphere_order_changed) {
         double half = 0.5 * cfg->skin - extra_travel;
-        if (!(travel2 >= 0.0)) travel2 = max_travel2(s, bp->x0, cfg->threads);
+        if (half > 0.0 && bound2 >= 0.0 && bound2 <= half * half) return ADEM_OK;
+        /* the bound does not tell: measure */
+        double travel2 = *exact2 = max_travel2(s, bp->x0, cfg->threads);
         if (half > 0.0 && travel2 <= half * half) return ADEM_OK;
     }
     int threads = cfg->threads;

@@ -40,10 +40,12 @@ void bp_destroy(adem_broadphase *bp);
 void bp_invalidate(adem_broadphase *bp);
 
 /* Rebuilds the list if needed (or forced); `extra_travel` is the largest wall travel since
- * the last build, `travel2` the largest squared sphere displacement since then if the caller
- * measured it (< 0: measured here). Sets *rebuilt to 1 if it did. */
+ * the last build, `bound2` an upper bound on the squared displacement of every sphere since
+ * then (< 0: none). Where the bound does not rule a rebuild out it measures the displacements
+ * from the reference positions and stores the largest square in *exact2 (else -1): the
+ * rebuilds are those of the exact test. Sets *rebuilt to 1 if it did. */
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
-                      double extra_travel, double travel2, int *rebuilt);
+                      double extra_travel, double bound2, int *rebuilt, double *exact2);
 
 /* Sphere positions at the last build (3 per sphere), or NULL if the list is invalid. */
 const double *bp_reference(const adem_broadphase *bp, const adem_store *s);

@@ -246,7 +246,8 @@ typedef struct half_job {
     const motion_ws *ws;
     const motion_params *p;
     const double *x0;
-    double m; /* largest squared displacement since x0 over the threads */
+    double m;  /* largest squared displacement of a pebble since x0 over the threads */
+    double vv; /* largest squared drift speed over the threads */
 } half_job;
 
 /* The per-thread part of motion_first_half (run by adem_omp_run). */
@@ -257,12 +258,11 @@ ADEM_HOT_CLONES static void half_body(void *arg)
     const motion_ws *ws = job->ws;
     const motion_params *p = job->p;
     const double *x0 = job->x0;
-    double m = 0.0; /* this thread's largest squared displacement */
+    double m = 0.0, mv = 0.0; /* this thread's largest squared pebble displacement, speed */
     const double dt = p->dt, hdt = 0.5 * dt;
     size_t ns = s->ns, nc = s->nc;
     {
         double *restrict Xs = s->x, *restrict Vs = s->v, *restrict Ws = s->w;
-        const double *restrict X0 = x0;
         const double *restrict Fo = s->f, *restrict To = s->t;
         /* the masses of the last force completion: scaled, or the bodies' own */
         const double *restrict IM = ws->scaled ? ws->im : s->inv_m;
@@ -273,16 +273,15 @@ ADEM_HOT_CLONES static void half_body(void *arg)
         double t_start = adem_omp_time();
         for (size_t i = i0; i < i1; ++i) {
             double im = IM[i], ii = II[i];
-            double d2 = 0.0;
+            double vv = 0.0;
             for (int k = 0; k < 3; ++k) {
                 double vk = Vs[3 * i + k] + hdt * Fo[3 * i + k] * im;
                 Vs[3 * i + k] = vk;
                 Ws[3 * i + k] += hdt * To[3 * i + k] * ii;
-                double xk = Xs[3 * i + k] + dt * vk;
-                Xs[3 * i + k] = xk;
-                if (X0) d2 += (xk - X0[3 * i + k]) * (xk - X0[3 * i + k]);
+                Xs[3 * i + k] += dt * vk;
+                vv += vk * vk;
             }
-            if (!(d2 <= m)) m = d2; /* a NaN counts as "rebuild" and is caught later */
+            if (!(vv <= mv)) mv = vv; /* a NaN counts as "rebuild" and is caught later */
         }
         if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
         /* the clumps move their pebbles, which the loop above drifted */
@@ -330,14 +329,19 @@ ADEM_HOT_CLONES static void half_body(void *arg)
         }
     }
 #pragma omp critical(adem_half_max)
-    if (!(m <= job->m)) job->m = m; /* a NaN stays (it means "rebuild") */
+    {
+        if (!(m <= job->m)) job->m = m; /* a NaN stays (it means "rebuild") */
+        if (!(mv <= job->vv)) job->vv = mv;
+    }
 }
 
 double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
-                         const double *x0)
+                         const double *x0, double *drift)
 {
-    half_job job = {s, ws, p, x0, 0.0};
+    half_job job = {s, ws, p, x0, 0.0, 0.0};
     adem_omp_run(p->threads, half_body, &job);
+    /* each sphere moved by dt |v| (the margin covers the rounding of the drift) */
+    *drift = p->dt * sqrt(job.vv) * (1.0 + 1e-12);
     return job.m;
 }
 

@@ -54,9 +54,12 @@ void motion_finish_team(motion_finish_job *job);
 adem_status motion_finish_end(motion_finish_job *job, int64_t step);
 
 /* First half kick and drift (balls and clumps, pebbles follow their clumps). Returns the
- * largest squared displacement of a sphere from x0 (3 per sphere; NULL: returns 0). */
+ * largest squared displacement of a clump's pebble from x0 (3 per sphere; NULL: returns 0),
+ * and in *drift the largest distance a sphere drifted in this step (dt |v|, rounded up): the
+ * caller sums these into a bound on the displacements of the others since x0, which needs
+ * no pass over x0. */
 double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
-                         const double *x0);
+                         const double *x0, double *drift);
 
 /* Critical step estimate (see adem_integrator_critical_dt). */
 double motion_critical_dt(const adem_store *s, const motion_params *p);

@@ -38,7 +38,9 @@ static adem_status resolve_skin(adem_world *w)
     return ADEM_OK;
 }
 
-static adem_status update_lists(adem_world *w, double wall_travel, double travel2)
+/* bound2: an upper bound on every sphere's squared displacement since the last build (< 0:
+ * none); keeps w->drift, the bound on the free spheres' displacement, in step with it */
+static adem_status update_lists(adem_world *w, double wall_travel, double bound2)
 {
     resolve_skin(w);
     bp_config cfg = {.skin = w->skin, .threads = world_threads(w), .nmat = w->capmat,
@@ -51,9 +53,12 @@ static adem_status update_lists(adem_world *w, double wall_travel, double travel
         cfg.hi[d] = w->def.hi[d];
     }
     int rebuilt = 0;
-    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, travel2, &rebuilt);
+    double exact2;
+    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, bound2, &rebuilt, &exact2);
     if (st) return st;
+    if (exact2 >= 0.0) w->drift = sqrt(exact2); /* measured: the tighter bound */
     if (rebuilt) {
+        w->drift = 0.0;
         st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
         world_free_retired(w); /* no list refers to a replaced model any more */
     }
@@ -142,11 +147,18 @@ adem_status world_step(adem_world *w, const step_params *p)
     }
     adem_world_timings *tm = &w->timing;
     double t0 = adem_omp_time();
-    double travel2 = motion_first_half(&w->s, ws, &mp, bp_reference(w->bp, &w->s));
+    const double *x0 = bp_reference(w->bp, &w->s);
+    double drift;
+    double peb2 = motion_first_half(&w->s, ws, &mp, x0, &drift);
+    /* the free spheres moved at most w->drift since the last build (a sum of this step's
+     * largest drifts), the clumps' pebbles peb2 (measured) */
+    w->drift += drift;
+    double bound2 = w->drift * w->drift;
+    if (peb2 > bound2 || isnan(peb2)) bound2 = peb2; /* a NaN means "measure" (and fail) */
     double t1 = adem_omp_time();
     double travel = fs_move(w->fs, p->dt);
     double t2 = adem_omp_time();
-    if ((st = update_lists(w, travel, bp_reference(w->bp, &w->s) ? travel2 : -1.0))) {
+    if ((st = update_lists(w, travel, x0 ? bound2 : -1.0))) {
         w->unstable = st == ADEM_ERR_UNSTABLE;
         return st;
     }

@@ -28,6 +28,7 @@ struct adem_world {
     double skin;               /* resolved skin */
     int64_t steps;
     double time, dt_last;
+    double drift; /* bound on the free spheres' displacement since the last list build, m */
     int forces_valid;
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */

@@ -1,8 +1,10 @@
 # lib/world: bad input and state access (unit), periodic boundaries (unit), clump mass
-# properties against closed forms (validation), thread-count determinism (unit).
+# properties against closed forms (validation), thread-count determinism (unit), when the
+# neighbour lists are rebuilt (unit).
 test_sources += files('test_world.c', 'test_periodic.c', 'test_clump_mass.c',
-                      'test_determinism.c')
+                      'test_determinism.c', 'test_lists.c')
 check_suites += [['world', 'unit', 60],
                  ['periodic', 'unit', 60],
                  ['clump_mass', 'validation', 120],
-                 ['determinism', 'unit', 300]]
+                 ['determinism', 'unit', 300],
+                 ['lists', 'unit', 60]]
