@@ -125,7 +125,20 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
             if (left <= 1e-12 * (fabs(t_end) + p.dt)) break;
             if (p.dt > left - 1e-12 * (fabs(t_end) + p.dt)) p.dt = left; /* land exactly */
         }
-        if ((st = world_step(w, &p))) return st;
+        /* chained (the next step's first half run with this step's completion) when the
+         * next step surely follows with the same parameters and nothing looks in between */
+        int chain = !fn;
+        if (it->def.dt == 0.0 && it->def.auto_dt_interval > 0 &&
+            it->since_estimate + 1 >= it->def.auto_dt_interval)
+            chain = 0; /* the next step re-estimates dt */
+        if (nsteps >= 0) {
+            chain = chain && k + 1 < nsteps;
+        } else if (chain) {
+            double next = world_time(w) + p.dt, tol = 1e-12 * (fabs(t_end) + p.dt);
+            double left = t_end - next;
+            chain = left > tol && !(p.dt > left - tol); /* a full step, not the landing */
+        }
+        if ((st = world_step(w, &p, chain))) return st;
         it->since_estimate++;
         if (fn && fn(w, world_steps(w), world_time(w), user))
             return adem_fail(ADEM_ERR_CALLBACK, "the step callback stopped the run at step %lld",

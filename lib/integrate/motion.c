@@ -24,6 +24,67 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
 
+/* One exact rotation of the body about principal axis k by the angle h Lb[k] / I[k]. */
+static inline void rot_axis(double *q, double *Lb, const double *I, int k, double h)
+{
+    double phi = h * Lb[k] / I[k];
+    int i = (k + 1) % 3, j = (k + 2) % 3;
+    double c = cos(phi), sn = sin(phi);
+    double li = Lb[i], lj = Lb[j];
+    Lb[i] = c * li + sn * lj;
+    Lb[j] = -sn * li + c * lj;
+    double dq[4] = {cos(0.5 * phi), 0, 0, 0};
+    dq[1 + k] = sin(0.5 * phi);
+    double nq[4];
+    quat_mul(q, dq, nq);
+    for (int m = 0; m < 4; ++m) q[m] = nq[m];
+}
+
+/* First half kick and drift of clump c (its pebbles follow); returns m, or the largest
+ * squared displacement of its pebbles from x0 if larger (x0 may be NULL). */
+static double half_clump(adem_store *s, const motion_ws *ws, const motion_params *p, size_t c,
+                         const double *x0, double m)
+{
+    const double dt = p->dt, hdt = 0.5 * dt;
+    double *X = s->cx + 3 * c, *V = s->cv + 3 * c, *L = s->cL + 3 * c;
+    const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
+    double im = ws->cim[c];
+    for (int k = 0; k < 3; ++k) {
+        V[k] += hdt * F[k] * im;
+        X[k] += dt * V[k];
+    }
+    if (!s->cfixed[c]) {
+        for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
+        double I[3];
+        for (int k = 0; k < 3; ++k) I[k] = s->cI[3 * c + k] * ws->cis[c];
+        double *q = s->cq + 4 * c, R[9], Lb[3];
+        quat_to_mat(q, R);
+        mat_tvec(R, L, Lb);
+        /* symmetric splitting of the free rotation: x/2 y/2 z y/2 x/2 */
+        rot_axis(q, Lb, I, 0, hdt);
+        rot_axis(q, Lb, I, 1, hdt);
+        rot_axis(q, Lb, I, 2, dt);
+        rot_axis(q, Lb, I, 1, hdt);
+        rot_axis(q, Lb, I, 0, hdt);
+        quat_normalize(q);
+        /* angular velocity from the (unchanged) world angular momentum */
+        quat_to_mat(q, R);
+        mat_tvec(R, L, Lb);
+        for (int k = 0; k < 3; ++k) Lb[k] /= I[k];
+        mat_vec(R, Lb, s->cw + 3 * c);
+    }
+    store_clump_update_pebbles(s, c);
+    if (x0)
+        for (size_t q = s->peb_start[c]; q < s->peb_start[c + 1]; ++q) {
+            size_t i = s->peb_idx[q];
+            double d2 = 0.0;
+            for (int k = 0; k < 3; ++k)
+                d2 += (s->x[3 * i + k] - x0[3 * i + k]) * (s->x[3 * i + k] - x0[3 * i + k]);
+            if (!(d2 <= m)) m = d2;
+        }
+    return m;
+}
+
 /* The per-thread part of motion_finish_forces (motion_finish_team). */
 ADEM_HOT_CLONES static void finish_body(void *arg)
 {
@@ -41,8 +102,14 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
     const uint8_t *restrict NB = s->near;
+    /* the next step's first half in the same pass (motion_finish_job.half) */
+    const int half = kick && job->half;
+    const double dt = p->dt;
+    const double *x0 = job->x0;
+    double mv = 0.0, mp = 0.0; /* largest squared drift speed, pebble displacement */
     int bad = 0;
     {
+        double *restrict Xs = s->x;
         /* restrict copies: the stores below cannot alias the arrays they read */
         double *restrict Fo = s->f, *restrict To = s->t, *restrict Vs = s->v, *restrict Ws = s->w;
         double *restrict IM = ws->im, *restrict II = ws->ii;
@@ -95,7 +162,18 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
                 double r = Rad[i];
                 int near = NB && NB[i];
                 int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
-                bad |= fast | jump | !(ww < INFINITY);
+                int b = fast | jump | !(ww < INFINITY);
+                bad |= b;
+                if (half && !b) {
+                    /* as motion_first_half, operation for operation */
+                    double u0 = v0 + hdt * f0 * im, u1 = v1 + hdt * f1 * im, u2 = v2 + hdt * f2 * im;
+                    v[0] = u0, v[1] = u1, v[2] = u2;
+                    w[0] = w0 + hdt * t0 * ii, w[1] = w1 + hdt * t1 * ii, w[2] = w2 + hdt * t2 * ii;
+                    double *x = Xs + 3 * i;
+                    x[0] += dt * u0, x[1] += dt * u1, x[2] += dt * u2;
+                    double uu = u0 * u0 + u1 * u1 + u2 * u2;
+                    if (!(uu <= mv)) mv = uu;
+                }
             }
         }
         /* each thread times its share: the split follows the threads' speeds */
@@ -168,12 +246,20 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
                 if (!(v3_dot(V, V) <= vmax2) || !isfinite(v3_dot(L, L))) bad = 1;
                 /* pebble velocities follow (used by the next contact evaluation) */
                 store_clump_update_pebbles(s, c);
+                if (half && !bad) mp = half_clump(s, ws, p, c, x0, mp);
             }
         }
     }
     if (bad) {
 #pragma omp atomic
         job->bad |= 1;
+    }
+    if (half) {
+#pragma omp critical(adem_finish_half)
+        {
+            if (!(mv <= job->vv)) job->vv = mv; /* a NaN stays (it means "measure") */
+            if (!(mp <= job->m)) job->m = mp;
+        }
     }
 }
 
@@ -195,7 +281,7 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
                                 const motion_params *p, int kick)
 {
     size_t ns = s->ns, nc = s->nc;
-    *job = (motion_finish_job){s, ws, p, kick, 0};
+    *job = (motion_finish_job){.s = s, .ws = ws, .p = p, .kick = kick};
     if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
@@ -225,21 +311,6 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
 }
 
 
-/* One exact rotation of the body about principal axis k by the angle h Lb[k] / I[k]. */
-static inline void rot_axis(double *q, double *Lb, const double *I, int k, double h)
-{
-    double phi = h * Lb[k] / I[k];
-    int i = (k + 1) % 3, j = (k + 2) % 3;
-    double c = cos(phi), sn = sin(phi);
-    double li = Lb[i], lj = Lb[j];
-    Lb[i] = c * li + sn * lj;
-    Lb[j] = -sn * li + c * lj;
-    double dq[4] = {cos(0.5 * phi), 0, 0, 0};
-    dq[1 + k] = sin(0.5 * phi);
-    double nq[4];
-    quat_mul(q, dq, nq);
-    for (int m = 0; m < 4; ++m) q[m] = nq[m];
-}
 
 typedef struct half_job {
     adem_store *s;
@@ -289,44 +360,7 @@ ADEM_HOT_CLONES static void half_body(void *arg)
 #pragma omp barrier
         }
 #pragma omp for schedule(static) nowait
-        for (size_t c = 0; c < nc; ++c) {
-            double *X = s->cx + 3 * c, *V = s->cv + 3 * c, *L = s->cL + 3 * c;
-            const double *F = s->cf + 3 * c, *T = s->ct + 3 * c;
-            double im = ws->cim[c];
-            for (int k = 0; k < 3; ++k) {
-                V[k] += hdt * F[k] * im;
-                X[k] += dt * V[k];
-            }
-            if (!s->cfixed[c]) {
-                for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
-                double I[3];
-                for (int k = 0; k < 3; ++k) I[k] = s->cI[3 * c + k] * ws->cis[c];
-                double *q = s->cq + 4 * c, R[9], Lb[3];
-                quat_to_mat(q, R);
-                mat_tvec(R, L, Lb);
-                /* symmetric splitting of the free rotation: x/2 y/2 z y/2 x/2 */
-                rot_axis(q, Lb, I, 0, hdt);
-                rot_axis(q, Lb, I, 1, hdt);
-                rot_axis(q, Lb, I, 2, dt);
-                rot_axis(q, Lb, I, 1, hdt);
-                rot_axis(q, Lb, I, 0, hdt);
-                quat_normalize(q);
-                /* angular velocity from the (unchanged) world angular momentum */
-                quat_to_mat(q, R);
-                mat_tvec(R, L, Lb);
-                for (int k = 0; k < 3; ++k) Lb[k] /= I[k];
-                mat_vec(R, Lb, s->cw + 3 * c);
-            }
-            store_clump_update_pebbles(s, c);
-            if (x0)
-                for (size_t q = s->peb_start[c]; q < s->peb_start[c + 1]; ++q) {
-                    size_t i = s->peb_idx[q];
-                    double d2 = 0.0;
-                    for (int k = 0; k < 3; ++k)
-                        d2 += (s->x[3 * i + k] - x0[3 * i + k]) * (s->x[3 * i + k] - x0[3 * i + k]);
-                    if (!(d2 <= m)) m = d2;
-                }
-        }
+        for (size_t c = 0; c < nc; ++c) m = half_clump(s, ws, p, c, x0, m);
     }
 #pragma omp critical(adem_half_max)
     {

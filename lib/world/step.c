@@ -128,8 +128,14 @@ static void step_team(void *arg)
     if (adem_omp_thread() == 0) job->t_pairs = t4, job->t_walls = t5;
 }
 
-adem_status world_step(adem_world *w, const step_params *p)
+adem_status world_step(adem_world *w, const step_params *p, int chain)
 {
+    if (w->half_done && (p->dt != w->half_dt || !w->forces_valid)) {
+        w->half_done = 0;
+        w->unstable = 1;
+        return adem_fail(ADEM_ERR_STATE, "internal: a chained step (dt %g s) followed by a step "
+                         "with dt %g s", w->half_dt, p->dt);
+    }
     if (w->unstable)
         return adem_fail(ADEM_ERR_STATE,
                          "the world became unstable at step %lld; set its state again before "
@@ -148,8 +154,13 @@ adem_status world_step(adem_world *w, const step_params *p)
     adem_world_timings *tm = &w->timing;
     double t0 = adem_omp_time();
     const double *x0 = bp_reference(w->bp, &w->s);
-    double drift;
-    double peb2 = motion_first_half(&w->s, ws, &mp, x0, &drift);
+    double drift, peb2;
+    if (w->half_done) { /* run by the last step */
+        drift = w->half_drift, peb2 = w->half_peb2;
+        w->half_done = 0;
+    } else {
+        peb2 = motion_first_half(&w->s, ws, &mp, x0, &drift);
+    }
     /* the free spheres moved at most w->drift since the last build (a sum of this step's
      * largest drifts), the clumps' pebbles peb2 (measured) */
     w->drift += drift;
@@ -169,12 +180,21 @@ adem_status world_step(adem_world *w, const step_params *p)
     if (!fs_has_user(w->fs)) {
         motion_finish_job fin;
         if ((st = motion_finish_begin(&fin, &w->s, ws, &mp, 1))) return st;
+        /* chained: the next step's first half in the same pass (its list check then reads
+         * the reference positions of this step's lists, which it would have read anyway) */
+        fin.half = chain;
+        fin.x0 = chain ? bp_reference(w->bp, &w->s) : NULL;
         step_team_job job = {w, &ctx, &fin, 0, 0.0, 0.0};
         adem_omp_run(world_threads(w), step_team, &job);
         bp_forces_end(w->bp, job.nact);
         fs_reactions(w->fs);
         t4 = job.t_pairs, t5 = t6 = job.t_walls;
         st = motion_finish_end(&fin, w->steps + 1);
+        if (chain && !st) {
+            w->half_done = 1, w->half_dt = p->dt;
+            w->half_drift = p->dt * sqrt(fin.vv) * (1.0 + 1e-12);
+            w->half_peb2 = fin.m;
+        }
     } else {
         eval_forces(w, &ctx, &w->split, &t4);
         t5 = adem_omp_time();

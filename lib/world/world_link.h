@@ -28,7 +28,10 @@ typedef struct step_params {
     double safety;
     double max_speed;
 } step_params;
-adem_status world_step(adem_world *w, const step_params *p);
+/* One step. chain = 1 promises that the next call is world_step with the same p and that
+ * nothing reads or changes the world in between: this step may then run the next one's first
+ * half kick and drift in the same pass as its own completion. */
+adem_status world_step(adem_world *w, const step_params *p, int chain);
 /* Evaluates the forces of the current state without advancing history (run set-up). */
 adem_status world_setup_forces(adem_world *w);
 int world_forces_valid(const adem_world *w);

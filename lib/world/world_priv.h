@@ -29,6 +29,10 @@ struct adem_world {
     int64_t steps;
     double time, dt_last;
     double drift; /* bound on the free spheres' displacement since the last list build, m */
+    /* 1: the last step already ran the first half of the next one (world_step's chain),
+     * with time step half_dt; its drift bound and pebble displacement */
+    int half_done;
+    double half_dt, half_drift, half_peb2;
     int forces_valid;
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */

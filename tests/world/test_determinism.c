@@ -203,6 +203,48 @@ START_TEST(test_hash_identical_three_models)
 }
 END_TEST
 
+static int noop_step(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)w, (void)step, (void)time, (void)user;
+    return 0;
+}
+
+/* Without a step callback (or user fixture) a step runs the next one's first half kick and
+ * drift with its own completion; with one, the two halves run apart, and between them the
+ * callback sees the state at the step's end. The same states either way, for 1 and 2 threads,
+ * by steps and up to a time (whose last step is shortened to land on it). */
+START_TEST(test_chained_steps_identical)
+{
+    uint64_t h[2][2];
+    double t_end = 0.0;
+    for (int threads = 1; threads <= 2; ++threads)
+        for (int cb = 0; cb <= 1; ++cb) {
+            adem_world *w = build(threads);
+            adem_integrator_def id;
+            adem_integrator_def_init(&id);
+            id.dt = 1e-5;
+            id.local_damping = 0.1;
+            adem_integrator *it = NULL;
+            ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+            ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 600, cb ? noop_step : NULL, NULL));
+            t_end = 600e-5 + 333.5e-5; /* 333 steps and a half step */
+            ADEM_OK_OR_FAIL(adem_integrator_run_until(it, t_end, cb ? noop_step : NULL, NULL));
+            adem_world_stats st = sc_stats(w);
+            ck_assert_int_eq(st.steps, 934);
+            ck_assert_msg(fabs(st.time - t_end) < 1e-15, "time %.17g, want %.17g", st.time,
+                          t_end);
+            h[threads - 1][cb] = adem_world_state_hash(w);
+            adem_integrator_destroy(it);
+            adem_world_destroy(w);
+        }
+    for (int t = 0; t < 2; ++t)
+        ck_assert_msg(h[t][0] == h[t][1], "%d thread(s): chained %016llx, apart %016llx", t + 1,
+                      (unsigned long long)h[t][0], (unsigned long long)h[t][1]);
+    ck_assert_msg(h[0][0] == h[1][0], "chained: 1 thread %016llx, 2 threads %016llx",
+                  (unsigned long long)h[0][0], (unsigned long long)h[1][0]);
+}
+END_TEST
+
 START_TEST(test_hash_sensitive)
 {
     /* the hash sees a one-ulp change of one velocity (else the test above proves nothing) */
@@ -224,6 +266,7 @@ Suite *determinism_suite(void)
     tcase_set_timeout(tc, 300); /* 3 runs of 2e6 ball-steps; ~30 s under ASan on 2 cores */
     tcase_add_test(tc, test_hash_identical_for_thread_counts);
     tcase_add_test(tc, test_hash_identical_three_models);
+    tcase_add_test(tc, test_chained_steps_identical);
     suite_add_tcase(s, tc);
     tc = tcase_create("hash_sensitive");
     tcase_add_test(tc, test_hash_sensitive);
