@@ -15,6 +15,9 @@ typedef struct bp_bucket {
 /* Pairs per kernel chunk (at least; a chunk ends where an owner does). */
 #define BP_CHUNK 256
 
+/* rebuild scratch buffers (adem_broadphase.sc) */
+enum { SC_FILL, SC_TI, SC_TJ, SC_TG, SC_TST, SC_CELLFILL, SC_MATCHED, SC_N };
+
 typedef struct tl_pairs {
     size_t n, cap;
     uint32_t *i, *j;
@@ -56,7 +59,26 @@ struct adem_broadphase {
      * zero, and the switch depends only on global counts, so results do not depend on the
      * thread count. */
     int sparse, dense_steps;
+    /* rebuild scratch kept between rebuilds (allocating and freeing ~1 MB per rebuild let
+     * the allocator hand pages back and fault them in again: ~1.5 ms per rebuild of 10k
+     * spheres on a virtual machine) */
+    void *sc[SC_N];
+    size_t sc_cap[SC_N];
+    double *spool[2]; /* the buckets' states: the current list's and the next one's */
+    size_t spool_cap[2];
+    int spool_cur;
 };
+
+static void *scratch(adem_broadphase *bp, int k, size_t bytes)
+{
+    if (bytes > bp->sc_cap[k]) {
+        size_t c = bytes + bytes / 4 + 64;
+        void *q = realloc(bp->sc[k], c); /* the contents are not kept */
+        if (!q) return NULL;
+        bp->sc[k] = q, bp->sc_cap[k] = c;
+    }
+    return bp->sc[k];
+}
 
 #define TAG_BIAS 1024
 static inline int64_t tag_pack(int a, int b, int c)
@@ -77,10 +99,10 @@ adem_status bp_create(adem_broadphase **out)
     return *out ? ADEM_OK : ADEM_ERR_NOMEM;
 }
 
+/* (the states live in the broadphase's pools) */
 static void free_buckets(bp_bucket *bk, int n)
 {
-    for (int b = 0; b < n; ++b)
-        free(bk[b].state), free(bk[b].chunk);
+    for (int b = 0; b < n; ++b) free(bk[b].chunk);
     free(bk);
 }
 
@@ -92,6 +114,8 @@ void bp_destroy(adem_broadphase *bp)
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
                  bp->cell_start, bp->img, bp->own, bp->near, bp->span};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
+    for (int k = 0; k < SC_N; ++k) free(bp->sc[k]);
+    free(bp->spool[0]), free(bp->spool[1]);
     for (int t = 0; t < bp->ntl; ++t) {
         free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
     }
@@ -178,10 +202,11 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
         size_t ss = bk[b].model->ops->state_size;
         if (bk[b].n * ss > smax) smax = bk[b].n * ss;
     }
-    size_t *fill = malloc((ns + 1) * sizeof *fill);
-    uint32_t *ti = malloc((nmax + 1) * sizeof *ti), *tj = malloc((nmax + 1) * sizeof *tj);
-    int64_t *tg = malloc((nmax + 1) * sizeof *tg);
-    double *tst = malloc((smax + 1) * sizeof *tst);
+    size_t *fill = scratch(bp, SC_FILL, (ns + 1) * sizeof *fill);
+    uint32_t *ti = scratch(bp, SC_TI, (nmax + 1) * sizeof *ti);
+    uint32_t *tj = scratch(bp, SC_TJ, (nmax + 1) * sizeof *tj);
+    int64_t *tg = scratch(bp, SC_TG, (nmax + 1) * sizeof *tg);
+    double *tst = scratch(bp, SC_TST, (smax + 1) * sizeof *tst);
     adem_status st = ADEM_OK;
     if (!fill || !ti || !tj || !tg || !tst) {
         st = adem_fail(ADEM_ERR_NOMEM, "out of memory sorting %zu contact pairs", nmax);
@@ -219,7 +244,6 @@ static adem_status sort_by_owner(adem_broadphase *bp, bp_bucket *bk, int nb, siz
         B->nchunk = n ? q : 0;
     }
 done:
-    free(fill), free(ti), free(tj), free(tg), free(tst);
     return st;
 }
 
@@ -279,7 +303,8 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     int64_t *pers_sid = NULL;       /* their stable ids (2 each), taken before the reorder */
     int64_t *sid_to_idx = NULL;
     if (st) goto fail;
-    matched = calloc(bp->np + 1, 1);
+    matched = scratch(bp, SC_MATCHED, bp->np + 1);
+    if (matched) memset(matched, 0, bp->np + 1);
     pers = malloc((nhist + 1) * sizeof *pers);
     pers_sid = malloc((2 * nhist + 1) * sizeof *pers_sid);
     if (!matched || !pers || !pers_sid) {
@@ -402,7 +427,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     for (size_t i = 0; i < ns; ++i) cstart[cell_of[i] + 1]++;
     for (size_t c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
     {
-        size_t *fillp = malloc((ncell + 1) * sizeof *fillp);
+        size_t *fillp = scratch(bp, SC_CELLFILL, (ncell + 1) * sizeof *fillp);
         if (!fillp) {
             st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu cells", ncell);
             goto fail;
@@ -414,7 +439,6 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             bp->perm[k] = i;
             identity &= k == i;
         }
-        free(fillp);
         if (!identity) {
             st = store_permute(s, bp->perm);
             if (st) goto fail;
@@ -538,6 +562,20 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         for (int64_t q = 0; q < s->next_sid; ++q) sid_to_idx[q] = -1;
         for (size_t i = 0; i < ns; ++i) sid_to_idx[s->sid[i]] = (int64_t)i;
     }
+    /* the new states go to the pool the current list does not use */
+    const int pool = 1 - bp->spool_cur;
+    size_t ssmax = 0, soff = 0;
+    for (int b = 0; b < nb; ++b)
+        if (nbk[b].model->ops->state_size > ssmax) ssmax = nbk[b].model->ops->state_size;
+    if (total * ssmax + 1 > bp->spool_cap[pool]) {
+        size_t c = total * ssmax + total * ssmax / 4 + 64;
+        double *q = realloc(bp->spool[pool], c * sizeof *q);
+        if (!q) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for the history of %zu pairs", total);
+            goto fail;
+        }
+        bp->spool[pool] = q, bp->spool_cap[pool] = c;
+    }
     size_t pos = 0;
     for (int b = 0; b < nb; ++b) {
         nbk[b].off = pos;
@@ -564,11 +602,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             ++pos;
         }
         nbk[b].n = pos - nbk[b].off;
-        nbk[b].state = adem_calloc(nbk[b].n * ss + 1, sizeof(double));
-        if (!nbk[b].state) {
-            st = ADEM_ERR_NOMEM;
-            goto fail;
-        }
+        nbk[b].state = bp->spool[pool] + soff;
+        soff += nbk[b].n * ss;
+        memset(nbk[b].state, 0, nbk[b].n * ss * sizeof(double));
         if (ss == 0 || nhist == 0) continue;
         size_t kept = pers0;
         for (size_t k = 0; k < nbk[b].n; ++k) {
@@ -629,7 +665,8 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     free_buckets(bp->bk, bp->nbk);
     bp->bk = nbk;
     bp->nbk = nb;
-    free(bk_of), free(matched), free(pers), free(pers_sid), free(sid_to_idx);
+    bp->spool_cur = pool;
+    free(bk_of), free(pers), free(pers_sid), free(sid_to_idx);
     nbk = NULL, bk_of = NULL;
 
     /* 7. per-sphere gather lists: the pairs where the sphere is side 2, in pair order; the
@@ -693,7 +730,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     return ADEM_OK;
 fail:
     if (nbk) free_buckets(nbk, nb);
-    free(bk_of), free(matched), free(pers), free(pers_sid), free(sid_to_idx);
+    free(bk_of), free(pers), free(pers_sid), free(sid_to_idx);
     return st;
 }
 

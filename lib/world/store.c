@@ -92,7 +92,7 @@ void store_free(adem_store *s)
                     s->inv_mb, s->kstiff, s->mat, s->clump, s->sid, s->body, s->cx, s->cv,
                     s->cL, s->cw, s->cq, s->cI, s->cm, s->cvol, s->crad, s->cf, s->ct,
                     s->cfixed, s->cbody, s->peb_start, s->peb_idx, s->peb_b, s->bkind,
-                    s->bidx, s->bx0, s->bext, s->bfixed};
+                    s->bidx, s->bx0, s->bext, s->bfixed, s->scratch};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; ++k) free(ptrs[k]);
     memset(s, 0, sizeof *s);
 }
@@ -141,20 +141,25 @@ adem_status store_permute(adem_store *s, const size_t *perm)
         {s->clump, sizeof(int32_t)},  {s->sid, sizeof(int64_t)},
         {s->body, sizeof(int64_t)},
     };
-    void *tmp = malloc(3 * sizeof(double) * n + 1); /* the largest element */
-    if (!tmp) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
+    /* one buffer for the largest element and the inverse permutation, kept: a reordering
+     * comes with every neighbour-list rebuild */
+    size_t need = 3 * sizeof(double) * n + 64;
+    if (need > s->cap_scratch) {
+        void *q = realloc(s->scratch, need);
+        if (!q) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
+        s->scratch = q, s->cap_scratch = need;
+    }
+    void *tmp = s->scratch;
     for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
         permute_array(arrs[a].p, arrs[a].elem, n, perm, tmp);
     }
-    free(tmp);
-    /* inverse permutation: old index -> new index */
-    size_t *inv = malloc((n + 1) * sizeof *inv);
-    if (!inv) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
+    /* inverse permutation: old index -> new index (in the same buffer: 3 doubles >= one
+     * size_t per sphere) */
+    size_t *inv = tmp;
     for (size_t k = 0; k < n; ++k) inv[perm[k]] = k;
     for (size_t p = 0; p < s->npeb; ++p) s->peb_idx[p] = inv[s->peb_idx[p]];
     for (size_t b = 0; b < s->nb; ++b)
         if (s->bkind[b] == 0) s->bidx[b] = inv[s->bidx[b]];
-    free(inv);
     s->sphere_order_changed = 1;
     return ADEM_OK;
 }

@@ -61,6 +61,8 @@ typedef struct adem_store {
 
     int64_t next_sid;
     int sphere_order_changed; /* set when spheres were reordered (lists must be rebuilt) */
+    void *scratch;            /* store_permute's buffer, kept between reorderings */
+    size_t cap_scratch;       /* bytes */
 } adem_store;
 
 adem_status store_reserve_spheres(adem_store *s, size_t n);
