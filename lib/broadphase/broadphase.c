@@ -643,7 +643,18 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             for (int k = 0; k < 3; ++k)
                 bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
         }
+    /* not evaluated yet: apart (kst 0), or -1 where history was carried over (a law may
+     * then skip the pairs apart with kst 0: their state is known to be zero) */
     for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0, bp->kst[c] = 0.0;
+    for (int b = 0; b < nb; ++b) {
+        size_t ss = nbk[b].model->ops->state_size;
+        for (size_t k = 0; k < nbk[b].n; ++k)
+            for (size_t q = 0; q < ss; ++q)
+                if (nbk[b].state[ss * k + q] != 0.0) {
+                    bp->kst[nbk[b].off + k] = -1.0;
+                    break;
+                }
+    }
     if (pos) memset(bp->out, 0, pos * PAIR_OUT * sizeof(double)); /* apart: zero outputs */
     for (int b = 0; b < nb; ++b) {
         const adem_contact_model *m = nbk[b].model;

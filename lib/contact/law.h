@@ -64,7 +64,9 @@ typedef struct pair_batch {
     size_t state_offset;                   /* global index of the bucket's first pair */
     double *out;                           /* PAIR_OUT per pair: force [0..2] and torque
                                               [3..5] on side 2 (zero when apart), always */
-    double *kst;                           /* 1 per pair: stiffness, > 0 iff the pair acts */
+    double *kst;                           /* 1 per pair: stiffness, > 0 iff the pair acts;
+                                              0 also means "its state is zero" (a rebuild
+                                              marks pairs with carried history -1) */
     double *ov;                            /* 1 per pair: overlap if > 0; < 0 when apart */
     const double *pc;                      /* 1 per pair: the law's pair constant */
     double *own;                           /* OWN_W per sphere, this bucket's block: the run

@@ -283,11 +283,14 @@ ADEM_HOT_CLONES static size_t linear_pair_kernel(const void *params, const pair_
     for (size_t c = begin; c < end; ++c) {
         size_t i = b->pi[c], j = b->pj[c];
         if (c + LIN_PREFETCH < end) {
-            /* side 2 of a pair further on: its data is spread in memory, the owner's is not */
+            /* side 2 of a pair further on: its data is spread in memory, the owner's is not
+             * (loose: most pairs need the position only) */
             size_t jn = b->pj[c + LIN_PREFETCH];
             ADEM_PREFETCH(b->x + 3 * jn);
-            ADEM_PREFETCH(b->v + 3 * jn);
-            ADEM_PREFETCH(b->w + 3 * jn);
+            if (dense) {
+                ADEM_PREFETCH(b->v + 3 * jn);
+                ADEM_PREFETCH(b->w + 3 * jn);
+            }
         }
         const double *xi = b->x + 3 * i, *xj = b->x + 3 * j;
         double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
@@ -297,10 +300,13 @@ ADEM_HOT_CLONES static size_t linear_pair_kernel(const void *params, const pair_
         }
         double r1 = b->r[i], r2 = b->r[j], rs = r1 + r2;
         if (!dense && !(dx * dx + dy * dy + dz * dz < rs * rs)) {
-            /* apart: the tangential spring is released; a pair that acted is cleared */
-            double *fs = b->state + 3 * (c - b->state_offset);
-            fs[0] = fs[1] = fs[2] = 0.0;
-            if (b->kst[c] != 0.0) pair_emit_zero(b, c, -1.0);
+            /* apart: the tangential spring is released; a pair that acted (or carries
+             * history) is cleared, the others have nothing to clear (pair_batch.kst) */
+            if (b->kst[c] != 0.0) {
+                double *fs = b->state + 3 * (c - b->state_offset);
+                fs[0] = fs[1] = fs[2] = 0.0;
+                pair_emit_zero(b, c, -1.0);
+            }
             continue;
         }
         lin_fill(&L, nl, b, c, i, j, dx, dy, dz, r1, r2);

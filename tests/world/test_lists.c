@@ -2,7 +2,8 @@
  * sphere has moved more than half the skin since the last build (or a wall has used up part
  * of that half). The engine bounds the displacements by summing each step's largest drift
  * and measures them from the reference positions only where the bound does not rule a
- * rebuild out; both scenes below would tell a test on the bound alone from the exact one. */
+ * rebuild out; both scenes below would tell a test on the bound alone from the exact one.
+ * And what a rebuild keeps: the history of a pair apart is released at the next step. */
 #include "testutil.h"
 
 #include "core/scene.h"
@@ -102,12 +103,76 @@ START_TEST(test_not_rebuilt_for_a_path_that_stays_near)
 }
 END_TEST
 
+/* Tangential force of the only contact (its part normal to n). */
+static double shear_of(const adem_world *w, size_t *count)
+{
+    adem_contact_info ci[2];
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, ci, 2, count));
+    if (*count == 0) return 0.0;
+    double fn = sc_dot(ci[0].force, ci[0].normal), t[3];
+    for (int d = 0; d < 3; ++d) t[d] = ci[0].force[d] - fn * ci[0].normal[d];
+    return sc_norm(t);
+}
+
+/* The history of a contact is carried across a rebuild; if the pair is apart at the first
+ * step after it, its shear spring is released as at any other step (a rebuild marks such
+ * pairs, so that the kernels, which skip the pairs apart that were apart before, clear it):
+ * two balls slide, are set apart (a rebuild), step once, are set back into contact at rest:
+ * no shear force is left. */
+START_TEST(test_history_released_after_a_rebuild)
+{
+    adem_world *w = lists_world(1e-3);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(1e5, 4e4, 0.5, 0.0));
+    const double r = 0.01, pa[3] = {0.5, 0.5, 0.5}, pb[3] = {0.5 + 2 * r - 1e-4, 0.5, 0.5};
+    int64_t a, b;
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, pa, r, &a));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, pb, r, &b));
+    const double slide[3] = {0.0, 0.05, 0.0}, zero[3] = {0.0, 0.0, 0.0};
+    sc_set3(w, ADEM_STATE_VELOCITY, b, slide);
+    adem_integrator *it = sc_integrator(w, 1e-6, 0.0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 20, NULL, NULL));
+    size_t n = 0;
+    double s0 = shear_of(w, &n);
+    ck_assert_msg(n == 1 && s0 > 1e-3, "no shear built up: %zu contacts, %g N", n, s0);
+    /* apart by a tenth of the skin (a position set: the lists are rebuilt, the pair stays) */
+    double p[3];
+    sc_get3(w, ADEM_STATE_POSITION, b, p);
+    double q[3];
+    sc_get3(w, ADEM_STATE_POSITION, a, q);
+    double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]}, dn = sc_norm(d);
+    double apart[3], back[3];
+    for (int k = 0; k < 3; ++k) {
+        apart[k] = q[k] + d[k] / dn * (2 * r + 1e-4);
+        back[k] = p[k];
+    }
+    sc_set3(w, ADEM_STATE_POSITION, b, apart);
+    sc_set3(w, ADEM_STATE_VELOCITY, b, zero), sc_set3(w, ADEM_STATE_VELOCITY, a, zero);
+    sc_set3(w, ADEM_STATE_ANGVEL, b, zero), sc_set3(w, ADEM_STATE_ANGVEL, a, zero);
+    int64_t r0 = sc_stats(w).rebuilds;
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    ck_assert_msg(sc_stats(w).rebuilds == r0 + 1, "the lists were not rebuilt");
+    shear_of(w, &n);
+    ck_assert_msg(n == 0, "%zu contacts while apart", n);
+    sc_set3(w, ADEM_STATE_POSITION, b, back);
+    sc_set3(w, ADEM_STATE_VELOCITY, b, zero), sc_set3(w, ADEM_STATE_VELOCITY, a, zero);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    double s1 = shear_of(w, &n);
+    /* in contact again at rest: the shear spring starts from zero (rounding only) */
+    ck_assert_msg(n == 1 && s1 < 1e-9 * s0, "shear %g N after the re-contact (was %g N)", s1,
+                  s0);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
 Suite *lists_suite(void)
 {
     Suite *s = suite_create("lists");
     TCase *tc = tcase_create("rebuild_schedule");
     tcase_add_test(tc, test_rebuilt_after_half_the_skin);
     tcase_add_test(tc, test_not_rebuilt_for_a_path_that_stays_near);
+    tcase_add_test(tc, test_history_released_after_a_rebuild);
     suite_add_tcase(s, tc);
     return s;
 }
