@@ -139,6 +139,13 @@ static scene_figures run_scene(int threads, int switch_to, double skew)
     return f;
 }
 
+/* The run's state hash equals the one-thread run's: exact equality is the requirement. */
+static void same_hash(const scene_figures *one, const scene_figures *f, const char *what)
+{
+    ck_assert_msg(one->hash == f->hash, "1 thread %016llx != %s %016llx",
+                  (unsigned long long)one->hash, what, (unsigned long long)f->hash);
+}
+
 START_TEST(test_hash_identical_for_thread_counts)
 {
     scene_figures f1 = run_scene(1, -1, 0.0);
@@ -157,14 +164,10 @@ START_TEST(test_hash_identical_for_thread_counts)
                   (long long)f1.wall_contacts);
     ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
     /* bit-identical states: exact hash equality is the requirement, no tolerance */
-    ck_assert_msg(f1.hash == f2.hash, "1 thread %016llx != 2 threads %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)f2.hash);
-    ck_assert_msg(f1.hash == fm.hash, "1 thread %016llx != 1 then 3 threads %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)fm.hash);
-    ck_assert_msg(f1.hash == fs.hash, "1 thread %016llx != 2 threads split 85/15 %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)fs.hash);
-    ck_assert_msg(f1.hash == fd.hash, "1 thread %016llx != 2 then 1 thread %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)fd.hash);
+    same_hash(&f1, &f2, "2 threads");
+    same_hash(&f1, &fm, "1 then 3 threads");
+    same_hash(&f1, &fs, "2 threads split 85/15");
+    same_hash(&f1, &fd, "2 then 1 thread");
     ck_assert_int_eq(f1.contacts, f2.contacts);
     ck_assert_int_eq(f1.contacts, fm.contacts);
     ck_assert_int_eq(f1.rebuilds, f2.rebuilds);
@@ -185,20 +188,15 @@ START_TEST(test_hash_identical_three_models)
     scene_figures u2 = run_scene(2, -1, 0.0);
     with_user = 0;
     two_models = 0;
-    ck_assert_msg(f1.hash == u1.hash && f1.hash == u2.hash,
-                  "with a user fixture: 1 thread %016llx, 2 threads %016llx, none %016llx",
-                  (unsigned long long)u1.hash, (unsigned long long)u2.hash,
-                  (unsigned long long)f1.hash);
+    same_hash(&f1, &u1, "1 thread with a user fixture");
+    same_hash(&f1, &u2, "2 threads with a user fixture");
     sc_note("determinism, three models: %lld contact-steps, %lld rebuilds; hash %016llx",
             (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
     ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
     ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
-    ck_assert_msg(f1.hash == f2.hash, "1 thread %016llx != 2 threads %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)f2.hash);
-    ck_assert_msg(f1.hash == fs.hash, "1 thread %016llx != 2 threads split 30/70 %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)fs.hash);
-    ck_assert_msg(f1.hash == f3.hash, "1 thread %016llx != 3 threads %016llx",
-                  (unsigned long long)f1.hash, (unsigned long long)f3.hash);
+    same_hash(&f1, &f2, "2 threads");
+    same_hash(&f1, &fs, "2 threads split 30/70");
+    same_hash(&f1, &f3, "3 threads");
     ck_assert_int_eq(f1.contacts, f3.contacts);
 }
 END_TEST
