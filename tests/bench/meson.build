@@ -35,3 +35,8 @@ benchmark('bench-specimen', bench_specimen, args : ['0'], timeout : 600, suite :
 bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : pub_inc,
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-creep', bench_creep, timeout : 1200, suite : 'bench')
+
+# What the machine's cores give threads: core-to-core round trip, region and barrier cost,
+# per-thread compute and memory rates alone and together (figures for README's speed notes).
+host_probe = executable('host-probe', 'host_probe.c', dependencies : [omp_dep])
+benchmark('host-probe', host_probe, timeout : 120, suite : 'bench')
