@@ -760,8 +760,8 @@ static size_t pair_at(const adem_broadphase *bp, const bp_bucket *B, size_t i)
 /* Runs the kernel of bucket B over its pairs [p0, p1) (whole owners), cut where the chunks
  * end; returns the pairs that act. A kernel's results do not depend on where a call begins
  * or ends as long as it gets whole owners. */
-static size_t run_pairs(const adem_broadphase *bp, const bp_bucket *B, const pair_batch *pb,
-                        size_t p0, size_t p1, const contact_ctx *ctx)
+static size_t run_pairs(const bp_bucket *B, const pair_batch *pb, size_t p0, size_t p1,
+                        const contact_ctx *ctx)
 {
     size_t (*kern)(const void *, const pair_batch *, size_t, size_t, const contact_ctx *) =
         B->model->ops->pair_kernel;
@@ -780,8 +780,24 @@ static size_t run_pairs(const adem_broadphase *bp, const bp_bucket *B, const pai
         nact += kern(par, pb, c, e, ctx);
         c = e;
     }
-    (void)bp;
     return nact;
+}
+
+/* Adds to acc (force, torque, stiffness) what the pairs ge[*e] (ascending, until the first
+ * at or after pair `upto`) do to their side 2, advancing *e. */
+static inline void add_side2(const adem_broadphase *bp, int sparse, size_t *e, size_t e1,
+                             size_t upto, double acc[7])
+{
+    const double *restrict out = bp->out, *restrict kst = bp->kst;
+    const uint32_t *restrict ge = bp->gent;
+    for (; *e < e1 && ge[*e] < upto; ++*e) {
+        size_t c = ge[*e];
+        if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
+        const double *F = out + PAIR_OUT * c;
+        acc[0] += F[0], acc[1] += F[1], acc[2] += F[2];
+        acc[3] += F[3], acc[4] += F[4], acc[5] += F[5];
+        acc[6] += kst[c];
+    }
 }
 
 /* One thread alone: every sum is made as the pairs come (pair_batch). */
@@ -794,7 +810,7 @@ static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx
     memset(s->f, 0, 3 * ns * sizeof(double));
     memset(s->t, 0, 3 * ns * sizeof(double));
     if (want_k) memset(s->kstiff, 0, ns * sizeof(double));
-    pb.sf = s->f, pb.st = s->t, pb.sk = want_k ? s->kstiff : NULL;
+    pb.sk = want_k ? s->kstiff : NULL;
     for (int b = 0; b < bp->nbk; ++b) {
         const bp_bucket *B = &bp->bk[b];
         pb.state = B->state;
@@ -844,43 +860,31 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
         pb.own = bp->own + ostride * (size_t)b;
         size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
         size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
-        nact += run_pairs(bp, B, &pb, p0, p1, ctx);
+        nact += run_pairs(B, &pb, p0, p1, ctx);
     }
     double t_busy = adem_omp_time() - t_start;
 #pragma omp barrier
     t_start = adem_omp_time();
-    const double *restrict out = bp->out, *restrict kst = bp->kst;
     const size_t *restrict gs = bp->gstart;
-    const uint32_t *restrict ge = bp->gent, *restrict span = bp->span;
-    const int nbk = bp->nbk;
+    const uint32_t *restrict span = bp->span;
     for (size_t i = i0; i < i1; ++i) {
         if (span[2 * i] >= i0 && span[2 * i + 1] < i1) continue; /* local: done */
         /* side 2 of its pairs in pair order, each bucket's run sum (if it owns a run there)
          * where the run is: the order in which one thread adds them */
-        double f0 = 0, f1 = 0, f2 = 0, t0 = 0, t1 = 0, t2 = 0, k = 0;
+        double acc[7] = {0, 0, 0, 0, 0, 0, 0};
         size_t e = gs[i];
-        const size_t e1 = gs[i + 1];
-        for (int b = 0; b <= nbk; ++b) {
-            double *o = b < nbk ? bp->own + ostride * (size_t)b + OWN_W * i : NULL;
-            size_t upto = o && o[7] > 0.0 ? (size_t)o[7] - 1 : SIZE_MAX;
-            if (b < nbk && upto == SIZE_MAX) continue;
-            for (; e < e1 && ge[e] < upto; ++e) {
-                size_t c = ge[e];
-                if (sparse && kst[c] == 0.0) continue; /* adds zeros only */
-                const double *F = out + PAIR_OUT * c;
-                f0 += F[0], f1 += F[1], f2 += F[2];
-                t0 += F[3], t1 += F[4], t2 += F[5];
-                k += kst[c];
-            }
-            if (!o) break;
-            f0 += o[0], f1 += o[1], f2 += o[2];
-            t0 += o[3], t1 += o[4], t2 += o[5];
-            k += o[6];
+        for (int b = 0; b < bp->nbk; ++b) {
+            double *o = bp->own + ostride * (size_t)b + OWN_W * i;
+            if (!(o[7] > 0.0)) continue; /* no run of its in this bucket */
+            add_side2(bp, sparse, &e, gs[i + 1], (size_t)o[7] - 1, acc);
+            for (int q = 0; q < 7; ++q) acc[q] += o[q];
             o[7] = 0.0;
         }
+        add_side2(bp, sparse, &e, gs[i + 1], SIZE_MAX, acc);
         double *fi = fo + 3 * i, *ti = to + 3 * i;
-        fi[0] = f0, fi[1] = f1, fi[2] = f2, ti[0] = t0, ti[1] = t1, ti[2] = t2;
-        if (want_k) s->kstiff[i] = k;
+        fi[0] = acc[0], fi[1] = acc[1], fi[2] = acc[2], ti[0] = acc[3], ti[1] = acc[4],
+        ti[2] = acc[5];
+        if (want_k) s->kstiff[i] = acc[6];
     }
     /* the thread's busy time goes into the balance of the split */
     if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;

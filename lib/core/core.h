@@ -22,8 +22,9 @@
 /* Hot kernels are compiled three times on x86-64 (baseline, x86-64-v3: AVX2, x86-64-v4:
  * AVX-512) and the best one for the machine is picked when the library loads (GCC only:
  * clang 14's target_clones wants the attribute on every declaration, and with that it still
- * gave wrong forces here, so clang builds the baseline kernels). Floating-point contraction is off (-ffp-contract=off, meson.build), so all versions
- * round identically and results are the same on every x86-64 machine. */
+ * gave wrong forces here, so clang builds the baseline kernels). Floating-point contraction
+ * is off (-ffp-contract=off, meson.build), so all versions round identically and results
+ * are the same on every x86-64 machine. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
     !defined(ADEM_NO_CLONES)
 #define ADEM_HOT_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))

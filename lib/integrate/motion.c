@@ -24,6 +24,13 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
 
+/* How far a sphere drifting at the largest squared speed vv moves in one step: dt |v|, the
+ * margin covering the rounding of the drift. */
+static double drift_of(const motion_params *p, double vv)
+{
+    return p->dt * sqrt(vv) * (1.0 + 1e-12);
+}
+
 /* One exact rotation of the body about principal axis k by the angle h Lb[k] / I[k]. */
 static inline void rot_axis(double *q, double *Lb, const double *I, int k, double h)
 {
@@ -295,6 +302,7 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
 {
     const motion_params *p = job->p;
     if (p->split) p->split->work = job->s->ns;
+    job->drift = job->half ? drift_of(p, job->vv) : 0.0;
     if (job->bad) return diagnose(job->s, p, step);
     job->ws->scaled = p->density_scaling;
     return ADEM_OK;
@@ -309,8 +317,6 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
     adem_omp_run(p->threads, finish_body, &job);
     return motion_finish_end(&job, step);
 }
-
-
 
 typedef struct half_job {
     adem_store *s;
@@ -374,8 +380,7 @@ double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params
 {
     half_job job = {s, ws, p, x0, 0.0, 0.0};
     adem_omp_run(p->threads, half_body, &job);
-    /* each sphere moved by dt |v| (the margin covers the rounding of the drift) */
-    *drift = p->dt * sqrt(job.vv) * (1.0 + 1e-12);
+    *drift = drift_of(p, job.vv);
     return job.m;
 }
 

@@ -49,12 +49,12 @@ typedef struct motion_finish_job {
     int bad; /* set if a body diverged */
     /* half = 1 (with kick; set after _begin): the next step's first half kick and drift
      * follow in the same pass, for the same p (as motion_first_half with x0, which may be
-     * NULL); then m and vv are its largest squared pebble displacement from x0 and largest
-     * squared drift speed (the drift bound is dt sqrt(vv)). A body found unstable is not
-     * advanced. */
+     * NULL); then m is its largest squared pebble displacement from x0 and, after _end,
+     * drift the largest distance a sphere drifted (as motion_first_half's). A body found
+     * unstable is not advanced. */
     int half;
     const double *x0;
-    double m, vv;
+    double m, vv, drift; /* vv: the largest squared drift speed (summed by _team) */
 } motion_finish_job;
 adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
                                 const motion_params *p, int kick);

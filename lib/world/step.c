@@ -192,7 +192,7 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
         st = motion_finish_end(&fin, w->steps + 1);
         if (chain && !st) {
             w->half_done = 1, w->half_dt = p->dt;
-            w->half_drift = p->dt * sqrt(fin.vv) * (1.0 + 1e-12);
+            w->half_drift = fin.drift;
             w->half_peb2 = fin.m;
         }
     } else {

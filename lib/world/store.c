@@ -97,34 +97,20 @@ void store_free(adem_store *s)
     memset(s, 0, sizeof *s);
 }
 
-/* base[k] = old base[perm[k]], through tmp (n * elem bytes); typed loops for the sizes the
- * store uses (a memcpy call per element cost more than the copy) */
+/* base[k] = old base[perm[k]], through tmp (n * elem bytes); a memcpy of a constant size per
+ * element for the sizes the store uses (the compiler makes moves of them; a call per
+ * element cost more than the copy) */
 static void permute_array(void *base, size_t elem, size_t n, const size_t *perm, void *tmp)
 {
-    if (elem == 3 * sizeof(double)) {
-        const double *src = base;
-        double *t = tmp;
-        for (size_t k = 0; k < n; ++k) {
-            const double *a = src + 3 * perm[k];
-            t[3 * k] = a[0], t[3 * k + 1] = a[1], t[3 * k + 2] = a[2];
-        }
-    } else if (elem == sizeof(double)) {
-        const double *src = base;
-        double *t = tmp;
-        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
-    } else if (elem == sizeof(int64_t)) {
-        const int64_t *src = base;
-        int64_t *t = tmp;
-        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
-    } else if (elem == sizeof(int32_t)) {
-        const int32_t *src = base;
-        int32_t *t = tmp;
-        for (size_t k = 0; k < n; ++k) t[k] = src[perm[k]];
-    } else {
-        const char *src = base;
-        char *t = tmp;
-        for (size_t k = 0; k < n; ++k) memcpy(t + k * elem, src + perm[k] * elem, elem);
-    }
+    const char *src = base;
+    char *t = tmp;
+#define PERMUTE(sz)                                                                       \
+    for (size_t k = 0; k < n; ++k) memcpy(t + k * (sz), src + perm[k] * (sz), (sz))
+    if (elem == 3 * sizeof(double)) PERMUTE(3 * sizeof(double));
+    else if (elem == sizeof(double)) PERMUTE(sizeof(double));
+    else if (elem == sizeof(int32_t)) PERMUTE(sizeof(int32_t));
+    else PERMUTE(elem);
+#undef PERMUTE
     memcpy(base, tmp, n * elem);
 }
 
