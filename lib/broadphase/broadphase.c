@@ -42,6 +42,8 @@ struct adem_broadphase {
     size_t cap_ownb, own_stride; /* spheres x buckets allocated; spheres per bucket block */
     uint32_t *span; /* 2 per sphere: lowest and highest of its index and its pairs' owners'
                        where it is side 2 (pair_batch.span) */
+    uint32_t *nonlocal; /* per sphere: the list of a thread's spheres that gather (at the
+                           start of its range) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
     size_t cap_own;
     double *x0;
@@ -112,7 +114,8 @@ void bp_destroy(adem_broadphase *bp)
     free_buckets(bp->bk, bp->nbk);
     void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
-                 bp->cell_start, bp->img, bp->own, bp->near, bp->span};
+                 bp->cell_start, bp->img, bp->own, bp->near, bp->span,
+                 bp->nonlocal};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int k = 0; k < SC_N; ++k) free(bp->sc[k]);
     free(bp->spool[0]), free(bp->spool[1]);
@@ -700,13 +703,13 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     if (ns + 1 > bp->cap_own) {
         size_t c = ns + ns / 4 + 64;
         uint8_t *nr = malloc(c);
-        uint32_t *sp = malloc(2 * c * sizeof *sp);
-        if (!nr || !sp) {
-            free(nr), free(sp);
+        uint32_t *sp = malloc(2 * c * sizeof *sp), *nl = malloc(c * sizeof *nl);
+        if (!nr || !sp || !nl) {
+            free(nr), free(sp), free(nl);
             return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
         }
-        free(bp->near), free(bp->span);
-        bp->near = nr, bp->span = sp, bp->cap_own = c;
+        free(bp->near), free(bp->span), free(bp->nonlocal);
+        bp->near = nr, bp->span = sp, bp->nonlocal = nl, bp->cap_own = c;
     }
     /* the run sums of the owners a thread does not add at once: one block per bucket (zero
      * pages until used: only spheres near the ends of the threads' ranges are) */
@@ -862,13 +865,19 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
         size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
         nact += run_pairs(B, &pb, p0, p1, ctx);
     }
+    /* the spheres whose sums the pairs above left incomplete, listed while other threads
+     * may still run pairs (a thread that waits at the barrier has its list already) */
+    const uint32_t *restrict span = bp->span;
+    uint32_t *restrict nl = bp->nonlocal + i0;
+    size_t nnl = 0;
+    for (size_t i = i0; i < i1; ++i)
+        if (span[2 * i] < i0 || span[2 * i + 1] >= i1) nl[nnl++] = (uint32_t)i;
     double t_busy = adem_omp_time() - t_start;
 #pragma omp barrier
     t_start = adem_omp_time();
     const size_t *restrict gs = bp->gstart;
-    const uint32_t *restrict span = bp->span;
-    for (size_t i = i0; i < i1; ++i) {
-        if (span[2 * i] >= i0 && span[2 * i + 1] < i1) continue; /* local: done */
+    for (size_t q = 0; q < nnl; ++q) {
+        size_t i = nl[q];
         /* side 2 of its pairs in pair order, each bucket's run sum (if it owns a run there)
          * where the run is: the order in which one thread adds them */
         double acc[7] = {0, 0, 0, 0, 0, 0, 0};
@@ -877,7 +886,7 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
             double *o = bp->own + ostride * (size_t)b + OWN_W * i;
             if (!(o[7] > 0.0)) continue; /* no run of its in this bucket */
             add_side2(bp, sparse, &e, gs[i + 1], (size_t)o[7] - 1, acc);
-            for (int q = 0; q < 7; ++q) acc[q] += o[q];
+            for (int k = 0; k < 7; ++k) acc[k] += o[k];
             o[7] = 0.0;
         }
         add_side2(bp, sparse, &e, gs[i + 1], SIZE_MAX, acc);
