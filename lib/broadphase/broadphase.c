@@ -822,7 +822,7 @@ static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx
             nact += B->model->ops->pair_kernel(B->model->params, &pb, B->chunk[q],
                                                B->chunk[q + 1], ctx);
     }
-    if (split && split->nt == 1) split->secs[0] += adem_omp_time() - t_start;
+    adem_split_add(split, 0, 1, adem_omp_time() - t_start);
     return nact;
 }
 
@@ -896,7 +896,7 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
         if (want_k) s->kstiff[i] = acc[6];
     }
     /* the thread's busy time goes into the balance of the split */
-    if (split && split->nt == nth) split->secs[tid] += t_busy + adem_omp_time() - t_start;
+    adem_split_add(split, tid, nth, t_busy + adem_omp_time() - t_start);
     return nact;
 }
 

@@ -52,7 +52,7 @@ const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
 /* Computes all pair forces and writes s->f, s->t (assigned, not added) and s->kstiff, on
  * `threads` threads; thread t takes its range of spheres in split (NULL: equal shares) and
- * adds its busy time to split->secs[t]. */
+ * adds its busy time to thread t's slot of the split (adem_split_add). */
 void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
                adem_split *split);
 

@@ -16,12 +16,15 @@
 
 #include <asphaltdem/base.h>
 
+#include "core/tslot.h"
+
 typedef struct adem_split {
     int nt;        /* threads the shares are for (0: not set up) */
     double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]) */
     double *speed; /* nt: smoothed work per second of each thread (0: not measured yet) */
-    double *secs;  /* nt: busy time of each thread in the timed passes of this step (the
-                      sphere passes and the pair forces, which all use the same ranges) */
+    adem_tslots secs; /* nt slots: busy time of each thread in the timed passes of this step
+                         (the sphere passes and the pair forces, which all use the same
+                         ranges; adem_split_add) */
     size_t work;   /* spheres of the step */
     int frozen;    /* 1: the shares stay as set (tests) */
     double busy, busy_max; /* sums over the steps of the mean and the largest busy time */
@@ -47,7 +50,13 @@ static inline void adem_split_range(const adem_split *s, size_t n, int t, int nt
     if (*i0 > *i1) *i0 = *i1;
 }
 
-/* Moves the shares toward the measured speeds (s->secs for s->work items this step) so
+/* Adds secs to thread t's busy time of this step (if the split is set up for nt threads). */
+static inline void adem_split_add(adem_split *s, int t, int nt, double secs)
+{
+    if (s && s->nt == nt) *adem_tslot(&s->secs, t) += secs;
+}
+
+/* Moves the shares toward the measured speeds (the busy times for s->work items this step) so
  * that the threads' busy times come out equal; the times are used once. */
 void adem_split_update(adem_split *s);
 

@@ -8,6 +8,7 @@
 void motion_ws_free(motion_ws *ws)
 {
     free(ws->im), free(ws->ii), free(ws->cim), free(ws->cis);
+    adem_tslots_free(&ws->red);
     memset(ws, 0, sizeof *ws);
 }
 
@@ -184,7 +185,7 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
             }
         }
         /* each thread times its share: the split follows the threads' speeds */
-        if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
+        adem_split_add(p->split, tid, nth, adem_omp_time() - t_start);
         /* the clumps read what the pebbles got from the pair and wall forces (the loop above
          * does not touch them): all threads must be done with those, which the caller may
          * have computed in the same team; the end of the region is a barrier */
@@ -257,17 +258,28 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
             }
         }
     }
-    if (bad) {
-#pragma omp atomic
-        job->bad |= 1;
+    /* this thread's results, combined by motion_finish_end */
+    double *slot = adem_tslot(&ws->red, adem_omp_thread());
+    slot[0] = bad, slot[1] = mv, slot[2] = mp;
+    if (adem_omp_thread() == 0) job->nth = adem_omp_nthreads();
+}
+
+/* The largest of the threads' values in slot entry k (a NaN is kept: it means "measure"). */
+static double slots_max(const adem_tslots *ts, int nth, int k)
+{
+    double m = 0.0;
+    for (int t = 0; t < nth; ++t) {
+        double v = adem_tslot(ts, t)[k];
+        if (!(v <= m) && !isnan(m)) m = v;
     }
-    if (half) {
-#pragma omp critical(adem_finish_half)
-        {
-            if (!(mv <= job->vv)) job->vv = mv; /* a NaN stays (it means "measure") */
-            if (!(mp <= job->m)) job->m = mp;
-        }
-    }
+    return m;
+}
+
+adem_status motion_reserve(motion_ws *ws, int threads)
+{
+    if (adem_tslots_reserve(&ws->red, threads > 1 ? threads : 1))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
+    return ADEM_OK;
 }
 
 /* Grows two workspace arrays to hold n entries. */
@@ -288,7 +300,9 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
                                 const motion_params *p, int kick)
 {
     size_t ns = s->ns, nc = s->nc;
-    *job = (motion_finish_job){.s = s, .ws = ws, .p = p, .kick = kick};
+    *job = (motion_finish_job){.s = s, .ws = ws, .p = p, .kick = kick, .nth = 1};
+    adem_status st = motion_reserve(ws, p->threads);
+    if (st) return st;
     if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
@@ -302,6 +316,9 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
 {
     const motion_params *p = job->p;
     if (p->split) p->split->work = job->s->ns;
+    const adem_tslots *red = &job->ws->red;
+    job->bad = slots_max(red, job->nth, 0) != 0.0;
+    if (job->half) job->vv = slots_max(red, job->nth, 1), job->m = slots_max(red, job->nth, 2);
     job->drift = job->half ? drift_of(p, job->vv) : 0.0;
     if (job->bad) return diagnose(job->s, p, step);
     job->ws->scaled = p->density_scaling;
@@ -323,8 +340,7 @@ typedef struct half_job {
     const motion_ws *ws;
     const motion_params *p;
     const double *x0;
-    double m;  /* largest squared displacement of a pebble since x0 over the threads */
-    double vv; /* largest squared drift speed over the threads */
+    int nth; /* threads that ran half_body (set by its thread 0) */
 } half_job;
 
 /* The per-thread part of motion_first_half (run by adem_omp_run). */
@@ -360,7 +376,7 @@ ADEM_HOT_CLONES static void half_body(void *arg)
             }
             if (!(vv <= mv)) mv = vv; /* a NaN counts as "rebuild" and is caught later */
         }
-        if (p->split && p->split->nt == nth) p->split->secs[tid] += adem_omp_time() - t_start;
+        adem_split_add(p->split, tid, nth, adem_omp_time() - t_start);
         /* the clumps move their pebbles, which the loop above drifted */
         if (nc) {
 #pragma omp barrier
@@ -368,20 +384,21 @@ ADEM_HOT_CLONES static void half_body(void *arg)
 #pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; ++c) m = half_clump(s, ws, p, c, x0, m);
     }
-#pragma omp critical(adem_half_max)
-    {
-        if (!(m <= job->m)) job->m = m; /* a NaN stays (it means "rebuild") */
-        if (!(mv <= job->vv)) job->vv = mv;
-    }
+    /* this thread's largest squared pebble displacement and drift speed */
+    double *slot = adem_tslot(&ws->red, adem_omp_thread());
+    slot[0] = m, slot[1] = mv;
+    if (adem_omp_thread() == 0) job->nth = adem_omp_nthreads();
 }
 
-double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+double motion_first_half(adem_store *s, motion_ws *ws, const motion_params *p,
                          const double *x0, double *drift)
 {
-    half_job job = {s, ws, p, x0, 0.0, 0.0};
-    adem_omp_run(p->threads, half_body, &job);
-    *drift = drift_of(p, job.vv);
-    return job.m;
+    half_job job = {s, ws, p, x0, 1};
+    /* as many threads as there are slots (motion_reserve) */
+    int nt = p->threads < ws->red.n ? p->threads : ws->red.n;
+    adem_omp_run(nt, half_body, &job);
+    *drift = drift_of(p, slots_max(&ws->red, job.nth, 1));
+    return slots_max(&ws->red, job.nth, 0); /* a NaN means "rebuild" */
 }
 
 static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step)

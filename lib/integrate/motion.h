@@ -5,6 +5,7 @@
 #define ADEM_MOTION_H
 
 #include "core/split.h"
+#include "core/tslot.h"
 #include "world/store.h"
 
 typedef struct motion_ws {
@@ -12,6 +13,7 @@ typedef struct motion_ws {
     double *im, *ii;   /* per sphere: inverse (possibly scaled) mass and inertia */
     double *cim, *cis; /* per clump: inverse scaled mass, inertia scale factor */
     int scaled;
+    adem_tslots red; /* the threads' partial results (largest speeds, divergence) */
 } motion_ws;
 
 typedef struct motion_params {
@@ -54,19 +56,24 @@ typedef struct motion_finish_job {
      * unstable is not advanced. */
     int half;
     const double *x0;
-    double m, vv, drift; /* vv: the largest squared drift speed (summed by _team) */
+    double m, vv, drift; /* vv: the largest squared drift speed (combined by _end) */
+    int nth;             /* threads that ran _team (set by its thread 0) */
 } motion_finish_job;
 adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
                                 const motion_params *p, int kick);
 void motion_finish_team(motion_finish_job *job);
 adem_status motion_finish_end(motion_finish_job *job, int64_t step);
 
+/* Makes room for the partial results of `threads` threads (motion_first_half runs on at
+ * most as many threads as there is room for; motion_finish_begin makes room itself). */
+adem_status motion_reserve(motion_ws *ws, int threads);
+
 /* First half kick and drift (balls and clumps, pebbles follow their clumps). Returns the
  * largest squared displacement of a clump's pebble from x0 (3 per sphere; NULL: returns 0),
  * and in *drift the largest distance a sphere drifted in this step (dt |v|, rounded up): the
  * caller sums these into a bound on the displacements of the others since x0, which needs
  * no pass over x0. */
-double motion_first_half(adem_store *s, const motion_ws *ws, const motion_params *p,
+double motion_first_half(adem_store *s, motion_ws *ws, const motion_params *p,
                          const double *x0, double *drift);
 
 /* Critical step estimate (see adem_integrator_critical_dt). */

@@ -110,7 +110,7 @@ typedef struct step_team_job {
     adem_world *w;
     const contact_ctx *ctx;
     motion_finish_job *fin;
-    size_t nact;
+    int nth; /* threads of the team */
     double t_pairs, t_walls;
 } step_team_job;
 
@@ -123,9 +123,9 @@ static void step_team(void *arg)
     fs_forces_team(w->fs, &w->s, job->ctx, &w->split);
     double t5 = adem_omp_time();
     motion_finish_team(job->fin);
-#pragma omp atomic
-    job->nact += n;
-    if (adem_omp_thread() == 0) job->t_pairs = t4, job->t_walls = t5;
+    int tid = adem_omp_thread();
+    adem_tslot(&w->tred, tid)[0] = (double)n; /* summed after the team, in thread order */
+    if (tid == 0) job->t_pairs = t4, job->t_walls = t5, job->nth = adem_omp_nthreads();
 }
 
 adem_status world_step(adem_world *w, const step_params *p, int chain)
@@ -147,6 +147,7 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
     motion_params mp;
     fill_motion(w, p, &mp);
     motion_ws *ws = world_ws(w);
+    if ((st = motion_reserve(ws, mp.threads))) return st;
     if (ws->scaled != p->density_scaling) {
         /* the kicks need the masses of this mode: redo the completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
@@ -184,9 +185,13 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
          * the reference positions of this step's lists, which it would have read anyway) */
         fin.half = chain;
         fin.x0 = chain ? bp_reference(w->bp, &w->s) : NULL;
-        step_team_job job = {w, &ctx, &fin, 0, 0.0, 0.0};
+        step_team_job job = {w, &ctx, &fin, 1, 0.0, 0.0};
+        if (adem_tslots_reserve(&w->tred, world_threads(w)))
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", world_threads(w));
         adem_omp_run(world_threads(w), step_team, &job);
-        bp_forces_end(w->bp, job.nact);
+        size_t nact = 0;
+        for (int t = 0; t < job.nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
+        bp_forces_end(w->bp, nact);
         fs_reactions(w->fs);
         t4 = job.t_pairs, t5 = t6 = job.t_walls;
         st = motion_finish_end(&fin, w->steps + 1);

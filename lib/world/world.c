@@ -69,6 +69,7 @@ void adem_world_destroy(adem_world *w)
     fs_destroy(w->fs);
     motion_ws_free(&w->ws);
     adem_split_free(&w->split);
+    adem_tslots_free(&w->tred);
     free(w);
 }
 

@@ -37,6 +37,7 @@ struct adem_world {
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */
     adem_split split;          /* per-thread shares of the per-sphere passes */
+    adem_tslots tred;          /* per-thread results of a step's team (step.c) */
     adem_world_timings timing; /* where the steps' time went */
 };
 

@@ -176,20 +176,22 @@ START_TEST(test_split_shares)
         /* thread 0 does 1 item per microsecond, thread 1 two */
         s.work = 100000;
         double n0 = s.cut[1] * s.work, n1 = (1.0 - s.cut[1]) * s.work;
-        s.secs[0] = n0 * 1e-6, s.secs[1] = n1 * 0.5e-6;
+        adem_split_add(&s, 0, 2, n0 * 1e-6), adem_split_add(&s, 1, 2, n1 * 0.5e-6);
         adem_split_update(&s);
     }
     ck_assert_msg(fabs(s.cut[1] - 1.0 / 3.0) < 1e-3, "share of the slow thread %.6f", s.cut[1]);
     /* a thread that seems (nearly) stopped keeps a quarter of an equal share */
     for (int k = 0; k < 400; ++k) {
         s.work = 100000;
-        s.secs[0] = s.cut[1] * s.work * 1e-3, s.secs[1] = (1.0 - s.cut[1]) * s.work * 1e-6;
+        adem_split_add(&s, 0, 2, s.cut[1] * s.work * 1e-3);
+        adem_split_add(&s, 1, 2, (1.0 - s.cut[1]) * s.work * 1e-6);
         adem_split_update(&s);
     }
     ck_assert_msg(fabs(s.cut[1] - 0.125) < 1e-9, "floor share %.6f", s.cut[1]);
     /* too little work to time: no change */
     double c = s.cut[1];
-    s.work = 10, s.secs[0] = 1.0, s.secs[1] = 1e-9;
+    s.work = 10;
+    adem_split_add(&s, 0, 2, 1.0), adem_split_add(&s, 1, 2, 1e-9);
     adem_split_update(&s);
     ck_assert(s.cut[1] == c);
     adem_split_free(&s);
