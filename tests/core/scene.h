@@ -131,8 +131,9 @@ static inline double sc_norm(const double *a) { return sqrt(sc_dot(a, a)); }
 /* 125 balls (radii 8-9.5 mm, 2650 kg/m3) on a 5 x 5 x 5 lattice in a 0.1 m box under gravity,
  * random velocities up to 0.3 m/s, linear springs k_n = kn without shear, damping or friction
  * (an undamped pack for energy tests). *tc (if not NULL): the contact time of the lightest
- * possible pair, pi / sqrt(kn / (m_min / 2)). */
-static inline adem_world *sc_bouncing_pack(uint64_t seed, double kn, double *tc)
+ * possible pair, pi / sqrt(kn / (m_min / 2)). *boxp (if not NULL): the box. */
+static inline adem_world *sc_bouncing_pack_box(uint64_t seed, double kn, double *tc,
+                                               adem_fixture **boxp)
 {
     const double g[3] = {0, 0, -9.81}, lo[3] = {0, 0, 0}, hi[3] = {0.1, 0.1, 0.1};
     adem_world *w = sc_world(g, lo, hi);
@@ -140,6 +141,7 @@ static inline adem_world *sc_bouncing_pack(uint64_t seed, double kn, double *tc)
     sc_assign(w, m, m, sc_linear(kn, 0.0, 0.0, 0.0));
     adem_fixture *box = NULL;
     ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, lo, hi, m));
+    if (boxp) *boxp = box;
     double p[375], r[125], v[375];
     for (int k = 0; k < 125; ++k) {
         p[3 * k] = 0.01 + 0.02 * (k % 5), p[3 * k + 1] = 0.01 + 0.02 * (k / 5 % 5);
@@ -152,6 +154,12 @@ static inline adem_world *sc_bouncing_pack(uint64_t seed, double kn, double *tc)
     double mmin = 2650.0 * 4.0 / 3.0 * SC_PI * 0.008 * 0.008 * 0.008;
     if (tc) *tc = SC_PI / sqrt(kn / (0.5 * mmin));
     return w;
+}
+
+/* sc_bouncing_pack_box without the box handle (the world owns the box). */
+static inline adem_world *sc_bouncing_pack(uint64_t seed, double kn, double *tc)
+{
+    return sc_bouncing_pack_box(seed, kn, tc, NULL);
 }
 
 #endif
