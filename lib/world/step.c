@@ -148,6 +148,8 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
     fill_motion(w, p, &mp);
     motion_ws *ws = world_ws(w);
     if ((st = motion_reserve(ws, mp.threads))) return st;
+    if (adem_tslots_reserve(&w->tred, mp.threads))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", mp.threads);
     if (ws->scaled != p->density_scaling) {
         /* the kicks need the masses of this mode: redo the completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
@@ -186,8 +188,6 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
         fin.half = chain;
         fin.x0 = chain ? bp_reference(w->bp, &w->s) : NULL;
         step_team_job job = {w, &ctx, &fin, 1, 0.0, 0.0};
-        if (adem_tslots_reserve(&w->tred, world_threads(w)))
-            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", world_threads(w));
         adem_omp_run(world_threads(w), step_team, &job);
         size_t nact = 0;
         for (int t = 0; t < job.nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
