@@ -1,6 +1,10 @@
 #include "broadphase/broadphase.h"
 
+#include <stdatomic.h>
 #include <string.h>
+#include <threads.h>
+
+#include "core/spinbar.h"
 
 #include "core/omp.h"
 #include "core/pairmap.h"
@@ -17,6 +21,10 @@ typedef struct bp_bucket {
 
 /* rebuild scratch buffers (adem_broadphase.sc) */
 enum { SC_FILL, SC_TI, SC_TJ, SC_TG, SC_TST, SC_CELLFILL, SC_MATCHED, SC_N };
+
+typedef struct bp_flag {
+    _Alignas(64) _Atomic uint64_t done; /* one cache line per thread */
+} bp_flag;
 
 typedef struct tl_pairs {
     size_t n, cap;
@@ -44,6 +52,14 @@ struct adem_broadphase {
                        where it is side 2 (pair_batch.span) */
     uint32_t *nonlocal; /* per sphere: the list of a thread's spheres that gather (at the
                            start of its range) */
+    uint32_t *xlo, *xhi; /* ns + 1 each: xlo[i] the lowest span[2j] for j >= i (ns at
+                            ns), xhi[i] 1 + the highest span[2j + 1] for j < i (0 at 0):
+                            the owners whose pairs reach below i are < xhi[i], those whose
+                            pairs reach i or above from below are >= xlo[i] */
+    bp_flag *flag; /* per thread of the team: the last evaluation whose pairs that reach
+                      other threads' spheres it has run */
+    int nflag;
+    uint64_t epoch; /* evaluations with a team so far (bp_forces_end) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
     size_t cap_own;
     double *x0;
@@ -115,7 +131,7 @@ void bp_destroy(adem_broadphase *bp)
     void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
                  bp->cell_start, bp->img, bp->own, bp->near, bp->span,
-                 bp->nonlocal};
+                 bp->nonlocal, bp->xlo, bp->xhi, bp->flag};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int k = 0; k < SC_N; ++k) free(bp->sc[k]);
     free(bp->spool[0]), free(bp->spool[1]);
@@ -128,6 +144,18 @@ void bp_destroy(adem_broadphase *bp)
 }
 
 void bp_invalidate(adem_broadphase *bp) { bp->valid = 0; }
+
+adem_status bp_reserve_threads(adem_broadphase *bp, int threads)
+{
+    if (threads <= bp->nflag) return ADEM_OK;
+    bp_flag *f = aligned_alloc(64, (size_t)threads * sizeof *f);
+    if (!f) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
+    for (int t = 0; t < threads; ++t)
+        atomic_init(&f[t].done, t < bp->nflag ? atomic_load(&bp->flag[t].done) : 0);
+    free(bp->flag);
+    bp->flag = f, bp->nflag = threads;
+    return ADEM_OK;
+}
 int64_t bp_rebuilds(const adem_broadphase *bp) { return bp->rebuilds; }
 size_t bp_pairs(const adem_broadphase *bp) { return bp->np; }
 
@@ -250,15 +278,23 @@ done:
     return st;
 }
 
+int bp_holds(const adem_broadphase *bp, const adem_store *s, double skin,
+             double extra_travel, double bound2)
+{
+    double half = 0.5 * skin - extra_travel;
+    return bp->valid && !s->sphere_order_changed && half > 0.0 && bound2 >= 0.0 &&
+           bound2 <= half * half;
+}
+
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double bound2, int *rebuilt, double *exact2)
 {
     *rebuilt = 0;
     *exact2 = -1.0;
     size_t ns = s->ns;
+    if (bp_holds(bp, s, cfg->skin, extra_travel, bound2)) return ADEM_OK;
     if (bp->valid && !s->sphere_order_changed) {
         double half = 0.5 * cfg->skin - extra_travel;
-        if (half > 0.0 && bound2 >= 0.0 && bound2 <= half * half) return ADEM_OK;
         /* the bound does not tell: measure */
         double travel2 = *exact2 = max_travel2(s, bp->x0, cfg->threads);
         if (half > 0.0 && travel2 <= half * half) return ADEM_OK;
@@ -704,12 +740,14 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         size_t c = ns + ns / 4 + 64;
         uint8_t *nr = malloc(c);
         uint32_t *sp = malloc(2 * c * sizeof *sp), *nl = malloc(c * sizeof *nl);
-        if (!nr || !sp || !nl) {
-            free(nr), free(sp), free(nl);
+        uint32_t *xl = malloc(c * sizeof *xl), *xh = malloc(c * sizeof *xh);
+        if (!nr || !sp || !nl || !xl || !xh) {
+            free(nr), free(sp), free(nl), free(xl), free(xh);
             return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
         }
-        free(bp->near), free(bp->span), free(bp->nonlocal);
+        free(bp->near), free(bp->span), free(bp->nonlocal), free(bp->xlo), free(bp->xhi);
         bp->near = nr, bp->span = sp, bp->nonlocal = nl, bp->cap_own = c;
+        bp->xlo = xl, bp->xhi = xh;
     }
     /* the run sums of the owners a thread does not add at once: one block per bucket (zero
      * pages until used: only spheres near the ends of the threads' ranges are) */
@@ -732,6 +770,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
     }
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
+    bp->xlo[ns] = (uint32_t)ns, bp->xhi[0] = 0;
+    for (size_t i = ns; i-- > 0;)
+        bp->xlo[i] = bp->span[2 * i] < bp->xlo[i + 1] ? bp->span[2 * i] : bp->xlo[i + 1];
+    for (size_t i = 0; i < ns; ++i)
+        bp->xhi[i + 1] = bp->span[2 * i + 1] + 1 > bp->xhi[i] ? bp->span[2 * i + 1] + 1
+                                                               : bp->xhi[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
     memcpy(fillg, bp->gstart, ns * sizeof(size_t));
     for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = (uint32_t)c;
@@ -826,55 +870,43 @@ static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx
     return nact;
 }
 
-ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
-                                      const contact_ctx *ctx, adem_split *split)
+/* The pairs of bucket B whose owners are in [a, b) (of ns spheres). */
+static void owners_pairs(const adem_broadphase *bp, const bp_bucket *B, size_t a, size_t b,
+                         size_t ns, size_t *p0, size_t *p1)
 {
-    pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
-                     .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
-                     .out = bp->out, .kst = bp->kst, .pc = bp->pc, .ov = bp->ov,
-                     .own = bp->own, .sf = s->f, .st = s->t};
-    const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
-    if (nth == 1) return forces_alone(bp, s, ctx, split, pb);
-    size_t ns = s->ns, nact = 0;
-    const int want_k = ctx->want_stiffness;
-    const int sparse = bp->sparse;
-    double t_start = adem_omp_time();
-    /* Each thread runs the pairs whose owners are its spheres (the split of the sphere
-     * passes, which balances the threads' whole steps), so the owners' data stays in its
-     * cache, and adds at once what goes to its local spheres (pair_batch): the sums, term by
-     * term, of one thread. The other spheres (near the ends of the range) are summed after
-     * the barrier, in the same order. */
-    size_t i0, i1;
-    adem_split_range(split, ns, tid, nth, &i0, &i1);
-    double *restrict fo = s->f, *restrict to = s->t;
-    if (i1 > i0) {
-        memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
-        memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
-        if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
-    }
-    pb.sk = want_k ? s->kstiff : NULL;
-    pb.span = bp->span, pb.lo = (uint32_t)i0, pb.hi = (uint32_t)i1;
+    *p0 = a == 0 ? B->off : pair_at(bp, B, a);
+    *p1 = b >= ns ? B->off + B->n : pair_at(bp, B, b);
+}
+
+/* Runs every bucket's pairs whose owners are in [a, b), adding at once what goes to the
+ * spheres local to [a, b) (pair_batch); returns the pairs that act. */
+static size_t run_owners(adem_broadphase *bp, pair_batch *pb, size_t a, size_t b, size_t ns,
+                         const contact_ctx *ctx)
+{
+    if (b <= a) return 0;
     const size_t ostride = OWN_W * bp->own_stride;
-    /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
-    for (int b = 0; b < bp->nbk; ++b) {
-        const bp_bucket *B = &bp->bk[b];
-        pb.state = B->state;
-        pb.state_offset = B->off;
-        pb.own = bp->own + ostride * (size_t)b;
-        size_t p0 = tid == 0 ? B->off : pair_at(bp, B, i0);
-        size_t p1 = tid == nth - 1 ? B->off + B->n : pair_at(bp, B, i1);
-        nact += run_pairs(B, &pb, p0, p1, ctx);
+    size_t nact = 0;
+    pb->lo = (uint32_t)a, pb->hi = (uint32_t)b;
+    for (int k = 0; k < bp->nbk; ++k) {
+        const bp_bucket *B = &bp->bk[k];
+        pb->state = B->state;
+        pb->state_offset = B->off;
+        pb->own = bp->own + ostride * (size_t)k;
+        size_t p0, p1;
+        owners_pairs(bp, B, a, b, ns, &p0, &p1);
+        nact += run_pairs(B, pb, p0, p1, ctx);
     }
-    /* the spheres whose sums the pairs above left incomplete, listed while other threads
-     * may still run pairs (a thread that waits at the barrier has its list already) */
-    const uint32_t *restrict span = bp->span;
-    uint32_t *restrict nl = bp->nonlocal + i0;
-    size_t nnl = 0;
-    for (size_t i = i0; i < i1; ++i)
-        if (span[2 * i] < i0 || span[2 * i + 1] >= i1) nl[nnl++] = (uint32_t)i;
-    double t_busy = adem_omp_time() - t_start;
-#pragma omp barrier
-    t_start = adem_omp_time();
+    return nact;
+}
+
+/* Completes the sums of the listed spheres from the pairs' outputs and the owners' run
+ * sums, in the order one thread adds them. */
+static void gather_list(adem_broadphase *bp, adem_store *s, int want_k, const uint32_t *nl,
+                        size_t nnl)
+{
+    const int sparse = bp->sparse;
+    const size_t ostride = OWN_W * bp->own_stride;
+    double *restrict fo = s->f, *restrict to = s->t;
     const size_t *restrict gs = bp->gstart;
     for (size_t q = 0; q < nnl; ++q) {
         size_t i = nl[q];
@@ -895,13 +927,99 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
         ti[2] = acc[5];
         if (want_k) s->kstiff[i] = acc[6];
     }
-    /* the thread's busy time goes into the balance of the split */
-    adem_split_add(split, tid, nth, t_busy + adem_omp_time() - t_start);
+}
+
+ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
+                                      const contact_ctx *ctx, adem_split *split,
+                                      adem_part *gather)
+{
+    *gather = (adem_part){ADEM_PART_ONLY, NULL, 0};
+    pair_batch pb = {.x = s->x, .v = s->v, .w = s->w, .r = s->r, .inv_mb = s->inv_mb,
+                     .pi = bp->pi, .pj = bp->pj, .shift = bp->periodic_any ? bp->shift : NULL,
+                     .out = bp->out, .kst = bp->kst, .pc = bp->pc, .ov = bp->ov,
+                     .own = bp->own, .sf = s->f, .st = s->t};
+    const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+    if (nth == 1) return forces_alone(bp, s, ctx, split, pb);
+    size_t ns = s->ns, nact = 0;
+    const int want_k = ctx->want_stiffness;
+    double t_start = adem_omp_time();
+    /* Each thread runs the pairs whose owners are its spheres [i0, i1) (the split of the
+     * sphere passes, which balances the threads' whole steps), so the owners' data stays in
+     * its cache, and adds at once what goes to its local spheres (pair_batch): the sums,
+     * term by term, of one thread. The other spheres are summed afterwards, in the same
+     * order: those whose pairs are all this thread's here (below), those with pairs of
+     * other threads in bp_gather_team. The owners of the pairs that reach other threads'
+     * spheres, [i0, lc) and [hc, i1), run first: then the others are told (the thread's
+     * flag) that it no longer reads their spheres and that what it did to them is written,
+     * and run on without a barrier. */
+    size_t i0, i1;
+    adem_split_range(split, ns, tid, nth, &i0, &i1);
+    size_t lc = bp->xhi[i0] < i0 ? i0 : (bp->xhi[i0] > i1 ? i1 : bp->xhi[i0]);
+    size_t hc = i1 < ns ? bp->xlo[i1] : i1;
+    if (hc < lc) hc = lc;
+    double *restrict fo = s->f, *restrict to = s->t;
+    if (i1 > i0) {
+        memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
+    }
+    pb.sk = want_k ? s->kstiff : NULL;
+    pb.span = bp->span;
+    /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
+    nact += run_owners(bp, &pb, i0, lc, ns, ctx);
+    nact += run_owners(bp, &pb, hc, i1, ns, ctx);
+    atomic_store_explicit(&bp->flag[tid].done, bp->epoch + 1, memory_order_release);
+    nact += run_owners(bp, &pb, lc, hc, ns, ctx);
+    /* the spheres whose sums the pairs above left incomplete: those with pairs of other
+     * threads (ascending from the start of the range), those whose pairs are this thread's
+     * but were run in two of its calls (from the end, summed now) */
+    const uint32_t *restrict span = bp->span;
+    uint32_t *restrict nl = bp->nonlocal + i0;
+    size_t nnl = 0, nself = 0;
+    for (size_t i = i0; i < i1; ++i) {
+        uint32_t a = span[2 * i], b = span[2 * i + 1];
+        if (a < i0 || b >= i1) {
+            nl[nnl++] = (uint32_t)i;
+            continue;
+        }
+        size_t r0 = i < lc ? i0 : (i < hc ? lc : hc), r1 = i < lc ? lc : (i < hc ? hc : i1);
+        if (a < r0 || b >= r1) nl[(i1 - i0) - 1 - nself++] = (uint32_t)i;
+    }
+    gather_list(bp, s, want_k, nl + (i1 - i0) - nself, nself);
+    *gather = (adem_part){ADEM_PART_ONLY, nl, nnl};
+    adem_split_add(split, tid, nth, adem_omp_time() - t_start);
     return nact;
+}
+
+void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
+                    adem_split *split, const adem_part *gather)
+{
+    const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+    if (nth == 1) return;
+    /* every thread's pairs that reach this thread's spheres are done (each thread's flag
+     * is set to this evaluation's number after those pairs; bp_forces_end counts) */
+    const uint64_t want = bp->epoch + 1;
+    for (int u = 0; u < nth; ++u) {
+        unsigned spins = 0;
+        while (atomic_load_explicit(&bp->flag[u].done, memory_order_acquire) < want) {
+            if (++spins < 1u << 14) {
+                adem_cpu_relax();
+            } else {
+                spins = 0;
+                thrd_yield(); /* more threads than cores: let the others run */
+            }
+        }
+    }
+    if (gather->n == 0) return;
+    double t_start = adem_omp_time();
+    gather_list(bp, s, ctx->want_stiffness, gather->list, gather->n);
+    /* the thread's busy time goes into the balance of the split */
+    adem_split_add(split, tid, nth, adem_omp_time() - t_start);
 }
 
 void bp_forces_end(adem_broadphase *bp, size_t nact)
 {
+    bp->epoch++; /* the next evaluation's number is epoch + 1 */
     /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
     if (bp->sparse) bp->sparse = 4 * nact < bp->np;
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
@@ -918,7 +1036,9 @@ typedef struct forces_job {
 static void forces_body(void *arg)
 {
     forces_job *job = arg;
-    size_t n = bp_forces_team(job->bp, job->s, job->ctx, job->split);
+    adem_part gather;
+    size_t n = bp_forces_team(job->bp, job->s, job->ctx, job->split, &gather);
+    bp_gather_team(job->bp, job->s, job->ctx, job->split, &gather);
 #pragma omp atomic
     job->nact += n;
 }
@@ -927,7 +1047,8 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
                adem_split *split)
 {
     forces_job job = {bp, s, ctx, split, 0};
-    adem_omp_run(threads, forces_body, &job);
+    /* (one thread gives the same forces, bit for bit, if the flags could not be made) */
+    adem_omp_run(bp_reserve_threads(bp, threads) ? 1 : threads, forces_body, &job);
     bp_forces_end(bp, job.nact);
 }
 

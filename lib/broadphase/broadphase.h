@@ -19,6 +19,7 @@
 #define ADEM_BROADPHASE_H
 
 #include "contact/law.h"
+#include "core/part.h"
 #include "core/split.h"
 #include "world/store.h"
 
@@ -47,6 +48,11 @@ void bp_invalidate(adem_broadphase *bp);
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double bound2, int *rebuilt, double *exact2);
 
+/* 1 if bp_update with these arguments (and this skin) surely has nothing to do: the list
+ * is valid and the bound rules a rebuild out without measuring. */
+int bp_holds(const adem_broadphase *bp, const adem_store *s, double skin,
+             double extra_travel, double bound2);
+
 /* Sphere positions at the last build (3 per sphere), or NULL if the list is invalid. */
 const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 
@@ -56,13 +62,26 @@ const double *bp_reference(const adem_broadphase *bp, const adem_store *s);
 void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int threads,
                adem_split *split);
 
-/* bp_forces in parts, for a caller that runs its own team of threads: every thread of the
- * team calls bp_forces_team (one thread alone may call it outside a team), which holds one
- * barrier of the team and returns how many of the thread's pairs act; then one thread
- * calls bp_forces_end with the sum over the threads. */
+/* bp_forces in parts, for a caller that runs its own team of threads. Every thread of the
+ * team (or one thread alone, outside a team) calls bp_forces_team: it runs the pairs owned
+ * by its range of spheres, returns how many act, and sets *gather to the spheres of its
+ * range whose sums need other threads' pairs (none on one thread). The force, torque and
+ * stiffness of every other sphere of its range are then complete: the thread may go on
+ * with them (walls, completion) while the others still run pairs, since no other thread
+ * reads or writes anything of those spheres in this evaluation. Then each thread calls
+ * bp_gather_team with its *gather: it waits until every thread has run its pairs that reach
+ * the thread's spheres (no barrier: each thread runs those first and says so), then
+ * completes the listed spheres. After the team, one thread calls
+ * bp_forces_end with the sum of the counts (after every evaluation by a team: it numbers
+ * them). The team may have at most as many threads as bp_reserve_threads made room for. */
 size_t bp_forces_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
-                      adem_split *split);
+                      adem_split *split, adem_part *gather);
+void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
+                    adem_split *split, const adem_part *gather);
 void bp_forces_end(adem_broadphase *bp, size_t nact);
+
+/* Makes room for a team of `threads` threads in bp_forces_team (before the team). */
+adem_status bp_reserve_threads(adem_broadphase *bp, int threads);
 
 /* Counters. */
 int64_t bp_rebuilds(const adem_broadphase *bp);

@@ -108,6 +108,20 @@ adem_status adem_integrator_set_dt(adem_integrator *it, double dt)
     return ADEM_OK;
 }
 
+/* How many steps of dt, from the world's time, end at least one step before t_end (the
+ * steps that run_until makes whole, before the one that lands on t_end); at most 2^20. */
+static int64_t full_steps(const adem_world *w, double dt, double t_end)
+{
+    double t = world_time(w), tol = 1e-12 * (fabs(t_end) + dt);
+    int64_t n = 0;
+    while (n < ((int64_t)1 << 20)) {
+        double next = t + dt, left = t_end - next;
+        if (!(left > tol && !(dt > left - tol))) break; /* the step after next lands */
+        t = next, ++n;
+    }
+    return n;
+}
+
 static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_step_fn fn,
                        void *user)
 {
@@ -120,6 +134,21 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
             if ((st = estimate(it))) return st;
         }
         step_params p = params_of(it);
+        if (!fn) {
+            /* the steps up to the end (run to a time: the full steps before the last one,
+             * which lands on t_end) or the next estimate of dt, all chained but the last (as
+             * below, step by step: the same states), in one team of threads where they can */
+            int64_t block = nsteps >= 0 ? nsteps - k : full_steps(w, p.dt, t_end);
+            if (it->def.dt == 0.0 && it->def.auto_dt_interval > 0 &&
+                it->def.auto_dt_interval - it->since_estimate < block)
+                block = it->def.auto_dt_interval - it->since_estimate;
+            if (block > 1) {
+                if ((st = world_step_chained(w, &p, block))) return st;
+                it->since_estimate += block;
+                k += block - 1; /* (the loop adds the last) */
+                continue;
+            }
+        }
         if (nsteps < 0) {
             double left = t_end - world_time(w);
             if (left <= 1e-12 * (fabs(t_end) + p.dt)) break;

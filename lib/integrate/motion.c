@@ -93,10 +93,11 @@ static double half_clump(adem_store *s, const motion_ws *ws, const motion_params
     return m;
 }
 
-/* The per-thread part of motion_finish_forces (motion_finish_team). */
-ADEM_HOT_CLONES static void finish_body(void *arg)
+/* The per-thread part of motion_finish_forces (motion_finish_team): the spheres of part pt
+ * of the thread's range, then (last) the clumps. */
+ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part *pt, int last)
 {
-    motion_finish_job *job = arg;
+    if (!last && pt && pt->mode == ADEM_PART_ONLY && pt->n == 0) return;
     adem_store *s = job->s;
     motion_ws *ws = job->ws;
     const motion_params *p = job->p;
@@ -128,59 +129,69 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
         size_t s0, s1;
         adem_split_range(p->split, ns, tid, nth, &s0, &s1);
         double t_start = adem_omp_time();
-        for (size_t i = s0; i < s1; ++i) {
-            double *f = Fo + 3 * i, *t = To + 3 * i, *v = Vs + 3 * i, *w = Ws + 3 * i;
-            double m = Md[i];
-            if (Cl[i] >= 0) { /* pebbles: summed into their clump below */
-                if (scale) IM[i] = II[i] = 0.0;
-                continue;
-            }
-            double f0 = f[0] + m * g0, f1 = f[1] + m * g1, f2 = f[2] + m * g2;
-            double t0 = t[0], t1 = t[1], t2 = t[2];
-            if (ext && m > 0.0) {
-                const double *e = ext + 6 * s->body[i];
-                f0 += e[0], f1 += e[1], f2 += e[2], t0 += e[3], t1 += e[4], t2 += e[5];
-            }
-            if (alpha > 0.0) {
-                f0 = damp(f0, v[0], alpha), f1 = damp(f1, v[1], alpha), f2 = damp(f2, v[2], alpha);
-                t0 = damp(t0, w[0], alpha), t1 = damp(t1, w[1], alpha), t2 = damp(t2, w[2], alpha);
-            }
-            f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
-            double im, ii;
-            if (scale && m > 0.0) {
-                double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
-                if (K < kf) K = kf;
-                double ms = K * tau2, r = Rad[i];
-                im = 1.0 / ms;
-                ii = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
-            } else {
-                im = Im0[i], ii = Ii0[i];
-            }
-            /* without density scaling the kicks read inv_m and inv_i themselves */
-            if (scale) IM[i] = im, II[i] = ii;
-            if (kick) {
-                /* second half kick, fused with the force completion (one pass) */
-                double v0 = v[0] + hdt * f0 * im, v1 = v[1] + hdt * f1 * im, v2 = v[2] + hdt * f2 * im;
-                double w0 = w[0] + hdt * t0 * ii, w1 = w[1] + hdt * t1 * ii, w2 = w[2] + hdt * t2 * ii;
-                v[0] = v0, v[1] = v1, v[2] = v2, w[0] = w0, w[1] = w1, w[2] = w2;
-                double vv = v0 * v0 + v1 * v1 + v2 * v2, ww = w0 * w0 + w1 * w1 + w2 * w2;
-                /* unstable: faster than max_speed, or, with neighbours, moving more than half
-                 * its radius in one step (no contact is resolved there), or not finite (NaN
-                 * fails every comparison) */
-                double r = Rad[i];
-                int near = NB && NB[i];
-                int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
-                int b = fast | jump | !(ww < INFINITY);
-                bad |= b;
-                if (half && !b) {
-                    /* as motion_first_half, operation for operation */
-                    double u0 = v0 + hdt * f0 * im, u1 = v1 + hdt * f1 * im, u2 = v2 + hdt * f2 * im;
-                    v[0] = u0, v[1] = u1, v[2] = u2;
-                    w[0] = w0 + hdt * t0 * ii, w[1] = w1 + hdt * t1 * ii, w[2] = w2 + hdt * t2 * ii;
-                    double *x = Xs + 3 * i;
-                    x[0] += dt * u0, x[1] += dt * u1, x[2] += dt * u2;
-                    double uu = u0 * u0 + u1 * u1 + u2 * u2;
-                    if (!(uu <= mv)) mv = uu;
+        adem_part_cursor cur = adem_part_begin(s0, s1);
+        size_t r0, r1;
+        while (adem_part_next(pt, &cur, &r0, &r1)) {
+            for (size_t i = r0; i < r1; ++i) {
+                double *f = Fo + 3 * i, *t = To + 3 * i, *v = Vs + 3 * i, *w = Ws + 3 * i;
+                double m = Md[i];
+                if (Cl[i] >= 0) { /* pebbles: summed into their clump below */
+                    if (scale) IM[i] = II[i] = 0.0;
+                    continue;
+                }
+                double f0 = f[0] + m * g0, f1 = f[1] + m * g1, f2 = f[2] + m * g2;
+                double t0 = t[0], t1 = t[1], t2 = t[2];
+                if (ext && m > 0.0) {
+                    const double *e = ext + 6 * s->body[i];
+                    f0 += e[0], f1 += e[1], f2 += e[2], t0 += e[3], t1 += e[4], t2 += e[5];
+                }
+                if (alpha > 0.0) {
+                    f0 = damp(f0, v[0], alpha), f1 = damp(f1, v[1], alpha);
+                    f2 = damp(f2, v[2], alpha);
+                    t0 = damp(t0, w[0], alpha), t1 = damp(t1, w[1], alpha);
+                    t2 = damp(t2, w[2], alpha);
+                }
+                f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
+                double im, ii;
+                if (scale && m > 0.0) {
+                    double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
+                    if (K < kf) K = kf;
+                    double ms = K * tau2, r = Rad[i];
+                    im = 1.0 / ms;
+                    ii = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
+                } else {
+                    im = Im0[i], ii = Ii0[i];
+                }
+                /* without density scaling the kicks read inv_m and inv_i themselves */
+                if (scale) IM[i] = im, II[i] = ii;
+                if (kick) {
+                    /* second half kick, fused with the force completion (one pass) */
+                    double v0 = v[0] + hdt * f0 * im, v1 = v[1] + hdt * f1 * im,
+                           v2 = v[2] + hdt * f2 * im;
+                    double w0 = w[0] + hdt * t0 * ii, w1 = w[1] + hdt * t1 * ii,
+                           w2 = w[2] + hdt * t2 * ii;
+                    v[0] = v0, v[1] = v1, v[2] = v2, w[0] = w0, w[1] = w1, w[2] = w2;
+                    double vv = v0 * v0 + v1 * v1 + v2 * v2, ww = w0 * w0 + w1 * w1 + w2 * w2;
+                    /* unstable: faster than max_speed, or, with neighbours, moving more than half
+                     * its radius in one step (no contact is resolved there), or not finite (NaN
+                     * fails every comparison) */
+                    double r = Rad[i];
+                    int near = NB && NB[i];
+                    int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
+                    int b = fast | jump | !(ww < INFINITY);
+                    bad |= b;
+                    if (half && !b) {
+                        /* as motion_first_half, operation for operation */
+                        double u0 = v0 + hdt * f0 * im, u1 = v1 + hdt * f1 * im,
+                               u2 = v2 + hdt * f2 * im;
+                        v[0] = u0, v[1] = u1, v[2] = u2;
+                        w[0] = w0 + hdt * t0 * ii, w[1] = w1 + hdt * t1 * ii;
+                        w[2] = w2 + hdt * t2 * ii;
+                        double *x = Xs + 3 * i;
+                        x[0] += dt * u0, x[1] += dt * u1, x[2] += dt * u2;
+                        double uu = u0 * u0 + u1 * u1 + u2 * u2;
+                        if (!(uu <= mv)) mv = uu;
+                    }
                 }
             }
         }
@@ -189,6 +200,7 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
         /* the clumps read what the pebbles got from the pair and wall forces (the loop above
          * does not touch them): all threads must be done with those, which the caller may
          * have computed in the same team; the end of the region is a barrier */
+        if (!last) nc = 0;
         if (nc) {
 #pragma omp barrier
         }
@@ -258,11 +270,16 @@ ADEM_HOT_CLONES static void finish_body(void *arg)
             }
         }
     }
-    /* this thread's results, combined by motion_finish_end */
+    /* this thread's results (with those of its earlier parts), combined by
+     * motion_finish_end */
     double *slot = adem_tslot(&ws->red, adem_omp_thread());
-    slot[0] = bad, slot[1] = mv, slot[2] = mp;
+    if (bad) slot[0] = 1.0;
+    if (!(mv <= slot[1]) && !isnan(slot[1])) slot[1] = mv; /* a NaN is kept */
+    if (!(mp <= slot[2]) && !isnan(slot[2])) slot[2] = mp;
     if (adem_omp_thread() == 0) job->nth = adem_omp_nthreads();
 }
+
+static void finish_body(void *arg) { finish_part(arg, NULL, 1); }
 
 /* The largest of the threads' values in slot entry k (a NaN is kept: it means "measure"). */
 static double slots_max(const adem_tslots *ts, int nth, int k)
@@ -303,6 +320,10 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
     *job = (motion_finish_job){.s = s, .ws = ws, .p = p, .kick = kick, .nth = 1};
     adem_status st = motion_reserve(ws, p->threads);
     if (st) return st;
+    for (int t = 0; t < ws->red.n; ++t) { /* the parts combine into these */
+        double *slot = adem_tslot(&ws->red, t);
+        slot[0] = slot[1] = slot[2] = 0.0;
+    }
     if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
@@ -310,7 +331,10 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
     return ADEM_OK;
 }
 
-void motion_finish_team(motion_finish_job *job) { finish_body(job); }
+void motion_finish_team(motion_finish_job *job, const adem_part *part, int last)
+{
+    finish_part(job, part, last);
+}
 
 adem_status motion_finish_end(motion_finish_job *job, int64_t step)
 {

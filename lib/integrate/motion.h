@@ -4,6 +4,7 @@
 #ifndef ADEM_MOTION_H
 #define ADEM_MOTION_H
 
+#include "core/part.h"
 #include "core/split.h"
 #include "core/tslot.h"
 #include "world/store.h"
@@ -41,8 +42,11 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
 
 /* motion_finish_forces in three parts, for a caller that runs the force evaluation and the
  * completion in one team of threads: _begin (one thread, before), _team (every thread of
- * the team, or one thread alone without a team; it holds one barrier of the team if there
- * are clumps: their pebbles' forces must be complete) and _end (one thread, after). */
+ * the team, or one thread alone without a team) and _end (one thread, after). A thread may
+ * call _team once per part of its range (adem_part; NULL: all of it), each part when the
+ * forces of its spheres are complete; the call with `last` set does the clumps, after one
+ * barrier of the team if there are clumps (their pebbles' forces must be complete): every
+ * thread of the team makes that call. */
 typedef struct motion_finish_job {
     adem_store *s;
     motion_ws *ws;
@@ -61,7 +65,7 @@ typedef struct motion_finish_job {
 } motion_finish_job;
 adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
                                 const motion_params *p, int kick);
-void motion_finish_team(motion_finish_job *job);
+void motion_finish_team(motion_finish_job *job, const adem_part *part, int last);
 adem_status motion_finish_end(motion_finish_job *job, int64_t step);
 
 /* Makes room for the partial results of `threads` threads (motion_first_half runs on at

@@ -2,6 +2,7 @@
 #include "world/world_priv.h"
 
 #include "core/omp.h"
+#include "core/spinbar.h"
 #include "integrate/motion.h"
 #include "world/world_link.h"
 
@@ -103,32 +104,60 @@ adem_status world_setup_forces(adem_world *w)
     return world_setup_forces_p(w, &p);
 }
 
-/* One team for the forces and their completion (no user fixture runs in between): pair
- * forces (one barrier), wall forces of each thread's own spheres, then the completion and
- * second half kick of the same spheres; thread 0 notes when its parts ended. */
+/* One team for the forces and their completion (no user fixture runs in between), without
+ * a barrier inside (but the clumps'). Each thread runs the pairs its spheres own, then the
+ * walls, completion and kicks of the spheres whose sums it made alone, while the others
+ * may still run pairs; then, once the other threads' pairs that reach its spheres are done
+ * (they run those first), the gather, walls and completion of its few spheres whose sums
+ * needed them. Thread 0 notes how long its pair and wall parts took. */
 typedef struct step_team_job {
     adem_world *w;
     const contact_ctx *ctx;
     motion_finish_job *fin;
     int nth; /* threads of the team */
-    double t_pairs, t_walls;
+    double d_pairs, d_walls;
 } step_team_job;
 
 static void step_team(void *arg)
 {
     step_team_job *job = arg;
     adem_world *w = job->w;
-    size_t n = bp_forces_team(w->bp, &w->s, job->ctx, &w->split);
+    double t0 = adem_omp_time();
+    adem_part gather;
+    size_t n = bp_forces_team(w->bp, &w->s, job->ctx, &w->split, &gather);
+    double t1 = adem_omp_time();
+    const adem_part local = {ADEM_PART_EXCEPT, gather.list, gather.n};
+    fs_forces_team(w->fs, &w->s, job->ctx, &w->split, &local);
+    double t2 = adem_omp_time();
+    motion_finish_team(job->fin, &local, 0);
+    int tid = adem_omp_thread(), nth = adem_omp_nthreads();
+    double t3 = adem_omp_time();
+    bp_gather_team(w->bp, &w->s, job->ctx, &w->split, &gather); /* (waits for the pairs) */
     double t4 = adem_omp_time();
-    fs_forces_team(w->fs, &w->s, job->ctx, &w->split);
+    fs_forces_team(w->fs, &w->s, job->ctx, &w->split, &gather);
     double t5 = adem_omp_time();
-    motion_finish_team(job->fin);
-    int tid = adem_omp_thread();
+    motion_finish_team(job->fin, &gather, 1);
     adem_tslot(&w->tred, tid)[0] = (double)n; /* summed after the team, in thread order */
-    if (tid == 0) job->t_pairs = t4, job->t_walls = t5, job->nth = adem_omp_nthreads();
+    if (tid == 0) {
+        job->d_pairs = (t1 - t0) + (t4 - t3), job->d_walls = (t2 - t1) + (t5 - t4);
+        job->nth = nth;
+    }
 }
 
-adem_status world_step(adem_world *w, const step_params *p, int chain)
+/* One step's state between its parts (the team reads ctx and fin). */
+typedef struct step_run {
+    step_params p;
+    int chain;
+    motion_params mp;
+    contact_ctx ctx;
+    motion_finish_job fin;
+    const double *x0;
+    double bound2, travel;
+    double t0, t1, t2, t3; /* start, after the first half, after the walls moved, lists */
+} step_run;
+
+/* The checks and set-up before a step (they may evaluate the forces of the state). */
+static adem_status step_check(adem_world *w, const step_params *p)
 {
     if (w->half_done && (p->dt != w->half_dt || !w->forces_valid)) {
         w->half_done = 0;
@@ -144,90 +173,213 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
     if (!w->forces_valid && (st = world_setup_forces_p(w, p))) return st;
     if (w->split.nt != world_threads(w) && adem_split_reset(&w->split, world_threads(w)))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", world_threads(w));
-    motion_params mp;
-    fill_motion(w, p, &mp);
-    motion_ws *ws = world_ws(w);
-    if ((st = motion_reserve(ws, mp.threads))) return st;
-    if (adem_tslots_reserve(&w->tred, mp.threads))
-        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", mp.threads);
-    if (ws->scaled != p->density_scaling) {
+    int threads = world_threads(w);
+    if ((st = motion_reserve(world_ws(w), threads))) return st;
+    if (adem_tslots_reserve(&w->tred, threads))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
+    if ((st = bp_reserve_threads(w->bp, threads))) return st;
+    if (world_ws(w)->scaled != p->density_scaling) {
         /* the kicks need the masses of this mode: redo the completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
     }
-    adem_world_timings *tm = &w->timing;
-    double t0 = adem_omp_time();
-    const double *x0 = bp_reference(w->bp, &w->s);
+    return ADEM_OK;
+}
+
+/* The step's first half kick and drift (unless the last step ran it) and the walls' motion;
+ * the bound on the spheres' displacement since the last list build. */
+static void step_move(adem_world *w, step_run *S)
+{
+    fill_motion(w, &S->p, &S->mp);
+    S->t0 = adem_omp_time();
+    S->x0 = bp_reference(w->bp, &w->s);
     double drift, peb2;
     if (w->half_done) { /* run by the last step */
         drift = w->half_drift, peb2 = w->half_peb2;
         w->half_done = 0;
     } else {
-        peb2 = motion_first_half(&w->s, ws, &mp, x0, &drift);
+        peb2 = motion_first_half(&w->s, world_ws(w), &S->mp, S->x0, &drift);
     }
     /* the free spheres moved at most w->drift since the last build (a sum of this step's
      * largest drifts), the clumps' pebbles peb2 (measured) */
     w->drift += drift;
     double bound2 = w->drift * w->drift;
     if (peb2 > bound2 || isnan(peb2)) bound2 = peb2; /* a NaN means "measure" (and fail) */
-    double t1 = adem_omp_time();
-    double travel = fs_move(w->fs, p->dt);
-    double t2 = adem_omp_time();
-    if ((st = update_lists(w, travel, x0 ? bound2 : -1.0))) {
+    S->bound2 = S->x0 ? bound2 : -1.0;
+    S->t1 = adem_omp_time();
+    S->travel = fs_move(w->fs, S->p.dt);
+    S->t2 = adem_omp_time();
+}
+
+/* Whether the lists surely hold after step_move (update_lists has nothing to do). */
+static int step_lists_hold(adem_world *w, const step_run *S)
+{
+    return w->skin > 0 && bp_holds(w->bp, &w->s, w->skin, S->travel, S->bound2);
+}
+
+/* The lists (rebuilt if the spheres moved too far) and what the team needs. */
+static adem_status step_lists(adem_world *w, step_run *S)
+{
+    adem_status st;
+    if ((st = update_lists(w, S->travel, S->bound2))) {
         w->unstable = st == ADEM_ERR_UNSTABLE;
         return st;
     }
-    double t3 = adem_omp_time();
-    contact_ctx ctx = {.dt = p->dt, .update = 1, .want_stiffness = p->density_scaling};
-    double t4, t5, t6, t7;
-    int stop = 0;
-    if (!fs_has_user(w->fs)) {
-        motion_finish_job fin;
-        if ((st = motion_finish_begin(&fin, &w->s, ws, &mp, 1))) return st;
-        /* chained: the next step's first half in the same pass (its list check then reads
-         * the reference positions of this step's lists, which it would have read anyway) */
-        fin.half = chain;
-        fin.x0 = chain ? bp_reference(w->bp, &w->s) : NULL;
-        step_team_job job = {w, &ctx, &fin, 1, 0.0, 0.0};
-        adem_omp_run(world_threads(w), step_team, &job);
-        size_t nact = 0;
-        for (int t = 0; t < job.nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
-        bp_forces_end(w->bp, nact);
-        fs_reactions(w->fs);
-        t4 = job.t_pairs, t5 = t6 = job.t_walls;
-        st = motion_finish_end(&fin, w->steps + 1);
-        if (chain && !st) {
-            w->half_done = 1, w->half_dt = p->dt;
-            w->half_drift = fin.drift;
-            w->half_peb2 = fin.m;
-        }
-    } else {
-        eval_forces(w, &ctx, &w->split, &t4);
-        t5 = adem_omp_time();
-        /* a user fixture that asks to stop still lets this step complete, so that positions
-         * and velocities belong to the same time; user code runs outside any team */
-        stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
-        t6 = adem_omp_time();
-        st = motion_finish_forces(&w->s, ws, &mp, 1, w->steps + 1);
-    }
+    S->t3 = adem_omp_time();
+    S->ctx = (contact_ctx){.dt = S->p.dt, .update = 1, .want_stiffness = S->p.density_scaling};
+    return ADEM_OK;
+}
+
+/* The forces and their completion in one team (no user fixture). */
+static adem_status step_team_begin(adem_world *w, step_run *S, step_team_job *job)
+{
+    adem_status st = motion_finish_begin(&S->fin, &w->s, world_ws(w), &S->mp, 1);
+    if (st) return st;
+    /* chained: the next step's first half in the same pass (its list check then reads the
+     * reference positions of this step's lists, which it would have read anyway) */
+    S->fin.half = S->chain;
+    S->fin.x0 = S->chain ? bp_reference(w->bp, &w->s) : NULL;
+    *job = (step_team_job){w, &S->ctx, &S->fin, 1, 0.0, 0.0};
+    return ADEM_OK;
+}
+
+/* After the team (or the forces apart): the step's results, timings and counters. t4: the
+ * pairs done, t5: the walls, t6: the user fixtures. */
+static adem_status step_close(adem_world *w, step_run *S, adem_status st, double t4, double t5,
+                              double t6)
+{
     adem_split_update(&w->split);
-    t7 = adem_omp_time();
-    tm->integrate += (t1 - t0) + (t7 - t6);
-    tm->fixture += (t2 - t1) + (t6 - t5);
-    tm->neighbour += t3 - t2;
-    tm->pair += t4 - t3;
+    double t7 = adem_omp_time();
+    adem_world_timings *tm = &w->timing;
+    tm->integrate += (S->t1 - S->t0) + (t7 - t6);
+    tm->fixture += (S->t2 - S->t1) + (t6 - t5);
+    tm->neighbour += S->t3 - S->t2;
+    tm->pair += t4 - S->t3;
     tm->wall += t5 - t4;
-    tm->total += t7 - t0;
+    tm->total += t7 - S->t0;
     tm->steps++;
     w->steps++;
-    w->time += p->dt;
-    w->dt_last = p->dt;
-    if (st) {
-        w->unstable = 1;
-        return st;
+    w->time += S->p.dt;
+    w->dt_last = S->p.dt;
+    if (st) w->unstable = 1;
+    return st;
+}
+
+/* What the team left: the counts and the completion's results. */
+static adem_status step_team_end(adem_world *w, step_run *S, const step_team_job *job)
+{
+    size_t nact = 0;
+    for (int t = 0; t < job->nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
+    bp_forces_end(w->bp, nact);
+    fs_reactions(w->fs);
+    adem_status st = motion_finish_end(&S->fin, w->steps + 1);
+    if (S->chain && !st) {
+        w->half_done = 1, w->half_dt = S->p.dt;
+        w->half_drift = S->fin.drift;
+        w->half_peb2 = S->fin.m;
     }
+    /* for the timings: thread 0's pair and wall parts as if they had run first */
+    double t4 = S->t3 + job->d_pairs, t5 = t4 + job->d_walls;
+    return step_close(w, S, st, t4, t5, t5);
+}
+
+adem_status world_step(adem_world *w, const step_params *p, int chain)
+{
+    adem_status st = step_check(w, p);
+    if (st) return st;
+    step_run S = {.p = *p, .chain = chain};
+    step_move(w, &S);
+    if ((st = step_lists(w, &S))) return st;
+    if (!fs_has_user(w->fs)) {
+        step_team_job job;
+        if ((st = step_team_begin(w, &S, &job))) return st;
+        adem_omp_run(world_threads(w), step_team, &job);
+        return step_team_end(w, &S, &job);
+    }
+    double t4;
+    eval_forces(w, &S.ctx, &w->split, &t4);
+    double t5 = adem_omp_time();
+    /* a user fixture that asks to stop still lets this step complete, so that positions and
+     * velocities belong to the same time; user code runs outside any team */
+    int stop = fs_run_user(w->fs, w, w->time + p->dt, p->dt);
+    double t6 = adem_omp_time();
+    st = motion_finish_forces(&w->s, world_ws(w), &S.mp, 1, w->steps + 1);
+    if ((st = step_close(w, &S, st, t4, t5, t6))) return st;
     if (stop)
         return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at step %lld",
                          (long long)w->steps);
+    return ADEM_OK;
+}
+
+/* Several chained steps in one team of threads: between two steps the team waits at a
+ * barrier while thread 0 closes the one and opens the next (no fork and join of the team
+ * per step); the team ends where the next step must rebuild its lists (or measure how far
+ * the spheres moved), which runs outside it with the threads of its own. */
+typedef struct chain_job {
+    adem_world *w;
+    step_run *S;
+    step_team_job *job;
+    int64_t n, *done; /* steps wanted; steps made */
+    adem_status st;
+    int leave, moved; /* moved: the next step's first part (step_move) is done */
+    adem_spinbar bar;
+} chain_job;
+
+static void chain_team(void *arg)
+{
+    chain_job *cj = arg;
+    unsigned sense = 0;
+    /* the team may have fewer threads than asked for */
+    if (adem_omp_thread() == 0) adem_spinbar_init(&cj->bar, adem_omp_nthreads());
+#pragma omp barrier
+    for (;;) {
+        step_team(cj->job);
+        adem_spinbar_wait(&cj->bar, &sense);
+        if (adem_omp_thread() == 0) {
+            adem_world *w = cj->w;
+            step_run *S = cj->S;
+            cj->st = step_team_end(w, S, cj->job);
+            ++*cj->done;
+            cj->leave = 1;
+            if (!cj->st && *cj->done < cj->n) {
+                S->chain = *cj->done + 1 < cj->n;
+                step_move(w, S);
+                cj->moved = 1;
+                if (step_lists_hold(w, S) && !(cj->st = step_lists(w, S)) &&
+                    !(cj->st = step_team_begin(w, S, cj->job)))
+                    cj->leave = 0, cj->moved = 0;
+            }
+        }
+        adem_spinbar_wait(&cj->bar, &sense);
+        if (cj->leave) break;
+    }
+}
+
+adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n)
+{
+    int64_t done = 0;
+    while (done < n) {
+        int threads = world_threads(w);
+        if (threads <= 1 || fs_has_user(w->fs) || n - done < 2) {
+            adem_status st = world_step(w, p, done + 1 < n);
+            if (st) return st;
+            ++done;
+            continue;
+        }
+        adem_status st = step_check(w, p);
+        if (st) return st;
+        step_run S = {.p = *p, .chain = done + 1 < n};
+        step_move(w, &S);
+        for (;;) {
+            if ((st = step_lists(w, &S))) return st;
+            step_team_job job;
+            if ((st = step_team_begin(w, &S, &job))) return st;
+            chain_job cj = {w, &S, &job, n, &done, ADEM_OK, 0, 0, {0}};
+            adem_omp_run(threads, chain_team, &cj);
+            if (cj.st) return cj.st;
+            if (!cj.moved) break;
+            /* the team left for a rebuild: the step it opened goes on from its lists */
+        }
+    }
     return ADEM_OK;
 }
 

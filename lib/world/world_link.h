@@ -32,6 +32,9 @@ typedef struct step_params {
  * nothing reads or changes the world in between: this step may then run the next one's first
  * half kick and drift in the same pass as its own completion. */
 adem_status world_step(adem_world *w, const step_params *p, int chain);
+/* n steps with the same p, as n calls of world_step, all chained but the last (the same
+ * results, bit for bit), the chained ones in one team of threads where they can. */
+adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n);
 /* Evaluates the forces of the current state without advancing history (run set-up). */
 adem_status world_setup_forces(adem_world *w);
 int world_forces_valid(const adem_world *w);

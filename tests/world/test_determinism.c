@@ -49,13 +49,18 @@ static int count_calls(adem_fixture *fx, adem_world *w, double time, double dt, 
     return 0;
 }
 
+/* 1: periodic on every axis, no box: pairs across the periodic boundaries join the first
+ * spheres of the cell order to the last ones, so the first thread's pairs reach the last
+ * thread's spheres from anywhere in its range */
+static int periodic;
+
 static adem_world *build(int threads)
 {
     adem_world_def wd;
     adem_world_def_init(&wd);
     const double L = 0.0082; /* lattice spacing; radii <= 0.0040 m leave a gap */
-    for (int d = 0; d < 3; ++d) wd.lo[d] = 0.0;
-    wd.hi[0] = NX * L, wd.hi[1] = NY * L, wd.hi[2] = 2 * NZ * L;
+    for (int d = 0; d < 3; ++d) wd.lo[d] = 0.0, wd.periodic[d] = periodic;
+    wd.hi[0] = NX * L, wd.hi[1] = NY * L, wd.hi[2] = (periodic ? 1 : 2) * NZ * L;
     wd.threads = threads;
     adem_world *w = NULL;
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
@@ -68,7 +73,7 @@ static adem_world *build(int threads)
         sc_assign(w, m2, m2, sc_linear(1e4, 4e3, 0.3, 0.2));
     }
     adem_fixture *box = NULL;
-    ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, wd.lo, wd.hi, m));
+    if (!periodic) ADEM_OK_OR_FAIL(adem_fixture_box_create(&box, w, wd.lo, wd.hi, m));
     uint64_t seed = 12345;
     for (int iz = 0; iz < NZ; ++iz)
         for (int iy = 0; iy < NY; ++iy)
@@ -201,6 +206,26 @@ START_TEST(test_hash_identical_three_models)
 }
 END_TEST
 
+/* Periodic on every axis: the threads' pairs that reach other threads' spheres are not all
+ * near the ends of their ranges. */
+START_TEST(test_hash_identical_periodic)
+{
+    periodic = 1;
+    scene_figures f1 = run_scene(1, -1, 0.0);
+    scene_figures f2 = run_scene(2, -1, 0.0);
+    scene_figures fs = run_scene(2, -1, 0.7);
+    scene_figures f3 = run_scene(3, -1, 0.0);
+    periodic = 0;
+    sc_note("determinism, periodic: %lld contact-steps, %lld rebuilds; hash %016llx",
+            (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
+    ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
+    ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
+    same_hash(&f1, &f2, "2 threads");
+    same_hash(&f1, &fs, "2 threads split 70/30");
+    same_hash(&f1, &f3, "3 threads");
+}
+END_TEST
+
 static int noop_step(adem_world *w, int64_t step, double time, void *user)
 {
     (void)w, (void)step, (void)time, (void)user;
@@ -264,6 +289,7 @@ Suite *determinism_suite(void)
     tcase_set_timeout(tc, 300); /* 3 runs of 2e6 ball-steps; ~30 s under ASan on 2 cores */
     tcase_add_test(tc, test_hash_identical_for_thread_counts);
     tcase_add_test(tc, test_hash_identical_three_models);
+    tcase_add_test(tc, test_hash_identical_periodic);
     tcase_add_test(tc, test_chained_steps_identical);
     suite_add_tcase(s, tc);
     tc = tcase_create("hash_sensitive");
