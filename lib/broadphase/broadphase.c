@@ -52,12 +52,7 @@ struct adem_broadphase {
                        where it is side 2 (pair_batch.span) */
     uint32_t *nonlocal; /* per sphere: the list of a thread's spheres that gather (at the
                            start of its range) */
-    uint32_t *xlo, *xhi; /* ns + 1 each: xlo[i] the lowest span[2j] for j >= i (ns at
-                            ns), xhi[i] 1 + the highest span[2j + 1] for j < i (0 at 0):
-                            the owners whose pairs reach below i are < xhi[i], those whose
-                            pairs reach i or above from below are >= xlo[i] */
-    bp_flag *flag; /* per thread of the team: the last evaluation whose pairs that reach
-                      other threads' spheres it has run */
+    bp_flag *flag; /* per thread of the team: the last evaluation whose pairs it has run */
     int nflag;
     uint64_t epoch; /* evaluations with a team so far (bp_forces_end) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
@@ -131,7 +126,7 @@ void bp_destroy(adem_broadphase *bp)
     void *p[] = {bp->pi, bp->pj, bp->shift, bp->tag, bp->out, bp->kst, bp->pc,
                  bp->ov, bp->gstart, bp->gent, bp->x0, bp->cell_of, bp->perm,
                  bp->cell_start, bp->img, bp->own, bp->near, bp->span,
-                 bp->nonlocal, bp->xlo, bp->xhi, bp->flag};
+                 bp->nonlocal, bp->flag};
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int k = 0; k < SC_N; ++k) free(bp->sc[k]);
     free(bp->spool[0]), free(bp->spool[1]);
@@ -740,14 +735,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         size_t c = ns + ns / 4 + 64;
         uint8_t *nr = malloc(c);
         uint32_t *sp = malloc(2 * c * sizeof *sp), *nl = malloc(c * sizeof *nl);
-        uint32_t *xl = malloc(c * sizeof *xl), *xh = malloc(c * sizeof *xh);
-        if (!nr || !sp || !nl || !xl || !xh) {
-            free(nr), free(sp), free(nl), free(xl), free(xh);
+        if (!nr || !sp || !nl) {
+            free(nr), free(sp), free(nl);
             return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
         }
-        free(bp->near), free(bp->span), free(bp->nonlocal), free(bp->xlo), free(bp->xhi);
+        free(bp->near), free(bp->span), free(bp->nonlocal);
         bp->near = nr, bp->span = sp, bp->nonlocal = nl, bp->cap_own = c;
-        bp->xlo = xl, bp->xhi = xh;
     }
     /* the run sums of the owners a thread does not add at once: one block per bucket (zero
      * pages until used: only spheres near the ends of the threads' ranges are) */
@@ -770,12 +763,6 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
     }
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
-    bp->xlo[ns] = (uint32_t)ns, bp->xhi[0] = 0;
-    for (size_t i = ns; i-- > 0;)
-        bp->xlo[i] = bp->span[2 * i] < bp->xlo[i + 1] ? bp->span[2 * i] : bp->xlo[i + 1];
-    for (size_t i = 0; i < ns; ++i)
-        bp->xhi[i + 1] = bp->span[2 * i + 1] + 1 > bp->xhi[i] ? bp->span[2 * i + 1] + 1
-                                                               : bp->xhi[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
     memcpy(fillg, bp->gstart, ns * sizeof(size_t));
     for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = (uint32_t)c;
@@ -946,17 +933,13 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     /* Each thread runs the pairs whose owners are its spheres [i0, i1) (the split of the
      * sphere passes, which balances the threads' whole steps), so the owners' data stays in
      * its cache, and adds at once what goes to its local spheres (pair_batch): the sums,
-     * term by term, of one thread. The other spheres are summed afterwards, in the same
-     * order: those whose pairs are all this thread's here (below), those with pairs of
-     * other threads in bp_gather_team. The owners of the pairs that reach other threads'
-     * spheres, [i0, lc) and [hc, i1), run first: then the others are told (the thread's
-     * flag) that it no longer reads their spheres and that what it did to them is written,
-     * and run on without a barrier. */
+     * term by term, of one thread. The other spheres (near the ends of the range) are summed
+     * afterwards, in the same order, by bp_gather_team; then the thread's flag tells the
+     * others that it no longer reads their spheres and that what it did to them is written.
+     * They look at it only after their own walls and completion (no barrier: it is set long
+     * before). */
     size_t i0, i1;
     adem_split_range(split, ns, tid, nth, &i0, &i1);
-    size_t lc = bp->xhi[i0] < i0 ? i0 : (bp->xhi[i0] > i1 ? i1 : bp->xhi[i0]);
-    size_t hc = i1 < ns ? bp->xlo[i1] : i1;
-    if (hc < lc) hc = lc;
     double *restrict fo = s->f, *restrict to = s->t;
     if (i1 > i0) {
         memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
@@ -966,26 +949,14 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     pb.sk = want_k ? s->kstiff : NULL;
     pb.span = bp->span;
     /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
-    nact += run_owners(bp, &pb, i0, lc, ns, ctx);
-    nact += run_owners(bp, &pb, hc, i1, ns, ctx);
+    nact += run_owners(bp, &pb, i0, i1, ns, ctx);
     atomic_store_explicit(&bp->flag[tid].done, bp->epoch + 1, memory_order_release);
-    nact += run_owners(bp, &pb, lc, hc, ns, ctx);
-    /* the spheres whose sums the pairs above left incomplete: those with pairs of other
-     * threads (ascending from the start of the range), those whose pairs are this thread's
-     * but were run in two of its calls (from the end, summed now) */
+    /* the spheres whose sums the pairs above left incomplete */
     const uint32_t *restrict span = bp->span;
     uint32_t *restrict nl = bp->nonlocal + i0;
-    size_t nnl = 0, nself = 0;
-    for (size_t i = i0; i < i1; ++i) {
-        uint32_t a = span[2 * i], b = span[2 * i + 1];
-        if (a < i0 || b >= i1) {
-            nl[nnl++] = (uint32_t)i;
-            continue;
-        }
-        size_t r0 = i < lc ? i0 : (i < hc ? lc : hc), r1 = i < lc ? lc : (i < hc ? hc : i1);
-        if (a < r0 || b >= r1) nl[(i1 - i0) - 1 - nself++] = (uint32_t)i;
-    }
-    gather_list(bp, s, want_k, nl + (i1 - i0) - nself, nself);
+    size_t nnl = 0;
+    for (size_t i = i0; i < i1; ++i)
+        if (span[2 * i] < i0 || span[2 * i + 1] >= i1) nl[nnl++] = (uint32_t)i;
     *gather = (adem_part){ADEM_PART_ONLY, nl, nnl};
     adem_split_add(split, tid, nth, adem_omp_time() - t_start);
     return nact;
@@ -996,8 +967,8 @@ void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
 {
     const int tid = adem_omp_thread(), nth = adem_omp_nthreads();
     if (nth == 1) return;
-    /* every thread's pairs that reach this thread's spheres are done (each thread's flag
-     * is set to this evaluation's number after those pairs; bp_forces_end counts) */
+    /* every thread's pairs are done (each thread's flag is set to this evaluation's number
+     * after its pairs; bp_forces_end counts the evaluations) */
     const uint64_t want = bp->epoch + 1;
     for (int u = 0; u < nth; ++u) {
         unsigned spins = 0;

@@ -69,9 +69,8 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
  * stiffness of every other sphere of its range are then complete: the thread may go on
  * with them (walls, completion) while the others still run pairs, since no other thread
  * reads or writes anything of those spheres in this evaluation. Then each thread calls
- * bp_gather_team with its *gather: it waits until every thread has run its pairs that reach
- * the thread's spheres (no barrier: each thread runs those first and says so), then
- * completes the listed spheres. After the team, one thread calls
+ * bp_gather_team with its *gather: it waits until every thread has run its pairs (no
+ * barrier: each thread says so when it has), then completes the listed spheres. After the team, one thread calls
  * bp_forces_end with the sum of the counts (after every evaluation by a team: it numbers
  * them). The team may have at most as many threads as bp_reserve_threads made room for. */
 size_t bp_forces_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,

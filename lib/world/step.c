@@ -107,9 +107,9 @@ adem_status world_setup_forces(adem_world *w)
 /* One team for the forces and their completion (no user fixture runs in between), without
  * a barrier inside (but the clumps'). Each thread runs the pairs its spheres own, then the
  * walls, completion and kicks of the spheres whose sums it made alone, while the others
- * may still run pairs; then, once the other threads' pairs that reach its spheres are done
- * (they run those first), the gather, walls and completion of its few spheres whose sums
- * needed them. Thread 0 notes how long its pair and wall parts took. */
+ * may still run pairs; then, once the other threads' pairs are done (by then they have
+ * long been), the gather, walls and completion of its few spheres whose sums needed them.
+ * Thread 0 notes how long its pair and wall parts took. */
 typedef struct step_team_job {
     adem_world *w;
     const contact_ctx *ctx;
