@@ -50,8 +50,7 @@ static int count_calls(adem_fixture *fx, adem_world *w, double time, double dt, 
 }
 
 /* 1: periodic on every axis, no box: pairs across the periodic boundaries join the first
- * spheres of the cell order to the last ones, so the first thread's pairs reach the last
- * thread's spheres from anywhere in its range */
+ * spheres of the cell order to the last ones */
 static int periodic;
 
 static adem_world *build(int threads)
@@ -151,6 +150,17 @@ static void same_hash(const scene_figures *one, const scene_figures *f, const ch
                   (unsigned long long)one->hash, what, (unsigned long long)f->hash);
 }
 
+/* The one-thread run collided and rebuilt its lists (or equal hashes would prove little). */
+static void exercised(const scene_figures *f1, const char *what)
+{
+    sc_note("determinism, %s: %lld contact-steps, %lld rebuilds; hash %016llx", what,
+            (long long)f1->contacts, (long long)f1->rebuilds, (unsigned long long)f1->hash);
+    ck_assert_msg(f1->contacts > 100000, "%s: only %lld contact-steps", what,
+                  (long long)f1->contacts);
+    ck_assert_msg(f1->rebuilds > 3, "%s: only %lld neighbour-list rebuilds", what,
+                  (long long)f1->rebuilds);
+}
+
 START_TEST(test_hash_identical_for_thread_counts)
 {
     scene_figures f1 = run_scene(1, -1, 0.0);
@@ -179,15 +189,28 @@ START_TEST(test_hash_identical_for_thread_counts)
 }
 END_TEST
 
+/* Runs the scene on 1, 2 (also with fixed shares, thread 0 taking `skew`) and 3 threads:
+ * the same state each time. Returns the one-thread run's figures. */
+static scene_figures same_on_1_2_3(double skew, const char *what)
+{
+    scene_figures f1 = run_scene(1, -1, 0.0), f2 = run_scene(2, -1, 0.0);
+    scene_figures fs = run_scene(2, -1, skew), f3 = run_scene(3, -1, 0.0);
+    exercised(&f1, what);
+    char split[64];
+    snprintf(split, sizeof split, "2 threads split %.0f/%.0f", 100 * skew, 100 - 100 * skew);
+    same_hash(&f1, &f2, "2 threads");
+    same_hash(&f1, &fs, split);
+    same_hash(&f1, &f3, "3 threads");
+    ck_assert_int_eq(f1.contacts, f3.contacts);
+    return f1;
+}
+
 /* Three buckets: each thread runs its owners' pairs in every bucket without a barrier
  * between buckets; the sums must still come out in bucket order. */
 START_TEST(test_hash_identical_three_models)
 {
     two_models = 1;
-    scene_figures f1 = run_scene(1, -1, 0.0);
-    scene_figures f2 = run_scene(2, -1, 0.0);
-    scene_figures fs = run_scene(2, -1, 0.3);
-    scene_figures f3 = run_scene(3, -1, 0.0);
+    scene_figures f1 = same_on_1_2_3(0.3, "three models");
     with_user = 1; /* forces and completion apart: the same results */
     scene_figures u1 = run_scene(1, -1, 0.0);
     scene_figures u2 = run_scene(2, -1, 0.0);
@@ -195,34 +218,16 @@ START_TEST(test_hash_identical_three_models)
     two_models = 0;
     same_hash(&f1, &u1, "1 thread with a user fixture");
     same_hash(&f1, &u2, "2 threads with a user fixture");
-    sc_note("determinism, three models: %lld contact-steps, %lld rebuilds; hash %016llx",
-            (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
-    ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
-    ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
-    same_hash(&f1, &f2, "2 threads");
-    same_hash(&f1, &fs, "2 threads split 30/70");
-    same_hash(&f1, &f3, "3 threads");
-    ck_assert_int_eq(f1.contacts, f3.contacts);
 }
 END_TEST
 
-/* Periodic on every axis: the threads' pairs that reach other threads' spheres are not all
- * near the ends of their ranges. */
+/* Periodic on every axis: pairs across the periodic boundaries join spheres at both ends of
+ * the cell order, so every thread has spheres that gather. */
 START_TEST(test_hash_identical_periodic)
 {
     periodic = 1;
-    scene_figures f1 = run_scene(1, -1, 0.0);
-    scene_figures f2 = run_scene(2, -1, 0.0);
-    scene_figures fs = run_scene(2, -1, 0.7);
-    scene_figures f3 = run_scene(3, -1, 0.0);
+    same_on_1_2_3(0.7, "periodic");
     periodic = 0;
-    sc_note("determinism, periodic: %lld contact-steps, %lld rebuilds; hash %016llx",
-            (long long)f1.contacts, (long long)f1.rebuilds, (unsigned long long)f1.hash);
-    ck_assert_msg(f1.contacts > 100000, "only %lld contact-steps", (long long)f1.contacts);
-    ck_assert_msg(f1.rebuilds > 3, "only %lld neighbour-list rebuilds", (long long)f1.rebuilds);
-    same_hash(&f1, &f2, "2 threads");
-    same_hash(&f1, &fs, "2 threads split 70/30");
-    same_hash(&f1, &f3, "3 threads");
 }
 END_TEST
 
