@@ -33,7 +33,10 @@ typedef struct adem_world_def {
                               nothing is lost); periodic axes wrap at lo/hi */
     int periodic[3];     /**< 1 = periodic along that axis; default 0 0 0 */
     int threads;         /**< OpenMP threads for this world; 0 = OpenMP's default; default 0.
-                              Results are bit-identical for any count */
+                              Results are bit-identical for any count. In a run without a
+                              step callback or user fixture the threads wait for each other
+                              by spinning (yielding the core after ~16k spins), between the
+                              steps too: give a world no more threads than free cores */
     double skin;         /**< Verlet skin, m; 0 = automatic (0.1 x the smallest sphere
                               diameter at the first step); default 0 */
 } adem_world_def;
