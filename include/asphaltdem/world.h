@@ -35,7 +35,7 @@ typedef struct adem_world_def {
     int threads;         /**< OpenMP threads for this world; 0 = OpenMP's default; default 0.
                               Results are bit-identical for any count. In a run without a
                               step callback or user fixture the threads wait for each other
-                              by spinning (yielding the core after ~16k spins), between the
+                              by spinning (yielding the core after ~20 us), between the
                               steps too: give a world no more threads than free cores */
     double skin;         /**< Verlet skin, m; 0 = automatic (0.1 x the smallest sphere
                               diameter at the first step); default 0 */

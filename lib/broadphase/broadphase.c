@@ -2,7 +2,6 @@
 
 #include <stdatomic.h>
 #include <string.h>
-#include <threads.h>
 
 #include "core/spinbar.h"
 
@@ -971,15 +970,9 @@ void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
      * after its pairs; bp_forces_end counts the evaluations) */
     const uint64_t want = bp->epoch + 1;
     for (int u = 0; u < nth; ++u) {
-        unsigned spins = 0;
-        while (atomic_load_explicit(&bp->flag[u].done, memory_order_acquire) < want) {
-            if (++spins < 1u << 14) {
-                adem_cpu_relax();
-            } else {
-                spins = 0;
-                thrd_yield(); /* more threads than cores: let the others run */
-            }
-        }
+        unsigned rounds = 0;
+        while (atomic_load_explicit(&bp->flag[u].done, memory_order_acquire) < want)
+            adem_spin_round(&rounds);
     }
     if (gather->n == 0) return;
     double t_start = adem_omp_time();

@@ -5,8 +5,8 @@
  * are ~0.4 us apart (tests/bench/host-probe), its fork and join of a team 3-4 us; this one
  * costs about one cache-line transfer per thread: one shared counter and one shared sense,
  * each on its own line (sense reversal: the counter is reset by the last thread to arrive,
- * before it flips the sense that the others wait on). A thread that has spun long (more
- * threads than free cores) yields its core now and then.
+ * before it flips the sense that the others wait on). A thread that has spun ~20 us (more
+ * threads than free cores) yields its core at every round.
  */
 #ifndef ADEM_SPINBAR_H
 #define ADEM_SPINBAR_H
@@ -34,6 +34,18 @@ static inline void adem_cpu_relax(void)
 #endif
 }
 
+/* One round of a spin-wait: a pause for the first 1024 rounds (~20 us), then a yield of the
+ * core each round (the thread waited for may be waiting for a core itself). */
+static inline void adem_spin_round(unsigned *rounds)
+{
+    if (*rounds < 1024u) {
+        ++*rounds;
+        adem_cpu_relax();
+    } else {
+        thrd_yield();
+    }
+}
+
 /* Waits until every thread of the team has called it (each with its own *sense, 0 at the
  * first call). Everything a thread wrote before it is visible to all after it. */
 static inline void adem_spinbar_wait(adem_spinbar *b, unsigned *sense)
@@ -45,15 +57,8 @@ static inline void adem_spinbar_wait(adem_spinbar *b, unsigned *sense)
         atomic_store_explicit(&b->sense, s, memory_order_release);
         return;
     }
-    unsigned spins = 0;
-    while (atomic_load_explicit(&b->sense, memory_order_acquire) != s) {
-        if (++spins < 1u << 14) {
-            adem_cpu_relax();
-        } else {
-            spins = 0;
-            thrd_yield();
-        }
-    }
+    unsigned rounds = 0;
+    while (atomic_load_explicit(&b->sense, memory_order_acquire) != s) adem_spin_round(&rounds);
 }
 
 #endif

@@ -359,7 +359,10 @@ adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n)
     int64_t done = 0;
     while (done < n) {
         int threads = world_threads(w);
-        if (threads <= 1 || fs_has_user(w->fs) || n - done < 2) {
+        /* a team kept for a few spheres a thread would spend more time waiting than
+         * working (and spin where cores are shared) */
+        if (threads <= 1 || fs_has_user(w->fs) || n - done < 2 ||
+            w->s.ns < w->chain_min * (size_t)threads) {
             adem_status st = world_step(w, p, done + 1 < n);
             if (st) return st;
             ++done;
