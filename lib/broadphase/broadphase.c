@@ -3,10 +3,9 @@
 #include <stdatomic.h>
 #include <string.h>
 
-#include "core/spinbar.h"
-
 #include "core/omp.h"
 #include "core/pairmap.h"
+#include "core/spinbar.h"
 
 typedef struct bp_bucket {
     const adem_contact_model *model;

@@ -11,7 +11,7 @@
  * in pair order into the owner's row of `own`, and what it does to side 2 into the pair's
  * output row. The force on a sphere is then (side-2 rows of its pairs, summed in pair order)
  * + (its own row): with one thread the side-2 rows are summed as the pairs come, with several
- * they are gathered after a barrier, in the same order, so the result is bit-identical for
+ * they are gathered once the other threads' pairs are done, in the same order, so the result is bit-identical for
  * any thread count and any split. Positions are kept unwrapped across periodic boundaries;
  * the image of a pair is part of the pair.
  */
@@ -70,8 +70,8 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
  * with them (walls, completion) while the others still run pairs, since no other thread
  * reads or writes anything of those spheres in this evaluation. Then each thread calls
  * bp_gather_team with its *gather: it waits until every thread has run its pairs (no
- * barrier: each thread says so when it has), then completes the listed spheres. After the team, one thread calls
- * bp_forces_end with the sum of the counts (after every evaluation by a team: it numbers
+ * barrier: each thread says so when it has), then completes the listed spheres. After the
+ * team, one thread calls bp_forces_end with the sum of the counts (after every evaluation by a team: it numbers
  * them). The team may have at most as many threads as bp_reserve_threads made room for. */
 size_t bp_forces_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
                       adem_split *split, adem_part *gather);

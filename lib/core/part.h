@@ -2,9 +2,9 @@
  *
  * The step's team runs each per-sphere pass (wall forces, force completion and kicks) in two
  * parts: first over the thread's spheres whose pair sums it made itself (all of their pairs
- * are owned by its range), while the other threads may still run pairs; then, after the one
- * barrier of the step and the gather, over the few spheres near the ends of its range whose
- * sums needed the other threads' pairs. A part is the whole range, the range but a list, or
+ * are owned by its range), while the other threads may still run pairs; then, once the
+ * other threads' pairs are done and after the gather, over the few spheres near the ends of
+ * its range whose sums needed those pairs. A part is the whole range, the range but a list, or
  * only a list (ascending sphere indices inside the range).
  */
 #ifndef ADEM_PART_H

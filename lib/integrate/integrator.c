@@ -108,17 +108,21 @@ adem_status adem_integrator_set_dt(adem_integrator *it, double dt)
     return ADEM_OK;
 }
 
-/* How many steps of dt, from the world's time, end at least one step before t_end (the
+/* Whether a step of dt from time t is followed, on the way to t_end, by another whole step
+ * (not by the one that lands on t_end, nor by none). */
+static int whole_step_follows(double t, double dt, double t_end)
+{
+    double tol = 1e-12 * (fabs(t_end) + dt), left = t_end - (t + dt);
+    return left > tol && !(dt > left - tol);
+}
+
+/* How many steps of dt, from the world's time, are each followed by a whole step (the
  * steps that run_until makes whole, before the one that lands on t_end); at most 2^20. */
 static int64_t full_steps(const adem_world *w, double dt, double t_end)
 {
-    double t = world_time(w), tol = 1e-12 * (fabs(t_end) + dt);
+    double t = world_time(w);
     int64_t n = 0;
-    while (n < ((int64_t)1 << 20)) {
-        double next = t + dt, left = t_end - next;
-        if (!(left > tol && !(dt > left - tol))) break; /* the step after next lands */
-        t = next, ++n;
-    }
+    for (; n < ((int64_t)1 << 20) && whole_step_follows(t, dt, t_end); ++n) t += dt;
     return n;
 }
 
@@ -163,9 +167,7 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
         if (nsteps >= 0) {
             chain = chain && k + 1 < nsteps;
         } else if (chain) {
-            double next = world_time(w) + p.dt, tol = 1e-12 * (fabs(t_end) + p.dt);
-            double left = t_end - next;
-            chain = left > tol && !(p.dt > left - tol); /* a full step, not the landing */
+            chain = whole_step_follows(world_time(w), p.dt, t_end); /* not the landing */
         }
         if ((st = world_step(w, &p, chain))) return st;
         it->since_estimate++;
