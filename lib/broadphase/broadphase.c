@@ -50,6 +50,9 @@ struct adem_broadphase {
                        where it is side 2 (pair_batch.span) */
     uint32_t *nonlocal; /* per sphere: the list of a thread's spheres that gather (at the
                            start of its range) */
+    size_t reach_lo, reach_hi; /* the largest i - span[2i] and span[2i + 1] - i: a sphere
+                                  of a range [i0, i1) that gathers lies within reach_lo of
+                                  i0 or within reach_hi of i1 */
     bp_flag *flag; /* per thread of the team: the last evaluation whose pairs it has run */
     int nflag;
     uint64_t epoch; /* evaluations with a team so far (bp_forces_end) */
@@ -760,6 +763,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         if (i < bp->span[2 * j]) bp->span[2 * j] = i;
         if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
     }
+    size_t rlo = 0, rhi = 0;
+    for (size_t i = 0; i < ns; ++i) {
+        size_t a = i - bp->span[2 * i], b = bp->span[2 * i + 1] - i;
+        rlo = a > rlo ? a : rlo, rhi = b > rhi ? b : rhi;
+    }
+    bp->reach_lo = rlo, bp->reach_hi = rhi;
     for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
     size_t *fillg = bp->perm; /* reuse as the fill pointers */
     memcpy(fillg, bp->gstart, ns * sizeof(size_t));
@@ -949,11 +958,17 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     /* every bucket's owners [i0, i1) are this thread's: no barrier between buckets */
     nact += run_owners(bp, &pb, i0, i1, ns, ctx);
     atomic_store_explicit(&bp->flag[tid].done, bp->epoch + 1, memory_order_release);
-    /* the spheres whose sums the pairs above left incomplete */
+    /* the spheres whose sums the pairs above left incomplete: near the ends of the range
+     * (reach_lo, reach_hi), in ascending order */
     const uint32_t *restrict span = bp->span;
     uint32_t *restrict nl = bp->nonlocal + i0;
     size_t nnl = 0;
-    for (size_t i = i0; i < i1; ++i)
+    size_t a = i1 - i0 > bp->reach_lo ? i0 + bp->reach_lo : i1;
+    size_t b = i1 - i0 > bp->reach_hi ? i1 - bp->reach_hi : i0;
+    if (b < a) b = a;
+    for (size_t i = i0; i < a; ++i)
+        if (span[2 * i] < i0 || span[2 * i + 1] >= i1) nl[nnl++] = (uint32_t)i;
+    for (size_t i = b; i < i1; ++i)
         if (span[2 * i] < i0 || span[2 * i + 1] >= i1) nl[nnl++] = (uint32_t)i;
     *gather = (adem_part){ADEM_PART_ONLY, nl, nnl};
     adem_split_add(split, tid, nth, adem_omp_time() - t_start);
