@@ -848,8 +848,10 @@ static size_t forces_alone(adem_broadphase *bp, adem_store *s, const contact_ctx
     size_t ns = s->ns, nact = 0;
     const int want_k = ctx->want_stiffness;
     double t_start = adem_omp_time();
-    memset(s->f, 0, 3 * ns * sizeof(double));
-    memset(s->t, 0, 3 * ns * sizeof(double));
+    if (!s->f_zero) { /* (else the last completion left them zero) */
+        memset(s->f, 0, 3 * ns * sizeof(double));
+        memset(s->t, 0, 3 * ns * sizeof(double));
+    }
     if (want_k) memset(s->kstiff, 0, ns * sizeof(double));
     pb.sk = want_k ? s->kstiff : NULL;
     for (int b = 0; b < bp->nbk; ++b) {
@@ -949,8 +951,10 @@ ADEM_HOT_CLONES size_t bp_forces_team(adem_broadphase *bp, adem_store *s,
     adem_split_range(split, ns, tid, nth, &i0, &i1);
     double *restrict fo = s->f, *restrict to = s->t;
     if (i1 > i0) {
-        memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
-        memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        if (!s->f_zero) { /* (else the last completion left them zero) */
+            memset(fo + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+            memset(to + 3 * i0, 0, 3 * (i1 - i0) * sizeof(double));
+        }
         if (want_k) memset(s->kstiff + i0, 0, (i1 - i0) * sizeof(double));
     }
     pb.sk = want_k ? s->kstiff : NULL;
@@ -995,8 +999,9 @@ void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
     adem_split_add(split, tid, nth, adem_omp_time() - t_start);
 }
 
-void bp_forces_end(adem_broadphase *bp, size_t nact)
+void bp_forces_end(adem_broadphase *bp, adem_store *s, size_t nact)
 {
+    s->f_zero = 0; /* f and t hold this evaluation's sums */
     bp->epoch++; /* the next evaluation's number is epoch + 1 */
     /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
     if (bp->sparse) bp->sparse = 4 * nact < bp->np;
@@ -1027,7 +1032,7 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
     forces_job job = {bp, s, ctx, split, 0};
     /* (one thread gives the same forces, bit for bit, if the flags could not be made) */
     adem_omp_run(bp_reserve_threads(bp, threads) ? 1 : threads, forces_body, &job);
-    bp_forces_end(bp, job.nact);
+    bp_forces_end(bp, s, job.nact);
 }
 
 double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)

@@ -115,6 +115,9 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     const int half = kick && job->half;
     const double dt = p->dt;
     const double *x0 = job->x0;
+    /* fused with the next half: the totals go into registers only, and f and t are left
+     * zero for the next force evaluation (store.f_zero), which would clear them first */
+    const int zero = half;
     double mv = 0.0, mp = 0.0; /* largest squared drift speed, pebble displacement */
     int bad = 0;
     {
@@ -151,7 +154,6 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     t0 = damp(t0, w[0], alpha), t1 = damp(t1, w[1], alpha);
                     t2 = damp(t2, w[2], alpha);
                 }
-                f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
                 double im, ii;
                 if (scale && m > 0.0) {
                     double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
@@ -164,6 +166,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                 }
                 /* without density scaling the kicks read inv_m and inv_i themselves */
                 if (scale) IM[i] = im, II[i] = ii;
+                int b = 0;
                 if (kick) {
                     /* second half kick, fused with the force completion (one pass) */
                     double v0 = v[0] + hdt * f0 * im, v1 = v[1] + hdt * f1 * im,
@@ -178,7 +181,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     double r = Rad[i];
                     int near = NB && NB[i];
                     int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
-                    int b = fast | jump | !(ww < INFINITY);
+                    b = fast | jump | !(ww < INFINITY);
                     bad |= b;
                     if (half && !b) {
                         /* as motion_first_half, operation for operation */
@@ -193,6 +196,10 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                         if (!(uu <= mv)) mv = uu;
                     }
                 }
+                if (zero && !b) /* (a body found unstable keeps its totals for diagnose) */
+                    f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0.0;
+                else
+                    f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
             }
         }
         /* each thread times its share: the split follows the threads' speeds */
@@ -219,6 +226,8 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     T[k] += s->t[3 * i + k] + axf[k];
                 }
                 K += s->kstiff[i];
+                if (zero) /* (read: the clump's totals are in cf and ct) */
+                    for (int k = 0; k < 3; ++k) s->f[3 * i + k] = s->t[3 * i + k] = 0.0;
             }
             double M = s->cm[c];
             if (!s->cfixed[c]) {
@@ -344,6 +353,8 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
     job->bad = slots_max(red, job->nth, 0) != 0.0;
     if (job->half) job->vv = slots_max(red, job->nth, 1), job->m = slots_max(red, job->nth, 2);
     job->drift = job->half ? drift_of(p, job->vv) : 0.0;
+    /* the fused half left f and t zero (finish_part), unless a body diverged */
+    if (job->half && job->kick && !job->bad) job->s->f_zero = 1;
     if (job->bad) return diagnose(job->s, p, step);
     job->ws->scaled = p->density_scaling;
     return ADEM_OK;

@@ -269,7 +269,7 @@ static adem_status step_team_end(adem_world *w, step_run *S, const step_team_job
 {
     size_t nact = 0;
     for (int t = 0; t < job->nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
-    bp_forces_end(w->bp, nact);
+    bp_forces_end(w->bp, &w->s, nact);
     fs_reactions(w->fs);
     adem_status st = motion_finish_end(&S->fin, w->steps + 1);
     if (S->chain && !st) {

@@ -231,6 +231,29 @@ START_TEST(test_hash_identical_periodic)
 }
 END_TEST
 
+/* A hash of every body's force and torque as the API reads them; *nonzero gets how many
+ * bodies have a nonzero force (the comparison proves nothing if all are zero). */
+static uint64_t force_hash(const adem_world *w, int64_t *nonzero)
+{
+    int64_t nb = sc_stats(w).bodies;
+    double *buf = malloc((size_t)nb * 3 * sizeof *buf);
+    ck_assert_ptr_nonnull(buf);
+    uint64_t h = 0xCBF29CE484222325ull;
+    *nonzero = 0;
+    const adem_state_field fields[2] = {ADEM_STATE_FORCE, ADEM_STATE_TORQUE};
+    for (int f = 0; f < 2; ++f) {
+        ADEM_OK_OR_FAIL(adem_world_get_state(w, fields[f], 0, nb, buf, 3 * nb));
+        const unsigned char *b = (const unsigned char *)buf;
+        for (size_t k = 0; k < (size_t)nb * 3 * sizeof *buf; ++k)
+            h = (h ^ b[k]) * 0x100000001B3ull;
+        if (f == 0)
+            for (int64_t q = 0; q < nb; ++q)
+                *nonzero += buf[3 * q] != 0.0 || buf[3 * q + 1] != 0.0 || buf[3 * q + 2] != 0.0;
+    }
+    free(buf);
+    return h;
+}
+
 static int noop_step(adem_world *w, int64_t step, double time, void *user)
 {
     (void)w, (void)step, (void)time, (void)user;
@@ -238,12 +261,15 @@ static int noop_step(adem_world *w, int64_t step, double time, void *user)
 }
 
 /* Without a step callback (or user fixture) a step runs the next one's first half kick and
- * drift with its own completion; with one, the two halves run apart, and between them the
+ * drift with its own completion (and leaves the forces zero for the next evaluation instead
+ * of writing their totals); with one, the two halves run apart, and between them the
  * callback sees the state at the step's end. The same states either way, for 1 and 2 threads,
- * by steps and up to a time (whose last step is shortened to land on it). */
+ * by steps and up to a time (whose last step is shortened to land on it), and the same
+ * forces and torques read after the run. */
 START_TEST(test_chained_steps_identical)
 {
-    uint64_t h[2][2];
+    uint64_t h[2][2], hf[2][2];
+    int64_t nonzero = 0;
     double t_end = 0.0;
     for (int threads = 1; threads <= 2; ++threads)
         for (int cb = 0; cb <= 1; ++cb) {
@@ -262,12 +288,19 @@ START_TEST(test_chained_steps_identical)
             ck_assert_msg(fabs(st.time - t_end) < 1e-15, "time %.17g, want %.17g", st.time,
                           t_end);
             h[threads - 1][cb] = adem_world_state_hash(w);
+            hf[threads - 1][cb] = force_hash(w, &nonzero);
+            ck_assert_msg(nonzero > 1000, "only %lld bodies with a force", (long long)nonzero);
             adem_integrator_destroy(it);
             adem_world_destroy(w);
         }
-    for (int t = 0; t < 2; ++t)
+    for (int t = 0; t < 2; ++t) {
         ck_assert_msg(h[t][0] == h[t][1], "%d thread(s): chained %016llx, apart %016llx", t + 1,
                       (unsigned long long)h[t][0], (unsigned long long)h[t][1]);
+        ck_assert_msg(hf[t][0] == hf[t][1], "%d thread(s): forces chained %016llx, apart %016llx",
+                      t + 1, (unsigned long long)hf[t][0], (unsigned long long)hf[t][1]);
+    }
+    ck_assert_msg(hf[0][0] == hf[1][0], "forces: 1 thread %016llx, 2 threads %016llx",
+                  (unsigned long long)hf[0][0], (unsigned long long)hf[1][0]);
     ck_assert_msg(h[0][0] == h[1][0], "chained: 1 thread %016llx, 2 threads %016llx",
                   (unsigned long long)h[0][0], (unsigned long long)h[1][0]);
 }
