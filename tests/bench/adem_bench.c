@@ -28,7 +28,20 @@
  * "adem-bench: cpu_seconds=... cpu_use=...%": with other load on the machine, cpu_use of a
  * 1-thread run drops below 100 % and the wall-clock figure is inflated.
  * With --reps R the scene is re-read and re-run R times (one line each).
+ *
+ * With --interleave K (Linux; T = --threads >= 2) it measures thread scaling on a host whose
+ * speed drifts from minute to minute (a shared cloud machine): one world per CPU of the
+ * process, run by one thread pinned to that CPU, and one world run by T threads, all from
+ * the same initial state, take turns in blocks of K steps (the order of the turns rotating
+ * from block to block) until each has made S steps. They follow the same trajectory, bit for
+ * bit (checked at the end: their state hashes must be equal), so each block of every world
+ * meets the same physics and the same neighbour rebuilds, within seconds of the others.
+ * Prints one line on stdout:
+ *   interleave: scene=... n=... steps=... block=K threads=T cpuK_1t=<rate>... rate_T=<rate>
+ *   speedup=rate_T/max(cpu rates) capacity=sum/max efficiency=speedup/capacity hash=equal
+ * (rates in particle-steps/s; capacity: what perfect balance over these CPUs would give).
  */
+#define _GNU_SOURCE /* sched_setaffinity (--interleave) */
 #include <asphaltdem/asphaltdem.h>
 
 #include <math.h>
@@ -36,6 +49,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#if defined(__linux__)
+#include <sched.h>
+#define BENCH_AFFINITY 1
+#endif
 
 #ifndef ADEM_BENCH_INPUTS
 #define ADEM_BENCH_INPUTS "../shared/peers/inputs"
@@ -215,11 +233,90 @@ static int check_damping(int quiet)
     return ok;
 }
 
+/* A world with scene sc on `threads` threads, set up (first neighbour build and forces). */
+static adem_world *scene_world(const scene *sc, int threads, adem_integrator **it,
+                               int64_t *first, double *dtc)
+{
+    adem_fixture *box;
+    adem_world *w = make_world(sc->L, threads, &box);
+    double *rad = malloc(sc->n * sizeof(double));
+    if (!rad) exit(1);
+    for (size_t i = 0; i < sc->n; ++i) rad[i] = P_R;
+    CHECK(adem_world_add_balls(w, 0, sc->n, sc->pos, rad, first));
+    CHECK(adem_world_set_state(w, ADEM_STATE_VELOCITY, *first, (int64_t)sc->n, sc->vel));
+    free(rad);
+    *it = make_integrator(w);
+    CHECK(adem_integrator_critical_dt(*it, dtc));
+    return w;
+}
+
+#ifdef BENCH_AFFINITY
+/* --interleave: see the header. */
+static int interleave(const scene *sc, const char *scene_name, long long n, long long steps,
+                      int threads, long long block)
+{
+    cpu_set_t all;
+    if (sched_getaffinity(0, sizeof all, &all)) {
+        perror("adem-bench: sched_getaffinity");
+        return 1;
+    }
+    int cpus[CPU_SETSIZE], ncpu = 0;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &all)) cpus[ncpu++] = c;
+    int nw = ncpu + 1; /* one world per CPU (1 thread), then the T-thread world */
+    adem_world **w = calloc((size_t)nw, sizeof *w);
+    adem_integrator **it = calloc((size_t)nw, sizeof *it);
+    double *secs = calloc((size_t)nw, sizeof *secs);
+    if (!w || !it || !secs) return 1;
+    /* the T-thread world first, with every CPU allowed: its team's threads are made now */
+    int64_t first;
+    double dtc;
+    w[ncpu] = scene_world(sc, threads, &it[ncpu], &first, &dtc);
+    for (int k = 0; k < ncpu; ++k) w[k] = scene_world(sc, 1, &it[k], &first, &dtc);
+    for (long long done = 0, b = 0; done < steps; done += block, ++b) {
+        long long m = steps - done < block ? steps - done : block;
+        for (int q = 0; q < nw; ++q) {
+            /* rotate the order of the turns, and reverse it every other block */
+            int k = (int)((b % 2 ? nw - 1 - q : q) + b / 2) % nw;
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            if (k < ncpu) CPU_SET(cpus[k], &one);
+            if (sched_setaffinity(0, sizeof all, k < ncpu ? &one : &all)) {
+                perror("adem-bench: sched_setaffinity");
+                return 1;
+            }
+            double t0 = now_s();
+            CHECK(adem_integrator_run_steps(it[k], m, NULL, NULL));
+            secs[k] += now_s() - t0;
+        }
+    }
+    sched_setaffinity(0, sizeof all, &all);
+    uint64_t h = adem_world_state_hash(w[0]);
+    int equal = 1;
+    for (int k = 1; k < nw; ++k) equal &= adem_world_state_hash(w[k]) == h;
+    double best = 0.0, sum = 0.0, ps = (double)n * (double)steps;
+    printf("interleave: scene=%s n=%lld steps=%lld block=%lld threads=%d", scene_name, n, steps,
+           block, threads);
+    for (int k = 0; k < ncpu; ++k) {
+        double r = ps / secs[k];
+        printf(" cpu%d_1t=%.4e", cpus[k], r);
+        best = r > best ? r : best;
+        sum += r;
+    }
+    double rt = ps / secs[ncpu];
+    printf(" rate_%d=%.4e speedup=%.3f capacity=%.3f efficiency=%.3f hash=%s\n", threads, rt,
+           rt / best, sum / best, (rt / best) / (sum / best), equal ? "equal" : "DIFFERENT");
+    for (int k = 0; k < nw; ++k) adem_integrator_destroy(it[k]), adem_world_destroy(w[k]);
+    free(w), free(it), free(secs);
+    return equal ? 0 : 4;
+}
+#endif
+
 static void usage(const char *argv0)
 {
     fprintf(stderr,
             "usage: %s --scene settle|dense --n N [--steps S] [--threads T] [--inputs DIR]\n"
-            "          [--reps R] [--quiet]\n"
+            "          [--reps R] [--quiet] [--interleave K]\n"
             "  defaults: steps as the peers (settle 20000 @10k / 3000 @100k, dense 5000 @10k /\n"
             "  1000 @100k), threads 1, inputs %s\n",
             argv0, ADEM_BENCH_INPUTS);
@@ -230,6 +327,7 @@ int main(int argc, char **argv)
     const char *scene_name = "settle", *inputs = ADEM_BENCH_INPUTS;
     long long n = 10000, steps = -1;
     int threads = 1, reps = 1, quiet = 0;
+    long long block = 0;
     for (int a = 1; a < argc; ++a) {
         const char *k = argv[a];
         if (!strcmp(k, "--quiet")) {
@@ -251,6 +349,7 @@ int main(int argc, char **argv)
         else if (!strcmp(k, "--threads")) threads = atoi(v);
         else if (!strcmp(k, "--inputs")) inputs = v;
         else if (!strcmp(k, "--reps")) reps = atoi(v);
+        else if (!strcmp(k, "--interleave")) block = atoll(v);
         else {
             usage(argv[0]);
             return 2;
@@ -263,7 +362,7 @@ int main(int argc, char **argv)
         usage(argv[0]);
         return 2;
     }
-    if (n <= 0 || threads < 1 || reps < 1) {
+    if (n <= 0 || threads < 1 || reps < 1 || block < 0 || (block > 0 && threads < 2)) {
         usage(argv[0]);
         return 2;
     }
@@ -275,6 +374,18 @@ int main(int argc, char **argv)
 
     char path[4096];
     snprintf(path, sizeof path, "%s/%c_%lld.xyz", inputs, letter, n);
+    if (block > 0) {
+#ifdef BENCH_AFFINITY
+        scene sc;
+        if (read_scene(path, &sc)) return 1;
+        int rc = interleave(&sc, scene_name, n, steps, threads, block);
+        free(sc.pos), free(sc.vel);
+        return rc;
+#else
+        fprintf(stderr, "adem-bench: --interleave needs Linux (CPU affinity)\n");
+        return 2;
+#endif
+    }
     for (int rep = 0; rep < reps; ++rep) {
         double t0 = now_s();
         scene sc;
@@ -285,19 +396,11 @@ int main(int argc, char **argv)
         }
         double t_read = now_s() - t0;
         t0 = now_s();
-        adem_fixture *box;
-        adem_world *w = make_world(sc.L, threads, &box);
-        double *rad = malloc(sc.n * sizeof(double));
-        if (!rad) return 1;
-        for (size_t i = 0; i < sc.n; ++i) rad[i] = P_R;
-        int64_t first;
-        CHECK(adem_world_add_balls(w, 0, sc.n, sc.pos, rad, &first));
-        CHECK(adem_world_set_state(w, ADEM_STATE_VELOCITY, first, (int64_t)sc.n, sc.vel));
-        free(rad);
-        adem_integrator *it = make_integrator(w);
         /* set-up outside the clock: first neighbour build and force evaluation */
+        int64_t first;
+        adem_integrator *it;
         double dtc;
-        CHECK(adem_integrator_critical_dt(it, &dtc));
+        adem_world *w = scene_world(&sc, threads, &it, &first, &dtc);
         adem_world_stats s0;
         CHECK(adem_world_get_stats(w, &s0));
         double t_setup = now_s() - t0;
