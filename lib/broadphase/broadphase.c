@@ -55,7 +55,6 @@ struct adem_broadphase {
                                   i0 or within reach_hi of i1 */
     bp_flag *flag; /* per thread of the team: the last evaluation whose pairs it has run */
     int nflag;
-    uint64_t epoch; /* evaluations with a team so far (bp_forces_end) */
     uint8_t *near; /* per sphere: 1 if it is in some pair */
     size_t cap_own;
     double *x0;
@@ -72,7 +71,11 @@ struct adem_broadphase {
      * loose scene); a dense step re-checks every 64 steps. Skipping adds nothing that is not
      * zero, and the switch depends only on global counts, so results do not depend on the
      * thread count. */
+    /* written after every evaluation: a line of their own */
+    ADEM_LINE_PAD(pad0_);
+    uint64_t epoch; /* evaluations with a team so far (bp_forces_end) */
     int sparse, dense_steps;
+    ADEM_LINE_PAD(pad1_);
     /* rebuild scratch kept between rebuilds (allocating and freeing ~1 MB per rebuild let
      * the allocator hand pages back and fault them in again: ~1.5 ms per rebuild of 10k
      * spheres on a virtual machine) */
@@ -1001,10 +1004,10 @@ void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
 
 void bp_forces_end(adem_broadphase *bp, adem_store *s, size_t nact)
 {
-    s->f_zero = 0; /* f and t hold this evaluation's sums */
+    ADEM_SET(s->f_zero, 0); /* f and t hold this evaluation's sums */
     bp->epoch++; /* the next evaluation's number is epoch + 1 */
     /* the gather skips the pairs apart while fewer than a quarter of the pairs act */
-    if (bp->sparse) bp->sparse = 4 * nact < bp->np;
+    if (bp->sparse) ADEM_SET(bp->sparse, 4 * nact < bp->np);
     else if (++bp->dense_steps >= 64) bp->dense_steps = 0, bp->sparse = 1;
 }
 

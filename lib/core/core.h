@@ -11,6 +11,19 @@
 #define ADEM_PRINTF(a, b) __attribute__((format(printf, a, b)))
 /* a static inline function that is always inlined (hot kernels built from small parts) */
 #define ADEM_INLINE static inline __attribute__((always_inline))
+/* Padding of one cache line in a struct, between fields that one thread writes at every
+ * step and fields that the other threads of a team read at every step (a write to a line
+ * costs every reader a transfer between the cores: ~0.25 us each on some hosts,
+ * tests/bench/host-probe). */
+#define ADEM_LINE_PAD(name) char name[64]
+
+/* Stores v into lvalue x unless x already holds it (a line that is not written stays in the
+ * other cores' caches). */
+#define ADEM_SET(x, v)                \
+    do {                              \
+        if ((x) != (v)) (x) = (v);    \
+    } while (0)
+
 /* a hint to fetch the cache line of p for reading */
 #define ADEM_PREFETCH(p) __builtin_prefetch(p)
 #else

@@ -16,18 +16,25 @@
 
 #include <asphaltdem/base.h>
 
+#include "core/core.h"
 #include "core/tslot.h"
 
 typedef struct adem_split {
     int nt;        /* threads the shares are for (0: not set up) */
-    double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]) */
+    double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]); an
+                      entry is rewritten only where the index it gives changes */
     double *speed; /* nt: smoothed work per second of each thread (0: not measured yet) */
-    adem_tslots secs; /* nt slots: busy time of each thread in the timed passes of this step
-                         (the sphere passes and the pair forces, which all use the same
-                         ranges; adem_split_add) */
+    double *last;  /* nt: each thread's busy time at the last update (the updating thread's) */
+    adem_tslots secs; /* nt slots: busy time of each thread in the timed passes (the sphere
+                         passes and the pair forces, which all use the same ranges), summed
+                         by that thread (adem_split_add) and never reset: an update uses the
+                         increase since `last`, so no thread writes another's slot */
     size_t work;   /* spheres of the step */
     int frozen;    /* 1: the shares stay as set (tests) */
+    /* written at every step by the updating thread: a line of their own */
+    ADEM_LINE_PAD(pad_);
     double busy, busy_max; /* sums over the steps of the mean and the largest busy time */
+    ADEM_LINE_PAD(pad1_);
 } adem_split;
 
 /* Sets up equal shares for nt threads (keeps the learned speeds if nt is unchanged). */

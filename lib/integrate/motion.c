@@ -95,8 +95,11 @@ static double half_clump(adem_store *s, const motion_ws *ws, const motion_params
 
 /* The per-thread part of motion_finish_forces (motion_finish_team): the spheres of part pt
  * of the thread's range, then (last) the clumps. */
-ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part *pt, int last)
+ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part *pt, int first,
+                                        int last)
 {
+    double *slot = adem_tslot(&job->ws->red, adem_omp_thread());
+    if (first) slot[0] = slot[1] = slot[2] = 0.0; /* this thread's parts combine into it */
     if (!last && pt && pt->mode == ADEM_PART_ONLY && pt->n == 0) return;
     adem_store *s = job->s;
     motion_ws *ws = job->ws;
@@ -281,14 +284,13 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     }
     /* this thread's results (with those of its earlier parts), combined by
      * motion_finish_end */
-    double *slot = adem_tslot(&ws->red, adem_omp_thread());
     if (bad) slot[0] = 1.0;
     if (!(mv <= slot[1]) && !isnan(slot[1])) slot[1] = mv; /* a NaN is kept */
     if (!(mp <= slot[2]) && !isnan(slot[2])) slot[2] = mp;
-    if (adem_omp_thread() == 0) job->nth = adem_omp_nthreads();
+    if (adem_omp_thread() == 0) ADEM_SET(job->nth, adem_omp_nthreads());
 }
 
-static void finish_body(void *arg) { finish_part(arg, NULL, 1); }
+static void finish_body(void *arg) { finish_part(arg, NULL, 1, 1); }
 
 /* The largest of the threads' values in slot entry k (a NaN is kept: it means "measure"). */
 static double slots_max(const adem_tslots *ts, int nth, int k)
@@ -326,13 +328,16 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
                                 const motion_params *p, int kick)
 {
     size_t ns = s->ns, nc = s->nc;
-    *job = (motion_finish_job){.s = s, .ws = ws, .p = p, .kick = kick, .nth = 1};
+    /* (each thread clears its own slot of ws->red at its first part) */
+    ADEM_SET(job->s, s);
+    ADEM_SET(job->ws, ws);
+    ADEM_SET(job->p, p);
+    ADEM_SET(job->kick, kick);
+    ADEM_SET(job->half, 0);
+    ADEM_SET(job->x0, NULL);
+    job->bad = 0, job->m = job->vv = job->drift = 0.0, job->nth = 1;
     adem_status st = motion_reserve(ws, p->threads);
     if (st) return st;
-    for (int t = 0; t < ws->red.n; ++t) { /* the parts combine into these */
-        double *slot = adem_tslot(&ws->red, t);
-        slot[0] = slot[1] = slot[2] = 0.0;
-    }
     if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
@@ -340,30 +345,30 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
     return ADEM_OK;
 }
 
-void motion_finish_team(motion_finish_job *job, const adem_part *part, int last)
+void motion_finish_team(motion_finish_job *job, const adem_part *part, int first, int last)
 {
-    finish_part(job, part, last);
+    finish_part(job, part, first, last);
 }
 
 adem_status motion_finish_end(motion_finish_job *job, int64_t step)
 {
     const motion_params *p = job->p;
-    if (p->split) p->split->work = job->s->ns;
+    if (p->split) ADEM_SET(p->split->work, job->s->ns);
     const adem_tslots *red = &job->ws->red;
     job->bad = slots_max(red, job->nth, 0) != 0.0;
     if (job->half) job->vv = slots_max(red, job->nth, 1), job->m = slots_max(red, job->nth, 2);
     job->drift = job->half ? drift_of(p, job->vv) : 0.0;
     /* the fused half left f and t zero (finish_part), unless a body diverged */
-    if (job->half && job->kick && !job->bad) job->s->f_zero = 1;
+    if (job->half && job->kick && !job->bad) ADEM_SET(job->s->f_zero, 1);
     if (job->bad) return diagnose(job->s, p, step);
-    job->ws->scaled = p->density_scaling;
+    ADEM_SET(job->ws->scaled, p->density_scaling);
     return ADEM_OK;
 }
 
 adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_params *p, int kick,
                                  int64_t step)
 {
-    motion_finish_job job;
+    motion_finish_job job = {0};
     adem_status st = motion_finish_begin(&job, s, ws, p, kick);
     if (st) return st;
     adem_omp_run(p->threads, finish_body, &job);

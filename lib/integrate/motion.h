@@ -44,15 +44,16 @@ adem_status motion_finish_forces(adem_store *s, motion_ws *ws, const motion_para
  * completion in one team of threads: _begin (one thread, before), _team (every thread of
  * the team, or one thread alone without a team) and _end (one thread, after). A thread may
  * call _team once per part of its range (adem_part; NULL: all of it), each part when the
- * forces of its spheres are complete; the call with `last` set does the clumps, after one
- * barrier of the team if there are clumps (their pebbles' forces must be complete): every
- * thread of the team makes that call. */
+ * forces of its spheres are complete, `first` set at its first call of the evaluation; the
+ * call with `last` set does the clumps, after one barrier of the team if there are clumps
+ * (their pebbles' forces must be complete): every thread of the team makes that call.
+ * A job kept from one step to the next with the same inputs is not written again by _begin
+ * (its lines stay in the other threads' caches). */
 typedef struct motion_finish_job {
     adem_store *s;
     motion_ws *ws;
     const motion_params *p;
     int kick;
-    int bad; /* set if a body diverged */
     /* half = 1 (with kick; set after _begin): the next step's first half kick and drift
      * follow in the same pass, for the same p (as motion_first_half with x0, which may be
      * NULL); then m is its largest squared pebble displacement from x0 and, after _end,
@@ -60,12 +61,15 @@ typedef struct motion_finish_job {
      * unstable is not advanced. */
     int half;
     const double *x0;
+    /* the results, written at every step: a line of their own */
+    ADEM_LINE_PAD(pad_);
+    int bad;             /* set if a body diverged */
     double m, vv, drift; /* vv: the largest squared drift speed (combined by _end) */
     int nth;             /* threads that ran _team (set by its thread 0) */
 } motion_finish_job;
 adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws *ws,
                                 const motion_params *p, int kick);
-void motion_finish_team(motion_finish_job *job, const adem_part *part, int last);
+void motion_finish_team(motion_finish_job *job, const adem_part *part, int first, int last);
 adem_status motion_finish_end(motion_finish_job *job, int64_t step);
 
 /* Makes room for the partial results of `threads` threads (motion_first_half runs on at

@@ -11,18 +11,20 @@ static double kfloor_cb(const void *ctx, int32_t mat, double r)
     return world_max_stiffness(ctx, mat, r);
 }
 
+/* (unchanged fields are not written: a chain's steps keep the same parameters, and the
+ * other threads of the team read them at every step) */
 static void fill_motion(adem_world *w, const step_params *p, motion_params *mp)
 {
-    mp->dt = p->dt;
-    mp->alpha = p->alpha;
-    mp->density_scaling = p->density_scaling;
-    mp->safety = p->safety > 0 ? p->safety : 1.0;
-    mp->max_speed = p->max_speed > 0 ? p->max_speed : 1e300;
-    mp->gravity = w->def.gravity;
-    mp->kfloor = kfloor_cb;
-    mp->kfloor_ctx = w;
-    mp->threads = world_threads(w);
-    mp->split = &w->split;
+    ADEM_SET(mp->dt, p->dt);
+    ADEM_SET(mp->alpha, p->alpha);
+    ADEM_SET(mp->density_scaling, p->density_scaling);
+    ADEM_SET(mp->safety, p->safety > 0 ? p->safety : 1.0);
+    ADEM_SET(mp->max_speed, p->max_speed > 0 ? p->max_speed : 1e300);
+    ADEM_SET(mp->gravity, (const double *)w->def.gravity);
+    ADEM_SET(mp->kfloor, kfloor_cb);
+    ADEM_SET(mp->kfloor_ctx, (const void *)w);
+    ADEM_SET(mp->threads, world_threads(w));
+    ADEM_SET(mp->split, &w->split);
 }
 
 static adem_status resolve_skin(adem_world *w)
@@ -89,7 +91,7 @@ adem_status world_setup_forces_p(adem_world *w, const step_params *p)
     /* user fixtures contribute to the forces of the initial state as to every step's */
     if (fs_run_user(w->fs, w, w->time, 0.0))
         return adem_fail(ADEM_ERR_CALLBACK, "a user fixture stopped the run at its set-up");
-    motion_params mp;
+    motion_params mp = {0};
     fill_motion(w, p, &mp);
     mp.split = NULL; /* a set-up is not a step: it does not move the shares */
     st = motion_finish_forces(&w->s, world_ws(w), &mp, 0, 0);
@@ -114,6 +116,8 @@ typedef struct step_team_job {
     adem_world *w;
     const contact_ctx *ctx;
     motion_finish_job *fin;
+    /* written by thread 0 at every step: a line of their own */
+    ADEM_LINE_PAD(pad_);
     int nth; /* threads of the team */
     double d_pairs, d_walls;
 } step_team_job;
@@ -129,14 +133,14 @@ static void step_team(void *arg)
     const adem_part local = {ADEM_PART_EXCEPT, gather.list, gather.n};
     fs_forces_team(w->fs, &w->s, job->ctx, &w->split, &local);
     double t2 = adem_omp_time();
-    motion_finish_team(job->fin, &local, 0);
+    motion_finish_team(job->fin, &local, 1, 0);
     int tid = adem_omp_thread(), nth = adem_omp_nthreads();
     double t3 = adem_omp_time();
     bp_gather_team(w->bp, &w->s, job->ctx, &w->split, &gather); /* (waits for the pairs) */
     double t4 = adem_omp_time();
     fs_forces_team(w->fs, &w->s, job->ctx, &w->split, &gather);
     double t5 = adem_omp_time();
-    motion_finish_team(job->fin, &gather, 1);
+    motion_finish_team(job->fin, &gather, 0, 1);
     adem_tslot(&w->tred, tid)[0] = (double)n; /* summed after the team, in thread order */
     if (tid == 0) {
         job->d_pairs = (t1 - t0) + (t4 - t3), job->d_walls = (t2 - t1) + (t5 - t4);
@@ -144,16 +148,18 @@ static void step_team(void *arg)
     }
 }
 
-/* One step's state between its parts (the team reads ctx and fin). */
+/* One step's state between its parts (the team reads mp, ctx and fin: they are written
+ * only where they change, on lines apart from the rest). */
 typedef struct step_run {
     step_params p;
     int chain;
-    motion_params mp;
-    contact_ctx ctx;
-    motion_finish_job fin;
     const double *x0;
     double bound2, travel;
     double t0, t1, t2, t3; /* start, after the first half, after the walls moved, lists */
+    ADEM_LINE_PAD(pad0_);
+    motion_params mp;
+    contact_ctx ctx;
+    motion_finish_job fin;
 } step_run;
 
 /* The checks and set-up before a step (they may evaluate the forces of the state). */
@@ -225,7 +231,9 @@ static adem_status step_lists(adem_world *w, step_run *S)
         return st;
     }
     S->t3 = adem_omp_time();
-    S->ctx = (contact_ctx){.dt = S->p.dt, .update = 1, .want_stiffness = S->p.density_scaling};
+    ADEM_SET(S->ctx.dt, S->p.dt);
+    ADEM_SET(S->ctx.update, 1);
+    ADEM_SET(S->ctx.want_stiffness, S->p.density_scaling);
     return ADEM_OK;
 }
 
@@ -236,9 +244,12 @@ static adem_status step_team_begin(adem_world *w, step_run *S, step_team_job *jo
     if (st) return st;
     /* chained: the next step's first half in the same pass (its list check then reads the
      * reference positions of this step's lists, which it would have read anyway) */
-    S->fin.half = S->chain;
-    S->fin.x0 = S->chain ? bp_reference(w->bp, &w->s) : NULL;
-    *job = (step_team_job){w, &S->ctx, &S->fin, 1, 0.0, 0.0};
+    ADEM_SET(S->fin.half, S->chain);
+    ADEM_SET(S->fin.x0, S->chain ? bp_reference(w->bp, &w->s) : NULL);
+    ADEM_SET(job->w, w);
+    ADEM_SET(job->ctx, (const contact_ctx *)&S->ctx);
+    ADEM_SET(job->fin, &S->fin);
+    job->nth = 1, job->d_pairs = job->d_walls = 0.0;
     return ADEM_OK;
 }
 
@@ -290,7 +301,7 @@ adem_status world_step(adem_world *w, const step_params *p, int chain)
     step_move(w, &S);
     if ((st = step_lists(w, &S))) return st;
     if (!fs_has_user(w->fs)) {
-        step_team_job job;
+        step_team_job job = {0};
         if ((st = step_team_begin(w, &S, &job))) return st;
         adem_omp_run(world_threads(w), step_team, &job);
         return step_team_end(w, &S, &job);
@@ -319,6 +330,7 @@ typedef struct chain_job {
     step_run *S;
     step_team_job *job;
     int64_t n, *done; /* steps wanted; steps made */
+    ADEM_LINE_PAD(pad_); /* (the fields below are written at every step) */
     adem_status st;
     int leave, moved; /* moved: the next step's first part (step_move) is done */
     adem_spinbar bar;
@@ -337,17 +349,21 @@ static void chain_team(void *arg)
         if (adem_omp_thread() == 0) {
             adem_world *w = cj->w;
             step_run *S = cj->S;
-            cj->st = step_team_end(w, S, cj->job);
+            adem_status st = step_team_end(w, S, cj->job);
             ++*cj->done;
-            cj->leave = 1;
-            if (!cj->st && *cj->done < cj->n) {
-                S->chain = *cj->done + 1 < cj->n;
+            int leave = 1, moved = 0;
+            if (!st && *cj->done < cj->n) {
+                ADEM_SET(S->chain, *cj->done + 1 < cj->n);
                 step_move(w, S);
-                cj->moved = 1;
-                if (step_lists_hold(w, S) && !(cj->st = step_lists(w, S)) &&
-                    !(cj->st = step_team_begin(w, S, cj->job)))
-                    cj->leave = 0, cj->moved = 0;
+                moved = 1;
+                if (step_lists_hold(w, S) && !(st = step_lists(w, S)) &&
+                    !(st = step_team_begin(w, S, cj->job)))
+                    leave = 0, moved = 0;
             }
+            /* (written only where they change: the other threads read leave) */
+            ADEM_SET(cj->st, st);
+            ADEM_SET(cj->leave, leave);
+            ADEM_SET(cj->moved, moved);
         }
         adem_spinbar_wait(&cj->bar, &sense);
         if (cj->leave) break;
@@ -374,9 +390,9 @@ adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n)
         step_move(w, &S);
         for (;;) {
             if ((st = step_lists(w, &S))) return st;
-            step_team_job job;
+            step_team_job job = {0};
             if ((st = step_team_begin(w, &S, &job))) return st;
-            chain_job cj = {w, &S, &job, n, &done, ADEM_OK, 0, 0, {0}};
+            chain_job cj = {.w = w, .S = &S, .job = &job, .n = n, .done = &done};
             adem_omp_run(threads, chain_team, &cj);
             if (cj.st) return cj.st;
             if (!cj.moved) break;
@@ -389,7 +405,7 @@ adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n)
 double world_critical_dt(adem_world *w)
 {
     step_params p = {.dt = 0.0, .safety = 1.0};
-    motion_params mp;
+    motion_params mp = {0};
     fill_motion(w, &p, &mp);
     return motion_critical_dt(&w->s, &mp);
 }

@@ -60,15 +60,18 @@ typedef struct adem_store {
     const uint8_t *near;
 
     int64_t next_sid;
+    int sphere_order_changed; /* set when spheres were reordered (lists must be rebuilt) */
+    void *scratch;            /* store_permute's buffer, kept between reorderings */
+    size_t cap_scratch;       /* bytes */
+    /* (written at every chained step, read by every thread: a line of its own) */
+    ADEM_LINE_PAD(pad0_);
     /* 1: f and t of every sphere are zero: the last force completion, fused with the next
      * step's first half (motion_finish_job.half: nobody reads the totals in between), wrote
      * zeros instead of the totals, and the next force evaluation adds to them without
      * clearing them first (bp_forces_team); that evaluation sets it back to 0
      * (bp_forces_end). A reordering keeps the zeros. */
     int f_zero;
-    int sphere_order_changed; /* set when spheres were reordered (lists must be rebuilt) */
-    void *scratch;            /* store_permute's buffer, kept between reorderings */
-    size_t cap_scratch;       /* bytes */
+    ADEM_LINE_PAD(pad1_);
 } adem_store;
 
 adem_status store_reserve_spheres(adem_store *s, size_t n);

@@ -26,13 +26,6 @@ struct adem_world {
     adem_broadphase *bp;
     fixture_set *fs;
     double skin;               /* resolved skin */
-    int64_t steps;
-    double time, dt_last;
-    double drift; /* bound on the free spheres' displacement since the last list build, m */
-    /* 1: the last step already ran the first half of the next one (world_step's chain),
-     * with time step half_dt; its drift bound and pebble displacement */
-    int half_done;
-    double half_dt, half_drift, half_peb2;
     int forces_valid;
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */
@@ -41,6 +34,16 @@ struct adem_world {
     size_t chain_min; /* spheres per thread below which chained steps fork a team per step
                          instead of keeping one that spins between steps (step.c; tests
                          lower it to run small scenes through the kept team) */
+    /* written at every step by the thread that runs it, read by the team's other threads
+     * never: on lines apart from the fields above, which they read at every step */
+    ADEM_LINE_PAD(pad_);
+    int64_t steps;
+    double time, dt_last;
+    double drift; /* bound on the free spheres' displacement since the last list build, m */
+    /* 1: the last step already ran the first half of the next one (world_step's chain),
+     * with time step half_dt; its drift bound and pebble displacement */
+    int half_done;
+    double half_dt, half_drift, half_peb2;
     adem_world_timings timing; /* where the steps' time went */
 };
 

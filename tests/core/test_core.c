@@ -149,7 +149,8 @@ END_TEST
 /* Work shares between threads (core/split.h): ranges tile [0, n) in thread order, equal
  * before any timing, and move toward the measured speeds (a thread twice as fast ends with
  * twice the share: 2/3, to 1e-3 after 400 updates of smoothing 0.05); a share never drops
- * below a quarter of an equal one. */
+ * below a quarter of an equal one; a cut is rewritten only where the range it gives changes
+ * (the other threads keep its cache line). */
 START_TEST(test_split_shares)
 {
     adem_split s = {0};
@@ -187,7 +188,15 @@ START_TEST(test_split_shares)
         adem_split_add(&s, 1, 2, (1.0 - s.cut[1]) * s.work * 1e-6);
         adem_split_update(&s);
     }
-    ck_assert_msg(fabs(s.cut[1] - 0.125) < 1e-9, "floor share %.6f", s.cut[1]);
+    adem_split_range(&s, s.work, 0, 2, &a, &b);
+    ck_assert_msg(a == 0 && b == 12500, "floor share %zu of %zu", b, s.work);
+    /* a cut that would give the same range is not rewritten (the floor is 0.125: 12500) */
+    s.cut[1] = 0.125 + 4e-6; /* 12500.4 */
+    double c1 = s.cut[1];
+    s.work = 100000;
+    adem_split_add(&s, 0, 2, 12500 * 1e-3), adem_split_add(&s, 1, 2, 87500 * 1e-6);
+    adem_split_update(&s);
+    ck_assert(s.cut[1] == c1);
     /* too little work to time: no change */
     double c = s.cut[1];
     s.work = 10;
