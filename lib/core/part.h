@@ -27,7 +27,8 @@ typedef struct adem_part {
 
 /* Cursor over the runs [*a, *b) of consecutive spheres that part pt (NULL: all) takes of
  * the range [s0, s1): set it up with adem_part_begin, then call adem_part_next until it
- * returns 0. The runs come in ascending order. */
+ * returns 0. The runs come in ascending order (consecutive listed spheres of an ONLY part
+ * in one run). */
 typedef struct adem_part_cursor {
     size_t at, end, q;
 } adem_part_cursor;
@@ -42,8 +43,10 @@ static inline int adem_part_next(const adem_part *pt, adem_part_cursor *c, size_
 {
     if (pt && pt->mode == ADEM_PART_ONLY) {
         if (c->q >= pt->n) return 0;
-        *a = pt->list[c->q++];
-        *b = *a + 1;
+        size_t e = pt->list[c->q++] + 1;
+        *a = e - 1;
+        while (c->q < pt->n && pt->list[c->q] == e) ++e, ++c->q;
+        *b = e;
         return 1;
     }
     while (c->at < c->end) {
