@@ -445,6 +445,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         bp->cap_cells = ncell + 1;
     }
     size_t *cell_of = bp->cell_of, *cstart = bp->cell_start;
+    /* (a team for the serial parts of a rebuild where there are spheres enough to share) */
+    const int rt = ns >= 4096 ? threads : 1;
+#pragma omp parallel for num_threads(rt) schedule(static) if (rt > 1)
     for (size_t i = 0; i < ns; ++i) {
         size_t ci[3];
         for (int k = 0; k < 3; ++k) {
@@ -478,7 +481,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             identity &= k == i;
         }
         if (!identity) {
-            st = store_permute(s, bp->perm);
+            st = store_permute(s, bp->perm, threads);
             if (st) goto fail;
             /* sorted by cell: the spheres of cell c are now [cstart[c], cstart[c + 1]) */
             for (size_t c = 0; c < ncell; ++c)
@@ -644,8 +647,28 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         soff += nbk[b].n * ss;
         memset(nbk[b].state, 0, nbk[b].n * ss * sizeof(double));
         if (ss == 0 || nhist == 0) continue;
+        /* the pairs the search found: each matches a distinct old pair (the keys are
+         * unique), in any order */
+        const bp_bucket *obk = bp->bk;
+        const size_t off = nbk[b].off;
+        const adem_contact_model *bm = nbk[b].model;
+        double *bst = nbk[b].state;
+        const int mt = nfound >= 4096 ? threads : 1;
+#pragma omp parallel for num_threads(mt) schedule(static) if (mt > 1)
+        for (size_t k = 0; k < nfound; ++k) {
+            size_t c = off + k;
+            pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+            size_t v = pairmap_get(&bp->hist, key);
+            if (v == SIZE_MAX) continue;
+            int ob = (int)(v >> 40);
+            size_t ok = v & (((size_t)1 << 40) - 1);
+            if (obk[ob].model != bm) continue;
+            matched[obk[ob].off + ok] = 1;
+            memcpy(bst + ss * k, obk[ob].state + ss * ok, ss * sizeof(double));
+        }
+        /* the intact bonds re-added: kept unless the search found them */
         size_t kept = pers0;
-        for (size_t k = 0; k < nbk[b].n; ++k) {
+        for (size_t k = nfound; k < nbk[b].n; ++k) {
             size_t c = nbk[b].off + k;
             pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
             size_t v = pairmap_get(&bp->hist, key);
@@ -654,19 +677,17 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             size_t ok = v & (((size_t)1 << 40) - 1);
             if (bp->bk[ob].model != nbk[b].model) continue;
             size_t oc = bp->bk[ob].off + ok;
-            if (k >= nfound && matched[oc]) continue; /* found by the search already */
+            if (matched[oc]) continue; /* found by the search already */
             matched[oc] = 1;
             memcpy(nbk[b].state + ss * k, bp->bk[ob].state + ss * ok, ss * sizeof(double));
-            if (k >= nfound) {
-                /* compact: keep this re-added bond */
-                if (kept != c) {
-                    size_t dst = kept;
-                    bp->pi[dst] = bp->pi[c], bp->pj[dst] = bp->pj[c], bp->tag[dst] = bp->tag[c];
-                    memcpy(nbk[b].state + ss * (dst - nbk[b].off), nbk[b].state + ss * k,
-                           ss * sizeof(double));
-                }
-                ++kept;
+            /* compact: keep this re-added bond */
+            if (kept != c) {
+                size_t dst = kept;
+                bp->pi[dst] = bp->pi[c], bp->pj[dst] = bp->pj[c], bp->tag[dst] = bp->tag[c];
+                memcpy(nbk[b].state + ss * (dst - nbk[b].off), nbk[b].state + ss * k,
+                       ss * sizeof(double));
             }
+            ++kept;
         }
         /* re-added bonds that the search had found are dropped (they were duplicates) */
         pos = kept;
@@ -682,25 +703,29 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 bp->shift[3 * c + k] = cfg->periodic[k] ? T[k] * bp->plen[k] : 0.0;
         }
     /* not evaluated yet: apart (kst 0), or -1 where history was carried over (a law may
-     * then skip the pairs apart with kst 0: their state is known to be zero) */
-    for (size_t c = 0; c < pos; ++c) bp->ov[c] = -1.0, bp->kst[c] = 0.0;
-    for (int b = 0; b < nb; ++b) {
-        size_t ss = nbk[b].model->ops->state_size;
-        for (size_t k = 0; k < nbk[b].n; ++k)
-            for (size_t q = 0; q < ss; ++q)
-                if (nbk[b].state[ss * k + q] != 0.0) {
-                    bp->kst[nbk[b].off + k] = -1.0;
-                    break;
-                }
-    }
-    if (pos) memset(bp->out, 0, pos * PAIR_OUT * sizeof(double)); /* apart: zero outputs */
+     * then skip the pairs apart with kst 0: their state is known to be zero); zero outputs;
+     * the law's pair constants (each pair alone: shared between the threads) */
+    const int pt = pos >= 4096 ? threads : 1;
     for (int b = 0; b < nb; ++b) {
         const adem_contact_model *m = nbk[b].model;
+        const size_t ss = m->ops->state_size, off = nbk[b].off, nk = nbk[b].n;
+        const double *bst = nbk[b].state;
         double (*pcf)(const void *, double, double, double, double) = m->ops->pair_const;
-        for (size_t c = nbk[b].off; c < nbk[b].off + nbk[b].n; ++c)
+#pragma omp parallel for num_threads(pt) schedule(static) if (pt > 1)
+        for (size_t k = 0; k < nk; ++k) {
+            size_t c = off + k;
+            double kst = 0.0;
+            for (size_t q = 0; q < ss; ++q)
+                if (bst[ss * k + q] != 0.0) {
+                    kst = -1.0;
+                    break;
+                }
+            bp->ov[c] = -1.0, bp->kst[c] = kst;
+            memset(bp->out + PAIR_OUT * c, 0, PAIR_OUT * sizeof(double));
             bp->pc[c] = pcf ? pcf(m->params, s->r[bp->pi[c]], s->r[bp->pj[c]],
                                   s->inv_mb[bp->pi[c]], s->inv_mb[bp->pj[c]])
                             : 0.0;
+        }
     }
     /* broken bonds of the old list that were not carried over are counted as gone */
     for (int b = 0; b < bp->nbk; ++b) {

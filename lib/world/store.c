@@ -2,6 +2,7 @@
 
 #include <string.h>
 
+#include "core/omp.h"
 #include "core/vec.h"
 
 #define GROW(field, count, elem)                                                       \
@@ -114,7 +115,7 @@ static void permute_array(void *base, size_t elem, size_t n, const size_t *perm,
     memcpy(base, tmp, n * elem);
 }
 
-adem_status store_permute(adem_store *s, const size_t *perm)
+adem_status store_permute(adem_store *s, const size_t *perm, int threads)
 {
     size_t n = s->ns;
     struct { void *p; size_t elem; } arrs[] = {
@@ -127,18 +128,23 @@ adem_status store_permute(adem_store *s, const size_t *perm)
         {s->clump, sizeof(int32_t)},  {s->sid, sizeof(int64_t)},
         {s->body, sizeof(int64_t)},
     };
-    /* one buffer for the largest element and the inverse permutation, kept: a reordering
-     * comes with every neighbour-list rebuild */
-    size_t need = 3 * sizeof(double) * n + 64;
+    /* one buffer per thread for the largest element (the first also for the inverse
+     * permutation), kept: a reordering comes with every neighbour-list rebuild */
+    const int na = (int)(sizeof arrs / sizeof arrs[0]);
+    if (threads > na) threads = na;
+    if (threads < 1 || n < 4096) threads = 1; /* (a team costs more than it gives) */
+    size_t one = (3 * sizeof(double) * n + 63) / 64 * 64 + 64;
+    size_t need = one * (size_t)threads;
     if (need > s->cap_scratch) {
         void *q = realloc(s->scratch, need);
         if (!q) return adem_fail(ADEM_ERR_NOMEM, "out of memory reordering %zu spheres", n);
         s->scratch = q, s->cap_scratch = need;
     }
-    void *tmp = s->scratch;
-    for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
-        permute_array(arrs[a].p, arrs[a].elem, n, perm, tmp);
-    }
+    char *tmp0 = s->scratch;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1) if (threads > 1)
+    for (int a = 0; a < na; ++a)
+        permute_array(arrs[a].p, arrs[a].elem, n, perm, tmp0 + one * (size_t)adem_omp_thread());
+    void *tmp = tmp0;
     /* inverse permutation: old index -> new index (in the same buffer: 3 doubles >= one
      * size_t per sphere) */
     size_t *inv = tmp;

@@ -80,8 +80,9 @@ adem_status store_reserve_clumps(adem_store *s, size_t nc, size_t npeb);
 void store_free(adem_store *s);
 
 /* Reorders the spheres so that new index k holds old sphere perm[k]; keeps the body and clump
- * maps consistent. `tmp` must hold 3 ns doubles (and is clobbered). */
-adem_status store_permute(adem_store *s, const size_t *perm);
+ * maps consistent. The arrays are moved by up to `threads` threads (one array each at a
+ * time). */
+adem_status store_permute(adem_store *s, const size_t *perm, int threads);
 
 /* Sets pebble positions, velocities and angular velocities of clump c from its rigid state. */
 void store_clump_update_pebbles(adem_store *s, size_t c);
