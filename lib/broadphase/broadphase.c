@@ -445,8 +445,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         bp->cap_cells = ncell + 1;
     }
     size_t *cell_of = bp->cell_of, *cstart = bp->cell_start;
-    /* (a team for the serial parts of a rebuild where there are spheres enough to share) */
-    const int rt = ns >= 4096 ? threads : 1;
+    /* the other parts that threads share (the caller decides: a team for a small scene
+     * costs more than it gives) */
+    const int rt = cfg->rebuild_threads > 1 ? cfg->rebuild_threads : 1;
 #pragma omp parallel for num_threads(rt) schedule(static) if (rt > 1)
     for (size_t i = 0; i < ns; ++i) {
         size_t ci[3];
@@ -481,7 +482,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             identity &= k == i;
         }
         if (!identity) {
-            st = store_permute(s, bp->perm, threads);
+            st = store_permute(s, bp->perm, rt);
             if (st) goto fail;
             /* sorted by cell: the spheres of cell c are now [cstart[c], cstart[c + 1]) */
             for (size_t c = 0; c < ncell; ++c)
@@ -653,8 +654,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         const size_t off = nbk[b].off;
         const adem_contact_model *bm = nbk[b].model;
         double *bst = nbk[b].state;
-        const int mt = nfound >= 4096 ? threads : 1;
-#pragma omp parallel for num_threads(mt) schedule(static) if (mt > 1)
+#pragma omp parallel for num_threads(rt) schedule(static) if (rt > 1)
         for (size_t k = 0; k < nfound; ++k) {
             size_t c = off + k;
             pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
@@ -705,13 +705,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     /* not evaluated yet: apart (kst 0), or -1 where history was carried over (a law may
      * then skip the pairs apart with kst 0: their state is known to be zero); zero outputs;
      * the law's pair constants (each pair alone: shared between the threads) */
-    const int pt = pos >= 4096 ? threads : 1;
     for (int b = 0; b < nb; ++b) {
         const adem_contact_model *m = nbk[b].model;
         const size_t ss = m->ops->state_size, off = nbk[b].off, nk = nbk[b].n;
         const double *bst = nbk[b].state;
         double (*pcf)(const void *, double, double, double, double) = m->ops->pair_const;
-#pragma omp parallel for num_threads(pt) schedule(static) if (pt > 1)
+#pragma omp parallel for num_threads(rt) schedule(static) if (rt > 1)
         for (size_t k = 0; k < nk; ++k) {
             size_t c = off + k;
             double kst = 0.0;

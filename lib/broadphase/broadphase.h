@@ -29,7 +29,8 @@ typedef struct bp_config {
     double skin;           /* m, > 0 */
     int periodic[3];
     double lo[3], hi[3];   /* periodic extent */
-    int threads;           /* > 0 */
+    int threads;           /* > 0: the pair search */
+    int rebuild_threads;   /* the other parts of a rebuild that threads share (< 1: 1) */
     int32_t nmat;
     adem_contact_model *const *table; /* nmat x nmat models (NULL: no interaction) */
 } bp_config;

@@ -46,8 +46,11 @@ static adem_status resolve_skin(adem_world *w)
 static adem_status update_lists(adem_world *w, double wall_travel, double bound2)
 {
     resolve_skin(w);
-    bp_config cfg = {.skin = w->skin, .threads = world_threads(w), .nmat = w->capmat,
-                     .table = w->table};
+    int threads = world_threads(w);
+    /* the serial parts of a rebuild shared where there are spheres enough */
+    int rthreads = w->s.ns >= w->rebuild_min ? threads : 1;
+    bp_config cfg = {.skin = w->skin, .threads = threads, .rebuild_threads = rthreads,
+                     .nmat = w->capmat, .table = w->table};
     static adem_contact_model *const empty[1] = {NULL};
     if (!w->table) cfg.table = empty, cfg.nmat = 1;
     for (int d = 0; d < 3; ++d) {
@@ -62,7 +65,7 @@ static adem_status update_lists(adem_world *w, double wall_travel, double bound2
     if (exact2 >= 0.0) w->drift = sqrt(exact2); /* measured: the tighter bound */
     if (rebuilt) {
         w->drift = 0.0;
-        st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table);
+        st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table, rthreads);
         world_free_retired(w); /* no list refers to a replaced model any more */
     }
     return st;

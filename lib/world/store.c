@@ -132,7 +132,7 @@ adem_status store_permute(adem_store *s, const size_t *perm, int threads)
      * permutation), kept: a reordering comes with every neighbour-list rebuild */
     const int na = (int)(sizeof arrs / sizeof arrs[0]);
     if (threads > na) threads = na;
-    if (threads < 1 || n < 4096) threads = 1; /* (a team costs more than it gives) */
+    if (threads < 1) threads = 1;
     size_t one = (3 * sizeof(double) * n + 63) / 64 * 64 + 64;
     size_t need = one * (size_t)threads;
     if (need > s->cap_scratch) {

@@ -41,6 +41,7 @@ adem_status adem_world_create(adem_world **out, const adem_world_def *def)
     if (!w) return ADEM_ERR_NOMEM;
     w->def = *def;
     w->chain_min = 256;
+    w->rebuild_min = 4096;
     if (bp_create(&w->bp) || fs_create(&w->fs, w)) {
         adem_world_destroy(w);
         return ADEM_ERR_NOMEM;

@@ -31,6 +31,8 @@ struct adem_world {
     motion_ws ws;              /* masses used by the kicks of the current step */
     adem_split split;          /* per-thread shares of the per-sphere passes */
     adem_tslots tred;          /* per-thread results of a step's team (step.c) */
+    size_t rebuild_min; /* spheres from which a rebuild's parts besides the pair search
+                           run on the world's threads (tests lower it) */
     size_t chain_min; /* spheres per thread below which chained steps fork a team per step
                          instead of keeping one that spins between steps (step.c; tests
                          lower it to run small scenes through the kept team) */

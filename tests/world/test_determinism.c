@@ -63,6 +63,7 @@ static adem_world *build(int threads)
     wd.threads = threads;
     adem_world *w = NULL;
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    w->rebuild_min = 0; /* the rebuilds' shared parts run on the threads too (2048 spheres) */
     int32_t m = sc_material(w, 2650.0);
     sc_assign(w, m, m, sc_linear(2e4, 8e3, 0.5, 0.1));
     int32_t m2 = m;
