@@ -186,6 +186,12 @@ static adem_status step_check(adem_world *w, const step_params *p)
     if ((st = motion_reserve(world_ws(w), threads))) return st;
     if (adem_tslots_reserve(&w->tred, threads))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
+    if (w->nbarslot < threads) {
+        adem_flagbar_slot *b = aligned_alloc(64, (size_t)threads * sizeof *b);
+        if (!b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
+        free(w->barslot);
+        w->barslot = b, w->nbarslot = threads;
+    }
     if ((st = bp_reserve_threads(w->bp, threads))) return st;
     if (world_ws(w)->scaled != p->density_scaling) {
         /* the kicks need the masses of this mode: redo the completion of the forces */
@@ -336,20 +342,21 @@ typedef struct chain_job {
     ADEM_LINE_PAD(pad_); /* (the fields below are written at every step) */
     adem_status st;
     int leave, moved; /* moved: the next step's first part (step_move) is done */
-    adem_spinbar bar;
+    adem_flagbar bar;
 } chain_job;
 
 static void chain_team(void *arg)
 {
     chain_job *cj = arg;
-    unsigned sense = 0;
-    /* the team may have fewer threads than asked for */
-    if (adem_omp_thread() == 0) adem_spinbar_init(&cj->bar, adem_omp_nthreads());
+    const int me = adem_omp_thread();
+    unsigned round = 0;
+    /* the team may have fewer threads than asked for (w->barslot has room for them all) */
+    if (me == 0) adem_flagbar_init(&cj->bar, cj->w->barslot, adem_omp_nthreads());
 #pragma omp barrier
     for (;;) {
         step_team(cj->job);
-        adem_spinbar_wait(&cj->bar, &sense);
-        if (adem_omp_thread() == 0) {
+        adem_flagbar_wait(&cj->bar, me, &round);
+        if (me == 0) {
             adem_world *w = cj->w;
             step_run *S = cj->S;
             adem_status st = step_team_end(w, S, cj->job);
@@ -368,7 +375,7 @@ static void chain_team(void *arg)
             ADEM_SET(cj->leave, leave);
             ADEM_SET(cj->moved, moved);
         }
-        adem_spinbar_wait(&cj->bar, &sense);
+        adem_flagbar_wait(&cj->bar, me, &round);
         if (cj->leave) break;
     }
 }

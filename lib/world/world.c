@@ -72,6 +72,7 @@ void adem_world_destroy(adem_world *w)
     motion_ws_free(&w->ws);
     adem_split_free(&w->split);
     adem_tslots_free(&w->tred);
+    free(w->barslot);
     free(w);
 }
 

@@ -5,6 +5,7 @@
 #include <asphaltdem/contact.h>
 
 #include "broadphase/broadphase.h"
+#include "core/spinbar.h"
 #include "fixture/fixture_set.h"
 #include "integrate/motion.h"
 #include "world/store.h"
@@ -31,6 +32,8 @@ struct adem_world {
     motion_ws ws;              /* masses used by the kicks of the current step */
     adem_split split;          /* per-thread shares of the per-sphere passes */
     adem_tslots tred;          /* per-thread results of a step's team (step.c) */
+    adem_flagbar_slot *barslot; /* nbarslot lines: the barrier of chained steps (step.c) */
+    int nbarslot;
     size_t rebuild_min; /* spheres from which a rebuild's parts besides the pair search
                            run on the world's threads (tests lower it) */
     size_t chain_min; /* spheres per thread below which chained steps fork a team per step

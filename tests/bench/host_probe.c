@@ -15,6 +15,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "core/spinbar.h"
+
 #ifdef _OPENMP
 #include <omp.h>
 #else
@@ -102,6 +104,29 @@ int main(int argc, char **argv)
     }
     double tbar = (omp_get_wtime() - t0) / nreg;
     printf("empty parallel region: %.2f us; barrier: %.2f us\n", treg * 1e6, tbar * 1e6);
+    /* the engine's spinning barriers (lib/core/spinbar.h), as a chained run meets them */
+    adem_spinbar sb;
+    adem_flagbar fb;
+    adem_flagbar_slot *slots = aligned_alloc(64, (size_t)nt * sizeof *slots);
+    if (!slots) return 1;
+    double tsb = 0.0, tfb = 0.0;
+#pragma omp parallel num_threads(nt)
+    {
+        int id = omp_get_thread_num();
+        unsigned sense = 0, round = 0;
+        if (id == 0) adem_spinbar_init(&sb, omp_get_num_threads());
+        if (id == 0) adem_flagbar_init(&fb, slots, omp_get_num_threads());
+#pragma omp barrier
+        double a = omp_get_wtime();
+        for (int k = 0; k < nreg; ++k) adem_spinbar_wait(&sb, &sense);
+        double b = omp_get_wtime();
+        for (int k = 0; k < nreg; ++k) adem_flagbar_wait(&fb, id, &round);
+        double c = omp_get_wtime();
+        if (id == 0) tsb = (b - a) / nreg, tfb = (c - b) / nreg;
+    }
+    free(slots);
+    printf("spinning barriers: one counter %.2f us, a line per thread %.2f us\n", tsb * 1e6,
+           tfb * 1e6);
     const long nbuf = (8L << 20) / 8;
     double **bufs = malloc((size_t)nt * sizeof *bufs);
     if (!bufs) return 1;

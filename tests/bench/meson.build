@@ -38,5 +38,6 @@ benchmark('bench-creep', bench_creep, timeout : 1200, suite : 'bench')
 
 # What the machine's cores give threads: core-to-core round trip, region and barrier cost,
 # per-thread compute and memory rates alone and together (figures for README's speed notes).
-host_probe = executable('host-probe', 'host_probe.c', dependencies : [omp_dep])
+host_probe = executable('host-probe', 'host_probe.c', include_directories : inc,
+  dependencies : [omp_dep])
 benchmark('host-probe', host_probe, timeout : 120, suite : 'bench')

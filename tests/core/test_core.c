@@ -2,6 +2,9 @@
  * NULL conventions (_destroy(NULL) and _def_init(NULL) are no-ops). */
 #include "testutil.h"
 
+#include "core/omp.h"
+#include "core/scene.h"
+#include "core/spinbar.h"
 #include "core/split.h"
 
 #include <math.h>
@@ -207,6 +210,39 @@ START_TEST(test_split_shares)
 }
 END_TEST
 
+/* The chained steps' barrier (core/spinbar.h): 3 threads, 20000 rounds; in each round every
+ * thread writes its own value, and after the barrier every thread sees every value of that
+ * round (a second barrier before the next writes). Without OpenMP the team is one thread. */
+START_TEST(test_flagbar_rounds)
+{
+    enum { NT = 3, ROUNDS = 20000 };
+    adem_flagbar_slot *slots = aligned_alloc(64, NT * sizeof *slots);
+    ck_assert_ptr_nonnull(slots);
+    adem_flagbar b;
+    long val[NT] = {0};
+    int bad = 0, team = 1;
+#pragma omp parallel num_threads(NT) reduction(| : bad)
+    {
+        const int me = adem_omp_thread(), n = adem_omp_nthreads();
+#pragma omp single
+        {
+            adem_flagbar_init(&b, slots, n);
+            team = n;
+        }
+        unsigned round = 0;
+        for (long r = 1; r <= ROUNDS; ++r) {
+            __atomic_store_n(&val[me], r, __ATOMIC_RELAXED);
+            adem_flagbar_wait(&b, me, &round);
+            for (int u = 0; u < n; ++u) bad |= __atomic_load_n(&val[u], __ATOMIC_RELAXED) != r;
+            adem_flagbar_wait(&b, me, &round);
+        }
+    }
+    sc_note("flag barrier: %d threads, %d rounds", team, ROUNDS);
+    ck_assert_msg(!bad, "a thread saw another's value of an earlier round after the barrier");
+    free(slots);
+}
+END_TEST
+
 Suite *core_suite(void)
 {
     Suite *s = suite_create("core");
@@ -222,6 +258,7 @@ Suite *core_suite(void)
         {"null_noops", test_null_noops},
         {"def_init", test_def_init_sets_version},
         {"split_shares", test_split_shares},
+        {"flagbar_rounds", test_flagbar_rounds},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);
