@@ -11,6 +11,8 @@
 
 #include <stdlib.h>
 
+#include "core/core.h"
+
 #define ADEM_TSLOT_W 8 /* doubles per slot: 64 bytes */
 
 typedef struct adem_tslots {
@@ -37,5 +39,12 @@ static inline void adem_tslots_free(adem_tslots *ts)
 }
 
 static inline double *adem_tslot(const adem_tslots *ts, int t) { return ts->v + ADEM_TSLOT_W * t; }
+
+/* Asks for the slots of threads 1 .. nt - 1 at once, before a thread combines them: the
+ * transfers of their lines from the other cores overlap instead of following each other. */
+static inline void adem_tslots_prefetch(const adem_tslots *ts, int nt)
+{
+    for (int t = 1; t < nt && t < ts->n; ++t) ADEM_PREFETCH(adem_tslot(ts, t));
+}
 
 #endif

@@ -287,6 +287,10 @@ static adem_status step_close(adem_world *w, step_run *S, adem_status st, double
 /* What the team left: the counts and the completion's results. */
 static adem_status step_team_end(adem_world *w, step_run *S, const step_team_job *job)
 {
+    /* the other threads' results, in three sets of slots: their lines all at once */
+    adem_tslots_prefetch(&w->tred, job->nth);
+    adem_tslots_prefetch(&w->ws.red, job->nth);
+    adem_tslots_prefetch(&w->split.secs, job->nth);
     size_t nact = 0;
     for (int t = 0; t < job->nth; ++t) nact += (size_t)adem_tslot(&w->tred, t)[0];
     bp_forces_end(w->bp, &w->s, nact);
