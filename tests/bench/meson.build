@@ -25,6 +25,18 @@ foreach b : [['bench-settle-10k', 'settle', '10000', '1', 300],
       timeout : b[4], suite : 'bench')
   endif
 endforeach
+# thread scaling on the same physics in the same seconds (adem-bench --interleave): two
+# threads against one pinned to each CPU, in turns of K steps; fails unless bit-identical
+foreach b : [['bench-scaling-settle-10k', 'settle', '10000', '500', 300],
+             ['bench-scaling-dense-10k', 'dense', '10000', '250', 300]]
+  letter = b[1] == 'settle' ? 'A' : 'B'
+  if bench_fs.exists(bench_inputs / (letter + '_' + b[2] + '.xyz'))
+    benchmark(b[0], adem_bench,
+      args : ['--scene', b[1], '--n', b[2], '--threads', '2', '--interleave', b[3], '--quiet',
+              '--inputs', bench_inputs],
+      timeout : b[4], suite : 'bench')
+  endif
+endforeach
 
 # Specimen generation: the full AC13 slab and the creep cylinder, time and counts.
 bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_directories : pub_inc,

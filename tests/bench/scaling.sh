@@ -13,6 +13,9 @@
 #   speedup  = R_T / max_k r_k            (against the fastest single core)
 #   capacity = sum_k r_k / max_k r_k      (what perfect balance on these cores would give)
 #   efficiency = speedup / capacity
+# The runs here are seconds apart; where the host's speed drifts faster than that, use
+# `adem-bench --interleave K` instead (the same figures from worlds that take turns in blocks
+# of K steps within one run).
 # Needs taskset (util-linux).
 set -euo pipefail
 
