@@ -8,8 +8,11 @@ adem_status adem_split_reset(adem_split *s, int nt)
 {
     if (nt < 1) nt = 1;
     if (s->nt != nt) {
-        double *c = realloc(s->cut, (size_t)(nt + 1) * sizeof *c);
-        if (c) s->cut = c;
+        /* the cuts on lines of their own: every thread reads them at every step, and the
+         * updating thread writes speed and last at every step */
+        size_t bytes = ((size_t)(nt + 1) * sizeof(double) + 63) / 64 * 64;
+        double *c = aligned_alloc(64, bytes);
+        if (c) free(s->cut), s->cut = c;
         double *v = realloc(s->speed, (size_t)nt * sizeof *v);
         if (v) s->speed = v;
         double *l = realloc(s->last, (size_t)nt * sizeof *l);

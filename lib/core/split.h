@@ -22,7 +22,8 @@
 typedef struct adem_split {
     int nt;        /* threads the shares are for (0: not set up) */
     double *cut;   /* nt + 1 cumulative fractions: thread t gets [cut[t], cut[t + 1]); an
-                      entry is rewritten only where the index it gives changes */
+                      entry is rewritten only where the index it gives changes (cache lines
+                      of their own) */
     double *speed; /* nt: smoothed work per second of each thread (0: not measured yet) */
     double *last;  /* nt: each thread's busy time at the last update (the updating thread's) */
     adem_tslots secs; /* nt slots: busy time of each thread in the timed passes (the sphere

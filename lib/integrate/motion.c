@@ -328,13 +328,12 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
                                 const motion_params *p, int kick)
 {
     size_t ns = s->ns, nc = s->nc;
-    /* (each thread clears its own slot of ws->red at its first part) */
+    /* (each thread clears its own slot of ws->red at its first part; half and x0 are the
+     * caller's, zero in a new job) */
     ADEM_SET(job->s, s);
     ADEM_SET(job->ws, ws);
     ADEM_SET(job->p, p);
     ADEM_SET(job->kick, kick);
-    ADEM_SET(job->half, 0);
-    ADEM_SET(job->x0, NULL);
     job->bad = 0, job->m = job->vv = job->drift = 0.0, job->nth = 1;
     adem_status st = motion_reserve(ws, p->threads);
     if (st) return st;

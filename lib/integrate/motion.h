@@ -54,11 +54,11 @@ typedef struct motion_finish_job {
     motion_ws *ws;
     const motion_params *p;
     int kick;
-    /* half = 1 (with kick; set after _begin): the next step's first half kick and drift
-     * follow in the same pass, for the same p (as motion_first_half with x0, which may be
-     * NULL); then m is its largest squared pebble displacement from x0 and, after _end,
-     * drift the largest distance a sphere drifted (as motion_first_half's). A body found
-     * unstable is not advanced. */
+    /* half = 1 (with kick; set by the caller, _begin leaves half and x0 as they are: zero in
+     * a new job): the next step's first half kick and drift follow in the same pass, for the
+     * same p (as motion_first_half with x0, which may be NULL); then m is its largest
+     * squared pebble displacement from x0 and, after _end, drift the largest distance a
+     * sphere drifted (as motion_first_half's). A body found unstable is not advanced. */
     int half;
     const double *x0;
     /* the results, written at every step: a line of their own */
