@@ -232,8 +232,9 @@ START_TEST(test_hash_identical_periodic)
 }
 END_TEST
 
-/* A hash of every body's force and torque as the API reads them; *nonzero gets how many
- * bodies have a nonzero force (the comparison proves nothing if all are zero). */
+/* A hash of every body's force and torque as the API reads them and of the listed contacts'
+ * forces; *nonzero gets how many bodies have a nonzero force (the comparison proves nothing
+ * if all are zero). */
 static uint64_t force_hash(const adem_world *w, int64_t *nonzero)
 {
     int64_t nb = sc_stats(w).bodies;
@@ -252,6 +253,19 @@ static uint64_t force_hash(const adem_world *w, int64_t *nonzero)
                 *nonzero += buf[3 * q] != 0.0 || buf[3 * q + 1] != 0.0 || buf[3 * q + 2] != 0.0;
     }
     free(buf);
+    /* and the contacts as adem_world_get_contacts lists them (their forces come from the
+     * pairs' outputs) */
+    size_t nc = 0;
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, NULL, 0, &nc));
+    adem_contact_info *ci = malloc((nc > 0 ? nc : 1) * sizeof *ci);
+    ck_assert_ptr_nonnull(ci);
+    ADEM_OK_OR_FAIL(adem_world_get_contacts(w, ci, nc, &nc));
+    for (size_t q = 0; q < nc; ++q) {
+        const unsigned char *b = (const unsigned char *)ci[q].force;
+        for (size_t k = 0; k < sizeof ci[q].force; ++k) h = (h ^ b[k]) * 0x100000001B3ull;
+    }
+    ck_assert_msg(nc > 100, "only %zu contacts listed", nc);
+    free(ci);
     return h;
 }
 
