@@ -72,9 +72,10 @@ void bp_forces(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx, int t
  * reads or writes anything of those spheres in this evaluation. Then each thread calls
  * bp_gather_team with its *gather: it waits until every thread has run its pairs (no
  * barrier: each thread says so when it has), then completes the listed spheres. After the
- * team, one thread calls bp_forces_end with the sum of the counts (after every evaluation by a team: it numbers
- * them; it also clears s->f_zero). The force and torque sums start from zero, or from the
- * zeros that the last completion left (s->f_zero). The team may have at most as many threads as bp_reserve_threads made room for. */
+ * team, one thread calls bp_forces_end with the sum of the counts (after every evaluation
+ * by a team: it numbers them; it also clears s->f_zero). The force and torque sums start
+ * from zero, or from the zeros that the last completion left (s->f_zero). The team may
+ * have at most as many threads as bp_reserve_threads made room for. */
 size_t bp_forces_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
                       adem_split *split, adem_part *gather);
 void bp_gather_team(adem_broadphase *bp, adem_store *s, const contact_ctx *ctx,
