@@ -14,6 +14,7 @@
 #define ADEM_SPINBAR_H
 
 #include <stdatomic.h>
+#include <stdlib.h>
 #include <threads.h>
 
 typedef struct adem_spinbar {
@@ -82,7 +83,19 @@ typedef struct adem_flagbar {
     unsigned n;
 } adem_flagbar;
 
-/* slot: n lines (64-byte aligned, e.g. aligned_alloc), set to zero here. */
+/* Makes room for n threads' lines in *slot (holding *cap; 64-byte aligned); nonzero when out
+ * of memory. */
+static inline int adem_flagbar_reserve(adem_flagbar_slot **slot, int *cap, int n)
+{
+    if (n <= *cap) return 0;
+    adem_flagbar_slot *b = aligned_alloc(64, (size_t)n * sizeof *b);
+    if (!b) return 1;
+    free(*slot);
+    *slot = b, *cap = n;
+    return 0;
+}
+
+/* slot: n lines (adem_flagbar_reserve), set to zero here. */
 static inline void adem_flagbar_init(adem_flagbar *b, adem_flagbar_slot *slot, int n)
 {
     b->slot = slot;

@@ -114,13 +114,12 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
     const uint8_t *restrict NB = s->near;
-    /* the next step's first half in the same pass (motion_finish_job.half) */
+    /* the next step's first half in the same pass (motion_finish_job.half): then the
+     * totals go into registers only, and f and t are left zero for the next force
+     * evaluation (store.f_zero), which would clear them first */
     const int half = kick && job->half;
     const double dt = p->dt;
     const double *x0 = job->x0;
-    /* fused with the next half: the totals go into registers only, and f and t are left
-     * zero for the next force evaluation (store.f_zero), which would clear them first */
-    const int zero = half;
     double mv = 0.0, mp = 0.0; /* largest squared drift speed, pebble displacement */
     int bad = 0;
     {
@@ -199,7 +198,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                         if (!(uu <= mv)) mv = uu;
                     }
                 }
-                if (zero && !b) /* (a body found unstable keeps its totals for diagnose) */
+                if (half && !b) /* (a body found unstable keeps its totals for diagnose) */
                     f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0.0;
                 else
                     f[0] = f0, f[1] = f1, f[2] = f2, t[0] = t0, t[1] = t1, t[2] = t2;
@@ -229,7 +228,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     T[k] += s->t[3 * i + k] + axf[k];
                 }
                 K += s->kstiff[i];
-                if (zero) /* (read: the clump's totals are in cf and ct) */
+                if (half) /* (read: the clump's totals are in cf and ct) */
                     for (int k = 0; k < 3; ++k) s->f[3 * i + k] = s->t[3 * i + k] = 0.0;
             }
             double M = s->cm[c];

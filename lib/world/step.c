@@ -186,12 +186,8 @@ static adem_status step_check(adem_world *w, const step_params *p)
     if ((st = motion_reserve(world_ws(w), threads))) return st;
     if (adem_tslots_reserve(&w->tred, threads))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
-    if (w->nbarslot < threads) {
-        adem_flagbar_slot *b = aligned_alloc(64, (size_t)threads * sizeof *b);
-        if (!b) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
-        free(w->barslot);
-        w->barslot = b, w->nbarslot = threads;
-    }
+    if (adem_flagbar_reserve(&w->barslot, &w->nbarslot, threads))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
     if ((st = bp_reserve_threads(w->bp, threads))) return st;
     if (world_ws(w)->scaled != p->density_scaling) {
         /* the kicks need the masses of this mode: redo the completion of the forces */

@@ -107,8 +107,9 @@ int main(int argc, char **argv)
     /* the engine's spinning barriers (lib/core/spinbar.h), as a chained run meets them */
     adem_spinbar sb;
     adem_flagbar fb;
-    adem_flagbar_slot *slots = aligned_alloc(64, (size_t)nt * sizeof *slots);
-    if (!slots) return 1;
+    adem_flagbar_slot *slots = NULL;
+    int nslots = 0;
+    if (adem_flagbar_reserve(&slots, &nslots, nt)) return 1;
     double tsb = 0.0, tfb = 0.0;
 #pragma omp parallel num_threads(nt)
     {

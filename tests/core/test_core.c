@@ -216,8 +216,9 @@ END_TEST
 START_TEST(test_flagbar_rounds)
 {
     enum { NT = 3, ROUNDS = 20000 };
-    adem_flagbar_slot *slots = aligned_alloc(64, NT * sizeof *slots);
-    ck_assert_ptr_nonnull(slots);
+    adem_flagbar_slot *slots = NULL;
+    int nslots = 0;
+    ck_assert_int_eq(adem_flagbar_reserve(&slots, &nslots, NT), 0);
     adem_flagbar b;
     long val[NT] = {0};
     int bad = 0, team = 1;
