@@ -35,6 +35,18 @@ typedef struct adem_integrator_def {
                                  step equals dt / safety (quasi-static runs only: the
                                  dynamics change); dt must be given; default 0 */
     double max_speed;       /**< a body faster than this (m/s) counts as unstable; default 1e3 */
+    int plane_axis;         /**< -1 (default): 3-D motion. 0, 1 or 2: plane mode (a 2-D
+                                 section model) with the section normal along x, y or z:
+                                 every body keeps its coordinate along that axis (velocity 0
+                                 along it) and rotates only about it (angular velocity along
+                                 it only). The force component along the axis and the torque
+                                 components across it are dropped (the body's reported force
+                                 and torque are what remains). A clump turns about the fixed
+                                 world axis with its moment of inertia about that axis. The
+                                 velocity along the axis and the angular velocity (for a
+                                 clump: the angular momentum) across it are set to 0 whenever
+                                 the run sets up the forces: at its first step and after
+                                 every adem_world_set_state (in a step callback too) */
 } adem_integrator_def;
 
 /** Fills `def` with the defaults listed in adem_integrator_def. */

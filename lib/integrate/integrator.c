@@ -19,6 +19,7 @@ void adem_integrator_def_init(adem_integrator_def *def)
     def->version = ADEM_DEF_VERSION;
     def->safety = 0.2;
     def->max_speed = 1e3;
+    def->plane_axis = -1;
 }
 
 adem_status adem_integrator_create(adem_integrator **out, adem_world *world,
@@ -46,6 +47,10 @@ adem_status adem_integrator_create(adem_integrator **out, adem_world *world,
         return adem_fail(ADEM_ERR_INVALID, "%s: def->auto_dt_interval = %d must be >= 0",
                          __func__, def->auto_dt_interval);
     ADEM_CHECK_POS(def->max_speed, "m/s");
+    if (def->plane_axis < -1 || def->plane_axis > 2)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->plane_axis = %d must be -1 (3-D) or an axis 0, 1 or 2",
+                         __func__, def->plane_axis);
     adem_integrator *it = adem_calloc(1, sizeof *it);
     if (!it) return ADEM_ERR_NOMEM;
     it->world = world;
@@ -61,7 +66,7 @@ static step_params params_of(const adem_integrator *it)
 {
     step_params p = {.dt = it->dt, .alpha = it->def.local_damping,
                      .density_scaling = it->def.density_scaling, .safety = it->def.safety,
-                     .max_speed = it->def.max_speed};
+                     .max_speed = it->def.max_speed, .plane = it->def.plane_axis + 1};
     return p;
 }
 

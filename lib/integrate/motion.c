@@ -48,6 +48,27 @@ static inline void rot_axis(double *q, double *Lb, const double *I, int k, doubl
     for (int m = 0; m < 4; ++m) q[m] = nq[m];
 }
 
+/* A clump's moment of inertia about world axis a: sum_k R[a][k]^2 I_k, times the scale of
+ * density scaling (constant under rotation about a). */
+static inline double moment_about(const double *q, const double *I, double scale, int a)
+{
+    double R[9];
+    quat_to_mat(q, R);
+    const double *r = R + 3 * a;
+    return (r[0] * r[0] * I[0] + r[1] * r[1] * I[1] + r[2] * r[2] * I[2]) * scale;
+}
+
+/* Plane mode: one exact rotation of q about world axis a by the angle phi (the quaternion
+ * left-multiplied). */
+static inline void rot_world_axis(double *q, int a, double phi)
+{
+    double dq[4] = {cos(0.5 * phi), 0, 0, 0}, nq[4];
+    dq[1 + a] = sin(0.5 * phi);
+    quat_mul(dq, q, nq);
+    for (int m = 0; m < 4; ++m) q[m] = nq[m];
+    quat_normalize(q);
+}
+
 /* First half kick and drift of clump c (its pebbles follow); returns m, or the largest
  * squared displacement of its pebbles from x0 if larger (x0 may be NULL). */
 static double half_clump(adem_store *s, const motion_ws *ws, const motion_params *p, size_t c,
@@ -61,7 +82,16 @@ static double half_clump(adem_store *s, const motion_ws *ws, const motion_params
         V[k] += hdt * F[k] * im;
         X[k] += dt * V[k];
     }
-    if (!s->cfixed[c]) {
+    if (!s->cfixed[c] && p->plane) {
+        /* plane mode: rotation about the fixed world axis a (T and L across it are 0) */
+        const int a = p->plane - 1;
+        L[a] += hdt * T[a];
+        double wa = L[a] / moment_about(s->cq + 4 * c, s->cI + 3 * c, ws->cis[c], a);
+        rot_world_axis(s->cq + 4 * c, a, dt * wa);
+        double *w = s->cw + 3 * c;
+        w[0] = w[1] = w[2] = 0.0;
+        w[a] = wa;
+    } else if (!s->cfixed[c]) {
         for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
         double I[3];
         for (int k = 0; k < 3; ++k) I[k] = s->cI[3 * c + k] * ws->cis[c];
@@ -110,6 +140,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     const double alpha = p->alpha;
     const double *ext = s->bext;
     const int scale = p->density_scaling;
+    const int plane = p->plane;
     const double tau2 = scale ? (p->dt / p->safety) * (p->dt / p->safety) : 0.0;
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
@@ -155,6 +186,15 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     f2 = damp(f2, v[2], alpha);
                     t0 = damp(t0, w[0], alpha), t1 = damp(t1, w[1], alpha);
                     t2 = damp(t2, w[2], alpha);
+                }
+                if (plane) {
+                    /* plane mode: no force along the axis, no torque across it */
+                    if (plane == 1)
+                        f0 = 0.0, t1 = t2 = 0.0;
+                    else if (plane == 2)
+                        f1 = 0.0, t0 = t2 = 0.0;
+                    else
+                        f2 = 0.0, t0 = t1 = 0.0;
                 }
                 double im, ii;
                 if (scale && m > 0.0) {
@@ -243,6 +283,10 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                         F[k] = damp(F[k], s->cv[3 * c + k], alpha);
                         T[k] = damp(T[k], s->cw[3 * c + k], alpha);
                     }
+                if (plane) {
+                    const int a = plane - 1;
+                    F[a] = 0.0, T[(a + 1) % 3] = T[(a + 2) % 3] = 0.0;
+                }
             }
             for (int k = 0; k < 3; ++k) s->cf[3 * c + k] = F[k], s->ct[3 * c + k] = T[k];
             if (s->cfixed[c]) {
@@ -266,7 +310,13 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
             if (kick) {
                 double *V = s->cv + 3 * c, *L = s->cL + 3 * c;
                 for (int k = 0; k < 3; ++k) V[k] += hdt * F[k] * ws->cim[c];
-                if (!s->cfixed[c]) {
+                if (!s->cfixed[c] && plane) {
+                    const int a = plane - 1;
+                    L[a] += hdt * T[a];
+                    double *w = s->cw + 3 * c;
+                    w[0] = w[1] = w[2] = 0.0;
+                    w[a] = L[a] / moment_about(s->cq + 4 * c, s->cI + 3 * c, ws->cis[c], a);
+                } else if (!s->cfixed[c]) {
                     for (int k = 0; k < 3; ++k) L[k] += hdt * T[k];
                     double R[9], Lb[3];
                     quat_to_mat(s->cq + 4 * c, R);
@@ -360,6 +410,7 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
     if (job->half && job->kick && !job->bad) ADEM_SET(job->s->f_zero, 1);
     if (job->bad) return diagnose(job->s, p, step);
     ADEM_SET(job->ws->scaled, p->density_scaling);
+    ADEM_SET(job->ws->plane, p->plane);
     return ADEM_OK;
 }
 
@@ -471,6 +522,26 @@ static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t
     }
     return adem_fail(ADEM_ERR_UNSTABLE, "step %lld: a non-finite angular velocity appeared",
                      (long long)step);
+}
+
+void motion_plane_project(adem_store *s, int a)
+{
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (size_t i = 0; i < s->ns; ++i) {
+        if (s->clump[i] >= 0) continue; /* pebbles follow their clumps */
+        s->v[3 * i + a] = s->f[3 * i + a] = 0.0;
+        s->w[3 * i + b] = s->w[3 * i + c] = s->t[3 * i + b] = s->t[3 * i + c] = 0.0;
+    }
+    for (size_t k = 0; k < s->nc; ++k) {
+        s->cv[3 * k + a] = s->cf[3 * k + a] = 0.0;
+        s->cL[3 * k + b] = s->cL[3 * k + c] = s->ct[3 * k + b] = s->ct[3 * k + c] = 0.0;
+        double *w = s->cw + 3 * k;
+        w[b] = w[c] = 0.0;
+        /* (the unscaled moment: the next kick sets w again, with the scaled one) */
+        if (!s->cfixed[k])
+            w[a] = s->cL[3 * k + a] / moment_about(s->cq + 4 * k, s->cI + 3 * k, 1.0, a);
+        store_clump_update_pebbles(s, k);
+    }
 }
 
 double motion_critical_dt(const adem_store *s, const motion_params *p)

@@ -14,6 +14,7 @@ typedef struct motion_ws {
     double *im, *ii;   /* per sphere: inverse (possibly scaled) mass and inertia */
     double *cim, *cis; /* per clump: inverse scaled mass, inertia scale factor */
     int scaled;
+    int plane; /* motion_params.plane of the last completion */
     adem_tslots red; /* the threads' partial results (largest speeds, divergence) */
 } motion_ws;
 
@@ -23,6 +24,7 @@ typedef struct motion_params {
     int density_scaling;
     double safety;
     double max_speed;
+    int plane; /* 0: 3-D motion; 1, 2, 3: plane mode, normal along axis plane - 1 */
     const double *gravity;
     double (*kfloor)(const void *ctx, int32_t mat, double r); /* stiffness floor */
     const void *kfloor_ctx;
@@ -83,6 +85,11 @@ adem_status motion_reserve(motion_ws *ws, int threads);
  * no pass over x0. */
 double motion_first_half(adem_store *s, motion_ws *ws, const motion_params *p,
                          const double *x0, double *drift);
+
+/* Plane mode with the normal along `axis`: zeroes every body's velocity along the axis and
+ * its angular velocity (a clump's angular momentum) across it, and the force and torque
+ * components that plane mode drops; the clumps' pebbles follow. */
+void motion_plane_project(adem_store *s, int axis);
 
 /* Critical step estimate (see adem_integrator_critical_dt). */
 double motion_critical_dt(const adem_store *s, const motion_params *p);

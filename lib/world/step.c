@@ -20,6 +20,7 @@ static void fill_motion(adem_world *w, const step_params *p, motion_params *mp)
     ADEM_SET(mp->density_scaling, p->density_scaling);
     ADEM_SET(mp->safety, p->safety > 0 ? p->safety : 1.0);
     ADEM_SET(mp->max_speed, p->max_speed > 0 ? p->max_speed : 1e300);
+    ADEM_SET(mp->plane, p->plane);
     ADEM_SET(mp->gravity, (const double *)w->def.gravity);
     ADEM_SET(mp->kfloor, kfloor_cb);
     ADEM_SET(mp->kfloor_ctx, (const void *)w);
@@ -87,6 +88,8 @@ static void eval_forces(adem_world *w, const contact_ctx *ctx, adem_split *split
 
 adem_status world_setup_forces_p(adem_world *w, const step_params *p)
 {
+    /* plane mode: the state's motion out of the plane goes before the forces see it */
+    if (p->plane) motion_plane_project(&w->s, p->plane - 1);
     adem_status st = update_lists(w, 0.0, -1.0);
     if (st) return st;
     contact_ctx ctx = {.dt = p->dt, .update = 0, .want_stiffness = 1};
@@ -189,8 +192,9 @@ static adem_status step_check(adem_world *w, const step_params *p)
     if (adem_flagbar_reserve(&w->barslot, &w->nbarslot, threads))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %d threads", threads);
     if ((st = bp_reserve_threads(w->bp, threads))) return st;
-    if (world_ws(w)->scaled != p->density_scaling) {
-        /* the kicks need the masses of this mode: redo the completion of the forces */
+    if (world_ws(w)->scaled != p->density_scaling || world_ws(w)->plane != p->plane) {
+        /* the kicks need the masses (and the forces the motion) of this mode: redo the
+         * completion of the forces */
         if ((st = world_setup_forces_p(w, p))) return st;
     }
     return ADEM_OK;

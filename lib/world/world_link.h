@@ -27,6 +27,8 @@ typedef struct step_params {
     int density_scaling;
     double safety;
     double max_speed;
+    int plane;             /* 0: 3-D motion; 1, 2, 3: plane mode, normal along axis plane - 1
+                            * (0 so that zero-initialised parameters mean 3-D) */
 } step_params;
 /* One step. chain = 1 promises that the next call is world_step with the same p and that
  * nothing reads or changes the world in between: this step may then run the next one's first
