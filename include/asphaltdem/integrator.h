@@ -17,6 +17,20 @@
 extern "C" {
 #endif
 
+/** adem_integrator_def.density_scaling: the bodies' own masses and inertias (default). */
+#define ADEM_DENSITY_SCALING_OFF 0
+/** adem_integrator_def.density_scaling: every free body's inertial mass set to K tau^2 (K: the
+ * summed stiffness of its contacts this step, at least the stiffest its material can meet;
+ * tau = dt / safety), so that each body's critical step is tau; a ball's inertia m r^2 of that
+ * mass, a clump's moments scaled alike so that the smallest is K r^2 tau^2 (r: the bounding
+ * radius). Heavy bodies get lighter too. */
+#define ADEM_DENSITY_SCALING_ALL 1
+/** adem_integrator_def.density_scaling: masses and inertias only raised, where a body's own
+ * critical step is below tau: mass max(m, K tau^2); a ball's inverse inertia min(1 / I,
+ * 1 / (K tau^2 r^2)); a clump's moments times max(1, K r^2 tau^2 / I_min). Bodies whose
+ * critical step is at least tau move exactly as without scaling. */
+#define ADEM_DENSITY_SCALING_RAISE 2
+
 /** Opaque integrator handle. */
 typedef struct adem_integrator adem_integrator;
 
@@ -31,9 +45,12 @@ typedef struct adem_integrator_def {
     double local_damping;   /**< PFC local damping alpha in [0, 1): each force and torque
                                  component is reduced by alpha |F| sign(v); 0.7 is PFC's
                                  quasi-static default; default 0 */
-    int density_scaling;    /**< 1: inertial masses scaled so that each body's critical
-                                 step equals dt / safety (quasi-static runs only: the
-                                 dynamics change); dt must be given; default 0 */
+    int density_scaling;    /**< ADEM_DENSITY_SCALING_OFF (0, default), _ALL (1: inertial
+                                 masses scaled so that each body's critical step equals
+                                 dt / safety) or _RAISE (2: raised only where a body's
+                                 critical step is below dt / safety); quasi-static runs only
+                                 (the dynamics change; gravity acts on the true masses); dt
+                                 must be given */
     double max_speed;       /**< a body faster than this (m/s) counts as unstable; default 1e3 */
     int plane_axis;         /**< -1 (default): 3-D motion. 0, 1 or 2: plane mode (a 2-D
                                  section model) with the section normal along x, y or z:
@@ -47,6 +64,10 @@ typedef struct adem_integrator_def {
                                  clump: the angular momentum) across it are set to 0 whenever
                                  the run sets up the forces: at its first step and after
                                  every adem_world_set_state (in a step callback too) */
+    double min_body_mass;   /**< kg; with density scaling off: bodies lighter than this get
+                                 this inertial mass (inertia scaled alike: times
+                                 min_body_mass / m; gravity acts on the true mass), 0 = off;
+                                 default 0 */
 } adem_integrator_def;
 
 /** Fills `def` with the defaults listed in adem_integrator_def. */
@@ -95,6 +116,17 @@ ADEM_API adem_status adem_integrator_set_dt(adem_integrator *it, double dt);
  * stiffness, a conservative bound).
  */
 ADEM_API adem_status adem_integrator_critical_dt(adem_integrator *it, double *out);
+
+/**
+ * The inertial masses of the last step (density scaling or min_body_mass), over the free
+ * bodies: *out_added_fraction = (sum of inertial masses - sum of true masses) / sum of true
+ * masses, *out_max_factor = the largest inertial / true mass ratio (0 and 1 without scaling
+ * or without free bodies). Computed on the caller's thread from what the step kept, at no
+ * cost to the step. ADEM_ERR_STATE if bodies were added since the last step.
+ */
+ADEM_API adem_status adem_integrator_mass_scaling_get(double *out_added_fraction,
+                                                      double *out_max_factor,
+                                                      const adem_integrator *it);
 
 #ifdef __cplusplus
 }

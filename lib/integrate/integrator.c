@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "core/core.h"
+#include "integrate/motion.h"
 #include "world/world_link.h"
 
 struct adem_integrator {
@@ -37,9 +38,16 @@ adem_status adem_integrator_create(adem_integrator **out, adem_world *world,
     if (!(isfinite(def->local_damping) && def->local_damping >= 0.0 && def->local_damping < 1.0))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->local_damping = %g must be in [0, 1)",
                          __func__, def->local_damping);
-    if (def->density_scaling != 0 && def->density_scaling != 1)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->density_scaling = %d must be 0 or 1",
+    if (def->density_scaling < ADEM_DENSITY_SCALING_OFF ||
+        def->density_scaling > ADEM_DENSITY_SCALING_RAISE)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->density_scaling = %d must be 0 (off), 1 (all) or 2 (raise)",
                          __func__, def->density_scaling);
+    ADEM_CHECK_NONNEG(def->min_body_mass, "kg");
+    if (def->min_body_mass > 0.0 && def->density_scaling)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->min_body_mass = %g kg needs density scaling off (it is %d)",
+                         __func__, def->min_body_mass, def->density_scaling);
     if (def->density_scaling && def->dt == 0.0)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: density scaling needs a given time step (def->dt = 0)", __func__);
@@ -64,8 +72,10 @@ void adem_integrator_destroy(adem_integrator *it) { free(it); }
 
 static step_params params_of(const adem_integrator *it)
 {
-    step_params p = {.dt = it->dt, .alpha = it->def.local_damping,
-                     .density_scaling = it->def.density_scaling, .safety = it->def.safety,
+    int scaling = it->def.density_scaling;
+    if (!scaling && it->def.min_body_mass > 0.0) scaling = MOTION_SCALE_MIN_MASS;
+    step_params p = {.dt = it->dt, .alpha = it->def.local_damping, .density_scaling = scaling,
+                     .safety = it->def.safety, .min_mass = it->def.min_body_mass,
                      .max_speed = it->def.max_speed, .plane = it->def.plane_axis + 1};
     return p;
 }
@@ -111,6 +121,15 @@ adem_status adem_integrator_set_dt(adem_integrator *it, double dt)
     it->def.dt = dt;
     it->dt = dt;
     return ADEM_OK;
+}
+
+adem_status adem_integrator_mass_scaling_get(double *out_added_fraction, double *out_max_factor,
+                                             const adem_integrator *it)
+{
+    ADEM_CHECK_NULL(out_added_fraction);
+    ADEM_CHECK_NULL(out_max_factor);
+    ADEM_CHECK_NULL(it);
+    return world_mass_scaling(it->world, out_added_fraction, out_max_factor);
 }
 
 /* Whether a step of dt from time t is followed, on the way to t_end, by another whole step

@@ -142,6 +142,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     const int scale = p->density_scaling;
     const int plane = p->plane;
     const double tau2 = scale ? (p->dt / p->safety) * (p->dt / p->safety) : 0.0;
+    const double mmin = p->min_mass;
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
     const uint8_t *restrict NB = s->near;
@@ -198,11 +199,20 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                 }
                 double im, ii;
                 if (scale && m > 0.0) {
-                    double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
-                    if (K < kf) K = kf;
-                    double ms = K * tau2, r = Rad[i];
-                    im = 1.0 / ms;
-                    ii = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
+                    if (scale == MOTION_SCALE_MIN_MASS) {
+                        im = Im0[i], ii = Ii0[i];
+                        if (m < mmin) im = 1.0 / mmin, ii *= m / mmin;
+                    } else {
+                        double K = s->kstiff[i], kf = kfloor_of(p, s->mat[i], Rad[i]);
+                        if (K < kf) K = kf;
+                        double ms = K * tau2, r = Rad[i];
+                        im = 1.0 / ms;
+                        ii = 1.0 / (ms * r * r); /* rotational stiffness ~ K r^2 */
+                        if (scale == ADEM_DENSITY_SCALING_RAISE) { /* never below the true */
+                            if (!(ms > m)) im = Im0[i];
+                            if (!(ii < Ii0[i])) ii = Ii0[i];
+                        }
+                    }
                 } else {
                     im = Im0[i], ii = Ii0[i];
                 }
@@ -292,6 +302,9 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
             if (s->cfixed[c]) {
                 ws->cim[c] = 0.0;
                 ws->cis[c] = 1.0;
+            } else if (scale == MOTION_SCALE_MIN_MASS) {
+                ws->cim[c] = M < p->min_mass ? 1.0 / p->min_mass : 1.0 / M;
+                ws->cis[c] = M < p->min_mass ? p->min_mass / M : 1.0;
             } else if (scale) {
                 size_t i0 = s->peb_idx[s->peb_start[c]];
                 double kf = kfloor_of(p, s->mat[i0], s->r[i0]);
@@ -303,6 +316,10 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                 double is = K * s->crad[c] * s->crad[c] * tau2; /* wanted smallest inertia */
                 ws->cim[c] = 1.0 / ms;
                 ws->cis[c] = is / imin; /* inertia scale: all moments times this factor */
+                if (scale == ADEM_DENSITY_SCALING_RAISE) { /* never below the true */
+                    if (!(ms > M)) ws->cim[c] = 1.0 / M;
+                    if (!(is > imin)) ws->cis[c] = 1.0;
+                }
             } else {
                 ws->cim[c] = 1.0 / M;
                 ws->cis[c] = 1.0;
@@ -411,6 +428,8 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
     if (job->bad) return diagnose(job->s, p, step);
     ADEM_SET(job->ws->scaled, p->density_scaling);
     ADEM_SET(job->ws->plane, p->plane);
+    ADEM_SET(job->ws->ns_done, job->s->ns);
+    ADEM_SET(job->ws->nc_done, job->s->nc);
     return ADEM_OK;
 }
 
@@ -542,6 +561,32 @@ void motion_plane_project(adem_store *s, int a)
             w[a] = s->cL[3 * k + a] / moment_about(s->cq + 4 * k, s->cI + 3 * k, 1.0, a);
         store_clump_update_pebbles(s, k);
     }
+}
+
+adem_status motion_mass_scaling(const adem_store *s, const motion_ws *ws, double *added,
+                                double *max_factor)
+{
+    *added = 0.0, *max_factor = 1.0;
+    if (!ws->scaled) return ADEM_OK;
+    if (ws->ns_done != s->ns || ws->nc_done != s->nc)
+        return adem_fail(ADEM_ERR_STATE, "bodies were added since the last step: no inertial "
+                         "masses to report until the next step");
+    double sum = 0.0, sum_true = 0.0, mx = 1.0;
+    for (size_t i = 0; i < s->ns; ++i) {
+        double m = s->m_dyn[i];
+        if (s->clump[i] >= 0 || !(m > 0.0)) continue; /* pebbles, fixed balls */
+        double ms = ws->im[i] == s->inv_m[i] ? m : 1.0 / ws->im[i];
+        sum += ms, sum_true += m;
+        if (ms / m > mx) mx = ms / m;
+    }
+    for (size_t c = 0; c < s->nc; ++c) {
+        if (s->cfixed[c]) continue;
+        double M = s->cm[c], ms = ws->cim[c] == 1.0 / M ? M : 1.0 / ws->cim[c];
+        sum += ms, sum_true += M;
+        if (ms / M > mx) mx = ms / M;
+    }
+    if (sum_true > 0.0) *added = (sum - sum_true) / sum_true, *max_factor = mx;
+    return ADEM_OK;
 }
 
 double motion_critical_dt(const adem_store *s, const motion_params *p)

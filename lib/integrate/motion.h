@@ -4,10 +4,16 @@
 #ifndef ADEM_MOTION_H
 #define ADEM_MOTION_H
 
+#include <asphaltdem/integrator.h>
+
 #include "core/part.h"
 #include "core/split.h"
 #include "core/tslot.h"
 #include "world/store.h"
+
+/* motion_params.density_scaling beyond the public modes: bodies lighter than min_mass get
+ * that inertial mass (adem_integrator_def.min_body_mass). */
+#define MOTION_SCALE_MIN_MASS 3
 
 typedef struct motion_ws {
     size_t cap_s, cap_c;
@@ -15,6 +21,7 @@ typedef struct motion_ws {
     double *cim, *cis; /* per clump: inverse scaled mass, inertia scale factor */
     int scaled;
     int plane; /* motion_params.plane of the last completion */
+    size_t ns_done, nc_done; /* spheres and clumps of the last completion */
     adem_tslots red; /* the threads' partial results (largest speeds, divergence) */
 } motion_ws;
 
@@ -23,6 +30,7 @@ typedef struct motion_params {
     double alpha;      /* local damping */
     int density_scaling;
     double safety;
+    double min_mass; /* kg, with density_scaling = MOTION_SCALE_MIN_MASS */
     double max_speed;
     int plane; /* 0: 3-D motion; 1, 2, 3: plane mode, normal along axis plane - 1 */
     const double *gravity;
@@ -90,6 +98,11 @@ double motion_first_half(adem_store *s, motion_ws *ws, const motion_params *p,
  * its angular velocity (a clump's angular momentum) across it, and the force and torque
  * components that plane mode drops; the clumps' pebbles follow. */
 void motion_plane_project(adem_store *s, int axis);
+
+/* The inertial masses of the last completion over the free bodies: (sum - true sum) / true
+ * sum and the largest inertial / true ratio (adem_integrator_mass_scaling_get). */
+adem_status motion_mass_scaling(const adem_store *s, const motion_ws *ws, double *added,
+                                double *max_factor);
 
 /* Critical step estimate (see adem_integrator_critical_dt). */
 double motion_critical_dt(const adem_store *s, const motion_params *p);

@@ -20,6 +20,7 @@ static void fill_motion(adem_world *w, const step_params *p, motion_params *mp)
     ADEM_SET(mp->density_scaling, p->density_scaling);
     ADEM_SET(mp->safety, p->safety > 0 ? p->safety : 1.0);
     ADEM_SET(mp->max_speed, p->max_speed > 0 ? p->max_speed : 1e300);
+    ADEM_SET(mp->min_mass, p->min_mass);
     ADEM_SET(mp->plane, p->plane);
     ADEM_SET(mp->gravity, (const double *)w->def.gravity);
     ADEM_SET(mp->kfloor, kfloor_cb);
@@ -242,7 +243,8 @@ static adem_status step_lists(adem_world *w, step_run *S)
     S->t3 = adem_omp_time();
     ADEM_SET(S->ctx.dt, S->p.dt);
     ADEM_SET(S->ctx.update, 1);
-    ADEM_SET(S->ctx.want_stiffness, S->p.density_scaling);
+    ADEM_SET(S->ctx.want_stiffness, S->p.density_scaling == ADEM_DENSITY_SCALING_ALL ||
+                                         S->p.density_scaling == ADEM_DENSITY_SCALING_RAISE);
     return ADEM_OK;
 }
 
@@ -414,6 +416,11 @@ adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n)
         }
     }
     return ADEM_OK;
+}
+
+adem_status world_mass_scaling(const adem_world *w, double *added, double *max_factor)
+{
+    return motion_mass_scaling(&w->s, &w->ws, added, max_factor);
 }
 
 double world_critical_dt(adem_world *w)

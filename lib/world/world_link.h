@@ -27,6 +27,7 @@ typedef struct step_params {
     int density_scaling;
     double safety;
     double max_speed;
+    double min_mass;       /* kg, with density_scaling = MOTION_SCALE_MIN_MASS */
     int plane;             /* 0: 3-D motion; 1, 2, 3: plane mode, normal along axis plane - 1
                             * (0 so that zero-initialised parameters mean 3-D) */
 } step_params;
@@ -43,6 +44,8 @@ int world_forces_valid(const adem_world *w);
 /* Critical-step estimate of the current state (forces must be valid), s. */
 double world_critical_dt(adem_world *w);
 adem_status world_setup_forces_p(adem_world *w, const step_params *p);
+/* The inertial masses of the last step (adem_integrator_mass_scaling_get). */
+adem_status world_mass_scaling(const adem_world *w, double *added, double *max_factor);
 double world_time(const adem_world *w);
 int64_t world_steps(const adem_world *w);
 

@@ -51,12 +51,21 @@ START_TEST(test_create_bad)
     BAD(local_damping, -0.1, "local_damping = -0.1");
     BAD(local_damping, 1.0, "local_damping = 1");
     BAD(local_damping, NAN, "local_damping = nan");
-    BAD(density_scaling, 2, "density_scaling = 2");
+    BAD(density_scaling, 3, "density_scaling = 3");
+    BAD(density_scaling, -1, "density_scaling = -1");
     BAD(density_scaling, 1, "density scaling needs a given time step"); /* dt = 0 */
+    BAD(density_scaling, ADEM_DENSITY_SCALING_RAISE, "density scaling needs a given time step");
+    BAD(min_body_mass, -1.0, "min_body_mass = -1");
+    BAD(min_body_mass, NAN, "min_body_mass = nan");
+    BAD(plane_axis, 3, "plane_axis = 3");
     BAD(auto_dt_interval, -1, "auto_dt_interval = -1");
     BAD(max_speed, 0.0, "max_speed = 0");
     BAD(max_speed, NAN, "max_speed = nan");
 #undef BAD
+    adem_integrator_def_init(&id);
+    id.dt = 1e-6, id.density_scaling = 1, id.min_body_mass = 1e-3; /* one or the other */
+    ADEM_ASSERT_FAILS(adem_integrator_create(&it, w, &id), ADEM_ERR_INVALID,
+                      "min_body_mass = 0.001 kg needs density scaling off");
     adem_integrator_def_init(&id);
     id.safety = 1.0, id.local_damping = 0.0; /* the edges of the ranges are accepted */
     ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));

@@ -406,6 +406,132 @@ START_TEST(test_density_scaling_quasi_static)
 }
 END_TEST
 
+/* A heavy ball (r 0.05 m) and a light one (r 0.002 m) far apart (no contacts: each body's
+ * stiffness is the floor, the stiffest contact its material can meet) under a skewed
+ * gravity, external forces and torques, `steps` steps at dt = 2 x the critical step (the
+ * light ball's rotational one, dc); tau = dt / safety = 10 dc. Gets the end state of both
+ * balls (x, v, w: 9 each), the light ball's true mass and the scaling figures. */
+typedef struct two_balls {
+    double state[2][9], m_light, m_heavy, dc, dt, added, max_factor, v0[3], f_light[3];
+    adem_status st;
+} two_balls;
+
+static two_balls run_two_balls(int scaling, double min_mass_factor, int steps)
+{
+    const double g[3] = {0.4, -0.3, -9.81}, lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    adem_world *w = sc_world(g, lo, hi);
+    int32_t m = sc_material(w, 2650.0);
+    sc_assign(w, m, m, sc_linear(1e5, 4e4, 0.5, 0.1));
+    const double xh[3] = {0, 0, 0}, xl[3] = {0.5, 0.5, 0.5};
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, xh, 0.05, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, xl, 0.002, NULL));
+    two_balls r;
+    memset(&r, 0, sizeof r);
+    r.m_heavy = sc_mass(w, 0), r.m_light = sc_mass(w, 1);
+    const double v0[3] = {0.1, -0.2, 0.3}, w0[3] = {1.0, 2.0, -3.0};
+    const double fh[3] = {1.0, -2.0, 0.5}, th[3] = {1e-3, -2e-3, 5e-4};
+    const double fl[3] = {1e-5, 2e-5, -1e-5}, tl[3] = {1e-9, -2e-9, 3e-9};
+    for (int k = 0; k < 3; ++k) r.v0[k] = v0[k], r.f_light[k] = fl[k] + r.m_light * g[k];
+    for (int b = 0; b < 2; ++b) {
+        sc_set3(w, ADEM_STATE_VELOCITY, b, v0);
+        sc_set3(w, ADEM_STATE_ANGVEL, b, w0);
+    }
+    ADEM_OK_OR_FAIL(adem_world_set_external_force(w, 0, fh, th));
+    ADEM_OK_OR_FAIL(adem_world_set_external_force(w, 1, fl, tl));
+    adem_integrator *probe = sc_integrator(w, 1e-9, 0.0);
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(probe, &r.dc));
+    adem_integrator_destroy(probe);
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    r.dt = id.dt = 2.0 * r.dc;
+    id.density_scaling = scaling;
+    id.min_body_mass = min_mass_factor * r.m_light;
+    adem_integrator *it = NULL;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    r.st = adem_integrator_run_steps(it, steps, NULL, NULL);
+    ADEM_OK_OR_FAIL(adem_integrator_mass_scaling_get(&r.added, &r.max_factor, it));
+    for (int b = 0; b < 2; ++b) {
+        sc_get3(w, ADEM_STATE_POSITION, b, r.state[b]);
+        sc_get3(w, ADEM_STATE_VELOCITY, b, r.state[b] + 3);
+        sc_get3(w, ADEM_STATE_ANGVEL, b, r.state[b] + 6);
+    }
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    return r;
+}
+
+START_TEST(test_density_scaling_raise_only)
+{
+    /* integrator.h, ADEM_DENSITY_SCALING_RAISE: the heavy ball's critical step (125 dc) is
+     * above tau = 10 dc, so its mass and inertia stay its own: its motion is bit-identical
+     * to the unscaled run (exact comparison); the light ball's are raised so that its
+     * critical step is tau: inertial mass K tau^2 with K = 0.4 m / dc^2 (dc is its rotational
+     * step sqrt(0.4 m / K)), a factor 0.4 (tau / dc)^2 = 40. Constant forces: velocity
+     * Verlet gives v0 + n dt F / m_s up to rounding (1e-12 relative). The figures of
+     * adem_integrator_mass_scaling_get against the hand computation to 1e-12 (rounding of
+     * 1 / (1 / m_s)). ADEM_DENSITY_SCALING_ALL lowers the heavy ball's mass instead. */
+    const int n = 200;
+    two_balls u = run_two_balls(0, 0.0, n), r = run_two_balls(ADEM_DENSITY_SCALING_RAISE, 0, n);
+    two_balls a = run_two_balls(ADEM_DENSITY_SCALING_ALL, 0.0, n);
+    ADEM_OK_OR_FAIL(u.st);
+    ADEM_OK_OR_FAIL(r.st);
+    ADEM_OK_OR_FAIL(a.st);
+    for (int k = 0; k < 9; ++k)
+        ck_assert_msg(memcmp(&u.state[0][k], &r.state[0][k], sizeof(double)) == 0,
+                      "heavy ball state[%d] %.17g != unscaled %.17g (exact)", k, r.state[0][k],
+                      u.state[0][k]);
+    const double tau = r.dt / 0.2, want_factor = 0.4 * (tau / r.dc) * (tau / r.dc);
+    double want_added = (want_factor - 1.0) * r.m_light / (r.m_light + r.m_heavy);
+    sc_note("density scaling raise: light ball factor %.15g (hand %.15g), added fraction "
+            "%.6e (hand %.6e); mode ALL moves the heavy ball to z %.6g instead of %.6g, factor "
+            "%.4g", r.max_factor, want_factor, r.added, want_added, a.state[0][2],
+            u.state[0][2], a.max_factor);
+    ADEM_ASSERT_REL(r.max_factor, want_factor, 1e-12, "light ball's factor 0.4 (tau/dc)^2");
+    ADEM_ASSERT_REL(r.added, want_added, 1e-12, "added fraction (f - 1) m_l / (m_l + m_h)");
+    for (int k = 0; k < 3; ++k) {
+        double want = r.v0[k] + n * r.dt * r.f_light[k] / (want_factor * r.m_light);
+        ADEM_ASSERT_REL(r.state[1][3 + k], want, 1e-12, "v0 + n dt F / m_s");
+    }
+    ck_assert_msg(a.state[0][2] != u.state[0][2], "mode ALL left the heavy ball untouched");
+    /* min_body_mass (density scaling off): 5 m_light for the light ball, the heavy one as is */
+    two_balls mm = run_two_balls(0, 5.0, n);
+    ADEM_OK_OR_FAIL(mm.st);
+    for (int k = 0; k < 9; ++k) ck_assert(memcmp(&u.state[0][k], &mm.state[0][k], 8) == 0);
+    ADEM_ASSERT_REL(mm.max_factor, 5.0, 1e-12, "min_body_mass / m_light");
+    ADEM_ASSERT_REL(mm.added, 4.0 * r.m_light / (r.m_light + r.m_heavy), 1e-12,
+                    "4 m_l / (m_l + m_h)");
+    for (int k = 0; k < 3; ++k) {
+        double want = mm.v0[k] + n * mm.dt * mm.f_light[k] / (5.0 * mm.m_light);
+        ADEM_ASSERT_REL(mm.state[1][3 + k], want, 1e-12, "v0 + n dt F / min_body_mass");
+    }
+    sc_note("min_body_mass 5 m_light: factor %.15g, added fraction %.6e", mm.max_factor,
+            mm.added);
+    /* unscaled: 0 and 1 */
+    ck_assert(u.added == 0.0 && u.max_factor == 1.0);
+}
+END_TEST
+
+START_TEST(test_density_scaling_raise_stable)
+{
+    /* the settling pack at dt = 5 x the critical step: with ADEM_DENSITY_SCALING_RAISE every
+     * light body is raised to a critical step of tau, so the run is stable and settles
+     * (kinetic energy of the true masses below 1e-9 J, bounded: the scaled system is damped
+     * at 0.7); without scaling it blows up (ADEM_ERR_UNSTABLE) */
+    double ff, wt, ke;
+    adem_status st = settle(ADEM_DENSITY_SCALING_RAISE, 5.0, 4000, &ff, &wt, &ke);
+    sc_note("density scaling raise at 5x: %s, floor force %.6f N, weight %.6f N, ke %.2e J",
+            adem_status_name(st), ff, wt, ke);
+    ck_assert_msg(st == ADEM_OK, "raise at 5x the critical step: %s (%s)", adem_status_name(st),
+                  adem_last_error());
+    ck_assert_msg(ke < 1e-9, "not settled: kinetic energy %.3e J", ke);
+    ADEM_ASSERT_REL(ff, wt, 1e-3, "static floor force = weight of the true masses");
+    st = settle(0, 5.0, 4000, &ff, &wt, &ke);
+    sc_note("without density scaling at 5x: %s", adem_status_name(st));
+    ck_assert_msg(st == ADEM_ERR_UNSTABLE, "unscaled at 5x: %s, not ADEM_ERR_UNSTABLE",
+                  adem_status_name(st));
+}
+END_TEST
+
 Suite *motion_suite(void)
 {
     Suite *s = suite_create("motion");
@@ -418,6 +544,8 @@ Suite *motion_suite(void)
         {"free_rotation_asymmetric_clump", test_free_rotation_asymmetric_clump},
         {"local_damping_decay", test_local_damping_decay},
         {"density_scaling_quasi_static", test_density_scaling_quasi_static},
+        {"density_scaling_raise_only", test_density_scaling_raise_only},
+        {"density_scaling_raise_stable", test_density_scaling_raise_stable},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);
