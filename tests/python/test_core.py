@@ -627,3 +627,27 @@ def test_callback_type_errors():
     it = adem.Integrator(w, dt=1e-4)
     with pytest.raises(TypeError):
         it.run_steps(1, callback="not callable")
+
+
+def test_plane_mode_and_density_scaling_raise():
+    # plane mode keeps y to the bit (v_y is 0 exactly); "raise" is density scaling mode 2
+    w = ball_world(gravity=(0.0, -3.0, -9.81))
+    m = w.add_material()
+    w.set_contact_model(m, m, adem.LinearModel(kn=1e5))
+    w.add_ball(m, (0.5, 0.5, 0.5), 1e-3)
+    w.set("velocity", np.array([[0.1, 0.2, 0.3]]))
+    it = adem.Integrator(w, dt=1e-6, plane_axis=1, density_scaling="raise")
+    d = it.definition
+    assert d["plane_axis"] == 1 and d["density_scaling"] == "raise"
+    assert d["min_body_mass"] == 0.0
+    it.run_steps(20)
+    x = w.get("position")
+    assert x[0, 1] == 0.5 and w.get("velocity")[0, 1] == 0.0
+    added, factor = it.mass_scaling()
+    assert added >= 0.0 and factor >= 1.0
+    with pytest.raises(adem.Error, match="plane_axis"):
+        adem.Integrator(w, dt=1e-6, plane_axis=3)
+    with pytest.raises(ValueError, match="density_scaling"):
+        adem.Integrator(w, dt=1e-6, density_scaling="some")
+    assert adem.Integrator(w).definition["plane_axis"] == -1
+    w.close()

@@ -68,7 +68,8 @@ def test_defaults_land_in_named_fields():
     w = asphaltdem.World()
     it = asphaltdem.Integrator(w)
     assert it.definition == {"dt": 0.0, "safety": 0.2, "auto_dt_interval": 0,
-                             "local_damping": 0.0, "density_scaling": False, "max_speed": 1e3}
+                             "local_damping": 0.0, "density_scaling": False, "max_speed": 1e3,
+                             "plane_axis": -1, "min_body_mass": 0.0}
     p = S.PlaneDef()
     _lib.lib.adem_plane_def_init(ctypes.byref(p))
     assert tuple(p.normal) == (0.0, 0.0, 1.0) and p.material == 0

@@ -269,6 +269,7 @@ _PROTOS = {
     "adem_integrator_dt": (_d, [_vp]),
     "adem_integrator_set_dt": (_i, [_vp, _d]),
     "adem_integrator_critical_dt": (_i, [_vp, c_double_p]),
+    "adem_integrator_mass_scaling_get": (_i, [c_double_p, c_double_p, _vp]),
 }
 
 # material.h (the macro Burger's model). Bound only when the library exports all of it, so

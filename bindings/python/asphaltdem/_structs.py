@@ -96,7 +96,8 @@ class PlaneDef(_Struct):
 
 class IntegratorDef(_Struct):
     _fields_ = [("version", _u32), ("dt", _d), ("safety", _d), ("auto_dt_interval", _i),
-                ("local_damping", _d), ("density_scaling", _i), ("max_speed", _d)]
+                ("local_damping", _d), ("density_scaling", _i), ("max_speed", _d),
+                ("plane_axis", _i), ("min_body_mass", _d)]
 
 
 # ---------------------------------------------------------------- material.h

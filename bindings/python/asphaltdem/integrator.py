@@ -8,13 +8,24 @@ from ._lib import STEP_FN, ClosedError, Error, Handle, call, lib
 ADEM_ERR_STATE = -8
 ADEM_ERR_CALLBACK = -16
 
+# adem_integrator_def.density_scaling
+DENSITY_SCALING_OFF = 0
+DENSITY_SCALING_ALL = 1
+DENSITY_SCALING_RAISE = 2
+_SCALING_NAMES = {"off": 0, "all": 1, "raise": 2}
+
 
 class Integrator(Handle):
     """Velocity-Verlet integrator of a world (adem_integrator_def).
 
     Arguments left at None keep the C defaults of adem_integrator_def_init(): dt = 0
     (automatic: safety x critical step), safety = 0.2, local_damping = 0,
-    density_scaling = False, auto_dt_interval = 0, max_speed = 1e3 m/s.
+    density_scaling = False, auto_dt_interval = 0, max_speed = 1e3 m/s, plane_axis = -1
+    (3-D), min_body_mass = 0 kg (off).
+
+    density_scaling: False/True (off / all bodies scaled), or 0, 1, 2, or "off", "all",
+    "raise" (2: masses only raised where a body's critical step is below dt / safety).
+    plane_axis: 0, 1 or 2 for plane mode with the section normal along x, y or z.
 
     The integrator keeps its world object alive; after the world is closed it raises
     ClosedError.
@@ -23,18 +34,28 @@ class Integrator(Handle):
     _destroy = "adem_integrator_destroy"  # frees only: safe after the world is gone
 
     def __init__(self, world, dt=None, safety=None, local_damping=None, density_scaling=None,
-                 auto_dt_interval=None, max_speed=None):
+                 auto_dt_interval=None, max_speed=None, plane_axis=None, min_body_mass=None):
         self._ptr = None
         self._world = world
         self._in_run = False
         d = S.IntegratorDef()
         lib.adem_integrator_def_init(ctypes.byref(d))
         for name, v in (("dt", dt), ("safety", safety), ("local_damping", local_damping),
-                        ("max_speed", max_speed)):
+                        ("max_speed", max_speed), ("min_body_mass", min_body_mass)):
             if v is not None:
                 setattr(d, name, float(v))
         if density_scaling is not None:
-            d.density_scaling = 1 if density_scaling else 0
+            if isinstance(density_scaling, str):
+                if density_scaling not in _SCALING_NAMES:
+                    raise ValueError("density_scaling must be one of %s, not %r"
+                                     % (sorted(_SCALING_NAMES), density_scaling))
+                d.density_scaling = _SCALING_NAMES[density_scaling]
+            elif isinstance(density_scaling, bool):
+                d.density_scaling = 1 if density_scaling else 0
+            else:
+                d.density_scaling = int(density_scaling)
+        if plane_axis is not None:
+            d.plane_axis = int(plane_axis)
         if auto_dt_interval is not None:
             d.auto_dt_interval = int(auto_dt_interval)
         out = ctypes.c_void_p()
@@ -55,8 +76,18 @@ class Integrator(Handle):
     def definition(self):
         d = self._def.as_dict()
         d.pop("version")
-        d["density_scaling"] = bool(d["density_scaling"])
+        # False / True as before for modes 0 and 1; "raise" for mode 2
+        ds = d["density_scaling"]
+        d["density_scaling"] = "raise" if ds == DENSITY_SCALING_RAISE else bool(ds)
         return d
+
+    def mass_scaling(self):
+        """(added_fraction, max_factor) of the inertial masses at the last step
+        (adem_integrator_mass_scaling_get)."""
+        a, m = ctypes.c_double(), ctypes.c_double()
+        call(lib.adem_integrator_mass_scaling_get, ctypes.byref(a), ctypes.byref(m),
+             self._require())
+        return a.value, m.value
 
     def _may_collect(self):
         return not getattr(self, "_in_run", False)
