@@ -258,6 +258,8 @@ typedef struct adem_contact_info {
     double normal[3];    /**< unit normal from side 0 to side 1 */
     double force[3];     /**< force on side 1, N (side 0 gets the opposite) */
     double overlap;      /**< m (negative for a bonded pair apart) */
+    int32_t bond;        /**< 0: not a bond; 1: an intact bond; 2: a broken bond still in
+                              contact */
 } adem_contact_info;
 
 /**

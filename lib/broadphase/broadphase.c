@@ -1081,10 +1081,17 @@ double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s)
 
 void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user)
 {
-    for (size_t c = 0; c < bp->np; ++c) {
-        if (!(bp->kst[c] > 0.0)) continue;
-        fn(user, bp->pi[c], bp->pj[c], bp->out + PAIR_OUT * c, bp->ov[c],
-           bp->periodic_any ? bp->shift + 3 * c : NULL);
+    /* the buckets hold consecutive ranges of the pairs, in pair order */
+    for (int b = 0; b < bp->nbk; ++b) {
+        const bp_bucket *B = &bp->bk[b];
+        const law_ops *ops = B->model->ops;
+        for (size_t k = 0; k < B->n; ++k) {
+            size_t c = B->off + k;
+            if (!(bp->kst[c] > 0.0)) continue;
+            int bond = ops->bond_state ? ops->bond_state(B->state + ops->state_size * k) : 0;
+            fn(user, bp->pi[c], bp->pj[c], bp->out + PAIR_OUT * c, bp->ov[c],
+               bp->periodic_any ? bp->shift + 3 * c : NULL, bond);
+        }
     }
 }
 

@@ -93,7 +93,7 @@ double bp_elastic_energy(const adem_broadphase *bp, const adem_store *s);
 
 /* Visits the active contacts in list order. */
 typedef void (*bp_visit_fn)(void *user, size_t i, size_t j, const double *force,
-                            double overlap, const double *shift);
+                            double overlap, const double *shift, int bond);
 void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
 
 /* Marks the listed pairs of materials (ma, mb) with gap <= `gap` as bonds. */

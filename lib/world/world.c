@@ -765,7 +765,7 @@ typedef struct visit_ctx {
 } visit_ctx;
 
 static void visit_contact(void *user, size_t i, size_t j, const double *F, double ov,
-                          const double *shift)
+                          const double *shift, int bond)
 {
     visit_ctx *vc = user;
     const adem_store *s = &vc->w->s;
@@ -784,6 +784,7 @@ static void visit_contact(void *user, size_t i, size_t j, const double *F, doubl
             c->force[k] = F[k];
         }
         c->overlap = ov;
+        c->bond = bond;
     }
     vc->n++;
 }

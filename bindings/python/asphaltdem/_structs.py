@@ -67,7 +67,7 @@ class WorldTimings(_Struct):
 
 class ContactInfo(_Struct):
     _fields_ = [("body", _i64 * 2), ("material", _i32 * 2), ("point", _d * 3),
-                ("normal", _d * 3), ("force", _d * 3), ("overlap", _d)]
+                ("normal", _d * 3), ("force", _d * 3), ("overlap", _d), ("bond", _i32)]
 
 
 # ---------------------------------------------------------------- contact.h

@@ -23,7 +23,8 @@ BODY_KINDS = {0: "ball", 1: "clump"}
 #: numpy mirror of adem_contact_info (one record per sphere-sphere contact).
 CONTACT_DTYPE = np.dtype([("body", np.int64, (2,)), ("material", np.int32, (2,)),
                           ("point", np.float64, (3,)), ("normal", np.float64, (3,)),
-                          ("force", np.float64, (3,)), ("overlap", np.float64)], align=True)
+                          ("force", np.float64, (3,)), ("overlap", np.float64),
+                          ("bond", np.int32)], align=True)
 for _name, _t in S.ContactInfo._fields_:
     if CONTACT_DTYPE.fields[_name][1] != getattr(S.ContactInfo, _name).offset:
         raise ImportError("asphaltdem: contact record layout mismatch at field %r" % _name)
