@@ -24,6 +24,7 @@ DEF_INITS = [
     (S.LinearDef, "adem_linear_def_init"),
     (S.BurgersDef, "adem_burgers_def_init"),
     (S.PlaneDef, "adem_plane_def_init"),
+    (S.CylinderDef, "adem_cylinder_def_init"),
     (S.IntegratorDef, "adem_integrator_def_init"),
 ]
 if asphaltdem.has_material:

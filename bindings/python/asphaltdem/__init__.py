@@ -4,7 +4,7 @@ The C headers (include/asphaltdem/*.h) are the reference; this package mirrors t
 
 - World (world.h): materials, balls, clumps, state by id as numpy arrays, stats, contacts;
 - LinearModel, BurgersModel (contact.h), assigned with World.set_contact_model();
-- Plane, Box, UserFixture (fixture.h), owned by their world;
+- Plane, Box, Cylinder, UserFixture (fixture.h), owned by their world;
 - Integrator (integrator.h): run_steps(), run_until() with optional Python callbacks;
 - asphaltdem.material (material.h): the macro Burger's model, when the library has it;
 - Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections.
@@ -21,7 +21,7 @@ from ._lib import path as library_path
 from ._lib import version as library_version
 from ._lib import version_number as library_version_number
 from .contact import BurgersModel, ContactModel, LinearModel
-from .fixture import Box, Fixture, Plane, UserFixture
+from .fixture import WALL_CONTACT_DTYPE, Box, Cylinder, Fixture, Plane, UserFixture
 from .integrator import Integrator
 from .specimen import Specimen
 from .world import CONTACT_DTYPE, FIELDS, World
@@ -37,9 +37,9 @@ from . import experiment  # noqa: F401
 from .experiment import (Servo, creep_test_calibrate, creep_test_run, experiment_missing,
                          has_experiment)
 
-__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel",
+__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel", "Cylinder",
            "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "Specimen",
-           "UserFixture", "World",
+           "UserFixture", "WALL_CONTACT_DTYPE", "World",
            "check_major", "has_material", "library_path", "library_version",
            "library_version_number", "material_missing", "status_name", "status_str"]
 __all__ += ["Servo", "creep_test_calibrate", "creep_test_run", "experiment_missing",

@@ -260,6 +260,11 @@ _PROTOS = {
     "adem_fixture_position": (_i, [_vp, _i, c_double_p]),
     "adem_fixture_wall_force": (_i, [_vp, _i, c_double_p]),
     "adem_fixture_contact_count": (_i, [_vp, _i, c_int64_p]),
+    "adem_cylinder_def_init": (None, [_ptr(S.CylinderDef)]),
+    "adem_fixture_cylinder_create": (_i, [c_void_pp, _vp, _ptr(S.CylinderDef)]),
+    "adem_fixture_angular_velocity_set": (_i, [_vp, c_double_p]),
+    "adem_fixture_wall_torque_get": (_i, [c_double_p, _vp, _i]),
+    "adem_fixture_contacts_get": (_i, [_vp, _sz, c_size_t_p, _vp]),
     # integrator.h
     "adem_integrator_def_init": (None, [_ptr(S.IntegratorDef)]),
     "adem_integrator_create": (_i, [c_void_pp, _vp, _ptr(S.IntegratorDef)]),

@@ -92,6 +92,17 @@ class PlaneDef(_Struct):
                 ("velocity", _d * 3), ("material", _i32), ("half_extent", _d * 2)]
 
 
+class CylinderDef(_Struct):
+    _fields_ = [("version", _u32), ("centre", _d * 3), ("axis", _d * 3), ("radius", _d),
+                ("half_length", _d), ("velocity", _d * 3), ("angular_velocity", _d * 3),
+                ("material", _i32)]
+
+
+class WallContactInfo(_Struct):
+    _fields_ = [("body", _i64), ("wall", _i32), ("point", _d * 3), ("normal", _d * 3),
+                ("force", _d * 3), ("overlap", _d)]
+
+
 # ---------------------------------------------------------------- integrator.h
 
 class IntegratorDef(_Struct):
@@ -154,6 +165,7 @@ C_NAMES = {
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
     ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
     BurgersDef: "adem_burgers_def", PlaneDef: "adem_plane_def",
+    CylinderDef: "adem_cylinder_def", WallContactInfo: "adem_wall_contact_info",
     IntegratorDef: "adem_integrator_def", BurgersParams: "adem_burgers_params",
     CyclicLoadDef: "adem_cyclic_load_def", BurgersSolverDef: "adem_burgers_solver_def",
     BurgersFitDef: "adem_burgers_fit_def", BurgersFitResult: "adem_burgers_fit_result",

@@ -1,4 +1,4 @@
-"""Fixtures: plane walls, boxes and user fixtures (fixture.h).
+"""Fixtures: plane walls, boxes, cylinders (wheels) and user fixtures (fixture.h).
 
 A fixture belongs to its world: the World keeps the Python object (and a user fixture's
 callback) alive, and destroying the world destroys its fixtures; using a fixture after that
@@ -9,10 +9,21 @@ import ctypes
 
 import numpy as np
 
-from ._lib import FIXTURE_FN, ClosedError, Error, as_vec, call, lib
+from ._lib import FIXTURE_FN, ClosedError, Error, as_vec, call, check, lib
 from . import _structs as S
 
+ADEM_ERR_CAPACITY = -6
 ADEM_ERR_STATE = -8
+
+# One record of adem_wall_contact_info (checked against the ctypes mirror below).
+WALL_CONTACT_DTYPE = np.dtype([("body", np.int64), ("wall", np.int32),
+                               ("point", np.float64, (3,)), ("normal", np.float64, (3,)),
+                               ("force", np.float64, (3,)), ("overlap", np.float64)], align=True)
+for _name, _t in S.WallContactInfo._fields_:
+    if WALL_CONTACT_DTYPE.fields[_name][1] != getattr(S.WallContactInfo, _name).offset:
+        raise ImportError("asphaltdem: wall contact record layout mismatch at field %r" % _name)
+if WALL_CONTACT_DTYPE.itemsize != ctypes.sizeof(S.WallContactInfo):
+    raise ImportError("asphaltdem: wall contact record size mismatch")
 
 
 class Fixture:
@@ -82,6 +93,39 @@ class Fixture:
         """Moves the wall(s) by `dx` (m) at once."""
         call(lib.adem_fixture_translate, self._require(), as_vec(dx, 3, "dx"))
 
+    def set_angular_velocity(self, w):
+        """Angular velocity (rad/s) of the wall(s) about their reference point; it only
+        enters the contact velocities (a plane does not tilt, a cylinder spins in place)."""
+        call(lib.adem_fixture_angular_velocity_set, self._require(), as_vec(w, 3, "w"))
+
+    def wall_torque(self, i=0):
+        """Torque (N m, shape (3,)) the spheres exerted on wall `i` about its reference point
+        in the last step."""
+        out = (ctypes.c_double * 3)()
+        call(lib.adem_fixture_wall_torque_get, out, self._require(), int(i))
+        return np.array(out)
+
+    def contacts(self):
+        """The active contacts of the fixture's walls in the last step, as a dict of numpy
+        arrays: body (n,), wall (n,), point (n, 3), normal (n, 3) wall -> sphere, force
+        (n, 3) on the sphere, overlap (n,)."""
+        ptr = self._require()
+        n = ctypes.c_size_t()
+        call(lib.adem_fixture_contacts_get, None, 0, ctypes.byref(n), ptr)
+        while True:
+            arr = np.zeros(n.value, dtype=WALL_CONTACT_DTYPE)
+            if n.value == 0:
+                break
+            lib.adem_clear_error()
+            st = lib.adem_fixture_contacts_get(arr.ctypes.data, arr.shape[0], ctypes.byref(n),
+                                               ptr)
+            if st == ADEM_ERR_CAPACITY:
+                continue
+            check(st)
+            arr = arr[:n.value]
+            break
+        return {name: np.ascontiguousarray(arr[name]) for name in WALL_CONTACT_DTYPE.names}
+
     def __repr__(self):
         return "<asphaltdem.%s%s>" % (type(self).__name__, "" if self.alive else " (closed)")
 
@@ -108,6 +152,33 @@ class Plane(Fixture):
         if half_extent is not None:
             d.half_extent = as_vec(half_extent, 2, "half_extent")
         super().__init__(world, self._create(lib.adem_fixture_plane_create, world,
+                                             ctypes.byref(d)))
+        self._def = d
+
+
+class Cylinder(Fixture):
+    """A finite solid cylinder wall, a wheel (adem_cylinder_def). Arguments left at None keep
+    the C defaults: centre (0, 0, 0) m, axis (0, 1, 0) (normalised by C), radius 0.1 m,
+    half_length 0.025 m, velocity (0, 0, 0) m/s, angular_velocity (0, 0, 0) rad/s about the
+    centre (spins the surface only), material 0. ``position()`` is its centre."""
+
+    n_walls = 1
+
+    def __init__(self, world, centre=None, axis=None, radius=None, half_length=None,
+                 velocity=None, angular_velocity=None, material=None):
+        d = S.CylinderDef()
+        lib.adem_cylinder_def_init(ctypes.byref(d))
+        for name, val in (("centre", centre), ("axis", axis), ("velocity", velocity),
+                          ("angular_velocity", angular_velocity)):
+            if val is not None:
+                setattr(d, name, as_vec(val, 3, name))
+        if radius is not None:
+            d.radius = float(radius)
+        if half_length is not None:
+            d.half_length = float(half_length)
+        if material is not None:
+            d.material = int(material)
+        super().__init__(world, self._create(lib.adem_fixture_cylinder_create, world,
                                              ctypes.byref(d)))
         self._def = d
 
