@@ -11,9 +11,12 @@
  * Every wall has a geometry (a plane, a finite solid cylinder), a reference point (a plane's
  * point, a cylinder's centre), a velocity and an angular velocity about the reference point.
  * The velocity translates the wall; the angular velocity turns nothing: it only gives the
- * surface its velocity v + w x (c - p) at a contact point c, which enters the contacts' shear
- * (a plane with an angular velocity is a conveyor-like surface and does not tilt; a cylinder
- * spinning about its axis is a wheel, and looks the same at every angle).
+ * surface its velocity v + w x (q - p) at the surface point q under a contact (the wall's own
+ * material point, delta / 2 beyond the contact point c in the middle of the overlap), which
+ * enters the contacts' shear (a plane with an angular velocity is a conveyor-like surface and
+ * does not tilt; a cylinder spinning about its axis is a wheel, and looks the same at every
+ * angle: with w = v / R it rolls on the spheres without slip). The torque reaction takes the
+ * lever c - p of the force.
  */
 #ifndef ASPHALTDEM_FIXTURE_H
 #define ASPHALTDEM_FIXTURE_H

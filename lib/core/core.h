@@ -7,6 +7,9 @@
 #include <stdbool.h>
 #include <stdlib.h>
 
+/* pi (M_PI is not C11) */
+#define ADEM_PI 3.14159265358979323846
+
 #if defined(__GNUC__) || defined(__clang__)
 #define ADEM_PRINTF(a, b) __attribute__((format(printf, a, b)))
 /* a static inline function that is always inlined (hot kernels built from small parts) */
