@@ -518,6 +518,171 @@ typedef struct adem_section_info {
 /** Section information of `spec`. */
 ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec, adem_section_info *out);
 
+/* ---------------------------------------------------------------- plane sections */
+
+/**
+ * Definition of a planar (2-D) section; fill with adem_plane_section_def_init(). NAN and 0
+ * defaults are resolved from the source specimen when the section is made.
+ */
+typedef struct adem_plane_section_def {
+    uint32_t version;     /**< set by adem_plane_section_def_init(); do not touch */
+    int normal_axis;      /**< axis of the section normal, 0, 1 or 2; default 1 (the x-z
+                               section along the wheel path) */
+    double position;      /**< coordinate of the cut plane along normal_axis, m; NAN = the
+                               middle of the source mould; default NAN */
+    double thickness;     /**< nominal thickness t of the 2-D sample, m (what the masses and a
+                               load per thickness refer to), >= 0; 0 = one mastic ball
+                               diameter; default 0 */
+    double mastic_radius; /**< radius of the mastic balls, m, >= 0 (diameter at most the source
+                               def's coarse_limit and the section height); 0 = the source
+                               specimen's; default 0 */
+    double air_voids_pct; /**< target air voids, % of the section AREA, [0, 100); NAN = the
+                               source def's air_voids_pct; default NAN */
+    double bond_gap_ratio; /**< bond reach as in adem_specimen_def, [0, 1); NAN = the source
+                                def's; default NAN */
+    int pebble_max;        /**< most disks per aggregate cross-section, 1 .. 1000; default 16 */
+    double min_chip_area;  /**< m^2, >= 0: cross-sections smaller than this are dropped and
+                                their area becomes mastic (the bias is reported in the stats);
+                                default 0 = keep all */
+    uint64_t seed;         /**< seed of the air-void deletion; default 0 = the source def's
+                                seed */
+} adem_plane_section_def;
+
+/** Fills `def` with the defaults listed in adem_plane_section_def. */
+ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
+
+/**
+ * Makes a true 2-D sample `*out` of `src`: every sphere of the result is centred IN the plane
+ * { x : x[normal_axis] = position } (in-plane axes u, v: the other two axes in increasing
+ * order, v the vertical one for normal_axis 0 and 1).
+ * 1. Aggregates: the cross-section polygon of each polyhedron (convex) is covered by disks
+ *    (spheres centred in the plane): a greedy inscribed-circle cover on a grid (as the 3-D
+ *    pebble cover) of at most pebble_max disks, grown by one common distance so that the
+ *    union's area matches the polygon's (as ADEM_PEBBLE_VOLUME_MATCHED), but limited so that
+ *    no disk reaches more than 0.1 mm into another aggregate's polygon. An aggregate with a
+ *    non-empty cross-section is one clump; its polygon is kept
+ *    (adem_specimen_get_section_polygon), its polyhedron too. Cross-sections smaller than
+ *    min_chip_area are dropped.
+ * 2. Mastic: balls on a triangular lattice in the plane, spacing 2 r (coordination 6), rows
+ *    from the bottom of the mould section (lowest row touching v = lo) to its top (top row
+ *    touching v = hi): the row spacing sqrt(3) r is stretched or compressed to the nearest
+ *    whole number of rows (reported). The 3-D gap rule (overlap with every disk at most the
+ *    source def's mastic_overlap_ratio x r, centre outside every polygon), then relocation
+ *    (a failing site pushed out of the disks by at most r, kept if it then passes and stays
+ *    >= 1.9 r from the balls kept so far), then a gap fill: candidate centres on a grid of
+ *    r / 4 are added where they pass the same tests, so mastic reaches every gap in which a
+ *    ball fits.
+ * 3. Air voids, by true area: a pixel (raster of r / 20) outside the polygons is mastic if a
+ *    kept ball's centre lies within sqrt(2) r of it (so a complete lattice has no voids), else
+ *    void. Sites are deleted at random (seed) until the void area is as close to
+ *    air_voids_pct of the section area as one deletion allows; a deletion that would leave
+ *    an aggregate without a bonded ball or a ball without any bond is skipped.
+ * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
+ *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
+ *    to the cluster (or the nearest cluster ball is moved to touch it); balls outside the
+ *    cluster in groups without an aggregate are deleted and count as voids; the deletion is
+ *    re-balanced. What was done is in adem_plane_section_stats.
+ * The result is a section (adem_specimen_section_info: is_section 1, cut_axis = normal_axis,
+ * thickness t) and a specimen like any other (add_to_world, stats_get, save and load).
+ * Fails with ADEM_ERR_NULL, ADEM_ERR_UNINIT, ADEM_ERR_INVALID (bad field: the message names
+ * it and its value; a plane that misses the mould), ADEM_ERR_STATE (src loose or already a
+ * section), ADEM_ERR_NOMEM. `*out` is NULL on failure.
+ */
+ADEM_API adem_status adem_specimen_plane_section_create(adem_specimen **out,
+                                                        const adem_specimen *src,
+                                                        const adem_plane_section_def *def);
+
+/** Statistics of a plane section (adem_specimen_plane_section_stats_get). Areas are in the
+ *  plane, fractions of the section area. */
+typedef struct adem_plane_section_stats {
+    double section_area;      /**< area of the mould's section, m^2 */
+    double thickness;         /**< nominal thickness t, m */
+    double position;          /**< coordinate of the plane along the normal axis, m */
+    int32_t normal_axis;      /**< 0, 1 or 2 */
+    int32_t rows;             /**< lattice rows */
+    double row_spacing_ratio; /**< lattice row spacing / (sqrt(3) r): > 1 stretched (adjacent
+                                   rows a small gap apart), < 1 compressed (slight overlap) */
+    double aggregate_area_fraction;        /**< polygons kept */
+    double aggregate_area_fraction_before; /**< all non-empty polygons, before chip removal */
+    int64_t chips_removed;                 /**< cross-sections below min_chip_area dropped */
+    /** aggregate area lost with the chips, fraction of the section (it became mastic) */
+    double chip_area_fraction;
+    /** disk-union area error 1 - sum A(union) / sum A(polygon), area weighted (stratified
+     *  sample, standard error below 0.3 %) */
+    double disk_area_error;
+    double disk_area_error_max; /**< largest |1 - A(union) / A(polygon)| of one aggregate */
+    double disk_shape_error;    /**< mean A(polygon XOR union) / A(polygon) */
+    double disk_fraction;       /**< union of the disks, fraction of the section area */
+    double mastic_area_fraction; /**< area outside the polygons accounted for by kept balls */
+    double air_voids_target_pct; /**< % of the section area */
+    double air_voids_pct;        /**< area outside the polygons not accounted for, % */
+    /** |air voids on the raster of r / 20 - on the raster of r / 40|, percentage points: the
+     *  error of the pixel count */
+    double air_voids_raster_error_pct;
+    double raster_pixel;    /**< pixel of the area measure, m (r / 20) */
+    int64_t aggregates;     /**< clumps */
+    int64_t disks;          /**< all disks */
+    int32_t disks_per_aggregate_max; /**< most disks of one aggregate */
+    int64_t mastic_balls;   /**< balls kept */
+    int64_t lattice_sites;  /**< lattice sites that passed the gap rule */
+    int64_t relocated;      /**< sites kept after relocation */
+    int64_t gap_filled;     /**< balls added by the gap fill */
+    int64_t deleted;        /**< balls deleted as air voids */
+    int64_t stray_deleted;  /**< balls outside the cluster deleted (counted as voids) */
+    int64_t attach_added;   /**< balls added to bond an isolated aggregate to the cluster */
+    int64_t attach_moved;   /**< balls moved to touch an isolated aggregate */
+    /** aggregates that no ball could bond to the cluster, dropped (their area became
+     *  mastic or void); 0 in the tests */
+    int64_t aggregates_dropped;
+    /** air voids before any deletion, % of the section area: the gaps no ball reaches (narrower
+     *  than the gap rule lets a ball into); a target below it cannot be met */
+    double air_voids_unfillable_pct;
+    int64_t bonds;          /**< all bonds */
+    int64_t bonds_mastic_mastic;    /**< mastic-mastic bonds */
+    int64_t bonds_mastic_aggregate; /**< mastic-disk bonds */
+    /** balls in the largest bonded cluster (mastic-mastic and mastic-aggregate bonds), fraction
+     *  of the mastic balls */
+    double cluster_mastic_fraction;
+    int64_t cluster_aggregates; /**< aggregates in that cluster */
+    int64_t isolated_balls;     /**< balls with no bond */
+    /** mould top - highest ball top, m (0: the top row touches the top face) */
+    double top_gap;
+    /** lowest ball bottom - mould bottom, m (0: the bottom row rests on the bottom) */
+    double bottom_gap;
+    double max_mould_excess;    /**< largest distance a sphere pokes out of the section, m */
+    double mastic_density;      /**< mastic (no air), kg/m^3 */
+    /** mastic density x (mean cell area x t) / ball volume, kg/m^3: the balls then weigh what
+     *  the mastic area they stand for does in a sample of thickness t */
+    double mastic_ball_density;
+    /** aggregate density x sum(polygon area x t) / sum(union volume of the disks as spheres),
+     *  kg/m^3: one material for all clumps */
+    double aggregate_clump_density;
+    double clump_factor_min; /**< smallest per-aggregate factor A t / V(union) */
+    double clump_factor_max; /**< largest one */
+    /** mass of the lightest aggregate body with aggregate_clump_density, kg */
+    double lightest_aggregate_mass;
+    double lightest_aggregate_area; /**< polygon area of that aggregate, m^2 */
+    double mastic_ball_mass;        /**< one ball with mastic_ball_density, kg */
+} adem_plane_section_stats;
+
+/**
+ * Statistics of the plane section `spec` (ADEM_ERR_STATE if it is not one). Rasterises the
+ * section twice (r / 20 and r / 40 pixels), so it costs about a second on the full slab.
+ */
+ADEM_API adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *out,
+                                                           const adem_specimen *spec);
+
+/**
+ * Cross-section polygon of aggregate `index` of a plane section: `vertices` gets 3 doubles per
+ * vertex (m, world frame, counter-clockwise about the +normal axis in the (u, v) order of
+ * adem_specimen_plane_section_create), `*n_vertices` (may be NULL) the count; `cap` is in
+ * vertices; vertices NULL only counts. ADEM_ERR_STATE if spec is not a plane section,
+ * ADEM_ERR_RANGE, ADEM_ERR_CAPACITY.
+ */
+ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec, int64_t index,
+                                                       double *vertices, size_t cap,
+                                                       int32_t *n_vertices);
+
 /* ---------------------------------------------------------------- files */
 
 /** Schema version written into, and required from, specimen files. */

@@ -122,6 +122,7 @@ void adem_specimen_destroy(adem_specimen *spec)
     if (!spec) return;
     free_aggregates(spec);
     adem_spc_free_mastic(spec);
+    adem_spc_plane_free(&spec->plane);
     free(spec);
 }
 
@@ -395,7 +396,11 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
                 100.0 * (d->passing_pct[i] - d->passing_pct[c]) / (100.0 - d->passing_pct[c]);
     }
     double V = ds->mould_volume, cs = 0, half = 0;
-    if (s->is_section) {
+    if (s->plane.on) {
+        /* a plane section: the section area times the nominal thickness */
+        V = (s->plane.rect_hi[0] - s->plane.rect_lo[0]) *
+            (s->plane.rect_hi[1] - s->plane.rect_lo[1]) * s->sec_thickness;
+    } else if (s->is_section) {
         double *mv;
         int32_t *mf;
         int mnf;
@@ -413,7 +418,7 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     int32_t pmin = 0, pmax = 0;
     for (int64_t a = 0; a < s->n_agg; ++a) {
         double va = s->agg_volume[a];
-        if (s->is_section) {
+        if (s->is_section && !s->plane.on) {
             const double *vv = s->vert + 3 * s->vert_off[a];
             const int32_t *ff = s->face + 3 * s->face_off[a];
             va = slab_volume(vv, ff, (int)(s->face_off[a + 1] - s->face_off[a]), s->sec_normal, cs,
@@ -509,6 +514,22 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
         }
     }
     o->max_mould_excess = ex;
+    if (s->plane.on) {
+        /* a plane section: air voids by the true area measure, densities as the plane
+         * statistics give them */
+        adem_plane_section_stats ps;
+        adem_status st = adem_specimen_plane_section_stats_get(&ps, s);
+        if (st) return st;
+        o->air_voids_target_pct = ps.air_voids_target_pct;
+        o->air_voids_pct = ps.air_voids_pct;
+        o->mastic_fraction = ps.mastic_area_fraction;
+        o->mastic_ball_density = ps.mastic_ball_density;
+        o->aggregate_clump_density = ps.aggregate_clump_density;
+        o->mastic_solid_fraction = (double)s->n_mastic * ADEM_SPC_PI * r * r / ps.section_area;
+        o->mastic_fill_ratio = vc < V ? (double)s->mastic_sites * 2.0 * sqrt(3.0) * r * r *
+                                            s->sec_thickness / (V - vc)
+                                      : 0;
+    }
     return adem_spc_max_overlap(s, &o->max_aggregate_overlap);
 }
 

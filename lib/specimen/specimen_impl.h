@@ -49,6 +49,26 @@ typedef struct adem_spc_agg {
     int placed;
 } adem_spc_agg;
 
+/* A plane section's own data (adem_specimen_plane_section_create). */
+typedef struct adem_spc_plane {
+    int on; /* 1 for a plane section */
+    int axis, iu, iv; /* normal axis and the in-plane axes (u, v) */
+    double position;
+    double rect_lo[2], rect_hi[2]; /* section rectangle of the mould in (u, v), m */
+    double air_target_pct, min_chip_area;
+    int32_t pebble_max, rows;
+    uint64_t seed;
+    double row_spacing_ratio;
+    double area_before; /* polygon area before chip removal, m^2 */
+    int64_t chips_removed, lattice_sites, relocated, gap_filled, deleted, stray_deleted,
+        attach_added, attach_moved, dropped;
+    double base_void_area; /* void area before any deletion, m^2 */
+    double *poly_area, *union_area, *union_volume, *shape_err; /* per aggregate */
+    int64_t *poly_off; /* n_agg + 1 */
+    double *poly_v;    /* 3 per polygon vertex, world frame */
+    int64_t n_poly_v;
+} adem_spc_plane;
+
 struct adem_specimen {
     adem_specimen_def def; /* as given, with mould_size resolved */
     adem_spc_design design;
@@ -77,6 +97,8 @@ struct adem_specimen {
     int is_section, cut_axis;
     double sec_point[3], sec_normal[3], sec_thickness, sec_protrusion;
 
+    adem_spc_plane plane;
+
     int in_world;
     int64_t world_first;
 };
@@ -101,6 +123,17 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
 adem_status adem_spc_fill_mastic(adem_specimen *s);
 /* Largest overlap of two pebbles of different aggregates, m. */
 adem_status adem_spc_max_overlap(const adem_specimen *s, double *out);
+
+/* plane.c */
+/* Cross-section of the convex polyhedron (nv vertices v, nf triangles f) with the plane
+ * x[axis] = c: its vertices in the in-plane axes (u, v) = the other two axes in increasing
+ * order, counter-clockwise, written to uv (room for 2 * cap doubles); returns the count
+ * (0 when the plane misses the polyhedron or cuts it in a point or segment). */
+int adem_spc_section_polygon(const double *v, const int32_t *f, int nf, int axis, double c,
+                             double *uv, int cap);
+/* Area of a polygon of n vertices (2 doubles each), counter-clockwise = positive. */
+double adem_spc_polygon_area(const double *uv, int n);
+void adem_spc_plane_free(adem_spc_plane *p);
 
 /* specimen.c */
 adem_specimen *adem_spc_alloc(void);
