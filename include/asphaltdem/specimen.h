@@ -546,6 +546,8 @@ typedef struct adem_plane_section_def {
                                 default 0 = keep all */
     uint64_t seed;         /**< seed of the air-void deletion; default 0 = the source def's
                                 seed */
+    int threads;           /**< OpenMP threads for the disk covers, >= 0 (0 = the source
+                                def's); the result does not depend on it; default 0 */
 } adem_plane_section_def;
 
 /** Fills `def` with the defaults listed in adem_plane_section_def. */
@@ -605,7 +607,8 @@ typedef struct adem_plane_section_stats {
     double aggregate_area_fraction;        /**< polygons kept */
     double aggregate_area_fraction_before; /**< all non-empty polygons, before chip removal */
     int64_t chips_removed;                 /**< cross-sections below min_chip_area dropped */
-    /** aggregate area lost with the chips, fraction of the section (it became mastic) */
+    /** aggregate area of the polygons dropped (chips and aggregates_dropped), fraction of the
+     *  section (it became mastic or void) */
     double chip_area_fraction;
     /** disk-union area error 1 - sum A(union) / sum A(polygon), area weighted (stratified
      *  sample, standard error below 0.3 %) */
@@ -733,7 +736,21 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
  *   type            int32[n_b]      adem_bond_type
  * /section                  group, only in sections; attributes point (double[3]),
  *                           normal (double[3]), thickness (double), cut_axis (int32),
- *                           max_protrusion (double)
+ *                           max_protrusion (double); a plane section
+ *                           (adem_specimen_plane_section_create) adds:
+ *   (attributes)            plane int32 1; axis, pebble_max, rows int32; position,
+ *                           air_target_pct, min_chip_area, row_spacing_ratio, area_before
+ *                           (m^2), base_void_area (m^2) double; rect_lo, rect_hi double[2]
+ *                           (the section rectangle in the in-plane axes, m); seed uint64;
+ *                           chips_removed, lattice_sites, relocated, gap_filled, deleted,
+ *                           stray_deleted, attach_added, attach_moved, dropped int64
+ *   polygon_offset  int64[n_a + 1]  aggregate a owns polygon vertices [off[a], off[a+1])
+ *   polygon_vertices double[n_pv][3] m, world frame, in the plane
+ *   polygon_area    double[n_a]     m^2
+ *   union_area      double[n_a]     area of the union of its disks, m^2
+ *   union_volume    double[n_a]     volume of the union of its disks as spheres, m^3
+ *   polygon_shape_error double[n_a] A(polygon XOR union) / A(polygon)
+ *   (readers of version 1 without plane sections read such a file as a plain section)
  * @endverbatim
  * Zero-length datasets are written with shape (0) or (0, k). Fails with ADEM_ERR_IO.
  */

@@ -30,6 +30,7 @@ void adem_plane_section_def_init(adem_plane_section_def *def)
     def->pebble_max = 16;
     def->min_chip_area = 0;
     def->seed = 0;
+    def->threads = 0;
 }
 
 void adem_spc_plane_free(adem_spc_plane *p)
@@ -1030,6 +1031,9 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                          "%s: def->mastic_radius = %g m would need %.3g raster pixels (limit "
                          "4e8)",
                          FN, r, pixels);
+    if (def->threads < 0)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", FN,
+                         def->threads);
     const uint64_t seed = def->seed ? def->seed : sd->seed;
     int iu, iv;
     inplane_axes(axis, &iu, &iv);
@@ -1091,7 +1095,9 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
     }
 
     /* 2. inscribed covers (parallel, independent), growth limits, growth */
-    const int nt = ADEM_SPC_THREADS(sd);
+    adem_specimen_def tdef = *sd;
+    if (def->threads > 0) tdef.threads = def->threads;
+    const int nt = ADEM_SPC_THREADS(&tdef);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(nt)
     for (int64_t a = 0; a < c.na; ++a)
         if (cover_inscribed(&c.ag[a], def->pebble_max, sd->pebble_min_ratio,
@@ -1666,11 +1672,13 @@ static int measure_voids(const adem_specimen *s, const pagg *ag, double h, doubl
     return 0;
 }
 
-adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *o,
-                                                  const adem_specimen *s)
+adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *out,
+                                                  const adem_specimen *spec)
 {
-    ADEM_CHECK_NULL(o);
-    ADEM_CHECK_NULL(s);
+    ADEM_CHECK_NULL(out);
+    ADEM_CHECK_NULL(spec);
+    adem_plane_section_stats *o = out;
+    const adem_specimen *s = spec;
     if (!s->plane.on)
         return adem_fail(ADEM_ERR_STATE, "%s: the specimen is not a plane section", __func__);
     memset(o, 0, sizeof *o);

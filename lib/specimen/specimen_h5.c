@@ -9,7 +9,7 @@
 #define FORMAT_NAME "asphaltdem-specimen"
 
 /* The definition's fields as attributes of /def: one table for writing and reading. */
-typedef enum { F_DOUBLE, F_INT, F_ENUM, F_U64 } field_kind;
+typedef enum { F_DOUBLE, F_INT, F_ENUM, F_U64, F_I64 } field_kind;
 typedef struct def_field {
     const char *name;
     field_kind kind;
@@ -69,6 +69,37 @@ _Static_assert(sizeof(adem_mould_type) == sizeof(int) && sizeof(adem_size_dist) 
                    sizeof(adem_pebble_fit) == sizeof(int),
                "enum fields of the def are stored as int32");
 
+/* The scalars of a plane section, attributes of /section: one table for writing and reading. */
+#define PF(name, kind, count)                                                                      \
+    {                                                                                              \
+#name, kind, count, offsetof(adem_spc_plane, name)                                         \
+    }
+static const def_field plane_fields[] = {
+    PF(axis, F_INT, 1),
+    PF(position, F_DOUBLE, 1),
+    PF(rect_lo, F_DOUBLE, 2),
+    PF(rect_hi, F_DOUBLE, 2),
+    PF(air_target_pct, F_DOUBLE, 1),
+    PF(min_chip_area, F_DOUBLE, 1),
+    PF(pebble_max, F_INT, 1),
+    PF(rows, F_INT, 1),
+    PF(seed, F_U64, 1),
+    PF(row_spacing_ratio, F_DOUBLE, 1),
+    PF(area_before, F_DOUBLE, 1),
+    PF(base_void_area, F_DOUBLE, 1),
+    PF(chips_removed, F_I64, 1),
+    PF(lattice_sites, F_I64, 1),
+    PF(relocated, F_I64, 1),
+    PF(gap_filled, F_I64, 1),
+    PF(deleted, F_I64, 1),
+    PF(stray_deleted, F_I64, 1),
+    PF(attach_added, F_I64, 1),
+    PF(attach_moved, F_I64, 1),
+    PF(dropped, F_I64, 1),
+};
+#undef PF
+#define N_PLANE_FIELDS (sizeof plane_fields / sizeof plane_fields[0])
+
 /* HDF5 prints its own error stack by default; the library reports through adem_fail, so the
  * printing is switched off for the duration of a call and restored afterwards. */
 typedef struct h5_quiet {
@@ -124,16 +155,18 @@ static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int64
     return bad ? -1 : 0;
 }
 
-static int write_def(hid_t g, const adem_specimen_def *def)
+static int write_fields(hid_t g, const void *base, const def_field *fields, size_t nfields)
 {
-    for (size_t i = 0; i < N_DEF_FIELDS; ++i) {
-        const def_field *f = &def_fields[i];
-        const char *p = (const char *)def + f->offset;
+    for (size_t i = 0; i < nfields; ++i) {
+        const def_field *f = &fields[i];
+        const char *p = (const char *)base + f->offset;
         int n = f->count == 1 ? 0 : f->count, bad;
         if (f->kind == F_DOUBLE)
             bad = write_attr(g, f->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, p);
         else if (f->kind == F_U64)
             bad = write_attr(g, f->name, H5T_STD_U64LE, H5T_NATIVE_UINT64, n, p);
+        else if (f->kind == F_I64)
+            bad = write_attr(g, f->name, H5T_STD_I64LE, H5T_NATIVE_INT64, n, p);
         else {
             int iv;
             memcpy(&iv, p, sizeof iv); /* ints and enums (all of int size) */
@@ -163,7 +196,7 @@ static int write_file(const adem_specimen *s, hid_t fid)
         return -1;
     hid_t g = H5Gcreate2(fid, "def", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    int bad = write_def(g, &s->def);
+    int bad = write_fields(g, &s->def, def_fields, N_DEF_FIELDS);
     H5Gclose(g);
     if (bad) return -1;
 
@@ -216,6 +249,18 @@ static int write_file(const adem_specimen *s, hid_t fid)
               write_attr(g, "thickness", D, MD, 0, &s->sec_thickness) ||
               write_attr(g, "cut_axis", I, MI, 0, &axis) ||
               write_attr(g, "max_protrusion", D, MD, 0, &s->sec_protrusion);
+        if (!bad && s->plane.on) {
+            const adem_spc_plane *P = &s->plane;
+            int32_t one = 1;
+            bad = write_attr(g, "plane", I, MI, 0, &one) ||
+                  write_fields(g, P, plane_fields, N_PLANE_FIELDS) ||
+                  write_ds(g, "polygon_offset", L, ML, na + 1, 1, P->poly_off) ||
+                  write_ds(g, "polygon_vertices", D, MD, P->n_poly_v, 3, P->poly_v) ||
+                  write_ds(g, "polygon_area", D, MD, na, 1, P->poly_area) ||
+                  write_ds(g, "union_area", D, MD, na, 1, P->union_area) ||
+                  write_ds(g, "union_volume", D, MD, na, 1, P->union_volume) ||
+                  write_ds(g, "polygon_shape_error", D, MD, na, 1, P->shape_err);
+        }
         H5Gclose(g);
         if (bad) return -1;
     }
@@ -379,20 +424,22 @@ static void *read_ds(reader *r, hid_t loc, const char *where, const char *name, 
     return buf;
 }
 
-static int read_def(reader *r, hid_t g, adem_specimen_def *def)
+static int read_fields(reader *r, hid_t g, const char *where, void *base,
+                       const def_field *fields, size_t nfields)
 {
-    adem_specimen_def_init(def);
-    for (size_t i = 0; i < N_DEF_FIELDS && !r->st; ++i) {
-        const def_field *f = &def_fields[i];
-        char *p = (char *)def + f->offset;
+    for (size_t i = 0; i < nfields && !r->st; ++i) {
+        const def_field *f = &fields[i];
+        char *p = (char *)base + f->offset;
         int n = f->count == 1 ? 0 : f->count;
         if (f->kind == F_DOUBLE)
-            read_attr(r, g, "/def", f->name, H5T_NATIVE_DOUBLE, n, p);
+            read_attr(r, g, where, f->name, H5T_NATIVE_DOUBLE, n, p);
         else if (f->kind == F_U64)
-            read_attr(r, g, "/def", f->name, H5T_NATIVE_UINT64, n, p);
+            read_attr(r, g, where, f->name, H5T_NATIVE_UINT64, n, p);
+        else if (f->kind == F_I64)
+            read_attr(r, g, where, f->name, H5T_NATIVE_INT64, n, p);
         else {
             int32_t v = 0;
-            if (read_attr(r, g, "/def", f->name, H5T_NATIVE_INT32, 0, &v)) break;
+            if (read_attr(r, g, where, f->name, H5T_NATIVE_INT32, 0, &v)) break;
             int iv = (int)v;
             memcpy(p, &iv, sizeof iv);
         }
@@ -450,7 +497,8 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
             return;
         }
     hid_t g = H5Gopen2(fid, "def", H5P_DEFAULT);
-    read_def(r, g, &s->def);
+    adem_specimen_def_init(&s->def);
+    read_fields(r, g, "/def", &s->def, def_fields, N_DEF_FIELDS);
     H5Gclose(g);
     if (r->st) return;
     adem_status st = adem_spc_validate(&s->def, &s->design);
@@ -544,9 +592,44 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
         read_attr(r, g, "/section", "thickness", MD, 0, &s->sec_thickness);
         read_attr(r, g, "/section", "cut_axis", MI, 0, &axis);
         read_attr(r, g, "/section", "max_protrusion", MD, 0, &s->sec_protrusion);
-        H5Gclose(g);
         s->is_section = 1;
         s->cut_axis = axis;
+        if (!r->st && H5Aexists(g, "plane") > 0) {
+            adem_spc_plane *P = &s->plane;
+            const char *S = "/section";
+            int64_t npv = 0;
+            read_fields(r, g, S, P, plane_fields, N_PLANE_FIELDS);
+            P->poly_off = read_ds(r, g, S, "polygon_offset", ML, sizeof(int64_t), 1, na + 1, NULL);
+            P->poly_v = read_ds(r, g, S, "polygon_vertices", MD, sizeof(double), 3, -1, &npv);
+            P->poly_area = read_ds(r, g, S, "polygon_area", MD, sizeof(double), 1, na, NULL);
+            P->union_area = read_ds(r, g, S, "union_area", MD, sizeof(double), 1, na, NULL);
+            P->union_volume = read_ds(r, g, S, "union_volume", MD, sizeof(double), 1, na, NULL);
+            P->shape_err =
+                read_ds(r, g, S, "polygon_shape_error", MD, sizeof(double), 1, na, NULL);
+            P->n_poly_v = npv;
+            if (!r->st && (P->axis < 0 || P->axis > 2 || P->axis != axis))
+                r->st = adem_fail(ADEM_ERR_FORMAT,
+                                  "adem_specimen_load: '%s': /section axis %d is not the cut "
+                                  "axis %d",
+                                  r->path, P->axis, axis);
+            if (!r->st) {
+                int ok = P->poly_off[0] == 0 && P->poly_off[na] == npv;
+                for (int64_t a = 0; a < na && ok; ++a)
+                    ok = P->poly_off[a + 1] - P->poly_off[a] >= 3;
+                if (!ok)
+                    r->st = adem_fail(ADEM_ERR_FORMAT,
+                                      "adem_specimen_load: '%s': /section/polygon_offset is not "
+                                      "an offset table from 0 to %lld with 3 or more vertices "
+                                      "per polygon",
+                                      r->path, (long long)npv);
+            }
+            if (!r->st) {
+                P->on = 1;
+                P->iu = axis == 0 ? 1 : 0;
+                P->iv = axis == 2 ? 1 : 2;
+            }
+        }
+        H5Gclose(g);
     }
 }
 

@@ -5,6 +5,9 @@
  * creep cylinder are in tests/bench/bench_specimen.c. */
 #include "testutil.h"
 
+#include "specimen/geom.h"
+#include "specimen/specimen_impl.h"
+
 #include <hdf5.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1054,6 +1057,358 @@ START_TEST(test_compact)
 }
 END_TEST
 
+
+/* ---------------------------------------------------------------- plane sections */
+
+/* Cross-sections of a cube and a tetrahedron against closed forms. */
+START_TEST(test_plane_polygon)
+{
+    double cube[24];
+    for (int i = 0; i < 8; ++i) {
+        cube[3 * i] = i & 1 ? 2.0 : 0.0; /* 2 x 3 x 4 box */
+        cube[3 * i + 1] = i & 2 ? 3.0 : 0.0;
+        cube[3 * i + 2] = i & 4 ? 4.0 : 0.0;
+    }
+    int32_t f[3 * 12];
+    int nf = adem_spc_hull(cube, 8, f, 1e-9);
+    ck_assert_int_eq(nf, 12);
+    double uv[2 * 64];
+    /* every axis through the middle: the rectangle of the other two extents, counter-
+     * clockwise (positive area); exact up to rounding (1e-12 relative) */
+    const double want[3] = {12.0, 8.0, 6.0};
+    for (int axis = 0; axis < 3; ++axis) {
+        double mid = cube[3 * 7 + axis] / 2;
+        int n = adem_spc_section_polygon(cube, f, nf, axis, mid, uv, 64);
+        ck_assert_int_eq(n, 4);
+        ADEM_ASSERT_REL(adem_spc_polygon_area(uv, n), want[axis], 1e-12, "box cut: a rectangle");
+    }
+    /* a plane just outside: empty (one through a face gives that face, which generation
+     * never asks for: the plane must lie strictly between a polyhedron's extremes) */
+    ck_assert_int_eq(adem_spc_section_polygon(cube, f, nf, 2, 4.0 + 1e-9, uv, 64), 0);
+    ck_assert_int_eq(adem_spc_section_polygon(cube, f, nf, 2, -1.0, uv, 64), 0);
+    /* a cube rotated 45 degrees about z, cut at mid-height: the square of side 1 */
+    double rot[24];
+    for (int i = 0; i < 8; ++i) {
+        double x = (i & 1 ? 0.5 : -0.5), y = (i & 2 ? 0.5 : -0.5), z = (i & 4 ? 0.5 : -0.5);
+        rot[3 * i] = (x - y) / sqrt(2.0), rot[3 * i + 1] = (x + y) / sqrt(2.0), rot[3 * i + 2] = z;
+    }
+    nf = adem_spc_hull(rot, 8, f, 1e-9);
+    int n = adem_spc_section_polygon(rot, f, nf, 2, 0.1, uv, 64);
+    ck_assert_int_eq(n, 4);
+    ADEM_ASSERT_REL(adem_spc_polygon_area(uv, n), 1.0, 1e-12, "rotated unit cube, z cut");
+    /* the tetrahedron 0, e1, e2, e3 cut at z = s: the right triangle of legs 1 - s */
+    const double tet[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    nf = adem_spc_hull(tet, 4, f, 1e-9);
+    ck_assert_int_eq(nf, 4);
+    for (double sz = 0.1; sz < 0.95; sz += 0.2) {
+        n = adem_spc_section_polygon(tet, f, nf, 2, sz, uv, 64);
+        ck_assert_int_eq(n, 3);
+        ADEM_ASSERT_REL(adem_spc_polygon_area(uv, n), 0.5 * (1 - sz) * (1 - sz), 1e-12,
+                        "tetrahedron cut: (1 - s)^2 / 2");
+    }
+    /* x cut at s: the triangle y + z <= 1 - s */
+    n = adem_spc_section_polygon(tet, f, nf, 0, 0.25, uv, 64);
+    ck_assert_int_eq(n, 3);
+    ADEM_ASSERT_REL(adem_spc_polygon_area(uv, n), 0.5 * 0.75 * 0.75, 1e-12, "tetrahedron, x");
+}
+END_TEST
+
+/* The target of the plane tests: 15 % of the section area. With 1 mm balls 9-12 % of a 2-D
+ * section lies in gaps no ball reaches (reported as air_voids_unfillable_pct: 11.5 % in this
+ * box's section), so the default 4 % is out of reach; 15 % exercises the deletion. */
+#define PLANE_AIR 15.0
+
+static adem_specimen *plane_ok(const adem_specimen *src, int threads)
+{
+    adem_plane_section_def pd;
+    adem_plane_section_def_init(&pd);
+    pd.air_voids_pct = PLANE_AIR;
+    pd.threads = threads;
+    adem_specimen *p = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_plane_section_create(&p, src, &pd));
+    ck_assert_ptr_nonnull(p);
+    return p;
+}
+
+START_TEST(test_plane_section)
+{
+    ck_assert_ptr_nonnull(g_box);
+    adem_specimen *p = plane_ok(g_box, 1);
+    const double r = adem_specimen_mastic_radius(p), yc = 0.025;
+    adem_plane_section_stats ps;
+    ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&ps, p));
+    printf("plane section (50 x 40 mm, y = 25 mm): %lld aggregates, %lld disks, %lld balls, "
+           "%lld bonds (mm %lld, ma %lld), aggregate area %.3f (disks %.3f, area error %.4f), "
+           "mastic %.3f, air voids %.2f %% (target %.1f, unfillable %.2f, raster error %.3f), "
+           "cluster %.4f of the balls with %lld of %lld aggregates, lattice %lld, relocated "
+           "%lld, gap fill %lld, deleted %lld, stray %lld, attached +%lld/moved %lld, dropped "
+           "%lld, lightest body %.3g kg\n",
+           (long long)ps.aggregates, (long long)ps.disks, (long long)ps.mastic_balls,
+           (long long)ps.bonds, (long long)ps.bonds_mastic_mastic,
+           (long long)ps.bonds_mastic_aggregate, ps.aggregate_area_fraction, ps.disk_fraction,
+           ps.disk_area_error, ps.mastic_area_fraction, ps.air_voids_pct,
+           ps.air_voids_target_pct, ps.air_voids_unfillable_pct, ps.air_voids_raster_error_pct,
+           ps.cluster_mastic_fraction, (long long)ps.cluster_aggregates,
+           (long long)ps.aggregates, (long long)ps.lattice_sites, (long long)ps.relocated,
+           (long long)ps.gap_filled, (long long)ps.deleted, (long long)ps.stray_deleted,
+           (long long)ps.attach_added, (long long)ps.attach_moved,
+           (long long)ps.aggregates_dropped, ps.lightest_aggregate_mass);
+    /* every sphere lies in the plane: exactly (the coordinate is assigned, not computed) */
+    size_t np = 0, nm = 0;
+    adem_specimen_get_pebbles(p, NULL, NULL, NULL, 0, &np);
+    adem_specimen_get_mastic(p, NULL, 0, &nm);
+    ck_assert_int_gt(np, 0);
+    ck_assert_int_gt(nm, 0);
+    double *pp = malloc(3 * np * sizeof *pp), *pr = malloc(np * sizeof *pr),
+           *mp = malloc(3 * nm * sizeof *mp);
+    int64_t *pa = malloc(np * sizeof *pa);
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebbles(p, pp, pr, pa, np, NULL));
+    ADEM_OK_OR_FAIL(adem_specimen_get_mastic(p, mp, nm, NULL));
+    for (size_t i = 0; i < np; ++i)
+        ck_assert(pp[3 * i + 1] == yc);
+    for (size_t i = 0; i < nm; ++i)
+        ck_assert(mp[3 * i + 1] == yc);
+    /* a section: cut axis y, thickness one ball diameter, bounds the mould in x and z */
+    adem_section_info si;
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(p, &si));
+    ck_assert_int_eq(si.is_section, 1);
+    ck_assert_int_eq(si.cut_axis, 1);
+    ADEM_ASSERT_REL(si.thickness, 2 * r, 1e-15, "thickness 0 = one mastic ball diameter");
+    double lo[3], hi[3];
+    ADEM_OK_OR_FAIL(adem_specimen_bounds(p, lo, hi));
+    ck_assert(lo[0] == 0 && hi[0] == 0.05 && lo[2] == 0 && hi[2] == 0.04);
+    ADEM_ASSERT_REL(lo[1], yc - r, 1e-12, "bounds: position - t/2");
+    ADEM_ASSERT_REL(hi[1], yc + r, 1e-12, "bounds: position + t/2");
+    /* polygons in the plane; their areas are the aggregate area fraction (same sums) */
+    int64_t na = adem_specimen_aggregate_count(p);
+    ck_assert_int_eq(na, ps.aggregates);
+    double area = 0;
+    for (int64_t a = 0; a < na; ++a) {
+        double v[3 * 128];
+        int32_t n = 0;
+        ADEM_OK_OR_FAIL(adem_specimen_get_section_polygon(p, a, v, 128, &n));
+        ck_assert_int_ge(n, 3);
+        double uv[2 * 128];
+        for (int k = 0; k < n; ++k) {
+            ck_assert(v[3 * k + 1] == yc);
+            uv[2 * k] = v[3 * k], uv[2 * k + 1] = v[3 * k + 2];
+        }
+        double A = adem_spc_polygon_area(uv, n);
+        ck_assert(A > 0);
+        area += A;
+    }
+    ADEM_ASSERT_REL(area / ps.section_area, ps.aggregate_area_fraction, 1e-12, "polygon sums");
+    ADEM_ASSERT_REL(ps.section_area, 0.05 * 0.04, 1e-12, "section of the 50 x 40 mm box");
+    ck_assert_int_eq(ps.chips_removed, 0);
+    /* disk covers: at most pebble_max disks; the union's area matches the polygons' within
+     * 6 % overall (the growth stops where a disk would reach 0.1 mm into a neighbour's
+     * polygon, which costs a few % in a dense section; the sample's own error is < 0.3 %) */
+    ck_assert_int_le(ps.disks_per_aggregate_max, 16);
+    ck_assert_msg(fabs(ps.disk_area_error) < 0.06, "disk area error %g", ps.disk_area_error);
+    /* the lattice: bottom row on z = 0, top row touching z = H (to rounding, 1e-12 m), rows
+     * within 5 % of sqrt(3) r */
+    ck_assert_msg(fabs(ps.top_gap) <= 1e-12, "top gap %g m", ps.top_gap);
+    ck_assert_msg(fabs(ps.bottom_gap) <= 1e-12, "bottom gap %g m", ps.bottom_gap);
+    ck_assert(fabs(ps.row_spacing_ratio - 1) < 0.05);
+    /* connectivity: one cluster holding every aggregate and >= 99 % of the balls */
+    ck_assert_msg(ps.cluster_mastic_fraction >= 0.99, "cluster %g", ps.cluster_mastic_fraction);
+    ck_assert_int_eq(ps.cluster_aggregates, ps.aggregates);
+    ck_assert_int_eq(ps.isolated_balls, 0);
+    /* air voids by the true area measure: within 0.5 points of the target (one deletion
+     * changes them by about 1.3 r^2 / section area = 0.07 points here), the raster's own
+     * error well below that */
+    ck_assert_msg(ps.air_voids_unfillable_pct < PLANE_AIR, "unfillable %g",
+                  ps.air_voids_unfillable_pct);
+    ck_assert_msg(fabs(ps.air_voids_pct - PLANE_AIR) <= 0.5, "air voids %g %%", ps.air_voids_pct);
+    ck_assert_msg(ps.air_voids_raster_error_pct < 0.1, "raster error %g",
+                  ps.air_voids_raster_error_pct);
+    /* aggregate + mastic + voids = the section (1e-9: the raster counts the polygons' pixels,
+     * the fractions use the exact polygon areas, so up to the raster's error) */
+    ck_assert(fabs(ps.aggregate_area_fraction + ps.mastic_area_fraction +
+                   ps.air_voids_pct / 100 - 1) < 0.01);
+    /* bonds: every pair within the bond reach (1e-12 m rounding), types as documented */
+    size_t nb = 0;
+    adem_specimen_get_bonds(p, NULL, NULL, NULL, 0, &nb);
+    ck_assert_int_eq(nb, ps.bonds);
+    int64_t *bb = malloc(2 * nb * sizeof *bb);
+    int32_t *bp = malloc(2 * nb * sizeof *bp), *bt = malloc(nb * sizeof *bt);
+    ADEM_OK_OR_FAIL(adem_specimen_get_bonds(p, bb, bp, bt, nb, NULL));
+    int64_t off[4096];
+    ck_assert_int_lt(na + 1, 4096);
+    ADEM_OK_OR_FAIL(adem_specimen_get_pebble_offsets(p, off, 4096));
+    adem_specimen_def sd;
+    ADEM_OK_OR_FAIL(adem_specimen_get_def(p, &sd));
+    for (size_t b = 0; b < nb; ++b) {
+        const double *x, *y = mp + 3 * (bb[2 * b + 1] - na);
+        double rx;
+        if (bt[b] == ADEM_BOND_MASTIC_AGGREGATE) {
+            int64_t q = off[bb[2 * b]] + bp[2 * b];
+            x = pp + 3 * q, rx = pr[q];
+        } else
+            x = mp + 3 * (bb[2 * b] - na), rx = r;
+        double gap = sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[2] - y[2]) * (x[2] - y[2])) - rx - r;
+        ck_assert_msg(gap <= sd.bond_gap_ratio * r + 1e-12, "bond %zu gap %g", b, gap);
+    }
+    /* the generic statistics agree */
+    adem_specimen_stats st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(p, &st));
+    ADEM_ASSERT_REL(st.aggregate_fraction, ps.aggregate_area_fraction, 1e-12, "same polygons");
+    ADEM_ASSERT_REL(st.air_voids_pct, ps.air_voids_pct, 1e-12, "same area measure");
+    ADEM_ASSERT_REL(st.mould_volume, ps.section_area * si.thickness, 1e-12, "area x t");
+    ck_assert(ps.mastic_ball_density > 0 && ps.aggregate_clump_density > 0);
+    ck_assert(ps.clump_factor_min <= ps.clump_factor_max && ps.lightest_aggregate_mass > 0);
+    /* into a world: one clump per aggregate, the balls after them */
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    for (int k = 0; k < 3; ++k)
+        wd.hi[k] = 0.06;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t ma, mm;
+    md.density = ps.aggregate_clump_density;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ma));
+    md.density = ps.mastic_ball_density;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mm));
+    ADEM_OK_OR_FAIL(adem_specimen_add_to_world(p, w, ma, mm, NULL));
+    ck_assert_int_eq(adem_world_body_count(w), na + (int64_t)nm);
+    ck_assert_int_eq(adem_world_sphere_count(w), (int64_t)(np + nm));
+    adem_world_destroy(w);
+    free(pp);
+    free(pr);
+    free(pa);
+    free(mp);
+    free(bb);
+    free(bp);
+    free(bt);
+    adem_specimen_destroy(p);
+}
+END_TEST
+
+START_TEST(test_plane_determinism_and_file)
+{
+    ck_assert_ptr_nonnull(g_box);
+    adem_specimen *p1 = plane_ok(g_box, 1), *p2 = plane_ok(g_box, 2), *p3 = plane_ok(g_box, 1);
+    uint64_t h1 = specimen_hash(p1);
+    ck_assert_uint_eq(h1, specimen_hash(p2)); /* 1 vs 2 threads: bit for bit */
+    ck_assert_uint_eq(h1, specimen_hash(p3)); /* the same def twice */
+    adem_plane_section_stats a, b;
+    ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&a, p1));
+    char path[512];
+    tmp_path(path, sizeof path, "plane.h5");
+    ADEM_OK_OR_FAIL(adem_specimen_save(p1, path));
+    adem_specimen *q = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_load(&q, path));
+    remove(path);
+    ck_assert_uint_eq(specimen_hash(q), h1);
+    ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&b, q));
+    ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "plane statistics change through the file");
+    adem_section_info s1, s2;
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(p1, &s1));
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(q, &s2));
+    ck_assert(memcmp(&s1, &s2, sizeof s1) == 0);
+    int64_t na = adem_specimen_aggregate_count(q);
+    for (int64_t i = 0; i < na; ++i) {
+        double v1[3 * 128], v2[3 * 128];
+        int32_t n1, n2;
+        ADEM_OK_OR_FAIL(adem_specimen_get_section_polygon(p1, i, v1, 128, &n1));
+        ADEM_OK_OR_FAIL(adem_specimen_get_section_polygon(q, i, v2, 128, &n2));
+        ck_assert(n1 == n2 && memcmp(v1, v2, 3 * (size_t)n1 * sizeof *v1) == 0);
+    }
+    /* a different seed deletes other balls */
+    adem_plane_section_def pd;
+    adem_plane_section_def_init(&pd);
+    pd.air_voids_pct = PLANE_AIR;
+    pd.seed = 99;
+    adem_specimen *p4 = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_plane_section_create(&p4, g_box, &pd));
+    ck_assert_uint_ne(specimen_hash(p4), h1);
+    adem_specimen_destroy(p1);
+    adem_specimen_destroy(p2);
+    adem_specimen_destroy(p3);
+    adem_specimen_destroy(p4);
+    adem_specimen_destroy(q);
+}
+END_TEST
+
+START_TEST(test_plane_bad_input)
+{
+    ck_assert_ptr_nonnull(g_box);
+    adem_plane_section_def pd;
+    adem_specimen *p = (adem_specimen *)&pd;
+    adem_plane_section_def_init(NULL); /* a no-op */
+    adem_plane_section_def_init(&pd);
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(NULL, g_box, &pd), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, NULL, &pd), ADEM_ERR_NULL, "src");
+    ck_assert_ptr_null(p);
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, g_box, NULL), ADEM_ERR_NULL, "def");
+    memset(&pd, 0x55, sizeof pd);
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, g_box, &pd), ADEM_ERR_UNINIT,
+                      "0x55555555");
+#define PBAD(stmt, code, needle)                                                                   \
+    do {                                                                                           \
+        adem_plane_section_def_init(&pd);                                                          \
+        stmt;                                                                                      \
+        p = (adem_specimen *)&pd;                                                                  \
+        ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, g_box, &pd), code, needle);       \
+        ck_assert_ptr_null(p);                                                                     \
+        ck_assert(adem_test_contains(adem_last_error(), "adem_specimen_plane_section_create"));   \
+    } while (0)
+    PBAD(pd.normal_axis = 3, ADEM_ERR_INVALID, "normal_axis = 3");
+    PBAD(pd.normal_axis = -1, ADEM_ERR_INVALID, "normal_axis = -1");
+    PBAD(pd.thickness = -1e-3, ADEM_ERR_INVALID, "thickness = -0.001");
+    PBAD(pd.thickness = NAN, ADEM_ERR_INVALID, "thickness = nan");
+    PBAD(pd.position = INFINITY, ADEM_ERR_INVALID, "position = inf");
+    PBAD(pd.position = 0.06, ADEM_ERR_INVALID, "misses the mould");
+    PBAD(pd.mastic_radius = NAN, ADEM_ERR_INVALID, "mastic_radius = nan");
+    PBAD(pd.mastic_radius = -1e-3, ADEM_ERR_INVALID, "mastic_radius = -0.001");
+    PBAD(pd.mastic_radius = 1.5e-3, ADEM_ERR_INVALID, "coarse_limit"); /* 3 mm > 2.36 mm */
+    PBAD(pd.air_voids_pct = 100, ADEM_ERR_INVALID, "air_voids_pct = 100");
+    PBAD(pd.air_voids_pct = -1, ADEM_ERR_INVALID, "air_voids_pct = -1");
+    PBAD(pd.bond_gap_ratio = 1, ADEM_ERR_INVALID, "bond_gap_ratio = 1");
+    PBAD(pd.pebble_max = 0, ADEM_ERR_INVALID, "pebble_max = 0");
+    PBAD(pd.min_chip_area = -1, ADEM_ERR_INVALID, "min_chip_area = -1");
+    PBAD(pd.min_chip_area = NAN, ADEM_ERR_INVALID, "min_chip_area = nan");
+    PBAD(pd.threads = -2, ADEM_ERR_INVALID, "threads = -2");
+#undef PBAD
+    /* a source that is already a section, or loose */
+    adem_plane_section_def_init(&pd);
+    const double point[3] = {0.025, 0.025, 0.02}, ny[3] = {0, 1, 0};
+    adem_specimen *sec = NULL, *pl = plane_ok(g_box, 1);
+    ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, ny, 0));
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, sec, &pd), ADEM_ERR_STATE,
+                      "already a section");
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, pl, &pd), ADEM_ERR_STATE,
+                      "already a section");
+    adem_specimen_def d;
+    box_def(&d, 0.03, 0.03, 0.025);
+    d.packing = ADEM_PACKING_LOOSE;
+    d.threads = 1;
+    adem_specimen *loose = generate_ok(&d);
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, loose, &pd), ADEM_ERR_STATE, "loose");
+    ck_assert_ptr_null(p);
+    /* the statistics and the polygons want a plane section */
+    adem_plane_section_stats ps;
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_stats_get(&ps, sec), ADEM_ERR_STATE,
+                      "not a plane section");
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_stats_get(NULL, pl), ADEM_ERR_NULL, "out");
+    ADEM_ASSERT_FAILS(adem_specimen_plane_section_stats_get(&ps, NULL), ADEM_ERR_NULL, "spec");
+    double v[3];
+    int32_t n = 0;
+    ADEM_ASSERT_FAILS(adem_specimen_get_section_polygon(g_box, 0, v, 1, &n), ADEM_ERR_STATE,
+                      "not a plane section");
+    ADEM_ASSERT_FAILS(adem_specimen_get_section_polygon(pl, -1, v, 1, &n), ADEM_ERR_RANGE, "-1");
+    ADEM_ASSERT_FAILS(adem_specimen_get_section_polygon(pl, 0, v, 1, &n), ADEM_ERR_CAPACITY,
+                      "cap 1");
+    ADEM_OK_OR_FAIL(adem_specimen_get_section_polygon(pl, 0, NULL, 0, &n));
+    ck_assert_int_ge(n, 3);
+    adem_specimen_destroy(loose);
+    adem_specimen_destroy(sec);
+    adem_specimen_destroy(pl);
+}
+END_TEST
+
 Suite *specimen_suite(void)
 {
     Suite *s = suite_create("specimen");
@@ -1072,6 +1427,12 @@ Suite *specimen_suite(void)
     tcase_add_test(tc, test_section);
     tcase_add_test(tc, test_hdf5_round_trip);
     tcase_add_test(tc, test_hdf5_bad_files);
+    tcase_add_test(tc, test_plane_section);
+    tcase_add_test(tc, test_plane_determinism_and_file);
+    tcase_add_test(tc, test_plane_bad_input);
+    suite_add_tcase(s, tc);
+    tc = tcase_create("plane_polygon");
+    tcase_add_test(tc, test_plane_polygon);
     suite_add_tcase(s, tc);
     tc = tcase_create("pebbles");
     tcase_set_timeout(tc, 300);
