@@ -53,3 +53,9 @@ benchmark('bench-creep', bench_creep, timeout : 1200, suite : 'bench')
 host_probe = executable('host-probe', 'host_probe.c', include_directories : inc,
   dependencies : [omp_dep])
 benchmark('host-probe', host_probe, timeout : 120, suite : 'bench')
+
+# Plane sections of the default slab and of a thin box around the same cut: times and figures.
+bench_plane = executable('bench-plane-section', 'bench_plane_section.c',
+  include_directories : pub_inc, link_with : adem_lib.get_static_lib(),
+  dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-plane-section', bench_plane, args : ['0'], timeout : 1200, suite : 'bench')

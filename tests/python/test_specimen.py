@@ -45,7 +45,8 @@ def test_def_defaults_and_overrides():
 
 
 @pytest.mark.parametrize("cls,fn", [(SP.SpecimenDef, "adem_specimen_def_init"),
-                                    (SP.CompactDef, "adem_compact_def_init")])
+                                    (SP.CompactDef, "adem_compact_def_init"),
+                                    (SP.PlaneSectionDef, "adem_plane_section_def_init")])
 def test_def_init_writes_exactly_the_struct(cls, fn):
     guard = 64
     size = ctypes.sizeof(cls)
@@ -183,6 +184,36 @@ def test_section(spec):
         assert 0 < m.shape[0] < spec.counts["mastic"]
         assert np.all(np.abs(m[:, 2] - mid[2]) <= 0.002 + 1e-12)
     assert spec.section_info()["is_section"] == 0
+
+
+def test_plane_section(spec, tmp_path):
+    lo, hi = spec.bounds()
+    mid = 0.5 * (lo[1] + hi[1])
+    # 20 %: above the part of this small section that no 1 mm ball reaches (checked below)
+    with spec.plane_section(air_voids_pct=20.0, threads=1) as p:
+        st = p.plane_section_stats()
+        info = p.section_info()
+        assert info["is_section"] == 1 and info["cut_axis"] == 1
+        assert info["thickness"] == 2 * spec.definition()["mastic_radius"]
+        # every sphere centred in the plane, exactly
+        assert np.all(p.mastic()[:, 1] == mid) and np.all(p.pebbles()[0][:, 1] == mid)
+        c = p.counts
+        assert st["aggregates"] == c["aggregates"] and st["mastic_balls"] == c["mastic"]
+        assert st["cluster_mastic_fraction"] >= 0.99
+        assert st["cluster_aggregates"] == st["aggregates"]
+        assert st["air_voids_unfillable_pct"] < 20.0
+        assert abs(st["air_voids_pct"] - 20.0) <= 0.5  # the creation's tolerance
+        assert abs(st["top_gap"]) <= 1e-12 and abs(st["bottom_gap"]) <= 1e-12
+        poly = p.section_polygon(0)
+        assert poly.shape[0] >= 3 and poly.shape[1] == 3 and np.all(poly[:, 1] == mid)
+        path = tmp_path / "plane.h5"
+        p.save(path)
+        with asphaltdem.Specimen.load(path) as q:
+            assert q.plane_section_stats() == st
+    with pytest.raises(asphaltdem.Error, match="normal_axis = 5"):
+        spec.plane_section(normal_axis=5)
+    with pytest.raises(asphaltdem.Error, match="not a plane section"):
+        spec.plane_section_stats()
 
 
 def test_compact_loose_specimen():

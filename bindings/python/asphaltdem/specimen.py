@@ -94,6 +94,35 @@ class SectionInfo(S._Struct):
                 ("thickness", _d), ("max_protrusion", _d)]
 
 
+class PlaneSectionDef(S._Struct):
+    _fields_ = [("version", _u32), ("normal_axis", _i), ("position", _d), ("thickness", _d),
+                ("mastic_radius", _d), ("air_voids_pct", _d), ("bond_gap_ratio", _d),
+                ("pebble_max", _i), ("min_chip_area", _d), ("seed", _u64), ("threads", _i)]
+
+
+class PlaneSectionStats(S._Struct):
+    _fields_ = [("section_area", _d), ("thickness", _d), ("position", _d),
+                ("normal_axis", _i32), ("rows", _i32), ("row_spacing_ratio", _d),
+                ("aggregate_area_fraction", _d), ("aggregate_area_fraction_before", _d),
+                ("chips_removed", _i64), ("chip_area_fraction", _d), ("disk_area_error", _d),
+                ("disk_area_error_max", _d), ("disk_shape_error", _d), ("disk_fraction", _d),
+                ("mastic_area_fraction", _d), ("air_voids_target_pct", _d),
+                ("air_voids_pct", _d), ("air_voids_raster_error_pct", _d),
+                ("raster_pixel", _d), ("aggregates", _i64), ("disks", _i64),
+                ("disks_per_aggregate_max", _i32), ("mastic_balls", _i64),
+                ("lattice_sites", _i64), ("relocated", _i64), ("gap_filled", _i64),
+                ("deleted", _i64), ("stray_deleted", _i64), ("attach_added", _i64),
+                ("attach_moved", _i64), ("aggregates_dropped", _i64),
+                ("air_voids_unfillable_pct", _d), ("bonds", _i64),
+                ("bonds_mastic_mastic", _i64), ("bonds_mastic_aggregate", _i64),
+                ("cluster_mastic_fraction", _d), ("cluster_aggregates", _i64),
+                ("isolated_balls", _i64), ("top_gap", _d), ("bottom_gap", _d),
+                ("max_mould_excess", _d), ("mastic_density", _d), ("mastic_ball_density", _d),
+                ("aggregate_clump_density", _d), ("clump_factor_min", _d),
+                ("clump_factor_max", _d), ("lightest_aggregate_mass", _d),
+                ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d)]
+
+
 class CompactDef(S._Struct):
     _fields_ = [("version", _u32), ("gravity", _d), ("kn", _d), ("ks_ratio", _d),
                 ("friction", _d), ("wall_friction", _d), ("local_damping", _d),
@@ -104,7 +133,8 @@ class CompactDef(S._Struct):
 #: ctypes mirror -> C struct name (for layout checks against the compiler).
 C_NAMES = {SpecimenDef: "adem_specimen_def", SpecimenStats: "adem_specimen_stats",
            AggregateInfo: "adem_aggregate_info", SectionInfo: "adem_section_info",
-           CompactDef: "adem_compact_def"}
+           CompactDef: "adem_compact_def", PlaneSectionDef: "adem_plane_section_def",
+           PlaneSectionStats: "adem_plane_section_stats"}
 
 # ---------------------------------------------------------------- prototypes
 
@@ -135,6 +165,10 @@ _PROTOS = {
     "adem_specimen_compact": (_i, [_vp, _ptr(CompactDef)]),
     "adem_specimen_section": (_i, [_c_void_pp, _vp, _c_double_p, _c_double_p, _d]),
     "adem_specimen_section_info": (_i, [_vp, _ptr(SectionInfo)]),
+    "adem_plane_section_def_init": (None, [_ptr(PlaneSectionDef)]),
+    "adem_specimen_plane_section_create": (_i, [_c_void_pp, _vp, _ptr(PlaneSectionDef)]),
+    "adem_specimen_plane_section_stats_get": (_i, [_ptr(PlaneSectionStats), _vp]),
+    "adem_specimen_get_section_polygon": (_i, [_vp, _i64, _c_double_p, _sz, _c_int32_p]),
     "adem_specimen_save": (_i, [_vp, ctypes.c_char_p]),
     "adem_specimen_load": (_i, [_c_void_pp, ctypes.c_char_p]),
 }
@@ -207,6 +241,13 @@ def default_def(**fields):
     return _set_fields(d, fields, _ENUMS)
 
 
+def default_plane_section_def(**fields):
+    """The C defaults of adem_plane_section_def_init, overridden by `fields`."""
+    d = PlaneSectionDef()
+    lib.adem_plane_section_def_init(ctypes.byref(d))
+    return _set_fields(d, fields)
+
+
 def default_compact_def(**fields):
     """The C defaults of adem_compact_def_init, overridden by `fields`."""
     d = CompactDef()
@@ -227,7 +268,8 @@ class Specimen(Handle):
     _ptr = None
 
     def __init__(self):
-        raise TypeError("use Specimen.generate(), Specimen.load() or Specimen.section()")
+        raise TypeError("use Specimen.generate(), Specimen.load(), Specimen.section() or "
+                        "Specimen.plane_section()")
 
     @classmethod
     def _wrap(cls, fn, *args):
@@ -399,6 +441,29 @@ class Specimen(Handle):
         out["point"], out["normal"] = np.array(out["point"]), np.array(out["normal"])
         return out
 
+    def plane_section(self, **plane_section_def_fields):
+        """A true 2-D sample in the plane x[normal_axis] = position as a new Specimen
+        (adem_specimen_plane_section_create); fields of adem_plane_section_def not given keep
+        the C defaults (the x-z section at mid-y, one ball diameter thick)."""
+        d = default_plane_section_def(**plane_section_def_fields)
+        return Specimen._wrap(lib.adem_specimen_plane_section_create, self._require(),
+                              ctypes.byref(d))
+
+    def plane_section_stats(self):
+        """adem_plane_section_stats of a plane section as a dict."""
+        st = PlaneSectionStats()
+        call(lib.adem_specimen_plane_section_stats_get, ctypes.byref(st), self._require())
+        return st.as_dict()
+
+    def section_polygon(self, index):
+        """Cross-section polygon of aggregate `index` of a plane section: (n, 3) array, m."""
+        p = self._require()
+        n = _i32()
+        call(lib.adem_specimen_get_section_polygon, p, int(index), None, 0, ctypes.byref(n))
+        out = np.empty((n.value, 3))
+        call(lib.adem_specimen_get_section_polygon, p, int(index), dptr(out), n.value, None)
+        return out
+
     def compact(self, **compact_def_fields):
         """Compacts the aggregate skeleton with the engine (adem_specimen_compact), then
         (re)fills the mastic; fields of adem_compact_def not given keep the C defaults."""
@@ -407,5 +472,6 @@ class Specimen(Handle):
         return self
 
 
-__all__ = ["AggregateInfo", "CompactDef", "SectionInfo", "Specimen", "SpecimenDef",
-           "SpecimenStats", "default_compact_def", "default_def"]
+__all__ = ["AggregateInfo", "CompactDef", "PlaneSectionDef", "PlaneSectionStats", "SectionInfo",
+           "Specimen", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
+           "default_plane_section_def"]
