@@ -525,19 +525,19 @@ ADEM_API adem_status adem_specimen_section_info(const adem_specimen *spec, adem_
  * defaults are resolved from the source specimen when the section is made.
  */
 typedef struct adem_plane_section_def {
-    uint32_t version;     /**< set by adem_plane_section_def_init(); do not touch */
-    int normal_axis;      /**< axis of the section normal, 0, 1 or 2; default 1 (the x-z
-                               section along the wheel path) */
-    double position;      /**< coordinate of the cut plane along normal_axis, m; NAN = the
-                               middle of the source mould; default NAN */
-    double thickness;     /**< nominal thickness t of the 2-D sample, m (what the masses and a
-                               load per thickness refer to), >= 0; 0 = one mastic ball
-                               diameter; default 0 */
-    double mastic_radius; /**< radius of the mastic balls, m, >= 0 (diameter at most the source
-                               def's coarse_limit and the section height); 0 = the source
-                               specimen's; default 0 */
-    double air_voids_pct; /**< target air voids, % of the section AREA, [0, 100); NAN = the
-                               source def's air_voids_pct; default NAN */
+    uint32_t version;      /**< set by adem_plane_section_def_init(); do not touch */
+    int normal_axis;       /**< axis of the section normal, 0, 1 or 2; default 1 (the x-z
+                                section along the wheel path) */
+    double position;       /**< coordinate of the cut plane along normal_axis, m; NAN = the
+                                middle of the source mould; default NAN */
+    double thickness;      /**< nominal thickness t of the 2-D sample, m (what the masses and a
+                                load per thickness refer to), >= 0; 0 = one mastic ball
+                                diameter; default 0 */
+    double mastic_radius;  /**< radius of the mastic balls, m, >= 0 (diameter at most the source
+                                def's coarse_limit and the section height); 0 = the source
+                                specimen's; default 0 */
+    double air_voids_pct;  /**< target air voids, % of the section AREA, [0, 100); NAN = the
+                                source def's air_voids_pct; default NAN */
     double bond_gap_ratio; /**< bond reach as in adem_specimen_def, [0, 1); NAN = the source
                                 def's; default NAN */
     int pebble_max;        /**< most disks per aggregate cross-section, 1 .. 1000; default 16 */
@@ -578,7 +578,11 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    kept ball's centre lies within sqrt(2) r of it (so a complete lattice has no voids), else
  *    void. Sites are deleted at random (seed) until the void area is as close to
  *    air_voids_pct of the section area as one deletion allows; a deletion that would leave
- *    an aggregate without a bonded ball or a ball without any bond is skipped.
+ *    an aggregate without a bonded ball or a ball without any bond is skipped. Area that no
+ *    ball reaches (gaps narrower than the gap rule lets a ball into, holes between balls too
+ *    small for one more) is void from the start (air_voids_unfillable_pct: about 9.5 % of the
+ *    AC13 slab's section with 1 mm balls, 4.9 % with 0.5 mm ones); a target below it cannot
+ *    be met and every ball is then kept.
  * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
  *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
  *    to the cluster (or the nearest cluster ball is moved to touch it); balls outside the
@@ -597,13 +601,14 @@ ADEM_API adem_status adem_specimen_plane_section_create(adem_specimen **out,
 /** Statistics of a plane section (adem_specimen_plane_section_stats_get). Areas are in the
  *  plane, fractions of the section area. */
 typedef struct adem_plane_section_stats {
-    double section_area;      /**< area of the mould's section, m^2 */
-    double thickness;         /**< nominal thickness t, m */
-    double position;          /**< coordinate of the plane along the normal axis, m */
-    int32_t normal_axis;      /**< 0, 1 or 2 */
-    int32_t rows;             /**< lattice rows */
-    double row_spacing_ratio; /**< lattice row spacing / (sqrt(3) r): > 1 stretched (adjacent
-                                   rows a small gap apart), < 1 compressed (slight overlap) */
+    double section_area; /**< area of the mould's section, m^2 */
+    double thickness;    /**< nominal thickness t, m */
+    double position;     /**< coordinate of the plane along the normal axis, m */
+    int32_t normal_axis; /**< 0, 1 or 2 */
+    int32_t rows;        /**< lattice rows */
+    /** lattice row spacing / (sqrt(3) r): > 1 stretched (adjacent rows a small gap apart),
+     *  < 1 compressed (slight overlap) */
+    double row_spacing_ratio;
     double aggregate_area_fraction;        /**< polygons kept */
     double aggregate_area_fraction_before; /**< all non-empty polygons, before chip removal */
     int64_t chips_removed;                 /**< cross-sections below min_chip_area dropped */
@@ -613,34 +618,34 @@ typedef struct adem_plane_section_stats {
     /** disk-union area error 1 - sum A(union) / sum A(polygon), area weighted (stratified
      *  sample, standard error below 0.3 %) */
     double disk_area_error;
-    double disk_area_error_max; /**< largest |1 - A(union) / A(polygon)| of one aggregate */
-    double disk_shape_error;    /**< mean A(polygon XOR union) / A(polygon) */
-    double disk_fraction;       /**< union of the disks, fraction of the section area */
+    double disk_area_error_max;  /**< largest |1 - A(union) / A(polygon)| of one aggregate */
+    double disk_shape_error;     /**< mean A(polygon XOR union) / A(polygon) */
+    double disk_fraction;        /**< union of the disks, fraction of the section area */
     double mastic_area_fraction; /**< area outside the polygons accounted for by kept balls */
     double air_voids_target_pct; /**< % of the section area */
     double air_voids_pct;        /**< area outside the polygons not accounted for, % */
     /** |air voids on the raster of r / 20 - on the raster of r / 40|, percentage points: the
      *  error of the pixel count */
     double air_voids_raster_error_pct;
-    double raster_pixel;    /**< pixel of the area measure, m (r / 20) */
-    int64_t aggregates;     /**< clumps */
-    int64_t disks;          /**< all disks */
+    double raster_pixel;             /**< pixel of the area measure, m (r / 20) */
+    int64_t aggregates;              /**< clumps */
+    int64_t disks;                   /**< all disks */
     int32_t disks_per_aggregate_max; /**< most disks of one aggregate */
-    int64_t mastic_balls;   /**< balls kept */
-    int64_t lattice_sites;  /**< lattice sites that passed the gap rule */
-    int64_t relocated;      /**< sites kept after relocation */
-    int64_t gap_filled;     /**< balls added by the gap fill */
-    int64_t deleted;        /**< balls deleted as air voids */
-    int64_t stray_deleted;  /**< balls outside the cluster deleted (counted as voids) */
-    int64_t attach_added;   /**< balls added to bond an isolated aggregate to the cluster */
-    int64_t attach_moved;   /**< balls moved to touch an isolated aggregate */
+    int64_t mastic_balls;            /**< balls kept */
+    int64_t lattice_sites;           /**< lattice sites that passed the gap rule */
+    int64_t relocated;               /**< sites kept after relocation */
+    int64_t gap_filled;              /**< balls added by the gap fill */
+    int64_t deleted;                 /**< balls deleted as air voids */
+    int64_t stray_deleted;           /**< balls outside the cluster deleted (counted as voids) */
+    int64_t attach_added; /**< balls added to bond an isolated aggregate to the cluster */
+    int64_t attach_moved; /**< balls moved to touch an isolated aggregate */
     /** aggregates that no ball could bond to the cluster, dropped (their area became
      *  mastic or void); 0 in the tests */
     int64_t aggregates_dropped;
     /** air voids before any deletion, % of the section area: the gaps no ball reaches (narrower
      *  than the gap rule lets a ball into); a target below it cannot be met */
     double air_voids_unfillable_pct;
-    int64_t bonds;          /**< all bonds */
+    int64_t bonds;                  /**< all bonds */
     int64_t bonds_mastic_mastic;    /**< mastic-mastic bonds */
     int64_t bonds_mastic_aggregate; /**< mastic-disk bonds */
     /** balls in the largest bonded cluster (mastic-mastic and mastic-aggregate bonds), fraction
@@ -652,8 +657,8 @@ typedef struct adem_plane_section_stats {
     double top_gap;
     /** lowest ball bottom - mould bottom, m (0: the bottom row rests on the bottom) */
     double bottom_gap;
-    double max_mould_excess;    /**< largest distance a sphere pokes out of the section, m */
-    double mastic_density;      /**< mastic (no air), kg/m^3 */
+    double max_mould_excess; /**< largest distance a sphere pokes out of the section, m */
+    double mastic_density;   /**< mastic (no air), kg/m^3 */
     /** mastic density x (mean cell area x t) / ball volume, kg/m^3: the balls then weigh what
      *  the mastic area they stand for does in a sample of thickness t */
     double mastic_ball_density;

@@ -161,7 +161,7 @@ static int poly_inside(const double *P, int n, const double *x)
 typedef struct pagg {
     int64_t src; /* source aggregate */
     int nv;
-    double *uv; /* polygon, 2 per vertex */
+    double *uv;         /* polygon, 2 per vertex */
     double area, bb[4]; /* area; box ulo, vlo, uhi, vhi */
     int nd;
     double *dc, *dr; /* disks: 2 nd centres, nd radii */
@@ -311,6 +311,13 @@ static int cmp_double(const void *pa, const void *pb)
     return a < b ? -1 : a > b;
 }
 
+/* Most a cover may grow: 0.3 x its largest inscribed radius, as the 3-D cover; a sliver
+ * whose one small disk misses most of it may grow to a disk of its area. */
+static double grow_cap(const pagg *g)
+{
+    return fmax(0.3 * g->rmax, sqrt(g->area / ADEM_SPC_PI) - g->rmax);
+}
+
 /* Grows the disks by one common distance (at most grow_max) so that the union's area matches
  * the polygon's, measured on a stratified jittered sample (one point in each cell of a grid of
  * h / 2, offset from the cover grid); then the union's area, its shape error and its volume as
@@ -318,8 +325,11 @@ static int cmp_double(const void *pa, const void *pb)
  * at a point of the plane). */
 static int cover_grow(pagg *g, uint64_t seed)
 {
-    const double margin = fmax(0, fmin(0.3 * g->rmax, g->grow_max));
-    const double hs = 0.5 * g->h;
+    const double margin = fmax(0, fmin(grow_cap(g), g->grow_max));
+    /* at least 8 samples across the polygon's thinner extent (slivers), at most 4e6 in all */
+    const double eu = g->bb[2] - g->bb[0] + 2 * margin, ev = g->bb[3] - g->bb[1] + 2 * margin;
+    double hs = fmin(0.5 * g->h, fmin(g->bb[2] - g->bb[0], g->bb[3] - g->bb[1]) / 8);
+    if (eu * ev / (hs * hs) > 4e6) hs = sqrt(eu * ev / 4e6);
     const double lo[2] = {g->bb[0] - margin - hs, g->bb[1] - margin - hs};
     int n[2] = {(int)ceil((g->bb[2] - g->bb[0] + 2 * margin) / hs) + 2,
                 (int)ceil((g->bb[3] - g->bb[1] + 2 * margin) / hs) + 2};
@@ -378,6 +388,13 @@ static int cover_grow(pagg *g, uint64_t seed)
     double scale = n_in > 0 ? g->area / (double)n_in : hs * hs;
     g->union_area = (double)n_u * scale;
     g->union_vol = vol * scale;
+    if (n_u == 0) { /* disks below the sample's resolution: their sum bounds the union */
+        g->union_area = g->union_vol = 0;
+        for (int k = 0; k < g->nd; ++k) {
+            g->union_area += ADEM_SPC_PI * g->dr[k] * g->dr[k];
+            g->union_vol += 4.0 / 3.0 * ADEM_SPC_PI * g->dr[k] * g->dr[k] * g->dr[k];
+        }
+    }
     g->shape_err = n_in > 0 ? (double)n_x / (double)n_in : 0;
     free(sd);
     free(near);
@@ -945,8 +962,7 @@ static void ctx_free(plane_ctx *c)
 }
 
 /* Section rectangle of the mould in (u, v); 0 if the plane misses the mould. */
-static int section_rect(const adem_specimen *src, int axis, double pos, double lo[2],
-                        double hi[2])
+static int section_rect(const adem_specimen *src, int axis, double pos, double lo[2], double hi[2])
 {
     int iu, iv;
     inplane_axes(axis, &iu, &iv);
@@ -974,8 +990,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
     ADEM_CHECK_NULL(def);
     ADEM_CHECK_DEF(def);
     if (src->loose)
-        return adem_fail(ADEM_ERR_STATE, "%s: the source specimen is loose; compact it first",
-                         FN);
+        return adem_fail(ADEM_ERR_STATE, "%s: the source specimen is loose; compact it first", FN);
     if (src->is_section)
         return adem_fail(ADEM_ERR_STATE, "%s: the source specimen is already a section", FN);
     const adem_specimen_def *sd = &src->def;
@@ -1032,8 +1047,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                          "4e8)",
                          FN, r, pixels);
     if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", FN,
-                         def->threads);
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", FN, def->threads);
     const uint64_t seed = def->seed ? def->seed : sd->seed;
     int iu, iv;
     inplane_axes(axis, &iu, &iv);
@@ -1109,7 +1123,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
 #pragma omp parallel for schedule(dynamic, 4) num_threads(nt)
     for (int64_t a = 0; a < c.na; ++a) {
         pagg *g = &c.ag[a];
-        double lim = 0.3 * g->rmax, reach = lim + REACH_LIMIT;
+        double lim = grow_cap(g), reach = lim + REACH_LIMIT;
         for (int64_t b = 0; b < c.na; ++b) {
             const pagg *q = &c.ag[b];
             if (b == a || q->bb[0] > g->bb[2] + reach || q->bb[2] < g->bb[0] - reach ||
@@ -1208,7 +1222,8 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                     if (dd >= lim * lim) continue;
                     double dist = sqrt(dd);
                     ++np;
-                    if (dist > 0) push[0] += (lim - dist) * ex / dist, push[1] += (lim - dist) * ey / dist;
+                    if (dist > 0)
+                        push[0] += (lim - dist) * ex / dist, push[1] += (lim - dist) * ey / dist;
                 }
                 if (np == 0) {
                     clear = 1;
@@ -1267,8 +1282,8 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
     const double px_area = c.rh * c.rh;
     const double sec_area = (rhi[0] - rlo[0]) * (rhi[1] - rlo[1]);
     const double target_px = av / 100.0 * sec_area / px_area;
-    int64_t n_perm = c.nb, perm_pos = 0, n_stack = 0, n_del = 0, n_stray = 0, n_add = 0,
-            n_move = 0, n_dropped = 0;
+    int64_t n_perm = c.nb, perm_pos = 0, n_stack = 0, n_del = 0, n_stray = 0, n_add = 0, n_move = 0,
+            n_dropped = 0;
     const double base_void = (double)c.n_void * c.rh * c.rh;
     perm = malloc(((size_t)n_perm + 1) * sizeof *perm);
     stack = malloc(((size_t)n_perm + 1) * sizeof *stack);
@@ -1402,8 +1417,8 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         P->shape_err = malloc(((size_t)na_out + 1) * sizeof(double));
         P->poly_off = malloc(((size_t)na_out + 1) * sizeof(int64_t));
         P->poly_v = malloc(((size_t)npv + 1) * 3 * sizeof(double));
-        if (!P->poly_area || !P->union_area || !P->union_volume || !P->shape_err ||
-            !P->poly_off || !P->poly_v)
+        if (!P->poly_area || !P->union_area || !P->union_volume || !P->shape_err || !P->poly_off ||
+            !P->poly_v)
             goto nomem;
         P->n_poly_v = npv;
         int64_t ip = 0, ivt = 0, iff = 0, ipv = 0;
@@ -1747,8 +1762,8 @@ adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *out,
     o->disk_shape_error = s->n_agg > 0 ? serr / (double)s->n_agg : 0;
     o->disk_fraction = a_union / A;
     double v1, out1, v2, out2;
-    int bad = measure_voids(s, ag, 0.05 * r, &v1, &out1) ||
-              measure_voids(s, ag, 0.025 * r, &v2, &out2);
+    int bad =
+        measure_voids(s, ag, 0.05 * r, &v1, &out1) || measure_voids(s, ag, 0.025 * r, &v2, &out2);
     free(ag);
     free(uv);
     if (bad) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory (raster)", __func__);

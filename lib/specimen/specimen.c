@@ -526,9 +526,9 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
         o->mastic_ball_density = ps.mastic_ball_density;
         o->aggregate_clump_density = ps.aggregate_clump_density;
         o->mastic_solid_fraction = (double)s->n_mastic * ADEM_SPC_PI * r * r / ps.section_area;
-        o->mastic_fill_ratio = vc < V ? (double)s->mastic_sites * 2.0 * sqrt(3.0) * r * r *
-                                            s->sec_thickness / (V - vc)
-                                      : 0;
+        o->mastic_fill_ratio =
+            vc < V ? (double)s->mastic_sites * 2.0 * sqrt(3.0) * r * r * s->sec_thickness / (V - vc)
+                   : 0;
     }
     return adem_spc_max_overlap(s, &o->max_aggregate_overlap);
 }

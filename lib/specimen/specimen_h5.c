@@ -424,8 +424,8 @@ static void *read_ds(reader *r, hid_t loc, const char *where, const char *name, 
     return buf;
 }
 
-static int read_fields(reader *r, hid_t g, const char *where, void *base,
-                       const def_field *fields, size_t nfields)
+static int read_fields(reader *r, hid_t g, const char *where, void *base, const def_field *fields,
+                       size_t nfields)
 {
     for (size_t i = 0; i < nfields && !r->st; ++i) {
         const def_field *f = &fields[i];
@@ -604,8 +604,7 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
             P->poly_area = read_ds(r, g, S, "polygon_area", MD, sizeof(double), 1, na, NULL);
             P->union_area = read_ds(r, g, S, "union_area", MD, sizeof(double), 1, na, NULL);
             P->union_volume = read_ds(r, g, S, "union_volume", MD, sizeof(double), 1, na, NULL);
-            P->shape_err =
-                read_ds(r, g, S, "polygon_shape_error", MD, sizeof(double), 1, na, NULL);
+            P->shape_err = read_ds(r, g, S, "polygon_shape_error", MD, sizeof(double), 1, na, NULL);
             P->n_poly_v = npv;
             if (!r->st && (P->axis < 0 || P->axis > 2 || P->axis != axis))
                 r->st = adem_fail(ADEM_ERR_FORMAT,

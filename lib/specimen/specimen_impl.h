@@ -51,7 +51,7 @@ typedef struct adem_spc_agg {
 
 /* A plane section's own data (adem_specimen_plane_section_create). */
 typedef struct adem_spc_plane {
-    int on; /* 1 for a plane section */
+    int on;           /* 1 for a plane section */
     int axis, iu, iv; /* normal axis and the in-plane axes (u, v) */
     double position;
     double rect_lo[2], rect_hi[2]; /* section rectangle of the mould in (u, v), m */
@@ -64,8 +64,8 @@ typedef struct adem_spc_plane {
         attach_added, attach_moved, dropped;
     double base_void_area; /* void area before any deletion, m^2 */
     double *poly_area, *union_area, *union_volume, *shape_err; /* per aggregate */
-    int64_t *poly_off; /* n_agg + 1 */
-    double *poly_v;    /* 3 per polygon vertex, world frame */
+    int64_t *poly_off;                                         /* n_agg + 1 */
+    double *poly_v; /* 3 per polygon vertex, world frame */
     int64_t n_poly_v;
 } adem_spc_plane;
 

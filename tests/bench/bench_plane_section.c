@@ -18,8 +18,8 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static int section(const char *name, const adem_specimen *src, const char *variant,
-                   double radius, double chip)
+static int section(const char *name, const adem_specimen *src, const char *variant, double radius,
+                   double chip)
 {
     adem_plane_section_def pd;
     adem_plane_section_def_init(&pd);

@@ -1057,7 +1057,6 @@ START_TEST(test_compact)
 }
 END_TEST
 
-
 /* ---------------------------------------------------------------- plane sections */
 
 /* Cross-sections of a cube and a tetrahedron against closed forms. */
@@ -1146,12 +1145,11 @@ START_TEST(test_plane_section)
            (long long)ps.aggregates, (long long)ps.disks, (long long)ps.mastic_balls,
            (long long)ps.bonds, (long long)ps.bonds_mastic_mastic,
            (long long)ps.bonds_mastic_aggregate, ps.aggregate_area_fraction, ps.disk_fraction,
-           ps.disk_area_error, ps.mastic_area_fraction, ps.air_voids_pct,
-           ps.air_voids_target_pct, ps.air_voids_unfillable_pct, ps.air_voids_raster_error_pct,
-           ps.cluster_mastic_fraction, (long long)ps.cluster_aggregates,
-           (long long)ps.aggregates, (long long)ps.lattice_sites, (long long)ps.relocated,
-           (long long)ps.gap_filled, (long long)ps.deleted, (long long)ps.stray_deleted,
-           (long long)ps.attach_added, (long long)ps.attach_moved,
+           ps.disk_area_error, ps.mastic_area_fraction, ps.air_voids_pct, ps.air_voids_target_pct,
+           ps.air_voids_unfillable_pct, ps.air_voids_raster_error_pct, ps.cluster_mastic_fraction,
+           (long long)ps.cluster_aggregates, (long long)ps.aggregates, (long long)ps.lattice_sites,
+           (long long)ps.relocated, (long long)ps.gap_filled, (long long)ps.deleted,
+           (long long)ps.stray_deleted, (long long)ps.attach_added, (long long)ps.attach_moved,
            (long long)ps.aggregates_dropped, ps.lightest_aggregate_mass);
     /* every sphere lies in the plane: exactly (the coordinate is assigned, not computed) */
     size_t np = 0, nm = 0;
@@ -1224,8 +1222,8 @@ START_TEST(test_plane_section)
                   ps.air_voids_raster_error_pct);
     /* aggregate + mastic + voids = the section (1e-9: the raster counts the polygons' pixels,
      * the fractions use the exact polygon areas, so up to the raster's error) */
-    ck_assert(fabs(ps.aggregate_area_fraction + ps.mastic_area_fraction +
-                   ps.air_voids_pct / 100 - 1) < 0.01);
+    ck_assert(fabs(ps.aggregate_area_fraction + ps.mastic_area_fraction + ps.air_voids_pct / 100 -
+                   1) < 0.01);
     /* bonds: every pair within the bond reach (1e-12 m rounding), types as documented */
     size_t nb = 0;
     adem_specimen_get_bonds(p, NULL, NULL, NULL, 0, &nb);
@@ -1353,7 +1351,7 @@ START_TEST(test_plane_bad_input)
         p = (adem_specimen *)&pd;                                                                  \
         ADEM_ASSERT_FAILS(adem_specimen_plane_section_create(&p, g_box, &pd), code, needle);       \
         ck_assert_ptr_null(p);                                                                     \
-        ck_assert(adem_test_contains(adem_last_error(), "adem_specimen_plane_section_create"));   \
+        ck_assert(adem_test_contains(adem_last_error(), "adem_specimen_plane_section_create"));    \
     } while (0)
     PBAD(pd.normal_axis = 3, ADEM_ERR_INVALID, "normal_axis = 3");
     PBAD(pd.normal_axis = -1, ADEM_ERR_INVALID, "normal_axis = -1");
