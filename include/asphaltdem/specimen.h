@@ -585,9 +585,11 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    be met and every ball is then kept.
  * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
  *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
- *    to the cluster (or the nearest cluster ball is moved to touch it); balls outside the
- *    cluster in groups without an aggregate are deleted and count as voids; the deletion is
- *    re-balanced. What was done is in adem_plane_section_stats.
+ *    to the cluster (or the nearest cluster ball is moved to touch it); one that no ball can
+ *    reach (a sliver wedged between other aggregates: a few in a thousand) is dropped, its
+ *    area becoming mastic or void; balls outside the cluster in groups without an aggregate
+ *    are deleted and count as voids; the deletion is re-balanced. What was done is in
+ *    adem_plane_section_stats.
  * The result is a section (adem_specimen_section_info: is_section 1, cut_axis = normal_axis,
  * thickness t) and a specimen like any other (add_to_world, stats_get, save and load).
  * Fails with ADEM_ERR_NULL, ADEM_ERR_UNINIT, ADEM_ERR_INVALID (bad field: the message names

@@ -1379,6 +1379,16 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         }
         if (!changed) break;
     }
+    {
+        /* a last sweep: balls the last re-balancing left outside the cluster go as voids */
+        int64_t main = components(&c);
+        if (main < 0) goto nomem;
+        for (int64_t i = 0; i < c.nb; ++i)
+            if (c.alive[i] && uf_find(c.uf, c.na + i) != main) {
+                ball_kill(&c, i);
+                ++n_stray;
+            }
+    }
 
     /* 6. the specimen */
     amap = malloc(((size_t)c.na + 1) * sizeof *amap);
