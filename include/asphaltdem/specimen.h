@@ -573,16 +573,17 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    (a failing site pushed out of the disks by at most r, kept if it then passes and stays
  *    >= 1.9 r from the balls kept so far), then a gap fill: candidate centres on a grid of
  *    r / 4 are added where they pass the same tests, so mastic reaches every gap in which a
- *    ball fits.
+ *    ball fits; then relaxation sweeps: each ball in turn takes the step of r / 4 that covers
+ *    the most void area (item 3), if it keeps every bond and the tests above, and the gap
+ *    fill runs again, until nothing moves (at most 6 sweeps).
  * 3. Air voids, by true area: a pixel (raster of r / 20) outside the polygons is mastic if a
  *    kept ball's centre lies within sqrt(2) r of it (so a complete lattice has no voids), else
  *    void. Sites are deleted at random (seed) until the void area is as close to
  *    air_voids_pct of the section area as one deletion allows; a deletion that would leave
  *    an aggregate without a bonded ball or a ball without any bond is skipped. Area that no
  *    ball reaches (gaps narrower than the gap rule lets a ball into, holes between balls too
- *    small for one more) is void from the start (air_voids_unfillable_pct: about 9.5 % of the
- *    AC13 slab's section with 1 mm balls, 4.9 % with 0.5 mm ones); a target below it cannot
- *    be met and every ball is then kept.
+ *    small for one more) is void from the start (air_voids_unfillable_pct); a target below it
+ *    cannot be met and every ball is then kept.
  * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
  *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
  *    to the cluster (or the nearest cluster ball is moved to touch it); one that no ball can
@@ -637,15 +638,17 @@ typedef struct adem_plane_section_stats {
     int64_t lattice_sites;           /**< lattice sites that passed the gap rule */
     int64_t relocated;               /**< sites kept after relocation */
     int64_t gap_filled;              /**< balls added by the gap fill */
+    int64_t relaxed;                 /**< local moves of balls onto voids (relaxation sweeps) */
     int64_t deleted;                 /**< balls deleted as air voids */
     int64_t stray_deleted;           /**< balls outside the cluster deleted (counted as voids) */
     int64_t attach_added; /**< balls added to bond an isolated aggregate to the cluster */
     int64_t attach_moved; /**< balls moved to touch an isolated aggregate */
     /** aggregates that no ball could bond to the cluster, dropped (their area became
-     *  mastic or void); 0 in the tests */
+     *  mastic or void) */
     int64_t aggregates_dropped;
-    /** air voids before any deletion, % of the section area: the gaps no ball reaches (narrower
-     *  than the gap rule lets a ball into); a target below it cannot be met */
+    /** air voids before any deletion, % of the section area: the area no ball reaches (gaps
+     *  narrower than the gap rule lets a ball into, holes between balls too small for one
+     *  more); a target below it cannot be met */
     double air_voids_unfillable_pct;
     int64_t bonds;                  /**< all bonds */
     int64_t bonds_mastic_mastic;    /**< mastic-mastic bonds */

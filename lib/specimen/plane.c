@@ -961,6 +961,111 @@ static void ctx_free(plane_ctx *c)
     free(c->uf);
 }
 
+/* Gap fill: candidate centres on a grid of r / 4, in order, added where they pass the gap
+ * rule, lie outside the polygons and at least 1.9 r from every ball (counted: also entered
+ * in the raster). Returns the balls added, -1 (memory). */
+static int64_t gap_fill(plane_ctx *c, int counted)
+{
+    const double r = c->r, step = 0.25 * r;
+    int nu = (int)floor((c->hi[0] - c->lo[0] - 2 * r) / step + 1e-9) + 1;
+    int nv = (int)floor((c->hi[1] - c->lo[1] - 2 * r) / step + 1e-9) + 1;
+    int64_t n = 0;
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            double p[2] = {c->lo[0] + r + i * step, c->lo[1] + r + j * step};
+            if (balls_near(c, p, 1.9 * r, -1, NULL, NULL) || !gap_ok(c, p) || !outside_polys(c, p))
+                continue;
+            if (ball_add(c, p)) return -1;
+            if (counted) {
+                raster_cover(c, p, 1);
+                agg_count(c, p, 1);
+            }
+            ++n;
+        }
+    return n;
+}
+
+/* Does ball i keep every bond it has at x when it moves to p? */
+static int keeps_bonds(const plane_ctx *c, int64_t i, const double *x, const double *p)
+{
+    const double reach = 2 * c->r + c->bgap, reach2 = reach * reach;
+    int cu, cv;
+    bcell(c, x, &cu, &cv);
+    for (int y = cv - 1; y <= cv + 1; ++y) {
+        if (y < 0 || y >= c->bn[1]) continue;
+        for (int u = cu - 1; u <= cu + 1; ++u) {
+            if (u < 0 || u >= c->bn[0]) continue;
+            for (int64_t j = c->head[(int64_t)y * c->bn[0] + u]; j >= 0; j = c->next[j]) {
+                if (j == i || !c->alive[j]) continue;
+                const double *w = c->bx + 2 * j;
+                double dx = x[0] - w[0], dy = x[1] - w[1], ex = p[0] - w[0], ey = p[1] - w[1];
+                if (dx * dx + dy * dy <= reach2 && ex * ex + ey * ey > reach2) return 0;
+            }
+        }
+    }
+    size_t cell = grid2_cell(&c->gd, x);
+    for (int64_t e = c->gd.start[cell]; e < c->gd.start[cell + 1]; ++e) {
+        int32_t k = c->gd.item[e];
+        if (c->ag[c->downer[k]].dropped) continue;
+        const double *q = c->dc + 2 * k;
+        double lim = c->r + c->dr[k] + c->bgap;
+        double dx = x[0] - q[0], dy = x[1] - q[1], ex = p[0] - q[0], ey = p[1] - q[1];
+        if (dx * dx + dy * dy <= lim * lim && ex * ex + ey * ey > lim * lim) return 0;
+    }
+    return 1;
+}
+
+/* One sweep of local moves: each ball in turn takes the step of 0.25 r (8 directions) that
+ * uncovers the fewest and covers the most void pixels, if any gains, keeping every bond it
+ * has, the gap rule, the polygons, the mould and 1.9 r from the other balls; balls of the bottom
+ * and top rows move only sideways, so that the rows keep touching the faces. Returns the moves. */
+static int64_t relax_sweep(plane_ctx *c)
+{
+    static const double dirs[8][2] = {{1, 0},
+                                      {-1, 0},
+                                      {0, 1},
+                                      {0, -1},
+                                      {0.7071, 0.7071},
+                                      {-0.7071, 0.7071},
+                                      {0.7071, -0.7071},
+                                      {-0.7071, -0.7071}};
+    const double r = c->r, top = c->hi[1] - r, bot = c->lo[1] + r, eps = 1e-12 * r;
+    int64_t moved = 0;
+    for (int64_t i = 0; i < c->nb; ++i) {
+        if (!c->alive[i]) continue;
+        double x[2] = {c->bx[2 * i], c->bx[2 * i + 1]}, best[2] = {0, 0};
+        const int pinned = fabs(x[1] - top) < eps || fabs(x[1] - bot) < eps;
+        int64_t gain = 0;
+        for (int d = 0; d < 8; ++d) {
+            if (pinned && dirs[d][1] != 0) continue;
+            double p[2] = {x[0] + 0.25 * r * dirs[d][0], x[1] + 0.25 * r * dirs[d][1]};
+            if (!in_rect(c, p) || !gap_ok(c, p) || !outside_polys(c, p) ||
+                balls_near(c, p, 1.9 * r, i, NULL, NULL) || !keeps_bonds(c, i, x, p))
+                continue;
+            int64_t before = c->n_void;
+            raster_cover(c, x, -1);
+            raster_cover(c, p, 1);
+            int64_t g = before - c->n_void;
+            raster_cover(c, p, -1);
+            raster_cover(c, x, 1);
+            if (g > gain) gain = g, best[0] = p[0], best[1] = p[1];
+        }
+        if (gain <= 0) continue;
+        agg_count(c, x, -1);
+        raster_cover(c, x, -1);
+        ball_unlink(c, i);
+        c->bx[2 * i] = best[0], c->bx[2 * i + 1] = best[1];
+        int cu, cv;
+        int64_t cell = bcell(c, best, &cu, &cv);
+        c->next[i] = c->head[cell];
+        c->head[cell] = i;
+        raster_cover(c, best, 1);
+        agg_count(c, best, 1);
+        ++moved;
+    }
+    return moved;
+}
+
 /* Section rectangle of the mould in (u, v); 0 if the plane misses the mould. */
 static int section_rect(const adem_specimen *src, int axis, double pos, double lo[2], double hi[2])
 {
@@ -1243,18 +1348,9 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
     free(rej);
     rej = NULL;
     {
-        const double step = 0.25 * r;
-        int nu = (int)floor((rhi[0] - rlo[0] - 2 * r) / step + 1e-9) + 1;
-        int nv = (int)floor((rhi[1] - rlo[1] - 2 * r) / step + 1e-9) + 1;
-        for (int j = 0; j < nv; ++j)
-            for (int i = 0; i < nu; ++i) {
-                double p[2] = {rlo[0] + r + i * step, rlo[1] + r + j * step};
-                if (balls_near(&c, p, 1.9 * r, -1, NULL, NULL) || !gap_ok(&c, p) ||
-                    !outside_polys(&c, p))
-                    continue;
-                if (ball_add(&c, p)) goto nomem;
-                ++n_fill;
-            }
+        int64_t k = gap_fill(&c, 0);
+        if (k < 0) goto nomem;
+        n_fill += k;
     }
 
     /* 4. the raster of the area measure, with every ball counted */
@@ -1276,6 +1372,16 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
     for (int64_t i = 0; i < c.nb; ++i) {
         raster_cover(&c, c.bx + 2 * i, 1);
         agg_count(&c, c.bx + 2 * i, 1);
+    }
+
+    /* Then balls move where they cover more of the voids, and the room this makes is filled. */
+    int64_t n_relax = 0;
+    for (int sweep = 0; sweep < 6; ++sweep) {
+        int64_t moved = relax_sweep(&c), added = gap_fill(&c, 1);
+        if (added < 0) goto nomem;
+        n_relax += moved;
+        n_fill += added;
+        if (moved + added == 0) break;
     }
 
     /* 5. connectivity and air voids, re-balanced until both hold */
@@ -1300,7 +1406,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
             perm[j] = tmp;
         }
     }
-    for (int iter = 0; iter < 6; ++iter) {
+    for (int iter = 0; iter < 20; ++iter) {
         int changed = 0;
         int64_t main = components(&c);
         if (main < 0) goto nomem;
@@ -1380,9 +1486,15 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         if (!changed) break;
     }
     {
-        /* a last sweep: balls the last re-balancing left outside the cluster go as voids */
+        /* a last sweep, should the loop have run out: aggregates outside the cluster are
+         * dropped, balls outside it go as voids */
         int64_t main = components(&c);
         if (main < 0) goto nomem;
+        for (int64_t a = 0; a < c.na; ++a)
+            if (!c.ag[a].dropped && uf_find(c.uf, a) != main) {
+                agg_drop(&c, a);
+                ++n_dropped;
+            }
         for (int64_t i = 0; i < c.nb; ++i)
             if (c.alive[i] && uf_find(c.uf, c.na + i) != main) {
                 ball_kill(&c, i);
@@ -1605,6 +1717,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         P->lattice_sites = n_lat;
         P->relocated = n_reloc;
         P->gap_filled = n_fill;
+        P->relaxed = n_relax;
         P->deleted = n_del;
         P->stray_deleted = n_stray;
         P->attach_added = n_add;
@@ -1724,6 +1837,7 @@ adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *out,
     o->lattice_sites = P->lattice_sites;
     o->relocated = P->relocated;
     o->gap_filled = P->gap_filled;
+    o->relaxed = P->relaxed;
     o->deleted = P->deleted;
     o->stray_deleted = P->stray_deleted;
     o->attach_added = P->attach_added;

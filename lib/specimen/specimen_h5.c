@@ -91,6 +91,7 @@ static const def_field plane_fields[] = {
     PF(lattice_sites, F_I64, 1),
     PF(relocated, F_I64, 1),
     PF(gap_filled, F_I64, 1),
+    PF(relaxed, F_I64, 1),
     PF(deleted, F_I64, 1),
     PF(stray_deleted, F_I64, 1),
     PF(attach_added, F_I64, 1),

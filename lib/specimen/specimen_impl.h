@@ -60,7 +60,7 @@ typedef struct adem_spc_plane {
     uint64_t seed;
     double row_spacing_ratio;
     double area_before; /* polygon area before chip removal, m^2 */
-    int64_t chips_removed, lattice_sites, relocated, gap_filled, deleted, stray_deleted,
+    int64_t chips_removed, lattice_sites, relocated, gap_filled, relaxed, deleted, stray_deleted,
         attach_added, attach_moved, dropped;
     double base_void_area; /* void area before any deletion, m^2 */
     double *poly_area, *union_area, *union_volume, *shape_err; /* per aggregate */

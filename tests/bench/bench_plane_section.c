@@ -48,18 +48,20 @@ static int section(const char *name, const adem_specimen *src, const char *varia
         if (g.coarse_passing_target_pct[i] > 0 || i == 0)
             worst = fmax(worst, fabs(g.coarse_passing_pct[i] - g.coarse_passing_target_pct[i]));
     printf("  %-10s plane %6.2f s  stats %5.2f s  spheres %lld: disks %lld (%lld aggregates, "
-           "max %d/agg), balls %lld (lattice %lld, relocated %lld, gap fill %lld, deleted %lld, "
+           "max %d/agg), balls %lld (lattice %lld, relocated %lld, gap fill %lld, relaxed %lld, "
+           "deleted %lld, "
            "stray %lld, attach +%lld/moved %lld, dropped %lld aggs)  bonds %lld (mm %lld, ma "
            "%lld)  cluster %.4f of balls, %lld/%lld aggs, isolated %lld  rows %d x %.4f  top "
            "gap %.2g m bottom gap %.2g m\n",
            variant, t1 - t0, t2 - t1, (long long)(o.disks + o.mastic_balls), (long long)o.disks,
            (long long)o.aggregates, o.disks_per_aggregate_max, (long long)o.mastic_balls,
            (long long)o.lattice_sites, (long long)o.relocated, (long long)o.gap_filled,
-           (long long)o.deleted, (long long)o.stray_deleted, (long long)o.attach_added,
-           (long long)o.attach_moved, (long long)o.aggregates_dropped, (long long)o.bonds,
-           (long long)o.bonds_mastic_mastic, (long long)o.bonds_mastic_aggregate,
-           o.cluster_mastic_fraction, (long long)o.cluster_aggregates, (long long)o.aggregates,
-           (long long)o.isolated_balls, o.rows, o.row_spacing_ratio, o.top_gap, o.bottom_gap);
+           (long long)o.relaxed, (long long)o.deleted, (long long)o.stray_deleted,
+           (long long)o.attach_added, (long long)o.attach_moved, (long long)o.aggregates_dropped,
+           (long long)o.bonds, (long long)o.bonds_mastic_mastic,
+           (long long)o.bonds_mastic_aggregate, o.cluster_mastic_fraction,
+           (long long)o.cluster_aggregates, (long long)o.aggregates, (long long)o.isolated_balls,
+           o.rows, o.row_spacing_ratio, o.top_gap, o.bottom_gap);
     printf("             areas: aggregate %.4f (before chips %.4f, %lld chips, %.4f dropped), "
            "disks %.4f (area error %.4f, max %.3f, shape %.3f), mastic %.4f, air voids %.3f %% "
            "(target %.2f, unfillable %.3f, raster error %.3f)  worst coarse sieve by area %.2f "

@@ -1113,7 +1113,7 @@ START_TEST(test_plane_polygon)
 END_TEST
 
 /* The target of the plane tests: 15 % of the section area. With 1 mm balls 9-12 % of a 2-D
- * section lies in gaps no ball reaches (reported as air_voids_unfillable_pct: 11.5 % in this
+ * section lies in gaps no ball reaches (reported as air_voids_unfillable_pct: 9.7 % in this
  * box's section), so the default 4 % is out of reach; 15 % exercises the deletion. */
 #define PLANE_AIR 15.0
 
@@ -1140,7 +1140,8 @@ START_TEST(test_plane_section)
            "%lld bonds (mm %lld, ma %lld), aggregate area %.3f (disks %.3f, area error %.4f), "
            "mastic %.3f, air voids %.2f %% (target %.1f, unfillable %.2f, raster error %.3f), "
            "cluster %.4f of the balls with %lld of %lld aggregates, lattice %lld, relocated "
-           "%lld, gap fill %lld, deleted %lld, stray %lld, attached +%lld/moved %lld, dropped "
+           "%lld, gap fill %lld, relaxation moves %lld, deleted %lld, stray %lld, attached "
+           "+%lld/moved %lld, dropped "
            "%lld, lightest body %.3g kg\n",
            (long long)ps.aggregates, (long long)ps.disks, (long long)ps.mastic_balls,
            (long long)ps.bonds, (long long)ps.bonds_mastic_mastic,
@@ -1148,9 +1149,10 @@ START_TEST(test_plane_section)
            ps.disk_area_error, ps.mastic_area_fraction, ps.air_voids_pct, ps.air_voids_target_pct,
            ps.air_voids_unfillable_pct, ps.air_voids_raster_error_pct, ps.cluster_mastic_fraction,
            (long long)ps.cluster_aggregates, (long long)ps.aggregates, (long long)ps.lattice_sites,
-           (long long)ps.relocated, (long long)ps.gap_filled, (long long)ps.deleted,
-           (long long)ps.stray_deleted, (long long)ps.attach_added, (long long)ps.attach_moved,
-           (long long)ps.aggregates_dropped, ps.lightest_aggregate_mass);
+           (long long)ps.relocated, (long long)ps.gap_filled, (long long)ps.relaxed,
+           (long long)ps.deleted, (long long)ps.stray_deleted, (long long)ps.attach_added,
+           (long long)ps.attach_moved, (long long)ps.aggregates_dropped,
+           ps.lightest_aggregate_mass);
     /* every sphere lies in the plane: exactly (the coordinate is assigned, not computed) */
     size_t np = 0, nm = 0;
     adem_specimen_get_pebbles(p, NULL, NULL, NULL, 0, &np);

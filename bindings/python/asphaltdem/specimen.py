@@ -111,6 +111,7 @@ class PlaneSectionStats(S._Struct):
                 ("raster_pixel", _d), ("aggregates", _i64), ("disks", _i64),
                 ("disks_per_aggregate_max", _i32), ("mastic_balls", _i64),
                 ("lattice_sites", _i64), ("relocated", _i64), ("gap_filled", _i64),
+                ("relaxed", _i64),
                 ("deleted", _i64), ("stray_deleted", _i64), ("attach_added", _i64),
                 ("attach_moved", _i64), ("aggregates_dropped", _i64),
                 ("air_voids_unfillable_pct", _d), ("bonds", _i64),
