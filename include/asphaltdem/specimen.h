@@ -582,7 +582,8 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    air_voids_pct of the section area as one deletion allows; a deletion that would leave
  *    an aggregate without a bonded ball or a ball without any bond is skipped. Area that no
  *    ball reaches (gaps narrower than the gap rule lets a ball into, holes between balls too
- *    small for one more) is void from the start (air_voids_unfillable_pct); a target below it
+ *    small for one more) is void from the start (air_voids_unfillable_pct: in the AC13
+ *    slab's section about 8 % with 1 mm balls, 3.5 % with 0.5 mm ones); a target below it
  *    cannot be met and every ball is then kept.
  * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
  *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
