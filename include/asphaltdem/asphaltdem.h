@@ -12,4 +12,5 @@
 #include <asphaltdem/material.h>
 #include <asphaltdem/specimen.h>
 #include <asphaltdem/experiment.h>
+#include <asphaltdem/wheel_tracking.h>
 #endif
