@@ -1,2 +1,3 @@
 # sources of lib/analysis
 adem_sources += files('creep_test.c')
+adem_sources += files('wheel_tracking.c')

@@ -1,0 +1,440 @@
+/* The loaded rolling wheel and the virtual wheel tracking test: the drive law against its
+ * closed form, rolling without slip, the load servo, pass counting and reversal on a rigid bed
+ * of fixed balls, DS from d45/d60, a small section whose rut grows over a few passes and is
+ * bit-identical on 1 and 2 threads, and bad input. */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+Suite *wheel_suite(void);
+
+static const double PI_ = 3.14159265358979323846;
+
+/* ---- the drive law ---------------------------------------------------------------------- */
+
+START_TEST(test_drive_law)
+{
+    adem_wheel_def d;
+    adem_wheel_def_init(&d);
+    const double T = d.pass_time, L = d.travel, sd = d.start_delay, a = d.reversal_fraction;
+    double u;
+    int64_t pass;
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u, &pass, &d, 0.0));
+    ck_assert_int_eq(pass, 0);
+    ck_assert_msg(u == -0.5 * L, "at rest at the start of the travel before pass 1: u = %g", u);
+    /* the half-cosine reversals are symmetric: the centre is crossed at half the pass (to the
+     * rounding of the closed form, 1e-15 of the travel) */
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u, &pass, &d, sd + 0.5 * T));
+    ck_assert_int_eq(pass, 1);
+    ck_assert_msg(fabs(u) < 1e-15 * L * 10, "centre crossed at half pass 1: u = %g", u);
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u, &pass, &d, sd + 1.5 * T));
+    ck_assert_int_eq(pass, 2);
+    ck_assert_msg(fabs(u) < 1e-14 * L, "centre crossed at half pass 2: u = %g", u);
+    /* the end of pass 1 and the start of pass 2 are the far end of the travel */
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u, &pass, &d, sd + T * (1.0 - 1e-12)));
+    ADEM_ASSERT_REL(u, 0.5 * L, 1e-9, "pass 1 ends at +travel/2 (to the speed x 1e-12 T)");
+    /* constant speed V = L / (T (1 - a)) in the middle of a pass (central difference of a
+     * linear function: exact to rounding, 1e-9 for h = 1e-6 T) */
+    double h = 1e-6 * T, u1, u2, V = L / (T * (1.0 - a));
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u1, &pass, &d, sd + 0.3 * T - h));
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u2, &pass, &d, sd + 0.3 * T + h));
+    ADEM_ASSERT_REL((u2 - u1) / (2 * h), V, 1e-7, "the constant speed of the mid-pass");
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u1, &pass, &d, sd + 1.3 * T - h));
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u2, &pass, &d, sd + 1.3 * T + h));
+    ADEM_ASSERT_REL((u2 - u1) / (2 * h), -V, 1e-7, "pass 2 comes back at the same speed");
+    /* smooth reversal: the speed grows as V (pi t / (a T))^2 / 4 from rest, so a step of
+     * h = 1e-4 a T moves u by V h^3 pi^2 / (12 (aT)^2) ~ 1e-9 V h: take 1e-6 as the bound */
+    h = 1e-4 * a * T;
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u1, &pass, &d, sd));
+    ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u2, &pass, &d, sd + h));
+    ck_assert_msg(fabs(u2 - u1) < 1e-6 * V * h, "starts from rest: moved %g in %g s", u2 - u1, h);
+    /* the crank: u = -(L/2) cos(pi t / T) */
+    d.drive = ADEM_WHEEL_DRIVE_CRANK;
+    for (int k = 1; k < 8; ++k) {
+        double c = sd + 0.37 * T * k;
+        ADEM_OK_OR_FAIL(adem_wheel_drive_eval(&u, &pass, &d, c));
+        double want = -0.5 * L * cos(PI_ * (c - sd) / T);
+        ck_assert_msg(fabs(u - want) <= 1e-15 * L * 10, "crank at %g: %g vs %g", c, u, want);
+        ck_assert_int_eq(pass, (int64_t)floor((c - sd) / T) + 1);
+    }
+}
+END_TEST
+
+/* ---- a wheel on a rigid bed of fixed balls ----------------------------------------------- */
+
+typedef struct bed {
+    adem_world *w;
+    adem_integrator *it;
+    adem_fixture *wheel;
+    adem_wheel_def wd;
+    double max_slip;   /* largest |omega R - v| / |v| over the steps */
+    int64_t steps_checked;
+} bed;
+
+static const double BED_R = 1e-3, BED_K = 1e4;
+
+/* A row of 61 fixed balls (r = 1 mm, 2 mm apart, touching) along x on z = r; a wheel of
+ * radius 20 mm, 10 mm wide, 10 N, 40 mm travel, 20 ms a pass; rubber k = 1e4 N/m (10 N press
+ * it ~1 mm: some 6 balls carry the load); dt = 1e-6 s (the wheel's servo is the only dynamics:
+ * the balls are fixed). */
+static void bed_make(bed *b, int rolling)
+{
+    memset(b, 0, sizeof *b);
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    wdf.gravity[2] = 0.0;
+    wdf.lo[0] = -0.08, wdf.lo[1] = -0.02, wdf.lo[2] = -0.01;
+    wdf.hi[0] = 0.08, wdf.hi[1] = 0.02, wdf.hi[2] = 0.06;
+    wdf.threads = 1;
+    ADEM_OK_OR_FAIL(adem_world_create(&b->w, &wdf));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t ball, rubber;
+    ADEM_OK_OR_FAIL(adem_world_add_material(b->w, &md, &ball));
+    ADEM_OK_OR_FAIL(adem_world_add_material(b->w, &md, &rubber));
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.kn = BED_K, ld.ks = BED_K * 2.0 / 7.0, ld.friction = 0.5;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&m, &ld));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(b->w, ball, rubber, m));
+    adem_contact_model_destroy(m);
+    double x[61 * 3], r[61];
+    for (int k = 0; k < 61; ++k) x[3 * k] = -0.06 + 2e-3 * k, x[3 * k + 1] = 0, x[3 * k + 2] = BED_R, r[k] = BED_R;
+    int64_t first;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(b->w, ball, 61, x, r, &first));
+    for (int k = 0; k < 61; ++k) ADEM_OK_OR_FAIL(adem_world_set_fixed(b->w, first + k, 1));
+    adem_wheel_def_init(&b->wd);
+    b->wd.radius = 0.02, b->wd.width = 0.01, b->wd.travel = 0.04, b->wd.pass_time = 0.02;
+    b->wd.load = 10.0, b->wd.load_ramp_time = 0.002, b->wd.start_delay = 0.004;
+    b->wd.centre[0] = 0, b->wd.centre[1] = 0, b->wd.centre[2] = 2 * BED_R + 0.02;
+    b->wd.contact_stiffness = BED_K;
+    b->wd.rolling = rolling;
+    b->wd.material = rubber;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_create(&b->wheel, b->w, &b->wd));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = 1e-6;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&b->it, b->w, &id));
+}
+
+static void bed_free(bed *b)
+{
+    adem_integrator_destroy(b->it);
+    adem_world_destroy(b->w);
+}
+
+static int check_rolling(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)w, (void)step, (void)time;
+    bed *b = user;
+    adem_wheel_state s;
+    if (adem_fixture_wheel_state_get(&s, b->wheel)) return 1;
+    double v = s.velocity[0], om = s.angular_velocity[1];
+    if (fabs(v) > 1e-3) {
+        double slip = fabs(om * b->wd.radius - v) / fabs(v);
+        if (slip > b->max_slip) b->max_slip = slip;
+        b->steps_checked++;
+    }
+    return 0;
+}
+
+START_TEST(test_wheel_on_bed)
+{
+    bed b;
+    bed_make(&b, 1);
+    /* start delay (4000 steps) and three passes of 20000 steps */
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(b.it, 4000 + 3 * 20000, check_rolling, &b));
+    /* rolling without slip: omega = v / R, so omega R = v to rounding (1e-9 as the issue asks) */
+    ck_assert_msg(b.steps_checked > 50000, "%lld moving steps checked", (long long)b.steps_checked);
+    ck_assert_msg(b.max_slip < 1e-9, "omega R differs from v by %g relative", b.max_slip);
+    adem_wheel_state s;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, b.wheel));
+    ck_assert_int_eq(s.passes_done, 3);
+    ck_assert_int_eq(s.crossings, 3);
+    /* pass 3 ended at the far end: the wheel stands at u = +travel/2 (drive law exact to the
+     * rounding of the step times, 1e-9 of the travel) */
+    ADEM_ASSERT_REL(s.position[0], 0.02, 1e-9, "the end of an odd pass is +travel/2");
+    adem_wheel_pass P;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_pass_get(&P, b.wheel));
+    ck_assert_int_eq(P.pass, 3);
+    ck_assert_int_eq(P.steps, 20000);
+    /* the load servo: the bed's bumps (the wheel rides over balls 2 mm apart, ~1 mm rubber
+     * deflection over ~6 balls) move the axle by micrometres at 2.2 m/s; the proportional servo
+     * with relax 0.5 then lags by v_z / G, about 0.1 % of the load: the mean over a pass within
+     * 0.5 % and the load at the crossing within 0.2 % (the issue's targets) */
+    ck_assert_msg(fabs(P.load_mean / 10.0 - 1.0) < 5e-3, "mean load %g N", P.load_mean);
+    ck_assert_msg(fabs(P.crossing_load / 10.0 - 1.0) < 2e-3, "crossing load %g N", P.crossing_load);
+    ck_assert_msg(P.load_rms_error < 5e-3, "RMS load error %g", P.load_rms_error);
+    /* a rigid bed: every crossing at the same height, within the servo's deflection noise
+     * (0.2 % of the 1 mm rubber deflection = 2 um) */
+    double h3 = P.crossing_height;
+    ck_assert_msg(fabs(h3 - (2 * BED_R + 0.02 + BED_R)) < 1.5e-3, "axle height %g m", h3);
+    bed_free(&b);
+
+    /* sliding: omega stays 0 */
+    bed_make(&b, 0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(b.it, 4000 + 10000, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, b.wheel));
+    ck_assert_msg(s.angular_velocity[1] == 0.0 && fabs(s.velocity[0]) > 0.1,
+                  "sliding wheel: omega %g, v %g", s.angular_velocity[1], s.velocity[0]);
+    bed_free(&b);
+}
+END_TEST
+
+START_TEST(test_wheel_pass_records)
+{
+    bed b;
+    bed_make(&b, 1);
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_pass_get(&(adem_wheel_pass){0}, b.wheel), ADEM_ERR_STATE,
+                      "not completed a pass");
+    for (int p = 1; p <= 4; ++p) {
+        ADEM_OK_OR_FAIL(adem_integrator_run_steps(b.it, (p == 1 ? 4000 : 0) + 20000, NULL, NULL));
+        adem_wheel_pass P;
+        ADEM_OK_OR_FAIL(adem_fixture_wheel_pass_get(&P, b.wheel));
+        ck_assert_int_eq(P.pass, p);
+        adem_wheel_state s;
+        ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, b.wheel));
+        /* the wheel stands at the end of pass p: +travel/2 after odd passes, -travel/2 after
+         * even ones (reversal) */
+        double want = p % 2 ? 0.02 : -0.02;
+        ADEM_ASSERT_REL(s.position[0], want, 1e-9, "reversal at the travel's ends");
+        ck_assert_int_eq(s.crossings, p);
+        /* pass p lasts from start_delay + (p-1) T to start_delay + p T */
+        ADEM_ASSERT_REL(P.t_end, 0.004 + 0.02 * p, 1e-9, "pass end time");
+    }
+    /* state set/get round trip: what a restart or a cycle-jump driver writes */
+    adem_wheel_state s, s2;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, b.wheel));
+    s.passes_done = 100, s.crossings = 100, s.position[2] += 1e-4;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_set(b.wheel, &s));
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s2, b.wheel));
+    ck_assert_int_eq(s2.passes_done, 100);
+    ck_assert_int_eq(s2.crossings, 100);
+    ck_assert_msg(fabs(s2.position[2] - s.position[2]) < 1e-15, "position set");
+    s.clock = NAN;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_state_set(b.wheel, &s), ADEM_ERR_INVALID, "clock");
+    bed_free(&b);
+}
+END_TEST
+
+/* ---- dynamic stability ------------------------------------------------------------------- */
+
+START_TEST(test_ds)
+{
+    double ds;
+    /* DS = 15 N / (d60 - d45) with d in mm: 15 x 42 / 0.2 = 3150 passes/mm */
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_ds_compute(&ds, 1.0e-3, 1.2e-3, 42.0));
+    ADEM_ASSERT_REL(ds, 3150.0, 1e-12, "DS closed form");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, 1.2e-3, 1.2e-3, 42.0), ADEM_ERR_ILL_POSED,
+                      "d60");
+    ck_assert_msg(isinf(ds), "DS of a rut that stopped is infinite");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, NAN, 1e-3, 42.0), ADEM_ERR_INVALID, "d45");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, 0, 1e-3, -1.0), ADEM_ERR_INVALID,
+                      "passes_per_minute");
+}
+END_TEST
+
+/* ---- a small section --------------------------------------------------------------------- */
+
+static adem_specimen *small_box(void)
+{
+    adem_specimen_def sd;
+    adem_specimen_def_init(&sd);
+    sd.mould = ADEM_MOULD_BOX;
+    sd.mould_size[0] = 0.1, sd.mould_size[1] = 0.04, sd.mould_size[2] = 0.03;
+    sd.fill_mastic = 0;
+    sd.seed = 7;
+    sd.threads = 1;
+    adem_specimen *s = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_generate(&s, &sd));
+    return s;
+}
+
+/* 100 x 30 mm section, wheel travel 50 mm, lambda 1000 (a pass is 1.4 ms of DEM time), four
+ * passes */
+static void small_def(adem_wheel_tracking_def *d, const adem_specimen *src, int threads)
+{
+    adem_wheel_tracking_def_init(d);
+    d->source = src;
+    d->wheel.travel = 0.05;
+    d->lambda = 1000.0;
+    d->passes = 4;
+    d->threads = threads;
+}
+
+static int count_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, void *user)
+{
+    (void)wt, (void)p;
+    ++*(int *)user;
+    return 0;
+}
+
+START_TEST(test_small_section)
+{
+    adem_specimen *src = small_box();
+    uint64_t hash[2];
+    adem_wheel_tracking_pass P[2][4];
+    for (int t = 0; t < 2; ++t) {
+        adem_wheel_tracking_def d;
+        small_def(&d, src, t + 1);
+        adem_wheel_tracking *wt;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+        adem_wheel_tracking_info I;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+        ck_assert_int_eq(I.passes_planned, 4);
+        ck_assert_int_eq(I.plane_mode, 1);
+        ck_assert_msg(I.bonds > 0 && I.aggregates > 0 && I.mastic_balls > 0, "a bonded section");
+        int calls = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, count_pass, &calls));
+        ck_assert_int_eq(calls, 4);
+        size_t n = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P[t], 4, &n, wt));
+        ck_assert_int_eq(n, 4);
+        adem_world *w;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+        hash[t] = adem_world_state_hash(w);
+        /* the micromechanics answer for every aggregate and contact type */
+        size_t na = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_aggregates_get(NULL, 0, &na, wt));
+        ck_assert_int_eq((int64_t)na, I.aggregates);
+        adem_wheel_tracking_aggregate *A = malloc(na * sizeof *A);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_aggregates_get(A, na, &na, wt));
+        double moved = 0.0;
+        for (size_t k = 0; k < na; ++k) {
+            /* plane mode: no motion along y, rotation about y only */
+            /* plane mode keeps y exactly; the rotation about y is exact up to the rounding of
+             * the quaternion products (1e-12 rad over these few thousand steps) */
+            ck_assert_msg(A[k].dx[1] == 0.0 && fabs(A[k].rotation[0]) < 1e-12 &&
+                              fabs(A[k].rotation[2]) < 1e-12,
+                          "aggregate %zu left the plane: dy %g, rotation (%g, %g, %g)", k,
+                          A[k].dx[1], A[k].rotation[0], A[k].rotation[1], A[k].rotation[2]);
+            moved += fabs(A[k].dx[2]);
+        }
+        ck_assert_msg(moved > 0.0, "the aggregates moved");
+        free(A);
+        adem_wheel_tracking_contacts C[2 * ADEM_WT_CONTACT_TYPES];
+        int64_t broken = -1;
+        double coord = -1;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_contacts_get(C, 2 * ADEM_WT_CONTACT_TYPES, &broken,
+                                                         &coord, wt));
+        ck_assert_msg(C[2 * ADEM_WT_CONTACT_MASTIC_MASTIC + 1].count > 0, "mastic bonds counted");
+        ck_assert_msg(C[2 * ADEM_WT_CONTACT_WHEEL].count > 0, "wheel contacts counted");
+        ck_assert_msg(C[2 * ADEM_WT_CONTACT_MOULD].count > 0, "mould contacts counted");
+        ck_assert_msg(broken >= 0 && coord >= 0.0, "broken bonds and coordination reported");
+        adem_wheel_tracking_destroy(wt);
+    }
+    /* bit-identical on 1 and 2 threads */
+    ck_assert_msg(hash[0] == hash[1], "state hash %016llx (1 thread) vs %016llx (2 threads)",
+                  (unsigned long long)hash[0], (unsigned long long)hash[1]);
+    for (int k = 0; k < 4; ++k)
+        ck_assert_msg(P[0][k].rut == P[1][k].rut, "pass %d rut differs between thread counts", k + 1);
+    /* the rut grows: pass 1 is the reference (0), later crossings sit lower; the mean surface
+     * settlement is positive and grows */
+    ck_assert_msg(P[0][0].rut == 0.0, "rut of pass 1 is the reference");
+    ck_assert_msg(P[0][3].rut > P[0][1].rut && P[0][1].rut > 0.0, "rut %g, %g, %g mm",
+                  1e3 * P[0][1].rut, 1e3 * P[0][2].rut, 1e3 * P[0][3].rut);
+    ck_assert_msg(P[0][3].settlement > P[0][0].settlement && P[0][0].settlement > 0.0,
+                  "settlement %g -> %g mm", 1e3 * P[0][0].settlement, 1e3 * P[0][3].settlement);
+    for (int k = 0; k < 4; ++k)
+        ck_assert_msg(P[0][k].patch > 0.0 && P[0][k].pressure > 0.0, "patch and pressure measured");
+    adem_specimen_destroy(src);
+}
+END_TEST
+
+/* ---- bad input --------------------------------------------------------------------------- */
+
+START_TEST(test_bad_input)
+{
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t m0;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &m0));
+    adem_fixture *f = NULL;
+    adem_wheel_def d;
+    adem_wheel_def_init(&d);
+    d.load = -765;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_INVALID, "def->load");
+    ck_assert_ptr_null(f);
+    adem_wheel_def_init(&d);
+    d.radius = 0;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_INVALID, "def->radius");
+    adem_wheel_def_init(&d);
+    d.centre[2] = NAN;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_INVALID, "def->centre");
+    adem_wheel_def_init(&d);
+    d.direction[0] = 0, d.direction[1] = 1;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_INVALID, "perpendicular");
+    adem_wheel_def_init(&d);
+    d.start_delay = 0.01;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_INVALID, "def->start_delay");
+    adem_wheel_def_init(&d);
+    d.material = 5;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_RANGE, "def->material");
+    d.version = 0;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, w, &d), ADEM_ERR_UNINIT, "adem_wheel_def_init");
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_create(&f, NULL, &d), ADEM_ERR_NULL, "world");
+    /* not a wheel */
+    adem_plane_def pd;
+    adem_plane_def_init(&pd);
+    adem_fixture *plane;
+    ADEM_OK_OR_FAIL(adem_fixture_plane_create(&plane, w, &pd));
+    adem_wheel_state s;
+    ADEM_ASSERT_FAILS(adem_fixture_wheel_state_get(&s, plane), ADEM_ERR_INVALID, "not a wheel");
+    adem_fixture_wheel_destroy(plane); /* a no-op on another fixture */
+    adem_fixture_wheel_destroy(NULL);
+    adem_world_destroy(w);
+
+    adem_wheel_tracking *wt = NULL;
+    adem_wheel_tracking_def td;
+    adem_wheel_tracking_def_init(&td);
+    td.lambda = 0.5;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "def->lambda");
+    ck_assert_ptr_null(wt);
+    adem_wheel_tracking_def_init(&td);
+    td.micro_lambda = 500;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "micro_lambda");
+    adem_wheel_tracking_def_init(&td);
+    td.wheel.load = NAN;
+    /* the wheel's own check runs when the wheel is made; the test's first */
+    td.minutes = -1;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "def->minutes");
+    adem_wheel_tracking_def_init(&td);
+    td.micro.K_mn = 1e5;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "all eight");
+    td.version = 1;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_UNINIT,
+                      "adem_wheel_tracking_def_init");
+    /* a travel longer than the specimen */
+    adem_specimen *src = small_box();
+    small_def(&td, src, 1);
+    td.wheel.travel = 0.3;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "def->wheel.travel");
+    ck_assert_ptr_null(wt);
+    adem_specimen_destroy(src);
+    adem_wheel_tracking_destroy(NULL);
+}
+END_TEST
+
+Suite *wheel_suite(void)
+{
+    Suite *s = suite_create("wheel");
+    struct {
+        const char *name;
+        const TTest *test;
+    } cases[] = {{"drive_law", test_drive_law},         {"wheel_on_bed", test_wheel_on_bed},
+                 {"wheel_pass_records", test_wheel_pass_records}, {"ds", test_ds},
+                 {"small_section", test_small_section}, {"bad_input", test_bad_input}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        TCase *tc = tcase_create(cases[i].name);
+        tcase_set_timeout(tc, 300);
+        tcase_add_test(tc, cases[i].test);
+        suite_add_tcase(s, tc);
+    }
+    return s;
+}
