@@ -14,8 +14,9 @@
  *     --lambda L        time scaling (default 4000; --full: 500)
  *     --threads N       OpenMP threads (default 1 for the scaled-down specimen, whose few
  *                       hundred balls gain nothing from more; --full: 0 = OpenMP's default)
- *     --out PREFIX      output files PREFIX.csv, PREFIX_fit.csv, PREFIX.h5, PREFIX.png
- *                       (default creep_calibration)
+ *     --out PREFIX      output files PREFIX.csv, PREFIX_fit.csv, PREFIX.h5, PREFIX.png and
+ *                       PREFIX_burgers.txt (the corrected contact parameters with their
+ *                       lambda, for adem-wheel-tracking --burgers; default creep_calibration)
  */
 #include <asphaltdem/asphaltdem.h>
 #include <asphaltdem/experiment.h>
@@ -291,7 +292,25 @@ int main(int argc, char **argv)
         fprintf(fo, "%.6g,%.8e,%.8e\n", data.t[i], data.strain[i], fit[i]);
     fclose(fo);
     if (write_h5(h5path, &data, fit, &fr, &cal)) fprintf(stderr, "could not write %s\n", h5path);
-    printf("\nwrote %s, %s, %s\n", path, fitpath, h5path);
+    /* the corrected contact parameters with the lambda they were corrected at, for
+     * adem-wheel-tracking --burgers */
+    char bpath[1024];
+    snprintf(bpath, sizeof bpath, "%s_burgers.txt", prefix);
+    fo = fopen(bpath, "w");
+    if (!fo) {
+        perror(bpath);
+        return 1;
+    }
+    const adem_burgers_micro *mc = &cal.micro_corrected;
+    fprintf(fo,
+            "# corrected Burger's contact parameters (N/m, N s/m; physical, before the time "
+            "scaling) of mastic balls of radius %g m on the creep test's FCC lattice\n"
+            "K_mn %.10g\nC_mn %.10g\nK_kn %.10g\nC_kn %.10g\nK_ms %.10g\nC_ms %.10g\nK_ks %.10g\n"
+            "C_ks %.10g\nlambda %.10g\nball_radius %.10g\n",
+            r, mc->K_mn, mc->C_mn, mc->K_kn, mc->C_kn, mc->K_ms, mc->C_ms, mc->K_ks, mc->C_ks,
+            lambda, r);
+    fclose(fo);
+    printf("\nwrote %s, %s, %s, %s\n", path, fitpath, h5path, bpath);
 
     char cmd[4096];
     snprintf(cmd, sizeof cmd, "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null");

@@ -59,3 +59,10 @@ bench_plane = executable('bench-plane-section', 'bench_plane_section.c',
   include_directories : pub_inc, link_with : adem_lib.get_static_lib(),
   dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-plane-section', bench_plane, args : ['0'], timeout : 1200, suite : 'bench')
+
+# Virtual wheel tracking on the central section: cost of a pass and run time against error for
+# the acceleration, time step, aggregate stiffness and threads (tests/bench/README.md).
+bench_wheel = executable('adem-bench-wheel', 'bench_wheel.c', include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-wheel', bench_wheel, timeout : 3600, suite : 'bench')
+benchmark('bench-wheel-quick', bench_wheel, args : ['--quick'], timeout : 1200, suite : 'bench')

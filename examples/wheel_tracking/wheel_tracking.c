@@ -1,0 +1,492 @@
+/* The virtual wheel tracking test of the study (AC13, 60 C): rut depth curve, dynamic stability
+ * and the micromechanics of the aggregate skeleton, on the central longitudinal section of the
+ * slab (default) or the slab itself.
+ *
+ *   adem-wheel-tracking [options]      (--help lists them)
+ *
+ * Outputs in --out DIR (lengths mm, forces N, angles degrees, times lab minutes): rut.csv,
+ * summary.json, aggregates.csv, contacts.csv, force_chains.csv, specimen.h5 (the specimen it
+ * ran, for --specimen-file) and, where /usr/bin/python3 has matplotlib, rut.png,
+ * aggregates.png and force_network.png. */
+#include <asphaltdem/asphaltdem.h>
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifndef ADEM_SOURCE_DIR
+#define ADEM_SOURCE_DIR "."
+#endif
+
+/* Passes of the default run: the full 2520 of the protocol need the cycle jumping of a later
+ * release; this many fit in a few minutes on two cores (README gives the time measured). */
+#define DEFAULT_PASSES 24
+
+static const double PI_ = 3.14159265358979323846;
+
+#define CHECK(call)                                                                                \
+    do {                                                                                           \
+        adem_status st_ = (call);                                                                  \
+        if (st_) {                                                                                 \
+            fprintf(stderr, "adem-wheel-tracking: %s failed: %s (%s)\n", #call,                   \
+                    adem_status_name(st_), adem_last_error());                                    \
+            exit(1);                                                                               \
+        }                                                                                          \
+    } while (0)
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "Usage: adem-wheel-tracking [options]\n"
+        "Virtual wheel tracking test (AC13, 60 C, 765 N rubber wheel at 0.7 MPa, 230 mm travel,\n"
+        "42 passes a minute): rut depth, dynamic stability DS and the aggregate skeleton.\n\n"
+        "  --specimen section|slab  the central x-z section as a 2-D sample in plane mode\n"
+        "                           (default) or the 3-D slab in its mould (slow)\n"
+        "  --specimen-file FILE     run this specimen (a 3-D specimen, or a plane section such\n"
+        "                           as DIR/specimen.h5 of an earlier run) instead of generating\n"
+        "  --minutes M              lab minutes to run (default: %d passes, see below)\n"
+        "  --passes N               passes to run (overrides --minutes); the study's protocol\n"
+        "                           is 60 minutes = 2520 passes\n"
+        "  --acceleration A         lambda sqrt(density scale) (default 100: lambda = A)\n"
+        "  --lambda L               time scaling (wins over --acceleration)\n"
+        "  --density-scale F        density factor f >= 1 (with --acceleration: lambda = A /\n"
+        "                           sqrt f)\n"
+        "  --safety S               time step as a fraction of the critical one (default 0.3)\n"
+        "  --drive constant|crank   constant speed with smooth reversal (default) or the crank\n"
+        "  --sliding                the wheel slides instead of rolling\n"
+        "  --seed N                 specimen seed (default 1)\n"
+        "  --threads N              OpenMP threads (default 2)\n"
+        "  --burgers FILE           contact parameters written by adem-creep-calibration\n"
+        "                           (PREFIX_burgers.txt, with its lambda)\n"
+        "  --output-every K         aggregate/contact outputs every K passes (default 4)\n"
+        "  --out DIR                output folder (default ./wheel_tracking_out)\n"
+        "  --quiet                  no progress lines\n"
+        "  -h, --help               this text\n",
+        DEFAULT_PASSES);
+}
+
+typedef struct run_ctx {
+    FILE *rut, *agg, *con, *chains;
+    int every, quiet;
+    int64_t planned;
+    double t0, thickness;
+    adem_wheel_tracking_aggregate *aggs;
+    size_t n_aggs;
+    adem_wheel_tracking_chain *ch;
+    size_t cap_ch;
+} run_ctx;
+
+static const char *type_name[ADEM_WT_CONTACT_TYPES] = {"agg-agg", "agg-mastic", "mastic-mastic",
+                                                       "wheel", "mould"};
+
+static void write_outputs(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, run_ctx *c)
+{
+    size_t n = 0;
+    CHECK(adem_wheel_tracking_aggregates_get(c->aggs, c->n_aggs, &n, wt));
+    for (size_t k = 0; k < n; ++k) {
+        const adem_wheel_tracking_aggregate *a = &c->aggs[k];
+        fprintf(c->agg, "%lld,%.4f,%lld,%.3f,%.4f,%.4f,%.6f,%.6f,%.5f\n", (long long)p->pass,
+                p->lab_minutes, (long long)a->body, 1e3 * a->sieve_size, 1e3 * a->x0[0],
+                1e3 * a->x0[2], 1e3 * a->dx[0], 1e3 * a->dx[2], a->rotation[1] * 180.0 / PI_);
+    }
+    adem_wheel_tracking_contacts cs[2 * ADEM_WT_CONTACT_TYPES];
+    int64_t broken = 0;
+    double coord = 0.0;
+    CHECK(adem_wheel_tracking_contacts_get(cs, 2 * ADEM_WT_CONTACT_TYPES, &broken, &coord, wt));
+    for (int g = 0; g < 2 * ADEM_WT_CONTACT_TYPES; ++g) {
+        if (cs[g].type >= ADEM_WT_CONTACT_WHEEL && cs[g].bonded) continue;
+        fprintf(c->con, "%lld,%.4f,%s,%d,%lld,%.6g,%.6g,%.6g,%.6g,%lld,%.4f\n", (long long)p->pass,
+                p->lab_minutes, type_name[cs[g].type], cs[g].bonded, (long long)cs[g].count,
+                cs[g].fn_mean, cs[g].fn_p95, cs[g].fn_max, cs[g].fs_mean, (long long)broken,
+                coord);
+    }
+    size_t nc = 0;
+    double mean = 0.0;
+    CHECK(adem_wheel_tracking_chains_get(NULL, 0, &nc, &mean, wt));
+    if (nc > c->cap_ch) {
+        free(c->ch);
+        c->cap_ch = nc + nc / 2 + 16;
+        c->ch = malloc(c->cap_ch * sizeof *c->ch);
+        if (!c->ch) {
+            fprintf(stderr, "adem-wheel-tracking: out of memory\n");
+            exit(1);
+        }
+    }
+    CHECK(adem_wheel_tracking_chains_get(c->ch, c->cap_ch, &nc, &mean, wt));
+    adem_world *w = NULL;
+    CHECK(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    for (size_t k = 0; k < nc; ++k) {
+        double a[3], b[3];
+        CHECK(adem_world_get_state(w, ADEM_STATE_POSITION, c->ch[k].body[0], 1, a, 3));
+        CHECK(adem_world_get_state(w, ADEM_STATE_POSITION, c->ch[k].body[1], 1, b, 3));
+        fprintf(c->chains, "%lld,%.4f,%lld,%lld,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6g\n",
+                (long long)p->pass, p->lab_minutes, (long long)c->ch[k].body[0],
+                (long long)c->ch[k].body[1], 1e3 * a[0], 1e3 * a[2], 1e3 * b[0], 1e3 * b[2],
+                1e3 * c->ch[k].point[0], 1e3 * c->ch[k].point[1], 1e3 * c->ch[k].point[2],
+                c->ch[k].fn);
+    }
+}
+
+static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, void *user)
+{
+    run_ctx *c = user;
+    fprintf(c->rut, "%lld,%.5f,%.6f,%.6f,%.6g,%.6g,%.4f,%.6g\n", (long long)p->pass,
+            p->lab_minutes, 1e3 * p->rut, 1e3 * p->settlement, p->load_mean, p->pressure / 1e6,
+            1e3 * p->patch, p->ke_ratio);
+    fflush(c->rut);
+    if (p->pass == 1 || p->pass % c->every == 0 || p->pass == c->planned) {
+        write_outputs(wt, p, c);
+        fflush(c->agg), fflush(c->con), fflush(c->chains);
+    }
+    if (!c->quiet) {
+        double el = now() - c->t0, eta = el / (double)p->pass * (double)(c->planned - p->pass);
+        fprintf(stderr,
+                "pass %4lld/%lld  lab %6.3f min  rut %7.4f mm  settlement %7.4f mm  load %+6.2f %%"
+                "  p %.3f MPa  patch %5.1f mm  KE/E %.2e  %5.1f s/pass  ETA %.0f s\n",
+                (long long)p->pass, (long long)c->planned, p->lab_minutes, 1e3 * p->rut,
+                1e3 * p->settlement, 100.0 * p->load_error_mean, p->pressure / 1e6,
+                1e3 * p->patch, p->ke_ratio, p->wall_seconds, eta);
+    }
+    return 0;
+}
+
+/* PREFIX_burgers.txt of adem-creep-calibration: "name value" lines (K_mn ... C_ks, lambda). */
+static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "adem-wheel-tracking: --burgers %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    const char *names[8] = {"K_mn", "C_mn", "K_kn", "C_kn", "K_ms", "C_ms", "K_ks", "C_ks"};
+    double *v = &m->K_mn;
+    int got = 0, line_no = 0;
+    char line[512];
+    *lambda = 0.0;
+    while (fgets(line, sizeof line, f)) {
+        line_no++;
+        char key[64];
+        double x;
+        if (line[0] == '#' || sscanf(line, "%63s %lf", key, &x) != 2) continue;
+        if (!isfinite(x) || x <= 0.0) {
+            fprintf(stderr, "adem-wheel-tracking: --burgers %s line %d: %s = %g must be > 0\n",
+                    path, line_no, key, x);
+            fclose(f);
+            return 1;
+        }
+        for (int k = 0; k < 8; ++k)
+            if (!strcmp(key, names[k])) v[k] = x, got |= 1 << k;
+        if (!strcmp(key, "lambda")) *lambda = x;
+    }
+    fclose(f);
+    if (got != 0xff) {
+        fprintf(stderr, "adem-wheel-tracking: --burgers %s lacks some of K_mn C_mn K_kn C_kn "
+                        "K_ms C_ms K_ks C_ks\n", path);
+        return 1;
+    }
+    return 0;
+}
+
+static FILE *open_out(const char *dir, const char *name, const char *head, int append)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, append ? "a" : "w");
+    if (!f) {
+        fprintf(stderr, "adem-wheel-tracking: %s: %s\n", path, strerror(errno));
+        exit(1);
+    }
+    if (!append) fprintf(f, "%s\n", head);
+    return f;
+}
+
+static void cpu_name(char *out, size_t n)
+{
+    snprintf(out, n, "unknown");
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    if (!f) return;
+    char line[512];
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, "model name", 10)) {
+            char *c = strchr(line, ':');
+            if (c) {
+                c += 2;
+                c[strcspn(c, "\n")] = 0;
+                snprintf(out, n, "%s", c);
+            }
+            break;
+        }
+    fclose(f);
+}
+
+int main(int argc, char **argv)
+{
+    adem_wheel_tracking_def d;
+    adem_wheel_tracking_def_init(&d);
+    d.threads = 2;
+    const char *out_dir = "wheel_tracking_out", *spec_file = NULL, *burgers = NULL;
+    double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
+    long long passes = 0;
+    int every = 4, quiet = 0;
+    enum { O_SPEC = 256, O_SPECF, O_MIN, O_PASSES, O_ACC, O_LAM, O_DS, O_SAFE, O_DRIVE, O_SLIDE,
+           O_SEED, O_THR, O_BURG, O_EVERY, O_OUT, O_QUIET };
+    static const struct option opts[] = {
+        {"specimen", required_argument, 0, O_SPEC}, {"specimen-file", required_argument, 0, O_SPECF},
+        {"minutes", required_argument, 0, O_MIN}, {"passes", required_argument, 0, O_PASSES},
+        {"acceleration", required_argument, 0, O_ACC}, {"lambda", required_argument, 0, O_LAM},
+        {"density-scale", required_argument, 0, O_DS}, {"safety", required_argument, 0, O_SAFE},
+        {"drive", required_argument, 0, O_DRIVE}, {"sliding", no_argument, 0, O_SLIDE},
+        {"seed", required_argument, 0, O_SEED}, {"threads", required_argument, 0, O_THR},
+        {"burgers", required_argument, 0, O_BURG}, {"output-every", required_argument, 0, O_EVERY},
+        {"out", required_argument, 0, O_OUT}, {"quiet", no_argument, 0, O_QUIET},
+        {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    int o;
+    char *end;
+#define NUM(dst, conv)                                                                       \
+    do {                                                                                     \
+        errno = 0;                                                                           \
+        dst = conv;                                                                          \
+        if (errno || *end || end == optarg) {                                                \
+            fprintf(stderr, "adem-wheel-tracking: --%s: '%s' is not a number\n",            \
+                    opts[o - O_SPEC].name, optarg);                                          \
+            return 2;                                                                        \
+        }                                                                                    \
+    } while (0)
+    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (o) {
+        case 'h': usage(stdout); return 0;
+        case O_SPEC:
+            if (!strcmp(optarg, "section")) d.specimen = ADEM_WHEEL_TRACKING_SECTION;
+            else if (!strcmp(optarg, "slab")) d.specimen = ADEM_WHEEL_TRACKING_SLAB;
+            else {
+                fprintf(stderr, "adem-wheel-tracking: --specimen %s: use section or slab\n", optarg);
+                return 2;
+            }
+            break;
+        case O_SPECF: spec_file = optarg; break;
+        case O_MIN: NUM(minutes, strtod(optarg, &end)); break;
+        case O_PASSES: NUM(passes, strtoll(optarg, &end, 10)); break;
+        case O_ACC: NUM(accel, strtod(optarg, &end)); break;
+        case O_LAM: NUM(lambda, strtod(optarg, &end)); break;
+        case O_DS: NUM(fscale, strtod(optarg, &end)); break;
+        case O_SAFE: NUM(d.safety, strtod(optarg, &end)); break;
+        case O_DRIVE:
+            if (!strcmp(optarg, "constant")) d.wheel.drive = ADEM_WHEEL_DRIVE_CONSTANT;
+            else if (!strcmp(optarg, "crank")) d.wheel.drive = ADEM_WHEEL_DRIVE_CRANK;
+            else {
+                fprintf(stderr, "adem-wheel-tracking: --drive %s: use constant or crank\n", optarg);
+                return 2;
+            }
+            break;
+        case O_SLIDE: d.wheel.rolling = 0; break;
+        case O_SEED: {
+            long long s;
+            NUM(s, strtoll(optarg, &end, 10));
+            d.seed = (uint64_t)s;
+            break;
+        }
+        case O_THR: {
+            long long t;
+            NUM(t, strtoll(optarg, &end, 10));
+            d.threads = (int)t;
+            break;
+        }
+        case O_BURG: burgers = optarg; break;
+        case O_EVERY: {
+            long long e;
+            NUM(e, strtoll(optarg, &end, 10));
+            every = (int)e;
+            break;
+        }
+        case O_OUT: out_dir = optarg; break;
+        case O_QUIET: quiet = 1; break;
+        default: usage(stderr); return 2;
+        }
+    }
+#undef NUM
+    if (optind < argc) {
+        fprintf(stderr, "adem-wheel-tracking: unexpected argument '%s' (see --help)\n", argv[optind]);
+        return 2;
+    }
+    if (every < 1 || passes < 0 || minutes < 0 || accel < 0 || lambda < 0 || fscale < 0) {
+        fprintf(stderr, "adem-wheel-tracking: --output-every, --passes, --minutes, --acceleration, "
+                        "--lambda and --density-scale must be positive\n");
+        return 2;
+    }
+    /* the acceleration and how it splits: explicit --lambda / --density-scale win */
+    double f = fscale > 0.0 ? fscale : 1.0;
+    if (lambda > 0.0) d.lambda = lambda;
+    else if (accel > 0.0) d.lambda = accel / sqrt(f);
+    d.density_scale = f;
+    if (passes > 0) d.passes = passes;
+    else if (minutes > 0.0) d.minutes = minutes;
+    else d.passes = DEFAULT_PASSES;
+    if (burgers && read_burgers(burgers, &d.micro, &d.micro_lambda)) return 2;
+    if (burgers && d.micro_lambda > 0.0 && lambda == 0.0 && accel == 0.0)
+        d.lambda = d.micro_lambda; /* corrected parameters carry their lambda */
+    if (mkdir(out_dir, 0777) && errno != EEXIST) {
+        fprintf(stderr, "adem-wheel-tracking: --out %s: %s\n", out_dir, strerror(errno));
+        return 1;
+    }
+    adem_specimen *given = NULL;
+    if (spec_file) {
+        CHECK(adem_specimen_load(&given, spec_file));
+        d.source = given;
+    }
+    double t_start = now();
+    if (!quiet)
+        fprintf(stderr, "building the %s (generation of the specimen included) ...\n",
+                d.specimen == ADEM_WHEEL_TRACKING_SECTION ? "central section" : "slab");
+    adem_wheel_tracking *wt;
+    CHECK(adem_wheel_tracking_create(&wt, &d));
+    double t_built = now();
+    adem_wheel_tracking_info info;
+    CHECK(adem_wheel_tracking_info_get(&info, wt));
+    if (!given) {
+        /* the specimen it ran, for --specimen-file */
+        char path[4096];
+        snprintf(path, sizeof path, "%s/specimen.h5", out_dir);
+        const adem_specimen *sp = NULL;
+        CHECK(adem_wheel_tracking_specimen_get(&sp, wt));
+        if (adem_specimen_save(sp, path))
+            fprintf(stderr, "adem-wheel-tracking: could not save %s (%s)\n", path, adem_last_error());
+    }
+    int64_t planned = info.passes_planned;
+    fflush(stdout);
+    printf("protocol: %s, %lld passes = %.3f lab minutes of the study's 60 (2520 passes)%s\n",
+           info.plane_mode ? "central x-z section in plane mode" : "3-D slab", (long long)planned,
+           info.lab_minutes,
+           planned < 2520 ? "; the full protocol needs cycle jumping (not in this release)" : "");
+    printf("specimen: %lld bodies (%lld aggregates, %lld mastic balls), %lld spheres, %lld bonds, "
+           "thickness %.2f mm; built in %.1f s\n",
+           (long long)info.bodies, (long long)info.aggregates, (long long)info.mastic_balls,
+           (long long)info.spheres, (long long)info.bonds, 1e3 * info.thickness, t_built - t_start);
+    printf("acceleration %.4g = lambda %.4g x sqrt(density scale %.4g); dt %.3e s, %lld steps a "
+           "pass; wheel load %.3f N, rubber %.4g N/m per contact (surface spacing %.3f mm), "
+           "aggregate k_n %.4g N/m = %.4g x K_mn, lattice factor %.4f\n",
+           info.acceleration, info.lambda, info.density_scale, info.dt,
+           (long long)info.steps_per_pass, info.wheel_load, info.wheel_stiffness,
+           1e3 * info.surface_spacing, info.aggregate_stiffness,
+           info.aggregate_stiffness / info.micro.K_mn, info.lattice_factor);
+    fflush(stdout);
+
+    run_ctx c = {0};
+    c.every = every, c.quiet = quiet, c.planned = planned, c.thickness = info.thickness;
+    c.rut = open_out(out_dir, "rut.csv",
+                     "pass,lab_time_min,rut_mm,settlement_mm,wheel_force_N,contact_pressure_MPa,"
+                     "patch_mm,ke_ratio", 0);
+    c.agg = open_out(out_dir, "aggregates.csv",
+                     "pass,lab_time_min,id,sieve_size_mm,x0_mm,z0_mm,dx_mm,dz_mm,rot_deg", 0);
+    c.con = open_out(out_dir, "contacts.csv",
+                     "pass,lab_time_min,type,bonded,count,fn_mean_N,fn_p95_N,fn_max_N,fs_mean_N,"
+                     "broken_bonds,agg_coordination", 0);
+    c.chains = open_out(out_dir, "force_chains.csv",
+                        "pass,lab_time_min,body0,body1,x0_mm,z0_mm,x1_mm,z1_mm,x_mm,y_mm,z_mm,fn_N", 0);
+    c.n_aggs = (size_t)info.aggregates;
+    c.aggs = malloc((c.n_aggs ? c.n_aggs : 1) * sizeof *c.aggs);
+    if (!c.aggs) return 1;
+    c.t0 = now();
+    CHECK(adem_wheel_tracking_run(wt, planned, on_pass, &c));
+    double t_end = now();
+    fclose(c.rut), fclose(c.agg), fclose(c.con), fclose(c.chains);
+
+    /* DS from the rut at lab minutes 45 and 60, where the run reached them */
+    size_t np = 0;
+    CHECK(adem_wheel_tracking_passes_get(NULL, 0, &np, wt));
+    adem_wheel_tracking_pass *P = malloc((np ? np : 1) * sizeof *P);
+    if (!P) return 1;
+    CHECK(adem_wheel_tracking_passes_get(P, np, &np, wt));
+    double d45 = NAN, d60 = NAN, ds = NAN;
+    int64_t p45 = llround(45.0 * d.passes_per_minute), p60 = llround(60.0 * d.passes_per_minute);
+    const char *ds_reason = NULL;
+    if ((int64_t)np >= p60) {
+        d45 = P[p45 - 1].rut, d60 = P[p60 - 1].rut;
+        if (adem_wheel_tracking_ds_compute(&ds, d45, d60, d.passes_per_minute))
+            ds_reason = "no rut between minutes 45 and 60";
+    } else {
+        ds_reason = "the run is shorter than 60 lab minutes";
+    }
+    CHECK(adem_wheel_tracking_info_get(&info, wt));
+    adem_world *w = NULL;
+    CHECK(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    char cpu[256];
+    cpu_name(cpu, sizeof cpu);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/summary.json", out_dir);
+    FILE *js = fopen(path, "w");
+    if (!js) {
+        fprintf(stderr, "adem-wheel-tracking: %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    const adem_wheel_tracking_pass *last = np ? &P[np - 1] : NULL;
+    fprintf(js, "{\n  \"protocol\": {\"minutes\": %.6g, \"passes\": %lld, \"full_protocol_passes\": "
+                "2520, \"specimen\": \"%s\", \"section_mode\": \"%s\", \"drive\": \"%s\", "
+                "\"rolling\": %s},\n",
+            info.lab_minutes, (long long)planned, info.plane_mode ? "section" : "slab",
+            info.plane_mode ? "plane" : "none",
+            d.wheel.drive == ADEM_WHEEL_DRIVE_CRANK ? "crank" : "constant",
+            d.wheel.rolling ? "true" : "false");
+    fprintf(js, "  \"lambda\": %.6g,\n  \"density_scale\": %.6g,\n  \"acceleration\": %.6g,\n"
+                "  \"dt_s\": %.6e,\n  \"steps_per_pass\": %lld,\n",
+            info.lambda, info.density_scale, info.acceleration, info.dt,
+            (long long)info.steps_per_pass);
+    fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
+            info.mass_added_fraction, info.mass_max_factor);
+    fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n",
+            last ? 1e3 * last->rut : 0.0, last ? 1e3 * last->settlement : 0.0);
+    if (isnan(d45))
+        fprintf(js, "  \"d45_mm\": null,\n  \"d60_mm\": null,\n");
+    else
+        fprintf(js, "  \"d45_mm\": %.6f,\n  \"d60_mm\": %.6f,\n", 1e3 * d45, 1e3 * d60);
+    if (ds_reason)
+        fprintf(js, "  \"ds_passes_per_mm\": null,\n  \"ds_reason\": \"%s\",\n", ds_reason);
+    else
+        fprintf(js, "  \"ds_passes_per_mm\": %.6g,\n", ds);
+    fprintf(js, "  \"bodies\": %lld,\n  \"spheres\": %lld,\n  \"bonds\": %lld,\n",
+            (long long)info.bodies, (long long)info.spheres, (long long)info.bonds);
+    fprintf(js, "  \"build_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"threads\": %d,\n  \"cpu\": \"%s\",\n"
+                "  \"state_hash\": \"%016llx\"\n}\n",
+            t_built - t_start, t_end - t_start, d.threads, cpu,
+            (unsigned long long)adem_world_state_hash(w));
+    fclose(js);
+    printf("ran %zu passes in %.1f s (%.2f s a pass); rut %.4f mm, settlement %.4f mm after %.3f lab "
+           "minutes\n",
+           np, t_end - c.t0, np ? (t_end - c.t0) / (double)np : 0.0, last ? 1e3 * last->rut : 0.0,
+           last ? 1e3 * last->settlement : 0.0, last ? last->lab_minutes : 0.0);
+    if (ds_reason)
+        printf("DS: not computed (%s)\n", ds_reason);
+    else
+        printf("d45 %.4f mm, d60 %.4f mm, DS %.0f passes/mm\n", 1e3 * d45, 1e3 * d60, ds);
+    printf("wrote %s/{rut.csv,summary.json,aggregates.csv,contacts.csv,force_chains.csv}\n",
+           out_dir);
+
+    char cmd[8192];
+    if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
+        printf("plots skipped: /usr/bin/python3 with matplotlib is not available\n");
+    } else {
+        snprintf(cmd, sizeof cmd,
+                 "/usr/bin/python3 '%s/examples/wheel_tracking/plot_wheel_tracking.py' '%s'",
+                 ADEM_SOURCE_DIR, out_dir);
+        if (system(cmd) == 0)
+            printf("wrote %s/{rut.png,aggregates.png,force_network.png}\n", out_dir);
+        else
+            printf("plots failed (%s)\n", cmd);
+    }
+    free(P), free(c.aggs), free(c.ch);
+    adem_wheel_tracking_destroy(wt);
+    adem_specimen_destroy(given);
+    return 0;
+}
