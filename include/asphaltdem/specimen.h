@@ -561,8 +561,12 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    (spheres centred in the plane): a greedy inscribed-circle cover on a grid (as the 3-D
  *    pebble cover) of at most pebble_max disks, grown by one common distance so that the
  *    union's area matches the polygon's (as ADEM_PEBBLE_VOLUME_MATCHED), but limited so that
- *    no disk reaches more than 0.1 mm into another aggregate's polygon. An aggregate with a
- *    non-empty cross-section is one clump; its polygon is kept
+ *    no disk reaches more than 0.1 mm into another aggregate's polygon. The polyhedra of the
+ *    3-D specimen may interpenetrate (their pebbles do not), so polygons may overlap: every
+ *    pair of disks of different aggregates that overlaps then gives up its overlap in
+ *    proportion to the radii (no two aggregates overlap in the result), a disk shrunk below
+ *    5 % of its aggregate's largest inscribed radius is removed, and an aggregate left without
+ *    one counts as a chip. An aggregate with a non-empty cross-section is one clump; its polygon is kept
  *    (adem_specimen_get_section_polygon), its polyhedron too. Cross-sections smaller than
  *    min_chip_area are dropped.
  * 2. Mastic: balls on a triangular lattice in the plane, spacing 2 r (coordination 6), rows

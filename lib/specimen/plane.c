@@ -403,6 +403,60 @@ static int cover_grow(pagg *g, uint64_t seed)
     return 0;
 }
 
+/* Removes the overlap between the disks of different aggregates. The 3-D specimen's polyhedra
+ * may interpenetrate where their pebble covers do not (a corner reaching past a neighbour's
+ * pebbles), so their polygons, and the disks inside them, may overlap: such an overlap would
+ * start the run with the aggregate stiffness times it as a force. Every overlapping pair gives
+ * up its overlap in proportion to the two radii (and a relative 1e-9 more), one pair at a time
+ * in a fixed order; radii only shrink, so a pair once separated stays so. A disk shrunk below
+ * 5 % of its aggregate's largest inscribed radius is removed, and an aggregate left without a
+ * disk is counted as a chip. Returns the largest overlap removed, m. */
+static double separate_disks(pagg *ag, int64_t na, int64_t *shrunk)
+{
+    double worst = 0.0;
+    double *box = malloc(((size_t)na + 1) * 4 * sizeof *box);
+    if (!box) return -1.0;
+    for (int64_t a = 0; a < na; ++a) {
+        double *b = box + 4 * a;
+        b[0] = b[1] = 1e300, b[2] = b[3] = -1e300;
+        for (int k = 0; k < ag[a].nd; ++k) {
+            const double *x = ag[a].dc + 2 * k, r = ag[a].dr[k];
+            b[0] = fmin(b[0], x[0] - r), b[1] = fmin(b[1], x[1] - r);
+            b[2] = fmax(b[2], x[0] + r), b[3] = fmax(b[3], x[1] + r);
+        }
+    }
+    for (int64_t a = 0; a < na; ++a)
+        for (int64_t b = a + 1; b < na; ++b) {
+            const double *p = box + 4 * a, *q = box + 4 * b;
+            if (q[0] > p[2] || q[2] < p[0] || q[1] > p[3] || q[3] < p[1]) continue;
+            for (int i = 0; i < ag[a].nd; ++i)
+                for (int j = 0; j < ag[b].nd; ++j) {
+                    double *ri = ag[a].dr + i, *rj = ag[b].dr + j;
+                    double dx = ag[a].dc[2 * i] - ag[b].dc[2 * j];
+                    double dy = ag[a].dc[2 * i + 1] - ag[b].dc[2 * j + 1];
+                    double d = sqrt(dx * dx + dy * dy), o = *ri + *rj - d;
+                    if (!(o > 0.0) || *ri + *rj <= 0.0) continue;
+                    worst = fmax(worst, o);
+                    o += 1e-9 * (*ri + *rj);
+                    double si = o * *ri / (*ri + *rj), sj = o - si;
+                    *ri = fmax(0.0, *ri - si), *rj = fmax(0.0, *rj - sj);
+                    ++*shrunk;
+                }
+        }
+    free(box);
+    for (int64_t a = 0; a < na; ++a) {
+        pagg *g = &ag[a];
+        int m = 0;
+        for (int k = 0; k < g->nd; ++k)
+            if (g->dr[k] >= 0.05 * g->rmax && g->dr[k] > 0.0) {
+                g->dc[2 * m] = g->dc[2 * k], g->dc[2 * m + 1] = g->dc[2 * k + 1];
+                g->dr[m++] = g->dr[k];
+            }
+        g->nd = m;
+    }
+    return worst;
+}
+
 /* ---------------------------------------------------------------- 2-D grids */
 
 typedef struct grid2 {
@@ -1244,6 +1298,27 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         }
     }
     if (failed) goto nomem;
+    /* 2b. no two aggregates overlap; the unions' figures measured again where disks shrank */
+    {
+        int64_t shrunk = 0;
+        if (separate_disks(c.ag, c.na, &shrunk) < 0.0) goto nomem;
+        int64_t m = 0;
+        for (int64_t a = 0; a < c.na; ++a) {
+            pagg *g = &c.ag[a];
+            if (g->nd == 0) {
+                ++chips;
+                free(g->uv), free(g->dc), free(g->dr);
+                continue;
+            }
+            if (shrunk) {
+                g->grow_max = 0.0; /* measures only */
+                if (cover_grow(g, seed)) failed = 1;
+            }
+            c.ag[m++] = *g;
+        }
+        c.na = m;
+        if (failed) goto nomem;
+    }
     for (int64_t a = 0; a < c.na; ++a)
         c.nd += c.ag[a].nd;
     c.dc = malloc(((size_t)c.nd + 1) * 2 * sizeof *c.dc);

@@ -1168,6 +1168,16 @@ START_TEST(test_plane_section)
         ck_assert(pp[3 * i + 1] == yc);
     for (size_t i = 0; i < nm; ++i)
         ck_assert(mp[3 * i + 1] == yc);
+    /* no two aggregates overlap (the 3-D polyhedra may interpenetrate; their disks are
+     * separated): to the rounding of the distance, 1e-12 m */
+    double worst = 0.0;
+    for (size_t i = 0; i < np; ++i)
+        for (size_t j = i + 1; j < np; ++j) {
+            if (pa[i] == pa[j]) continue;
+            double dx = pp[3 * i] - pp[3 * j], dz = pp[3 * i + 2] - pp[3 * j + 2];
+            worst = fmax(worst, pr[i] + pr[j] - sqrt(dx * dx + dz * dz));
+        }
+    ck_assert_msg(worst <= 1e-12, "aggregates overlap by %g m", worst);
     /* a section: cut axis y, thickness one ball diameter, bounds the mould in x and z */
     adem_section_info si;
     ADEM_OK_OR_FAIL(adem_specimen_section_info(p, &si));
