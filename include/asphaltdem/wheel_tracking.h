@@ -167,6 +167,10 @@ typedef struct adem_wheel_pass {
     int64_t steps;        /**< steps of the pass */
 } adem_wheel_pass;
 
+/** Changes the load the servo holds (N, finite and > 0) from the next step on, ending any ramp:
+ *  for loading protocols of one's own (creep and recovery under a standing wheel, load steps). */
+ADEM_API adem_status adem_fixture_wheel_load_set(adem_fixture *wheel, double load);
+
 /** The record of the last completed pass (ADEM_ERR_STATE before the first pass ends). */
 ADEM_API adem_status adem_fixture_wheel_pass_get(adem_wheel_pass *out, const adem_fixture *wheel);
 
@@ -353,8 +357,9 @@ typedef struct adem_wheel_tracking_pass {
     double lab_minutes;    /**< pass / passes_per_minute */
     double rut;            /**< rut depth: axle height at pass 1's centre crossing minus at
                                 this one's, m (what the gauge records) */
-    double settlement;     /**< mean settlement of the surface bodies under the wheel path
-                                (|u| <= travel / 2) since the start, m */
+    double settlement;     /**< mean settlement since the start of the surface bodies under
+                                the loaded path (|u| <= travel / 2 + patch_length / 2: the
+                                highest body of each mastic-radius bin along it), m */
     double load_mean;      /**< mean wheel load over the pass, N */
     double load_error_crossing; /**< (load at the crossing - target) / target */
     double load_error_mean;     /**< (load_mean - target) / target */

@@ -9,6 +9,7 @@
 #include "core/core.h"
 #include "core/omp.h"
 #include "core/vec.h"
+#include "fixture/wheel_check.h"
 
 #define MAX_MOULD 5
 
@@ -77,25 +78,30 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "(version field 0x%x)",
                          fn, (unsigned)d->version);
     if (d->specimen != ADEM_WHEEL_TRACKING_SECTION && d->specimen != ADEM_WHEEL_TRACKING_SLAB)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->specimen = %d is not an "
-                         "adem_wheel_tracking_specimen", fn, (int)d->specimen);
-#define POS(f, unit)                                                                         \
-    if (!adem_pos(d->f))                                                                     \
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->specimen = %d is not an "
+                         "adem_wheel_tracking_specimen",
+                         fn, (int)d->specimen);
+#define POS(f, unit)                                                                               \
+    if (!adem_pos(d->f))                                                                           \
         return adem_fail(ADEM_ERR_INVALID, "%s: def->" #f " = %g " unit " must be finite and > 0", \
                          fn, (double)d->f);
-#define NONNEG(f, unit)                                                                      \
-    if (!adem_nonneg(d->f))                                                                  \
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->" #f " = %g " unit " must be finite and >= 0", \
-                         fn, (double)d->f);
-    POS(slice_width, "m") NONNEG(section_thickness, "m") NONNEG(min_chip_area, "m^2") POS(macro.E1, "Pa")
-    POS(macro.eta1, "Pa s") POS(macro.E2, "Pa") POS(macro.eta2, "Pa s") NONNEG(micro_lambda, "")
-    NONNEG(aggregate_stiffness, "N/m") POS(aggregate_stiffness_ratio, "") NONNEG(aggregate_friction, "")
-    POS(patch_length, "m") NONNEG(wheel_friction, "") NONNEG(mould_friction, "")
-    POS(minutes, "min") POS(passes_per_minute, "1/min") NONNEG(dt, "s") NONNEG(local_damping, "")
+#define NONNEG(f, unit)                                                                            \
+    if (!adem_nonneg(d->f))                                                                        \
+        return adem_fail(ADEM_ERR_INVALID,                                                         \
+                         "%s: def->" #f " = %g " unit " must be finite and >= 0", fn,              \
+                         (double)d->f);
+    POS(slice_width, "m")
+    NONNEG(section_thickness, "m") NONNEG(min_chip_area, "m^2") POS(macro.E1, "Pa")
+        POS(macro.eta1, "Pa s") POS(macro.E2, "Pa") POS(macro.eta2, "Pa s") NONNEG(micro_lambda, "")
+            NONNEG(aggregate_stiffness, "N/m") POS(aggregate_stiffness_ratio, "") NONNEG(
+                aggregate_friction, "") POS(patch_length, "m") NONNEG(wheel_friction, "")
+                NONNEG(mould_friction, "") POS(minutes, "min") POS(passes_per_minute, "1/min")
+                    NONNEG(dt, "s") NONNEG(local_damping, "")
 #undef POS
 #undef NONNEG
-    if (!(isfinite(d->nu) && d->nu > -1.0 && d->nu < 0.5))
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->nu = %g must be in (-1, 0.5)", fn, d->nu);
+                        if (!(isfinite(d->nu) && d->nu > -1.0 && d->nu < 0.5)) return adem_fail(
+                            ADEM_ERR_INVALID, "%s: def->nu = %g must be in (-1, 0.5)", fn, d->nu);
     if (!(isfinite(d->lambda) && d->lambda >= 1.0))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->lambda = %g must be finite and >= 1", fn,
                          d->lambda);
@@ -111,8 +117,7 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->passes = %lld must be >= 0", fn,
                          (long long)d->passes);
     if (!(isfinite(d->safety) && d->safety > 0.0 && d->safety <= 1.0))
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->safety = %g must be in (0, 1]", fn,
-                         d->safety);
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->safety = %g must be in (0, 1]", fn, d->safety);
     if (d->local_damping >= 1.0)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->local_damping = %g must be < 1", fn,
                          d->local_damping);
@@ -121,9 +126,8 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          d->raise_light_bodies);
     if (d->threads < 0)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn, d->threads);
-    if (d->wheel.version != ADEM_WHEEL_DEF_VERSION)
-        return adem_fail(ADEM_ERR_UNINIT, "%s: def->wheel was not initialised (version 0x%x)", fn,
-                         (unsigned)d->wheel.version);
+    adem_status st = wheel_def_check(&d->wheel, fn, "def->wheel.");
+    if (st) return st;
     const double *bm = &d->micro.K_mn;
     int any = 0;
     for (int k = 0; k < 8; ++k) {
@@ -137,7 +141,8 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
             if (!(bm[k] > 0.0))
                 return adem_fail(ADEM_ERR_INVALID,
                                  "%s: def->micro field %d = %g: give all eight parameters > 0 or "
-                                 "none", fn, k, bm[k]);
+                                 "none",
+                                 fn, k, bm[k]);
     return ADEM_OK;
 }
 
@@ -148,7 +153,8 @@ static double hex_modulus_factor(double b) { return 2.0 * sqrt(3.0) * (1.0 + b) 
 static void micro_scale(adem_burgers_micro *m, double f)
 {
     double *v = &m->K_mn;
-    for (int k = 0; k < 8; ++k) v[k] *= f;
+    for (int k = 0; k < 8; ++k)
+        v[k] *= f;
 }
 
 static adem_status make_specimen(adem_wheel_tracking *wt)
@@ -168,7 +174,7 @@ static adem_status make_specimen(adem_wheel_tracking *wt)
         if (si.is_section) {
             if (d->specimen != ADEM_WHEEL_TRACKING_SECTION)
                 return adem_fail(ADEM_ERR_INVALID, "adem_wheel_tracking_create: def->source is a "
-                                 "section but def->specimen is SLAB");
+                                                   "section but def->specimen is SLAB");
             /* a section given as it is: run it (a copy through save would cost a file; the
              * test keeps only a pointer it does not free) */
             wt->spec = (adem_specimen *)use;
@@ -215,9 +221,10 @@ void adem_wheel_tracking_destroy(adem_wheel_tracking *wt)
     if (wt->wheel) adem_fixture_wheel_destroy(wt->wheel);
     adem_world_destroy(wt->world);
     if (spec_owned(wt)) adem_specimen_destroy(wt->spec);
-    void *p[] = {wt->surf, wt->surf_z0, wt->agg_x0, wt->agg_q0, wt->agg_size, wt->res, wt->wc,
-                 wt->ci};
-    for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
+    void *p[] = {wt->surf,     wt->surf_z0, wt->agg_x0, wt->agg_q0,
+                 wt->agg_size, wt->res,     wt->wc,     wt->ci};
+    for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k)
+        free(p[k]);
     free(wt);
 }
 
@@ -292,19 +299,23 @@ static adem_status spheres_of(const adem_specimen *spec, sphere_set *out)
     }
     int64_t na = adem_specimen_aggregate_count(spec);
     double rm = adem_specimen_mastic_radius(spec);
-    for (size_t k = 0; k < nm; ++k) out->r[np + k] = rm, out->body[np + k] = na + (int64_t)k;
+    for (size_t k = 0; k < nm; ++k)
+        out->r[np + k] = rm, out->body[np + k] = na + (int64_t)k;
     out->n = n;
     return ADEM_OK;
 }
 
-/* The surface under the wheel path: in bins of one mastic radius along x over the travel, the
+/* The surface under the wheel path: in bins of one mastic radius along x over the travel (and a
+ * patch length beyond its ends), the
  * body with the highest sphere top (for the settlement) and, counted once each, the spheres
  * whose top is within a quarter radius of their bin's highest (their mean spacing sets the
  * rubber's stiffness); the axle height at which the wheel touches the surface at x_start. */
 static adem_status surface_of(adem_wheel_tracking *wt, const sphere_set *S, double rm,
                               double x_start, double R, double *spacing, double *z_touch)
 {
-    double x0 = wt->x_centre - 0.5 * wt->travel, x1 = wt->x_centre + 0.5 * wt->travel;
+    /* the travel and a patch length beyond each end (where the wheel stands at reversal) */
+    double ext = 0.5 * wt->travel + wt->def.patch_length;
+    double x0 = wt->x_centre - ext, x1 = wt->x_centre + ext;
     size_t nb = (size_t)ceil((x1 - x0) / rm);
     double *top = malloc(nb * sizeof *top);
     int64_t *who = malloc(nb * sizeof *who);
@@ -316,7 +327,8 @@ static adem_status surface_of(adem_wheel_tracking *wt, const sphere_set *S, doub
         return adem_fail(ADEM_ERR_NOMEM, "adem_wheel_tracking_create: out of memory");
     }
     double half_w = 0.5 * wt->def.wheel.width;
-    for (size_t b = 0; b < nb; ++b) top[b] = -INFINITY, who[b] = -1;
+    for (size_t b = 0; b < nb; ++b)
+        top[b] = -INFINITY, who[b] = -1;
     double zt = -INFINITY;
     for (size_t i = 0; i < S->n; ++i) {
         const double *x = S->x + 3 * i;
@@ -340,11 +352,13 @@ static adem_status surface_of(adem_wheel_tracking *wt, const sphere_set *S, doub
         if (b >= nb) b = nb - 1;
         if (x[2] + S->r[i] >= top[b] - 0.25 * rm && !seen[i]) seen[i] = 1, ns++;
     }
+    const double reach = 0.5 * wt->travel + 0.5 * wt->def.patch_length; /* the loaded path */
     for (size_t b = 0; b < nb; ++b) {
-        if (who[b] < 0) continue;
+        if (who[b] < 0 || fabs(x0 + ((double)b + 0.5) * rm - wt->x_centre) > reach) continue;
         int64_t body = S->body[who[b]];
         int dup = 0;
-        for (size_t q = 0; q < nsurf && !dup; ++q) dup = wt->surf[q] == body;
+        for (size_t q = 0; q < nsurf && !dup; ++q)
+            dup = wt->surf[q] == body;
         if (!dup) wt->surf[nsurf++] = body;
     }
     wt->n_surf = nsurf;
@@ -357,13 +371,14 @@ static adem_status surface_of(adem_wheel_tracking *wt, const sphere_set *S, doub
 static adem_status body_z(const adem_wheel_tracking *wt, int64_t body, double *z)
 {
     double p[3];
-    adem_status st = adem_world_get_state(wt->world, ADEM_STATE_POSITION, wt->first_id + body, 1,
-                                          p, 3);
+    adem_status st =
+        adem_world_get_state(wt->world, ADEM_STATE_POSITION, wt->first_id + body, 1, p, 3);
     *z = p[2];
     return st;
 }
 
-adem_status adem_wheel_tracking_create(adem_wheel_tracking **out, const adem_wheel_tracking_def *def)
+adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
+                                       const adem_wheel_tracking_def *def)
 {
     ADEM_CHECK_NULL(out);
     *out = NULL;
@@ -376,18 +391,19 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out, const adem_whe
     const adem_wheel_tracking_def *d = &wt->def;
     adem_wheel_tracking_info *I = &wt->info;
     const int section = d->specimen == ADEM_WHEEL_TRACKING_SECTION;
-#define TRY(call)                                                                            \
-    do {                                                                                     \
-        if ((st = (call))) {                                                                 \
-            adem_wheel_tracking_destroy(wt);                                                 \
-            return st;                                                                       \
-        }                                                                                    \
+#define TRY(call)                                                                                  \
+    do {                                                                                           \
+        if ((st = (call))) {                                                                       \
+            adem_wheel_tracking_destroy(wt);                                                       \
+            return st;                                                                             \
+        }                                                                                          \
     } while (0)
     TRY(make_specimen(wt));
     const adem_specimen *sp = wt->spec;
     double lo[3], hi[3];
     TRY(adem_specimen_bounds(sp, lo, hi));
-    for (int k = 0; k < 3; ++k) I->lo[k] = lo[k], I->hi[k] = hi[k];
+    for (int k = 0; k < 3; ++k)
+        I->lo[k] = lo[k], I->hi[k] = hi[k];
     const double rm = adem_specimen_mastic_radius(sp);
     adem_specimen_def sdef;
     TRY(adem_specimen_get_def(sp, &sdef));
@@ -425,7 +441,8 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out, const adem_whe
     adem_world_def wd;
     adem_world_def_init(&wd);
     wd.gravity[2] = -9.81 / f; /* weights as without the density factor */
-    for (int k = 0; k < 3; ++k) wd.lo[k] = lo[k] - 0.01, wd.hi[k] = hi[k] + 0.01;
+    for (int k = 0; k < 3; ++k)
+        wd.lo[k] = lo[k] - 0.01, wd.hi[k] = hi[k] + 0.01;
     wd.hi[2] = hi[2] + 0.02;
     wd.threads = d->threads;
     double gap = sdef.bond_gap_ratio * rm;
@@ -518,7 +535,8 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out, const adem_whe
         TRY(adem_specimen_get_aggregate(sp, (int64_t)k, &ai));
         wt->agg_size[k] = ai.sieve_size;
     }
-    for (size_t k = 0; k < wt->n_surf; ++k) TRY(body_z(wt, wt->surf[k], &wt->surf_z0[k]));
+    for (size_t k = 0; k < wt->n_surf; ++k)
+        TRY(body_z(wt, wt->surf[k], &wt->surf_z0[k]));
     /* ---- time step: safety x the critical step of a mastic ball (six bonded neighbours) or
      * of the lightest body */
     double m_ball = rho_m * f * 4.0 / 3.0 * ADEM_PI * rm * rm * rm;
@@ -570,16 +588,28 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out, const adem_whe
     whd.direction[0] = 1, whd.direction[1] = 0, whd.direction[2] = 0;
     whd.contact_stiffness = kw;
     whd.material = wt->mat_wheel;
+    /* the servo's speed: the wheel starts in the air with the gain of one contact, and an
+     * unbounded first approach would drive it through the rubber into the specimen; a quarter
+     * of the travel's plateau speed (the surface's slopes under a rolling wheel are a few per
+     * cent), and at least what presses the rubber to its patch deflection in a quarter of the
+     * load ramp */
+    if (whd.max_velocity == 0.0) {
+        double V = wt->travel / (wt->pass_time * (1.0 - whd.reversal_fraction));
+        double ramp = whd.load_ramp_time > 0.0 ? whd.load_ramp_time : wt->start_delay;
+        whd.max_velocity = fmax(0.25 * V, 4.0 * delta / ramp);
+    }
     if (!isfinite(z_touch)) {
         adem_wheel_tracking_destroy(wt);
-        return adem_fail(ADEM_ERR_STATE, "adem_wheel_tracking_create: no sphere under the "
-                         "wheel's start position x = %g m", x_start);
+        return adem_fail(ADEM_ERR_STATE,
+                         "adem_wheel_tracking_create: no sphere under the "
+                         "wheel's start position x = %g m",
+                         x_start);
     }
     TRY(adem_fixture_wheel_create(&wt->wheel, w, &whd));
     TRY(adem_fixture_wheel_cylinder_get(&wt->cyl, wt->wheel));
     /* ---- the protocol */
-    I->passes_planned = d->passes > 0 ? d->passes
-                                      : (int64_t)llround(d->minutes * d->passes_per_minute);
+    I->passes_planned =
+        d->passes > 0 ? d->passes : (int64_t)llround(d->minutes * d->passes_per_minute);
     if (I->passes_planned < 1) I->passes_planned = 1;
     I->lab_minutes = (double)I->passes_planned / d->passes_per_minute;
     I->lambda = d->lambda, I->density_scale = f, I->acceleration = d->lambda * sqrt(f);
@@ -690,8 +720,10 @@ adem_status adem_wheel_tracking_run(adem_wheel_tracking *wt, int64_t passes,
         if ((st = adem_integrator_run_steps(wt->it, end - ws.steps, on_step, wt))) return st;
         if ((st = record_pass(wt, adem_omp_time() - t0))) return st;
         if (fn && fn(wt, &wt->res[wt->nres - 1], user))
-            return adem_fail(ADEM_ERR_CALLBACK, "%s: the pass callback stopped the run after pass "
-                             "%lld", __func__, (long long)wt->nres);
+            return adem_fail(ADEM_ERR_CALLBACK,
+                             "%s: the pass callback stopped the run after pass "
+                             "%lld",
+                             __func__, (long long)wt->nres);
     }
     if (wt->def.raise_light_bodies) {
         double add = 0.0, mx = 1.0;
@@ -701,8 +733,8 @@ adem_status adem_wheel_tracking_run(adem_wheel_tracking *wt, int64_t passes,
     return ADEM_OK;
 }
 
-adem_status adem_wheel_tracking_passes_get(adem_wheel_tracking_pass *out, size_t cap,
-                                           size_t *count, const adem_wheel_tracking *wt)
+adem_status adem_wheel_tracking_passes_get(adem_wheel_tracking_pass *out, size_t cap, size_t *count,
+                                           const adem_wheel_tracking *wt)
 {
     ADEM_CHECK_NULL(count);
     ADEM_CHECK_NULL(wt);
@@ -721,8 +753,8 @@ adem_status adem_wheel_tracking_ds_compute(double *out, double d45, double d60,
     ADEM_CHECK_NULL(out);
     *out = NAN;
     if (!isfinite(d45) || !isfinite(d60))
-        return adem_fail(ADEM_ERR_INVALID, "%s: d45 = %g m and d60 = %g m must be finite",
-                         __func__, d45, d60);
+        return adem_fail(ADEM_ERR_INVALID, "%s: d45 = %g m and d60 = %g m must be finite", __func__,
+                         d45, d60);
     ADEM_CHECK_POS(passes_per_minute, "1/min");
     if (!(d60 > d45)) {
         *out = INFINITY;
@@ -777,15 +809,18 @@ adem_status adem_wheel_tracking_aggregates_get(adem_wheel_tracking_aggregate *ou
         a->body = id;
         a->sieve_size = wt->agg_size[k];
         const double *q0 = wt->agg_q0 + 4 * k;
-        for (int d = 0; d < 3; ++d) a->x0[d] = wt->agg_x0[3 * k + d], a->dx[d] = x[d] - a->x0[d];
+        for (int d = 0; d < 3; ++d)
+            a->x0[d] = wt->agg_x0[3 * k + d], a->dx[d] = x[d] - a->x0[d];
         /* the rotation since the start: q q0^-1 as an axis times an angle in (-pi, pi] */
         double qi[4] = {q0[0], -q0[1], -q0[2], -q0[3]}, r[4];
         quat_mul(q, qi, r);
         if (r[0] < 0.0)
-            for (int d = 0; d < 4; ++d) r[d] = -r[d];
+            for (int d = 0; d < 4; ++d)
+                r[d] = -r[d];
         double sn = sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
         double ang = 2.0 * atan2(sn, r[0]);
-        for (int d = 0; d < 3; ++d) a->rotation[d] = sn > 0.0 ? ang * r[1 + d] / sn : 0.0;
+        for (int d = 0; d < 3; ++d)
+            a->rotation[d] = sn > 0.0 ? ang * r[1 + d] / sn : 0.0;
     }
     return ADEM_OK;
 }
@@ -815,7 +850,8 @@ static void stats_of(adem_wheel_tracking_contacts *c, double *fn, const double *
     c->count = (int64_t)n;
     if (!n) return;
     double s = 0.0, t = 0.0;
-    for (size_t k = 0; k < n; ++k) s += fn[k], t += fs[k];
+    for (size_t k = 0; k < n; ++k)
+        s += fn[k], t += fs[k];
     qsort(fn, n, sizeof *fn, cmp_d);
     c->fn_mean = s / (double)n, c->fs_mean = t / (double)n;
     c->fn_max = fn[n - 1];
@@ -853,12 +889,14 @@ adem_status adem_wheel_tracking_contacts_get(adem_wheel_tracking_contacts *out, 
     for (size_t k = 0; k < n; ++k) {
         const adem_contact_info *c = &wt->ci[k];
         int a0 = c->material[0] == wt->mat_agg, a1 = c->material[1] == wt->mat_agg;
-        int type = a0 && a1 ? ADEM_WT_CONTACT_AGG_AGG
-                   : a0 || a1 ? ADEM_WT_CONTACT_AGG_MASTIC : ADEM_WT_CONTACT_MASTIC_MASTIC;
+        int type = a0 && a1   ? ADEM_WT_CONTACT_AGG_AGG
+                   : a0 || a1 ? ADEM_WT_CONTACT_AGG_MASTIC
+                              : ADEM_WT_CONTACT_MASTIC_MASTIC;
         if (type == ADEM_WT_CONTACT_AGG_AGG) agg_contacts++;
         double f_n = v3_dot(c->force, c->normal);
         double t[3];
-        for (int d = 0; d < 3; ++d) t[d] = c->force[d] - f_n * c->normal[d];
+        for (int d = 0; d < 3; ++d)
+            t[d] = c->force[d] - f_n * c->normal[d];
         /* force on side 1 along the normal from 0 to 1: compression pushes side 1 away */
         fn[k] = f_n, fs[k] = v3_norm(t);
         cls[k] = 2 * type + (c->bond == 1);
@@ -881,7 +919,8 @@ adem_status adem_wheel_tracking_contacts_get(adem_wheel_tracking_contacts *out, 
         for (size_t k = 0; k < c && m < tot; ++k) {
             const adem_wall_contact_info *wc = &wt->wc[k];
             double f_n = v3_dot(wc->force, wc->normal), t[3];
-            for (int d = 0; d < 3; ++d) t[d] = wc->force[d] - f_n * wc->normal[d];
+            for (int d = 0; d < 3; ++d)
+                t[d] = wc->force[d] - f_n * wc->normal[d];
             fn[m] = f_n, fs[m] = v3_norm(t);
             cls[m++] = 2 * (q < 0 ? ADEM_WT_CONTACT_WHEEL : ADEM_WT_CONTACT_MOULD);
         }
@@ -906,7 +945,8 @@ adem_status adem_wheel_tracking_contacts_get(adem_wheel_tracking_contacts *out, 
         int64_t intact = 0;
         if ((st = adem_world_bond_counts(wt->world, &intact, broken))) return st;
     }
-    if (coordination) *coordination = wt->n_agg ? 2.0 * (double)agg_contacts / (double)wt->n_agg : 0.0;
+    if (coordination)
+        *coordination = wt->n_agg ? 2.0 * (double)agg_contacts / (double)wt->n_agg : 0.0;
     return ADEM_OK;
 }
 
@@ -921,7 +961,8 @@ adem_status adem_wheel_tracking_chains_get(adem_wheel_tracking_chain *out, size_
     adem_status st = contacts_now(wt, &n);
     if (st) return st;
     double s = 0.0;
-    for (size_t k = 0; k < n; ++k) s += fabs(v3_dot(wt->ci[k].force, wt->ci[k].normal));
+    for (size_t k = 0; k < n; ++k)
+        s += fabs(v3_dot(wt->ci[k].force, wt->ci[k].normal));
     double mean = n ? s / (double)n : 0.0;
     if (fn_mean) *fn_mean = mean;
     size_t c = 0;
@@ -931,7 +972,8 @@ adem_status adem_wheel_tracking_chains_get(adem_wheel_tracking_chain *out, size_
         if (!(f_n > mean)) continue;
         if (out && c < cap) {
             out[c].body[0] = ci->body[0], out[c].body[1] = ci->body[1];
-            for (int d = 0; d < 3; ++d) out[c].point[d] = ci->point[d];
+            for (int d = 0; d < 3; ++d)
+                out[c].point[d] = ci->point[d];
             out[c].fn = f_n;
         }
         c++;

@@ -68,7 +68,7 @@ typedef struct bed {
     adem_integrator *it;
     adem_fixture *wheel;
     adem_wheel_def wd;
-    double max_slip;   /* largest |omega R - v| / |v| over the steps */
+    double max_slip; /* largest |omega R - v| / |v| over the steps */
     int64_t steps_checked;
 } bed;
 
@@ -101,10 +101,12 @@ static void bed_make(bed *b, int rolling)
     ADEM_OK_OR_FAIL(adem_world_set_contact_model(b->w, ball, rubber, m));
     adem_contact_model_destroy(m);
     double x[61 * 3], r[61];
-    for (int k = 0; k < 61; ++k) x[3 * k] = -0.06 + 2e-3 * k, x[3 * k + 1] = 0, x[3 * k + 2] = BED_R, r[k] = BED_R;
+    for (int k = 0; k < 61; ++k)
+        x[3 * k] = -0.06 + 2e-3 * k, x[3 * k + 1] = 0, x[3 * k + 2] = BED_R, r[k] = BED_R;
     int64_t first;
     ADEM_OK_OR_FAIL(adem_world_add_balls(b->w, ball, 61, x, r, &first));
-    for (int k = 0; k < 61; ++k) ADEM_OK_OR_FAIL(adem_world_set_fixed(b->w, first + k, 1));
+    for (int k = 0; k < 61; ++k)
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(b->w, first + k, 1));
     adem_wheel_def_init(&b->wd);
     b->wd.radius = 0.02, b->wd.width = 0.01, b->wd.travel = 0.04, b->wd.pass_time = 0.02;
     b->wd.load = 10.0, b->wd.load_ramp_time = 0.002, b->wd.start_delay = 0.004;
@@ -230,7 +232,8 @@ START_TEST(test_ds)
     ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, 1.2e-3, 1.2e-3, 42.0), ADEM_ERR_ILL_POSED,
                       "d60");
     ck_assert_msg(isinf(ds), "DS of a rut that stopped is infinite");
-    ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, NAN, 1e-3, 42.0), ADEM_ERR_INVALID, "d45");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, NAN, 1e-3, 42.0), ADEM_ERR_INVALID,
+                      "d45");
     ADEM_ASSERT_FAILS(adem_wheel_tracking_ds_compute(&ds, 0, 1e-3, -1.0), ADEM_ERR_INVALID,
                       "passes_per_minute");
 }
@@ -317,8 +320,8 @@ START_TEST(test_small_section)
         adem_wheel_tracking_contacts C[2 * ADEM_WT_CONTACT_TYPES];
         int64_t broken = -1;
         double coord = -1;
-        ADEM_OK_OR_FAIL(adem_wheel_tracking_contacts_get(C, 2 * ADEM_WT_CONTACT_TYPES, &broken,
-                                                         &coord, wt));
+        ADEM_OK_OR_FAIL(
+            adem_wheel_tracking_contacts_get(C, 2 * ADEM_WT_CONTACT_TYPES, &broken, &coord, wt));
         ck_assert_msg(C[2 * ADEM_WT_CONTACT_MASTIC_MASTIC + 1].count > 0, "mastic bonds counted");
         ck_assert_msg(C[2 * ADEM_WT_CONTACT_WHEEL].count > 0, "wheel contacts counted");
         ck_assert_msg(C[2 * ADEM_WT_CONTACT_MOULD].count > 0, "mould contacts counted");
@@ -329,7 +332,8 @@ START_TEST(test_small_section)
     ck_assert_msg(hash[0] == hash[1], "state hash %016llx (1 thread) vs %016llx (2 threads)",
                   (unsigned long long)hash[0], (unsigned long long)hash[1]);
     for (int k = 0; k < 4; ++k)
-        ck_assert_msg(P[0][k].rut == P[1][k].rut, "pass %d rut differs between thread counts", k + 1);
+        ck_assert_msg(P[0][k].rut == P[1][k].rut, "pass %d rut differs between thread counts",
+                      k + 1);
     /* the rut grows: pass 1 is the reference (0), later crossings sit lower; the mean surface
      * settlement is positive and grows */
     ck_assert_msg(P[0][0].rut == 0.0, "rut of pass 1 is the reference");
@@ -405,6 +409,12 @@ START_TEST(test_bad_input)
     td.minutes = -1;
     ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "def->minutes");
     adem_wheel_tracking_def_init(&td);
+    td.wheel.load = -765.0; /* the wheel's fields are checked with the test's */
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "def->wheel.load");
+    adem_wheel_tracking_def_init(&td);
+    td.wheel.version = 0;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_UNINIT, "'def->wheel'");
+    adem_wheel_tracking_def_init(&td);
     td.micro.K_mn = 1e5;
     ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &td), ADEM_ERR_INVALID, "all eight");
     td.version = 1;
@@ -427,9 +437,12 @@ Suite *wheel_suite(void)
     struct {
         const char *name;
         const TTest *test;
-    } cases[] = {{"drive_law", test_drive_law},         {"wheel_on_bed", test_wheel_on_bed},
-                 {"wheel_pass_records", test_wheel_pass_records}, {"ds", test_ds},
-                 {"small_section", test_small_section}, {"bad_input", test_bad_input}};
+    } cases[] = {{"drive_law", test_drive_law},
+                 {"wheel_on_bed", test_wheel_on_bed},
+                 {"wheel_pass_records", test_wheel_pass_records},
+                 {"ds", test_ds},
+                 {"small_section", test_small_section},
+                 {"bad_input", test_bad_input}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);
         tcase_set_timeout(tc, 300);
