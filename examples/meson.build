@@ -9,3 +9,6 @@ executable('adem-wheel-tracking', 'wheel_tracking/wheel_tracking.c',
   c_args : ['-DADEM_SOURCE_DIR="' + meson.project_source_root() + '"'],
   link_with : adem_lib.get_shared_lib(), include_directories : pub_inc,
   dependencies : [m_dep], install : true)
+executable('adem-wheel-custom', 'wheel_tracking/custom_protocol.c',
+  link_with : adem_lib.get_shared_lib(), include_directories : pub_inc,
+  dependencies : [m_dep], install : true)

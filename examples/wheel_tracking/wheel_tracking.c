@@ -34,8 +34,8 @@ static const double PI_ = 3.14159265358979323846;
     do {                                                                                           \
         adem_status st_ = (call);                                                                  \
         if (st_) {                                                                                 \
-            fprintf(stderr, "adem-wheel-tracking: %s failed: %s (%s)\n", #call,                   \
-                    adem_status_name(st_), adem_last_error());                                    \
+            fprintf(stderr, "adem-wheel-tracking: %s failed: %s (%s)\n", #call,                    \
+                    adem_status_name(st_), adem_last_error());                                     \
             exit(1);                                                                               \
         }                                                                                          \
     } while (0)
@@ -49,7 +49,8 @@ static double now(void)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    fprintf(
+        f,
         "Usage: adem-wheel-tracking [options]\n"
         "Virtual wheel tracking test (AC13, 60 C, 765 N rubber wheel at 0.7 MPa, 230 mm travel,\n"
         "42 passes a minute): rut depth, dynamic stability DS and the aggregate skeleton.\n\n"
@@ -110,8 +111,7 @@ static void write_outputs(adem_wheel_tracking *wt, const adem_wheel_tracking_pas
         if (cs[g].type >= ADEM_WT_CONTACT_WHEEL && cs[g].bonded) continue;
         fprintf(c->con, "%lld,%.4f,%s,%d,%lld,%.6g,%.6g,%.6g,%.6g,%lld,%.4f\n", (long long)p->pass,
                 p->lab_minutes, type_name[cs[g].type], cs[g].bonded, (long long)cs[g].count,
-                cs[g].fn_mean, cs[g].fn_p95, cs[g].fn_max, cs[g].fs_mean, (long long)broken,
-                coord);
+                cs[g].fn_mean, cs[g].fn_p95, cs[g].fn_max, cs[g].fs_mean, (long long)broken, coord);
     }
     size_t nc = 0;
     double mean = 0.0;
@@ -143,9 +143,9 @@ static void write_outputs(adem_wheel_tracking *wt, const adem_wheel_tracking_pas
 static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, void *user)
 {
     run_ctx *c = user;
-    fprintf(c->rut, "%lld,%.5f,%.6f,%.6f,%.6g,%.6g,%.4f,%.6g\n", (long long)p->pass,
-            p->lab_minutes, 1e3 * p->rut, 1e3 * p->settlement, p->load_mean, p->pressure / 1e6,
-            1e3 * p->patch, p->ke_ratio);
+    fprintf(c->rut, "%lld,%.5f,%.6f,%.6f,%.6g,%.6g,%.4f,%.6g\n", (long long)p->pass, p->lab_minutes,
+            1e3 * p->rut, 1e3 * p->settlement, p->load_mean, p->pressure / 1e6, 1e3 * p->patch,
+            p->ke_ratio);
     fflush(c->rut);
     if (p->pass == 1 || p->pass % c->every == 0 || p->pass == c->planned) {
         write_outputs(wt, p, c);
@@ -157,8 +157,8 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
                 "pass %4lld/%lld  lab %6.3f min  rut %7.4f mm  settlement %7.4f mm  load %+6.2f %%"
                 "  p %.3f MPa  patch %5.1f mm  KE/E %.2e  %5.1f s/pass  ETA %.0f s\n",
                 (long long)p->pass, (long long)c->planned, p->lab_minutes, 1e3 * p->rut,
-                1e3 * p->settlement, 100.0 * p->load_error_mean, p->pressure / 1e6,
-                1e3 * p->patch, p->ke_ratio, p->wall_seconds, eta);
+                1e3 * p->settlement, 100.0 * p->load_error_mean, p->pressure / 1e6, 1e3 * p->patch,
+                p->ke_ratio, p->wall_seconds, eta);
     }
     return 0;
 }
@@ -193,8 +193,10 @@ static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
     }
     fclose(f);
     if (got != 0xff) {
-        fprintf(stderr, "adem-wheel-tracking: --burgers %s lacks some of K_mn C_mn K_kn C_kn "
-                        "K_ms C_ms K_ks C_ks\n", path);
+        fprintf(stderr,
+                "adem-wheel-tracking: --burgers %s lacks some of K_mn C_mn K_kn C_kn "
+                "K_ms C_ms K_ks C_ks\n",
+                path);
         return 1;
     }
     return 0;
@@ -241,57 +243,104 @@ int main(int argc, char **argv)
     double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
     long long passes = 0;
     int every = 4, quiet = 0;
-    enum { O_SPEC = 256, O_SPECF, O_MIN, O_PASSES, O_ACC, O_LAM, O_DS, O_SAFE, O_DRIVE, O_SLIDE,
-           O_SEED, O_THR, O_BURG, O_EVERY, O_OUT, O_QUIET };
-    static const struct option opts[] = {
-        {"specimen", required_argument, 0, O_SPEC}, {"specimen-file", required_argument, 0, O_SPECF},
-        {"minutes", required_argument, 0, O_MIN}, {"passes", required_argument, 0, O_PASSES},
-        {"acceleration", required_argument, 0, O_ACC}, {"lambda", required_argument, 0, O_LAM},
-        {"density-scale", required_argument, 0, O_DS}, {"safety", required_argument, 0, O_SAFE},
-        {"drive", required_argument, 0, O_DRIVE}, {"sliding", no_argument, 0, O_SLIDE},
-        {"seed", required_argument, 0, O_SEED}, {"threads", required_argument, 0, O_THR},
-        {"burgers", required_argument, 0, O_BURG}, {"output-every", required_argument, 0, O_EVERY},
-        {"out", required_argument, 0, O_OUT}, {"quiet", no_argument, 0, O_QUIET},
-        {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    enum {
+        O_SPEC = 256,
+        O_SPECF,
+        O_MIN,
+        O_PASSES,
+        O_ACC,
+        O_LAM,
+        O_DS,
+        O_SAFE,
+        O_DRIVE,
+        O_SLIDE,
+        O_SEED,
+        O_THR,
+        O_BURG,
+        O_EVERY,
+        O_OUT,
+        O_QUIET
+    };
+    static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
+                                         {"specimen-file", required_argument, 0, O_SPECF},
+                                         {"minutes", required_argument, 0, O_MIN},
+                                         {"passes", required_argument, 0, O_PASSES},
+                                         {"acceleration", required_argument, 0, O_ACC},
+                                         {"lambda", required_argument, 0, O_LAM},
+                                         {"density-scale", required_argument, 0, O_DS},
+                                         {"safety", required_argument, 0, O_SAFE},
+                                         {"drive", required_argument, 0, O_DRIVE},
+                                         {"sliding", no_argument, 0, O_SLIDE},
+                                         {"seed", required_argument, 0, O_SEED},
+                                         {"threads", required_argument, 0, O_THR},
+                                         {"burgers", required_argument, 0, O_BURG},
+                                         {"output-every", required_argument, 0, O_EVERY},
+                                         {"out", required_argument, 0, O_OUT},
+                                         {"quiet", no_argument, 0, O_QUIET},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
     int o;
     char *end;
-#define NUM(dst, conv)                                                                       \
-    do {                                                                                     \
-        errno = 0;                                                                           \
-        dst = conv;                                                                          \
-        if (errno || *end || end == optarg) {                                                \
-            fprintf(stderr, "adem-wheel-tracking: --%s: '%s' is not a number\n",            \
-                    opts[o - O_SPEC].name, optarg);                                          \
-            return 2;                                                                        \
-        }                                                                                    \
+#define NUM(dst, conv)                                                                             \
+    do {                                                                                           \
+        errno = 0;                                                                                 \
+        dst = conv;                                                                                \
+        if (errno || *end || end == optarg) {                                                      \
+            fprintf(stderr, "adem-wheel-tracking: --%s: '%s' is not a number\n",                   \
+                    opts[o - O_SPEC].name, optarg);                                                \
+            return 2;                                                                              \
+        }                                                                                          \
     } while (0)
     while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (o) {
-        case 'h': usage(stdout); return 0;
+        case 'h':
+            usage(stdout);
+            return 0;
         case O_SPEC:
-            if (!strcmp(optarg, "section")) d.specimen = ADEM_WHEEL_TRACKING_SECTION;
-            else if (!strcmp(optarg, "slab")) d.specimen = ADEM_WHEEL_TRACKING_SLAB;
+            if (!strcmp(optarg, "section"))
+                d.specimen = ADEM_WHEEL_TRACKING_SECTION;
+            else if (!strcmp(optarg, "slab"))
+                d.specimen = ADEM_WHEEL_TRACKING_SLAB;
             else {
-                fprintf(stderr, "adem-wheel-tracking: --specimen %s: use section or slab\n", optarg);
+                fprintf(stderr, "adem-wheel-tracking: --specimen %s: use section or slab\n",
+                        optarg);
                 return 2;
             }
             break;
-        case O_SPECF: spec_file = optarg; break;
-        case O_MIN: NUM(minutes, strtod(optarg, &end)); break;
-        case O_PASSES: NUM(passes, strtoll(optarg, &end, 10)); break;
-        case O_ACC: NUM(accel, strtod(optarg, &end)); break;
-        case O_LAM: NUM(lambda, strtod(optarg, &end)); break;
-        case O_DS: NUM(fscale, strtod(optarg, &end)); break;
-        case O_SAFE: NUM(d.safety, strtod(optarg, &end)); break;
+        case O_SPECF:
+            spec_file = optarg;
+            break;
+        case O_MIN:
+            NUM(minutes, strtod(optarg, &end));
+            break;
+        case O_PASSES:
+            NUM(passes, strtoll(optarg, &end, 10));
+            break;
+        case O_ACC:
+            NUM(accel, strtod(optarg, &end));
+            break;
+        case O_LAM:
+            NUM(lambda, strtod(optarg, &end));
+            break;
+        case O_DS:
+            NUM(fscale, strtod(optarg, &end));
+            break;
+        case O_SAFE:
+            NUM(d.safety, strtod(optarg, &end));
+            break;
         case O_DRIVE:
-            if (!strcmp(optarg, "constant")) d.wheel.drive = ADEM_WHEEL_DRIVE_CONSTANT;
-            else if (!strcmp(optarg, "crank")) d.wheel.drive = ADEM_WHEEL_DRIVE_CRANK;
+            if (!strcmp(optarg, "constant"))
+                d.wheel.drive = ADEM_WHEEL_DRIVE_CONSTANT;
+            else if (!strcmp(optarg, "crank"))
+                d.wheel.drive = ADEM_WHEEL_DRIVE_CRANK;
             else {
                 fprintf(stderr, "adem-wheel-tracking: --drive %s: use constant or crank\n", optarg);
                 return 2;
             }
             break;
-        case O_SLIDE: d.wheel.rolling = 0; break;
+        case O_SLIDE:
+            d.wheel.rolling = 0;
+            break;
         case O_SEED: {
             long long s;
             NUM(s, strtoll(optarg, &end, 10));
@@ -304,21 +353,30 @@ int main(int argc, char **argv)
             d.threads = (int)t;
             break;
         }
-        case O_BURG: burgers = optarg; break;
+        case O_BURG:
+            burgers = optarg;
+            break;
         case O_EVERY: {
             long long e;
             NUM(e, strtoll(optarg, &end, 10));
             every = (int)e;
             break;
         }
-        case O_OUT: out_dir = optarg; break;
-        case O_QUIET: quiet = 1; break;
-        default: usage(stderr); return 2;
+        case O_OUT:
+            out_dir = optarg;
+            break;
+        case O_QUIET:
+            quiet = 1;
+            break;
+        default:
+            usage(stderr);
+            return 2;
         }
     }
 #undef NUM
     if (optind < argc) {
-        fprintf(stderr, "adem-wheel-tracking: unexpected argument '%s' (see --help)\n", argv[optind]);
+        fprintf(stderr, "adem-wheel-tracking: unexpected argument '%s' (see --help)\n",
+                argv[optind]);
         return 2;
     }
     if (every < 1 || passes < 0 || minutes < 0 || accel < 0 || lambda < 0 || fscale < 0) {
@@ -328,12 +386,17 @@ int main(int argc, char **argv)
     }
     /* the acceleration and how it splits: explicit --lambda / --density-scale win */
     double f = fscale > 0.0 ? fscale : 1.0;
-    if (lambda > 0.0) d.lambda = lambda;
-    else if (accel > 0.0) d.lambda = accel / sqrt(f);
+    if (lambda > 0.0)
+        d.lambda = lambda;
+    else if (accel > 0.0)
+        d.lambda = accel / sqrt(f);
     d.density_scale = f;
-    if (passes > 0) d.passes = passes;
-    else if (minutes > 0.0) d.minutes = minutes;
-    else d.passes = DEFAULT_PASSES;
+    if (passes > 0)
+        d.passes = passes;
+    else if (minutes > 0.0)
+        d.minutes = minutes;
+    else
+        d.passes = DEFAULT_PASSES;
     if (burgers && read_burgers(burgers, &d.micro, &d.micro_lambda)) return 2;
     if (burgers && d.micro_lambda > 0.0 && lambda == 0.0 && accel == 0.0)
         d.lambda = d.micro_lambda; /* corrected parameters carry their lambda */
@@ -362,7 +425,8 @@ int main(int argc, char **argv)
         const adem_specimen *sp = NULL;
         CHECK(adem_wheel_tracking_specimen_get(&sp, wt));
         if (adem_specimen_save(sp, path))
-            fprintf(stderr, "adem-wheel-tracking: could not save %s (%s)\n", path, adem_last_error());
+            fprintf(stderr, "adem-wheel-tracking: could not save %s (%s)\n", path,
+                    adem_last_error());
     }
     int64_t planned = info.passes_planned;
     fflush(stdout);
@@ -387,14 +451,17 @@ int main(int argc, char **argv)
     c.every = every, c.quiet = quiet, c.planned = planned, c.thickness = info.thickness;
     c.rut = open_out(out_dir, "rut.csv",
                      "pass,lab_time_min,rut_mm,settlement_mm,wheel_force_N,contact_pressure_MPa,"
-                     "patch_mm,ke_ratio", 0);
+                     "patch_mm,ke_ratio",
+                     0);
     c.agg = open_out(out_dir, "aggregates.csv",
                      "pass,lab_time_min,id,sieve_size_mm,x0_mm,z0_mm,dx_mm,dz_mm,rot_deg", 0);
     c.con = open_out(out_dir, "contacts.csv",
                      "pass,lab_time_min,type,bonded,count,fn_mean_N,fn_p95_N,fn_max_N,fs_mean_N,"
-                     "broken_bonds,agg_coordination", 0);
-    c.chains = open_out(out_dir, "force_chains.csv",
-                        "pass,lab_time_min,body0,body1,x0_mm,z0_mm,x1_mm,z1_mm,x_mm,y_mm,z_mm,fn_N", 0);
+                     "broken_bonds,agg_coordination",
+                     0);
+    c.chains =
+        open_out(out_dir, "force_chains.csv",
+                 "pass,lab_time_min,body0,body1,x0_mm,z0_mm,x1_mm,z1_mm,x_mm,y_mm,z_mm,fn_N", 0);
     c.n_aggs = (size_t)info.aggregates;
     c.aggs = malloc((c.n_aggs ? c.n_aggs : 1) * sizeof *c.aggs);
     if (!c.aggs) return 1;
@@ -432,21 +499,23 @@ int main(int argc, char **argv)
         return 1;
     }
     const adem_wheel_tracking_pass *last = np ? &P[np - 1] : NULL;
-    fprintf(js, "{\n  \"protocol\": {\"minutes\": %.6g, \"passes\": %lld, \"full_protocol_passes\": "
-                "2520, \"specimen\": \"%s\", \"section_mode\": \"%s\", \"drive\": \"%s\", "
-                "\"rolling\": %s},\n",
+    fprintf(js,
+            "{\n  \"protocol\": {\"minutes\": %.6g, \"passes\": %lld, \"full_protocol_passes\": "
+            "2520, \"specimen\": \"%s\", \"section_mode\": \"%s\", \"drive\": \"%s\", "
+            "\"rolling\": %s},\n",
             info.lab_minutes, (long long)planned, info.plane_mode ? "section" : "slab",
             info.plane_mode ? "plane" : "none",
             d.wheel.drive == ADEM_WHEEL_DRIVE_CRANK ? "crank" : "constant",
             d.wheel.rolling ? "true" : "false");
-    fprintf(js, "  \"lambda\": %.6g,\n  \"density_scale\": %.6g,\n  \"acceleration\": %.6g,\n"
-                "  \"dt_s\": %.6e,\n  \"steps_per_pass\": %lld,\n",
+    fprintf(js,
+            "  \"lambda\": %.6g,\n  \"density_scale\": %.6g,\n  \"acceleration\": %.6g,\n"
+            "  \"dt_s\": %.6e,\n  \"steps_per_pass\": %lld,\n",
             info.lambda, info.density_scale, info.acceleration, info.dt,
             (long long)info.steps_per_pass);
     fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
             info.mass_added_fraction, info.mass_max_factor);
-    fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n",
-            last ? 1e3 * last->rut : 0.0, last ? 1e3 * last->settlement : 0.0);
+    fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n", last ? 1e3 * last->rut : 0.0,
+            last ? 1e3 * last->settlement : 0.0);
     if (isnan(d45))
         fprintf(js, "  \"d45_mm\": null,\n  \"d60_mm\": null,\n");
     else
@@ -457,15 +526,17 @@ int main(int argc, char **argv)
         fprintf(js, "  \"ds_passes_per_mm\": %.6g,\n", ds);
     fprintf(js, "  \"bodies\": %lld,\n  \"spheres\": %lld,\n  \"bonds\": %lld,\n",
             (long long)info.bodies, (long long)info.spheres, (long long)info.bonds);
-    fprintf(js, "  \"build_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"threads\": %d,\n  \"cpu\": \"%s\",\n"
-                "  \"state_hash\": \"%016llx\"\n}\n",
+    fprintf(js,
+            "  \"build_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"threads\": %d,\n  \"cpu\": \"%s\",\n"
+            "  \"state_hash\": \"%016llx\"\n}\n",
             t_built - t_start, t_end - t_start, d.threads, cpu,
             (unsigned long long)adem_world_state_hash(w));
     fclose(js);
-    printf("ran %zu passes in %.1f s (%.2f s a pass); rut %.4f mm, settlement %.4f mm after %.3f lab "
-           "minutes\n",
-           np, t_end - c.t0, np ? (t_end - c.t0) / (double)np : 0.0, last ? 1e3 * last->rut : 0.0,
-           last ? 1e3 * last->settlement : 0.0, last ? last->lab_minutes : 0.0);
+    printf(
+        "ran %zu passes in %.1f s (%.2f s a pass); rut %.4f mm, settlement %.4f mm after %.3f lab "
+        "minutes\n",
+        np, t_end - c.t0, np ? (t_end - c.t0) / (double)np : 0.0, last ? 1e3 * last->rut : 0.0,
+        last ? 1e3 * last->settlement : 0.0, last ? last->lab_minutes : 0.0);
     if (ds_reason)
         printf("DS: not computed (%s)\n", ds_reason);
     else

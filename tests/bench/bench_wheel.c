@@ -103,10 +103,14 @@ int main(int argc, char **argv)
     setting list[32];
     int ns = 0;
     for (int a = 1; a < argc; ++a) {
-        if (!strcmp(argv[a], "--passes") && a + 1 < argc) passes = atoll(argv[++a]);
-        else if (!strcmp(argv[a], "--threads") && a + 1 < argc) threads = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--seed") && a + 1 < argc) seed = (uint64_t)atoll(argv[++a]);
-        else if (!strcmp(argv[a], "--quick")) quick = 1;
+        if (!strcmp(argv[a], "--passes") && a + 1 < argc)
+            passes = atoll(argv[++a]);
+        else if (!strcmp(argv[a], "--threads") && a + 1 < argc)
+            threads = atoi(argv[++a]);
+        else if (!strcmp(argv[a], "--seed") && a + 1 < argc)
+            seed = (uint64_t)atoll(argv[++a]);
+        else if (!strcmp(argv[a], "--quick"))
+            quick = 1;
         else if (!strcmp(argv[a], "--run") && a + 1 < argc && ns < 32) {
             setting *s = &list[ns];
             if (sscanf(argv[++a], "%lf,%lf,%lf,%lf,%d", &s->accel, &s->fscale, &s->safety,
@@ -116,8 +120,10 @@ int main(int argc, char **argv)
             }
             ns++;
         } else {
-            fprintf(stderr, "usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
-                            "[--run A,F,SAFETY,RATIO,THREADS]...\n", argv[0]);
+            fprintf(stderr,
+                    "usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
+                    "[--run A,F,SAFETY,RATIO,THREADS]...\n",
+                    argv[0]);
             return 2;
         }
     }
@@ -147,8 +153,8 @@ int main(int argc, char **argv)
     printf("# wheel tracking on the central section (box 300 x 60 x 50 mm, seed %llu, generated "
            "in %.1f s), %lld passes each; errors against the first row\n",
            (unsigned long long)seed, wall() - tg, (long long)passes);
-    printf("# %5s %5s %6s %5s %3s | %8s %7s %8s | %9s %12s %9s | %7s %7s | %8s %8s %7s\n", "A",
-           "f", "safety", "ratio", "thr", "s/pass", "steps", "Msph-st/s", "d_N mm", "rate um/pass",
+    printf("# %5s %5s %6s %5s %3s | %8s %7s %8s | %9s %12s %9s | %7s %7s | %8s %8s %7s\n", "A", "f",
+           "safety", "ratio", "thr", "s/pass", "steps", "Msph-st/s", "d_N mm", "rate um/pass",
            "settle mm", "err d_N", "err rate", "KE/E max", "load err", "m added");
     outcome ref = {0};
     for (int k = 0; k < ns; ++k) {
