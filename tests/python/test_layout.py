@@ -37,6 +37,12 @@ if asphaltdem.has_material:
 
 ADEM_DEF_VERSION = 0x41440001
 
+# Definition structs with a version tag of their own (wheel_tracking.h).
+TAGGED_DEF_INITS = [
+    (S.WheelDef, "adem_wheel_def_init", 0x57480001),
+    (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540001),
+]
+
 
 @pytest.mark.parametrize("cls,fn", DEF_INITS, ids=[f for _, f in DEF_INITS])
 def test_def_init_writes_exactly_the_struct(cls, fn):
@@ -47,6 +53,18 @@ def test_def_init_writes_exactly_the_struct(cls, fn):
     assert bytes(buf[size:]) == b"\xab" * guard, "C wrote past the ctypes struct"
     d = cls.from_buffer(buf)
     assert d.version == ADEM_DEF_VERSION
+
+
+@pytest.mark.parametrize("cls,fn,tag", TAGGED_DEF_INITS, ids=[f for _, f, _ in TAGGED_DEF_INITS])
+def test_tagged_def_init_writes_exactly_the_struct(cls, fn, tag):
+    if not hasattr(_lib.lib, fn):
+        pytest.skip("the library does not export %s" % fn)
+    guard = 64
+    size = ctypes.sizeof(cls)
+    buf = (ctypes.c_ubyte * (size + guard))(*([0xAB] * (size + guard)))
+    getattr(_lib.lib, fn)(ctypes.cast(buf, ctypes.POINTER(cls)))
+    assert bytes(buf[size:]) == b"\xab" * guard, "C wrote past the ctypes struct"
+    assert cls.from_buffer(buf).version == tag
 
 
 def test_defaults_land_in_named_fields():
@@ -101,11 +119,13 @@ def test_offsets_match_the_c_compiler(tmp_path):
     headers = ["world.h", "contact.h", "fixture.h", "integrator.h"]
     structs = list(S.C_NAMES)
     if asphaltdem.has_material:
-        headers.append("material.h")
+        # wheel_tracking.h embeds material.h's structs (and includes specimen.h)
+        headers += ["material.h", "wheel_tracking.h"]
     else:
         structs = [c for c in structs if c not in
                    (S.BurgersParams, S.CyclicLoadDef, S.BurgersSolverDef, S.BurgersFitDef,
-                    S.BurgersFitResult, S.CreepCsvDef, S.CreepData, S.BurgersMicro)]
+                    S.BurgersFitResult, S.CreepCsvDef, S.CreepData, S.BurgersMicro)
+                   + S.WHEEL_TRACKING_STRUCTS]
     # version.h is generated in the build tree; a stand-in is enough for the layout.
     (tmp_path / "asphaltdem").mkdir()
     n = asphaltdem.library_version_number

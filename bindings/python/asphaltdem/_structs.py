@@ -160,6 +160,82 @@ class BurgersMicro(_Struct):
                 ("C_ms", _d), ("K_ks", _d), ("C_ks", _d)]
 
 
+# ---------------------------------------------------------------- wheel_tracking.h
+
+class WheelDef(_Struct):
+    _fields_ = [("version", _u32), ("radius", _d), ("width", _d), ("centre", _d * 3),
+                ("axis", _d * 3), ("direction", _d * 3), ("travel", _d), ("pass_time", _d),
+                ("drive", _i), ("reversal_fraction", _d), ("rolling", _i), ("load", _d),
+                ("load_ramp_time", _d), ("start_delay", _d), ("contact_stiffness", _d),
+                ("relax", _d), ("integral_time", _d), ("max_velocity", _d),
+                ("material", _i32)]
+
+
+class WheelState(_Struct):
+    _fields_ = [("position", _d * 3), ("velocity", _d * 3), ("angular_velocity", _d * 3),
+                ("clock", _d), ("load", _d), ("load_target", _d), ("servo_integral", _d),
+                ("contacts", _i64), ("passes_done", _i64), ("crossings", _i64),
+                ("crossing_height", _d), ("crossing_time", _d), ("crossing_load", _d),
+                ("direction", _i)]
+
+
+class WheelPass(_Struct):
+    _fields_ = [("pass", _i64), ("t_begin", _d), ("t_end", _d), ("load_mean", _d),
+                ("load_min", _d), ("load_max", _d), ("load_rms_error", _d),
+                ("crossing_height", _d), ("crossing_load", _d), ("steps", _i64)]
+
+
+class WheelTrackingDef(_Struct):
+    _fields_ = [("version", _u32), ("specimen", _i), ("source", ctypes.c_void_p),
+                ("slice_width", _d), ("section_thickness", _d), ("min_chip_area", _d),
+                ("seed", ctypes.c_uint64), ("macro", BurgersParams), ("nu", _d),
+                ("micro", BurgersMicro), ("micro_lambda", _d), ("aggregate_stiffness", _d),
+                ("aggregate_stiffness_ratio", _d), ("aggregate_friction", _d),
+                ("wheel", WheelDef), ("patch_length", _d), ("wheel_friction", _d),
+                ("mould_friction", _d), ("minutes", _d), ("passes", _i64),
+                ("passes_per_minute", _d), ("lambda", _d), ("density_scale", _d),
+                ("raise_light_bodies", _i), ("dt", _d), ("safety", _d),
+                ("local_damping", _d), ("threads", _i)]
+
+
+class WheelTrackingInfo(_Struct):
+    _fields_ = [("passes_planned", _i64), ("lab_minutes", _d), ("lambda", _d),
+                ("density_scale", _d), ("acceleration", _d), ("dt", _d),
+                ("steps_per_pass", _i64), ("bodies", _i64), ("spheres", _i64),
+                ("aggregates", _i64), ("mastic_balls", _i64), ("bonds", _i64),
+                ("thickness", _d), ("wheel_load", _d), ("wheel_stiffness", _d),
+                ("surface_spacing", _d), ("aggregate_stiffness", _d), ("lattice_factor", _d),
+                ("micro", BurgersMicro), ("mass_added_fraction", _d), ("mass_max_factor", _d),
+                ("plane_mode", _i), ("lo", _d * 3), ("hi", _d * 3)]
+
+
+class WheelTrackingPass(_Struct):
+    _fields_ = [("pass", _i64), ("lab_minutes", _d), ("rut", _d), ("settlement", _d),
+                ("load_mean", _d), ("load_error_crossing", _d), ("load_error_mean", _d),
+                ("patch", _d), ("pressure", _d), ("ke_ratio", _d), ("steps", _i64),
+                ("wall_seconds", _d)]
+
+
+class WheelTrackingAggregate(_Struct):
+    _fields_ = [("body", _i64), ("sieve_size", _d), ("x0", _d * 3), ("dx", _d * 3),
+                ("rotation", _d * 3)]
+
+
+class WheelTrackingContacts(_Struct):
+    _fields_ = [("type", _i), ("bonded", _i), ("count", _i64), ("fn_mean", _d),
+                ("fn_p95", _d), ("fn_max", _d), ("fs_mean", _d)]
+
+
+class WheelTrackingChain(_Struct):
+    _fields_ = [("body", _i64 * 2), ("point", _d * 3), ("fn", _d)]
+
+
+#: The structs of wheel_tracking.h (they embed material.h's, so they go with it).
+WHEEL_TRACKING_STRUCTS = (WheelDef, WheelState, WheelPass, WheelTrackingDef, WheelTrackingInfo,
+                          WheelTrackingPass, WheelTrackingAggregate, WheelTrackingContacts,
+                          WheelTrackingChain)
+
+
 # The C name of every mirrored struct, for the layout test.
 C_NAMES = {
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
@@ -172,4 +248,10 @@ C_NAMES = {
     BurgersFitDef: "adem_burgers_fit_def", BurgersFitResult: "adem_burgers_fit_result",
     CreepCsvDef: "adem_creep_csv_def", CreepData: "adem_creep_data",
     BurgersMicro: "adem_burgers_micro",
+    WheelDef: "adem_wheel_def", WheelState: "adem_wheel_state", WheelPass: "adem_wheel_pass",
+    WheelTrackingDef: "adem_wheel_tracking_def", WheelTrackingInfo: "adem_wheel_tracking_info",
+    WheelTrackingPass: "adem_wheel_tracking_pass",
+    WheelTrackingAggregate: "adem_wheel_tracking_aggregate",
+    WheelTrackingContacts: "adem_wheel_tracking_contacts",
+    WheelTrackingChain: "adem_wheel_tracking_chain",
 }
