@@ -7,7 +7,9 @@ The C headers (include/asphaltdem/*.h) are the reference; this package mirrors t
 - Plane, Box, Cylinder, UserFixture (fixture.h), owned by their world;
 - Integrator (integrator.h): run_steps(), run_until() with optional Python callbacks;
 - asphaltdem.material (material.h): the macro Burger's model, when the library has it;
-- Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections.
+- Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections;
+- Wheel, WheelTracking (wheel_tracking.h, asphaltdem.wheel_tracking): the loaded rolling
+  wheel and the virtual wheel tracking test (rut depth, DS, the skeleton's micromechanics).
 
 Every failing C call raises asphaltdem.Error (a RuntimeError) with .status, .name and the
 library's message. Units are SI throughout. The library is found through ASPHALTDEM_LIBRARY,
@@ -44,3 +46,8 @@ __all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel"
            "library_version_number", "material_missing", "status_name", "status_str"]
 __all__ += ["Servo", "creep_test_calibrate", "creep_test_run", "experiment_missing",
             "has_experiment"]
+
+from . import wheel_tracking  # noqa: F401
+from .wheel_tracking import Wheel, WheelTracking, has_wheel_tracking
+
+__all__ += ["Wheel", "WheelTracking", "has_wheel_tracking", "wheel_tracking"]
