@@ -337,11 +337,8 @@ def test_tracking_bad_input_names_the_field(small_box):
         adem.WheelTracking(source="slab.h5")
 
 
-@pytest.mark.xfail(strict=True, reason="adem_wheel_tracking_create does not check def->wheel "
-                   "before it tunes the rubber: a negative load fails in "
-                   "adem_contact_model_linear_create with 'def->kn = -2612.53 N/m'")
 def test_tracking_negative_wheel_load_names_the_field(small_box):
-    with pytest.raises(adem.Error, match="load"):
+    with pytest.raises(adem.Error, match=r"def->wheel\.load"):
         small(small_box, wheel={"load": -765.0})
 
 
