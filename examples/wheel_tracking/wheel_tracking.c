@@ -5,7 +5,8 @@
  *   adem-wheel-tracking [options]      (--help lists them)
  *
  * Outputs in --out DIR (lengths mm, forces N, angles degrees, times lab minutes): rut.csv,
- * summary.json, aggregates.csv, contacts.csv, force_chains.csv, specimen.h5 (the specimen it
+ * summary.json, aggregates.csv, aggregate_stats.csv (by depth layer and inside/outside the
+ * travel), contacts.csv, force_chains.csv, specimen.h5 (the specimen it
  * ran, for --specimen-file) and, where /usr/bin/python3 has matplotlib, rut.png,
  * aggregates.png and force_network.png. */
 #include <asphaltdem/asphaltdem.h>
@@ -80,7 +81,8 @@ static void usage(FILE *f)
 }
 
 typedef struct run_ctx {
-    FILE *rut, *agg, *con, *chains;
+    FILE *rut, *agg, *aggs_stats, *con, *chains;
+    double lo[3], hi[3], travel;
     int every, quiet;
     int64_t planned;
     double t0, thickness;
@@ -103,6 +105,29 @@ static void write_outputs(adem_wheel_tracking *wt, const adem_wheel_tracking_pas
                 p->lab_minutes, (long long)a->body, 1e3 * a->sieve_size, 1e3 * a->x0[0],
                 1e3 * a->x0[2], 1e3 * a->dx[0], 1e3 * a->dx[2], a->rotation[1] * 180.0 / PI_);
     }
+    /* by depth layer (5 layers of the height, from the top) and by zone along x: under the
+     * travel (|x - centre| <= travel / 2) or outside it */
+    enum { NL = 5 };
+    double sum[NL][2][5] = {{{0}}};
+    const double H = c->hi[2] - c->lo[2], xc = 0.5 * (c->lo[0] + c->hi[0]);
+    for (size_t k = 0; k < n; ++k) {
+        const adem_wheel_tracking_aggregate *a = &c->aggs[k];
+        int l = (int)((c->hi[2] - a->x0[2]) / H * NL);
+        l = l < 0 ? 0 : l >= NL ? NL - 1 : l;
+        int z = fabs(a->x0[0] - xc) <= 0.5 * c->travel ? 0 : 1;
+        double rot = a->rotation[1] * 180.0 / PI_;
+        double *q = sum[l][z];
+        q[0] += 1, q[1] += a->dx[0], q[2] += a->dx[2], q[3] += fabs(rot), q[4] += rot * rot;
+    }
+    for (int l = 0; l < NL; ++l)
+        for (int z = 0; z < 2; ++z) {
+            const double *q = sum[l][z];
+            if (q[0] == 0) continue;
+            fprintf(c->aggs_stats, "%lld,%.4f,%.1f,%.1f,%s,%d,%.6f,%.6f,%.5f,%.5f\n",
+                    (long long)p->pass, p->lab_minutes, 1e3 * H * l / NL, 1e3 * H * (l + 1) / NL,
+                    z ? "outside" : "under_travel", (int)q[0], 1e3 * q[1] / q[0],
+                    1e3 * q[2] / q[0], q[3] / q[0], sqrt(q[4] / q[0]));
+        }
     adem_wheel_tracking_contacts cs[2 * ADEM_WT_CONTACT_TYPES];
     int64_t broken = 0;
     double coord = 0.0;
@@ -149,7 +174,7 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
     fflush(c->rut);
     if (p->pass == 1 || p->pass % c->every == 0 || p->pass == c->planned) {
         write_outputs(wt, p, c);
-        fflush(c->agg), fflush(c->con), fflush(c->chains);
+        fflush(c->agg), fflush(c->aggs_stats), fflush(c->con), fflush(c->chains);
     }
     if (!c->quiet) {
         double el = now() - c->t0, eta = el / (double)p->pass * (double)(c->planned - p->pass);
@@ -447,6 +472,23 @@ int main(int argc, char **argv)
            info.aggregate_stiffness / info.micro.K_mn, info.lattice_factor);
     fflush(stdout);
 
+    adem_plane_section_stats ps;
+    int have_ps = 0;
+    if (info.plane_mode) {
+        const adem_specimen *sp = NULL;
+        CHECK(adem_wheel_tracking_specimen_get(&sp, wt));
+        CHECK(adem_specimen_plane_section_stats_get(&ps, sp));
+        have_ps = 1;
+        printf("section: aggregate area %.4f (%.4f before dropping %lld chips < %.2g mm^2), mastic "
+               "%.4f, air voids %.2f %% (target %.1f %%; %.2f %% is space no 1 mm ball reaches), "
+               "bonded cluster %.4f of the balls and %lld of %lld aggregates\n",
+               ps.aggregate_area_fraction, ps.aggregate_area_fraction_before,
+               (long long)ps.chips_removed, d.min_chip_area * 1e6, ps.mastic_area_fraction,
+               ps.air_voids_pct, ps.air_voids_target_pct, ps.air_voids_unfillable_pct,
+               ps.cluster_mastic_fraction, (long long)ps.cluster_aggregates,
+               (long long)ps.aggregates);
+        fflush(stdout);
+    }
     run_ctx c = {0};
     c.every = every, c.quiet = quiet, c.planned = planned, c.thickness = info.thickness;
     c.rut = open_out(out_dir, "rut.csv",
@@ -455,6 +497,12 @@ int main(int argc, char **argv)
                      0);
     c.agg = open_out(out_dir, "aggregates.csv",
                      "pass,lab_time_min,id,sieve_size_mm,x0_mm,z0_mm,dx_mm,dz_mm,rot_deg", 0);
+    c.aggs_stats = open_out(out_dir, "aggregate_stats.csv",
+                            "pass,lab_time_min,depth_from_mm,depth_to_mm,zone,count,dx_mean_mm,"
+                            "dz_mean_mm,rot_abs_mean_deg,rot_rms_deg",
+                            0);
+    for (int k = 0; k < 3; ++k) c.lo[k] = info.lo[k], c.hi[k] = info.hi[k];
+    c.travel = d.wheel.travel;
     c.con = open_out(out_dir, "contacts.csv",
                      "pass,lab_time_min,type,bonded,count,fn_mean_N,fn_p95_N,fn_max_N,fs_mean_N,"
                      "broken_bonds,agg_coordination",
@@ -468,7 +516,7 @@ int main(int argc, char **argv)
     c.t0 = now();
     CHECK(adem_wheel_tracking_run(wt, planned, on_pass, &c));
     double t_end = now();
-    fclose(c.rut), fclose(c.agg), fclose(c.con), fclose(c.chains);
+    fclose(c.rut), fclose(c.agg), fclose(c.aggs_stats), fclose(c.con), fclose(c.chains);
 
     /* DS from the rut at lab minutes 45 and 60, where the run reached them */
     size_t np = 0;
@@ -524,6 +572,17 @@ int main(int argc, char **argv)
         fprintf(js, "  \"ds_passes_per_mm\": null,\n  \"ds_reason\": \"%s\",\n", ds_reason);
     else
         fprintf(js, "  \"ds_passes_per_mm\": %.6g,\n", ds);
+    if (have_ps)
+        fprintf(js,
+                "  \"section\": {\"aggregate_area_fraction\": %.6g, "
+                "\"aggregate_area_fraction_before_chips\": %.6g, \"chips_removed\": %lld, "
+                "\"mastic_area_fraction\": %.6g, \"air_voids_pct\": %.4g, "
+                "\"air_voids_unreachable_pct\": %.4g, \"cluster_mastic_fraction\": %.6g, "
+                "\"cluster_aggregates\": %lld, \"aggregates\": %lld},\n",
+                ps.aggregate_area_fraction, ps.aggregate_area_fraction_before,
+                (long long)ps.chips_removed, ps.mastic_area_fraction, ps.air_voids_pct,
+                ps.air_voids_unfillable_pct, ps.cluster_mastic_fraction,
+                (long long)ps.cluster_aggregates, (long long)ps.aggregates);
     fprintf(js, "  \"bodies\": %lld,\n  \"spheres\": %lld,\n  \"bonds\": %lld,\n",
             (long long)info.bodies, (long long)info.spheres, (long long)info.bonds);
     fprintf(js,
@@ -541,7 +600,8 @@ int main(int argc, char **argv)
         printf("DS: not computed (%s)\n", ds_reason);
     else
         printf("d45 %.4f mm, d60 %.4f mm, DS %.0f passes/mm\n", 1e3 * d45, 1e3 * d60, ds);
-    printf("wrote %s/{rut.csv,summary.json,aggregates.csv,contacts.csv,force_chains.csv}\n",
+    printf("wrote %s/{rut.csv,summary.json,aggregates.csv,aggregate_stats.csv,contacts.csv,"
+           "force_chains.csv,specimen.h5}\n",
            out_dir);
 
     char cmd[8192];
