@@ -291,7 +291,9 @@ typedef int (*adem_creep_progress_fn)(const adem_creep_progress *progress, void 
  *  adem_creep_result_free()). */
 typedef struct adem_creep_result {
     size_t n;              /**< number of output times */
-    double *t;             /**< n physical times, s */
+    double *t;             /**< n physical times, s (the output times asked for; each state
+                                is that of the last whole step at or before its time, less
+                                than one step earlier) */
     double *strain;        /**< n DEM axial strains (platen displacement / height) */
     double *strain_macro;  /**< n macro Burger's strains for the same loading */
     double *stress;        /**< n platen stresses measured at the output times, Pa */

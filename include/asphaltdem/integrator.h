@@ -98,7 +98,14 @@ typedef int (*adem_step_fn)(adem_world *world, int64_t step, double time, void *
 ADEM_API adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nsteps,
                                                adem_step_fn fn, void *user);
 
-/** Runs until the world's time reaches `t_end` (s); the last step is shortened to land on it. */
+/**
+ * Runs whole steps until the next one would end after `t_end` (s): the world's time then lies
+ * within one step below t_end (or on it; a step that ends within 1e-9 dt past t_end counts as
+ * ending on it, so that the rounding of the accumulated time does not drop a step). No step is
+ * shortened: run_until(t1) then run_until(t2) makes the same steps, and the same state bit for
+ * bit, as run_until(t2) alone. A caller that needs the state at an exact time takes the state
+ * of the step at or below it (or chooses dt so that the time is a multiple of it).
+ */
 ADEM_API adem_status adem_integrator_run_until(adem_integrator *it, double t_end,
                                                adem_step_fn fn, void *user);
 

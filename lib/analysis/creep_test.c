@@ -401,6 +401,8 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
         c.duration = def->duration;
         c.every = (int64_t)(def->duration / lambda / dt / 50.0) + 1;
         for (size_t i = 0; i < n_out; ++i) {
+            /* (run_until makes whole steps: the state of the last step at or before the
+             * output time, less than one step earlier, stands for it) */
             TRY(adem_integrator_run_until(it, t_out[i] / lambda, on_step, &c));
             double d, s;
             TRY(adem_fixture_servo_displacement(servo, &d));

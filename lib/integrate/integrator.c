@@ -132,21 +132,16 @@ adem_status adem_integrator_mass_scaling_get(double *out_added_fraction, double 
     return world_mass_scaling(it->world, out_added_fraction, out_max_factor);
 }
 
-/* Whether a step of dt from time t is followed, on the way to t_end, by another whole step
- * (not by the one that lands on t_end, nor by none). */
-static int whole_step_follows(double t, double dt, double t_end)
-{
-    double tol = 1e-12 * (fabs(t_end) + dt), left = t_end - (t + dt);
-    return left > tol && !(dt > left - tol);
-}
+/* Whether a whole step of dt from time t ends at or before t_end (a step ending within 1e-9 dt
+ * past t_end counts as ending on it: the rounding of the accumulated time does not drop it). */
+static int step_fits(double t, double dt, double t_end) { return t + dt <= t_end + 1e-9 * dt; }
 
-/* How many steps of dt, from the world's time, are each followed by a whole step (the
- * steps that run_until makes whole, before the one that lands on t_end); at most 2^20. */
-static int64_t full_steps(const adem_world *w, double dt, double t_end)
+/* How many whole steps of dt, from the world's time, end at or before t_end; at most 2^20. */
+static int64_t whole_steps(const adem_world *w, double dt, double t_end)
 {
     double t = world_time(w);
     int64_t n = 0;
-    for (; n < ((int64_t)1 << 20) && whole_step_follows(t, dt, t_end); ++n) t += dt;
+    for (; n < ((int64_t)1 << 20) && step_fits(t, dt, t_end); ++n) t += dt;
     return n;
 }
 
@@ -163,10 +158,10 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
         }
         step_params p = params_of(it);
         if (!fn) {
-            /* the steps up to the end (run to a time: the full steps before the last one,
-             * which lands on t_end) or the next estimate of dt, all chained but the last (as
-             * below, step by step: the same states), in one team of threads where they can */
-            int64_t block = nsteps >= 0 ? nsteps - k : full_steps(w, p.dt, t_end);
+            /* the steps up to the end (run to a time: its whole steps) or the next estimate
+             * of dt, all chained but the last (as below, step by step: the same states), in
+             * one team of threads where they can */
+            int64_t block = nsteps >= 0 ? nsteps - k : whole_steps(w, p.dt, t_end);
             if (it->def.dt == 0.0 && it->def.auto_dt_interval > 0 &&
                 it->def.auto_dt_interval - it->since_estimate < block)
                 block = it->def.auto_dt_interval - it->since_estimate;
@@ -177,11 +172,9 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
                 continue;
             }
         }
-        if (nsteps < 0) {
-            double left = t_end - world_time(w);
-            if (left <= 1e-12 * (fabs(t_end) + p.dt)) break;
-            if (p.dt > left - 1e-12 * (fabs(t_end) + p.dt)) p.dt = left; /* land exactly */
-        }
+        /* run to a time: whole steps only (none shortened), so that a run in pieces is the
+         * same run as one call */
+        if (nsteps < 0 && !step_fits(world_time(w), p.dt, t_end)) break;
         /* chained (the next step's first half run with this step's completion) when the
          * next step surely follows with the same parameters and nothing looks in between */
         int chain = !fn;
@@ -191,7 +184,7 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
         if (nsteps >= 0) {
             chain = chain && k + 1 < nsteps;
         } else if (chain) {
-            chain = whole_step_follows(world_time(w), p.dt, t_end); /* not the landing */
+            chain = step_fits(world_time(w) + p.dt, p.dt, t_end); /* another one follows */
         }
         if ((st = world_step(w, &p, chain))) return st;
         it->since_estimate++;
@@ -218,7 +211,8 @@ adem_status adem_integrator_run_until(adem_integrator *it, double t_end, adem_st
     ADEM_CHECK_NULL(it);
     if (!isfinite(t_end))
         return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s must be finite", __func__, t_end);
-    if (t_end < world_time(it->world))
+    /* (the last run may have ended up to 1e-9 dt past its t_end: see step_fits) */
+    if (t_end < world_time(it->world) - 1e-9 * it->dt)
         return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s is before the world's time %g s",
                          __func__, t_end, world_time(it->world));
     return run(it, -1, t_end, fn, user);

@@ -1,4 +1,4 @@
-/* integrator.h: bad input, run_until landing on t_end, step callbacks, the critical and the
+/* integrator.h: bad input, run_until making whole steps up to t_end, step callbacks, the critical and the
  * automatic time step, and instability (a clear status and a state without NaN). */
 #include "testutil.h"
 
@@ -120,28 +120,27 @@ START_TEST(test_run_until_lands_on_t_end)
 {
     adem_world *w = one_ball(G);
     adem_integrator *it = sc_integrator(w, 1e-3, 0.0);
-    /* t_end not a multiple of dt: the last step is shortened; 0.1 = 100 dt, where the sum of
-     * 100 steps of 1e-3 does not hit 0.1 in binary; and a second run_until from there */
+    /* whole steps only (integrator.h): t_end not a multiple of dt stops at the last step
+     * below it; 0.1 = 100 dt, where the sum of 100 steps of 1e-3 does not hit 0.1 in binary
+     * (it ends 1 ulp above: within 1e-9 dt past t_end, so that step counts); and a second
+     * run_until from there */
     const double ends[3] = {0.01234, 0.1, 0.25};
-    int64_t steps_before = 0;
-    double t_before = 0.0;
+    const int64_t want[3] = {12, 100, 250};
     for (int k = 0; k < 3; ++k) {
         ADEM_OK_OR_FAIL(adem_integrator_run_until(it, ends[k], NULL, NULL));
         adem_world_stats st = sc_stats(w);
-        /* "lands exactly": bit equality of the world's time with t_end */
-        ck_assert_msg(st.time == ends[k], "run_until(%.17g) ended at t = %.17g (off by %.3g s)",
-                      ends[k], st.time, st.time - ends[k]);
-        int64_t want = steps_before + (int64_t)ceil((ends[k] - t_before) / 1e-3 - 1e-6);
-        ck_assert_msg(st.steps == want, "run_until(%g): %lld steps, want %lld", ends[k],
-                      (long long)st.steps, (long long)want);
-        steps_before = st.steps;
-        t_before = st.time;
+        /* within one step below t_end (or 1e-9 dt past it, the rounding allowance) */
+        ck_assert_msg(st.time <= ends[k] + 1e-9 * 1e-3 && st.time > ends[k] - 1e-3,
+                      "run_until(%.17g) ended at t = %.17g (off by %.3g s)", ends[k], st.time,
+                      st.time - ends[k]);
+        ck_assert_msg(st.steps == want[k], "run_until(%g): %lld steps, want %lld", ends[k],
+                      (long long)st.steps, (long long)want[k]);
     }
-    /* the shortened last step does not change the step size of later runs */
     ck_assert(adem_integrator_dt(it) == 1e-3);
-    /* t_end equal to the current time: nothing to do */
+    /* t_end at the current time (or less than a step ahead): nothing to do */
     ADEM_OK_OR_FAIL(adem_integrator_run_until(it, 0.25, NULL, NULL));
-    ck_assert_int_eq(sc_stats(w).steps, steps_before);
+    ADEM_OK_OR_FAIL(adem_integrator_run_until(it, 0.2505, NULL, NULL));
+    ck_assert_int_eq(sc_stats(w).steps, 250);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
 }
@@ -150,21 +149,25 @@ END_TEST
 START_TEST(test_run_until_lands_when_steps_accumulate_below)
 {
     /* dt = 0.1 s: seven steps sum to 0.7 exactly, eight to 0.7999999999999999 and ten to
-     * 0.9999999999999999, just short of t_end by one ulp. run_until must still end at t_end
-     * bit for bit (integrator.h: "the last step is shortened to land on it"), in 8 and 10
-     * steps. */
+     * 0.9999999999999999, just short of t_end by one ulp: those steps end before t_end and
+     * are made (8 and 10 steps), the next would end far past it. Run in pieces (0.35, then
+     * t_end), the state is bit-identical to one call (no shortened step in between). */
     const double ends[2] = {0.8, 1.0};
     for (int k = 0; k < 2; ++k) {
-        adem_world *w = one_ball(G);
-        adem_integrator *it = sc_integrator(w, 0.1, 0.0);
+        adem_world *w = one_ball(G), *w2 = one_ball(G);
+        adem_integrator *it = sc_integrator(w, 0.1, 0.0), *it2 = sc_integrator(w2, 0.1, 0.0);
         ADEM_OK_OR_FAIL(adem_integrator_run_until(it, ends[k], NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_integrator_run_until(it2, 0.35, NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_integrator_run_until(it2, ends[k], NULL, NULL));
         adem_world_stats st = sc_stats(w);
-        ck_assert_msg(st.time == ends[k], "run_until(%.17g) with dt = 0.1 ended at t = %.17g",
-                      ends[k], st.time);
+        ck_assert_msg(st.time <= ends[k] && st.time > ends[k] - 0.1,
+                      "run_until(%.17g) with dt = 0.1 ended at t = %.17g", ends[k], st.time);
         ck_assert_msg(st.steps == 8 + 2 * k, "run_until(%g): %lld steps", ends[k],
                       (long long)st.steps);
-        adem_integrator_destroy(it);
-        adem_world_destroy(w);
+        ck_assert_msg(adem_world_state_hash(w) == adem_world_state_hash(w2),
+                      "run_until(%g) in two pieces differs from one call", ends[k]);
+        adem_integrator_destroy(it), adem_integrator_destroy(it2);
+        adem_world_destroy(w), adem_world_destroy(w2);
     }
 }
 END_TEST

@@ -279,7 +279,7 @@ static int noop_step(adem_world *w, int64_t step, double time, void *user)
  * drift with its own completion (and leaves the forces zero for the next evaluation instead
  * of writing their totals); with one, the two halves run apart, and between them the
  * callback sees the state at the step's end. The same states either way, for 1 and 2 threads,
- * by steps and up to a time (whose last step is shortened to land on it), and the same
+ * by steps and up to a time (in whole steps, the last at or below it), and the same
  * forces and torques read after the run. */
 START_TEST(test_chained_steps_identical)
 {
@@ -296,12 +296,12 @@ START_TEST(test_chained_steps_identical)
             adem_integrator *it = NULL;
             ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
             ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 600, cb ? noop_step : NULL, NULL));
-            t_end = 600e-5 + 333.5e-5; /* 333 steps and a half step */
+            t_end = 600e-5 + 333.5e-5; /* 333 steps and a half step: 333 whole steps */
             ADEM_OK_OR_FAIL(adem_integrator_run_until(it, t_end, cb ? noop_step : NULL, NULL));
             adem_world_stats st = sc_stats(w);
-            ck_assert_int_eq(st.steps, 934);
-            ck_assert_msg(fabs(st.time - t_end) < 1e-15, "time %.17g, want %.17g", st.time,
-                          t_end);
+            ck_assert_int_eq(st.steps, 933);
+            ck_assert_msg(st.time <= t_end && st.time > t_end - 1e-5,
+                          "time %.17g, want within one step below %.17g", st.time, t_end);
             h[threads - 1][cb] = adem_world_state_hash(w);
             hf[threads - 1][cb] = force_hash(w, &nonzero);
             ck_assert_msg(nonzero > 1000, "only %lld bodies with a force", (long long)nonzero);
