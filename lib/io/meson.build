@@ -1,1 +1,2 @@
-# sources of lib/io
+# sources of lib/io: crash-safe writes
+adem_sources += files('atomic.c')

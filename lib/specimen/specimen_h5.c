@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io/atomic.h"
+
 #define FORMAT_NAME "asphaltdem-specimen"
 
 /* The definition's fields as attributes of /def: one table for writing and reading. */
@@ -272,33 +274,29 @@ adem_status adem_specimen_save(const adem_specimen *spec, const char *path)
 {
     ADEM_CHECK_NULL(spec);
     ADEM_CHECK_NULL(path);
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 5);
-    if (!tmp) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
-    memcpy(tmp, path, len);
-    memcpy(tmp + len, ".tmp", 5);
+    /* written beside the target and renamed over it (io/atomic.h): a crash leaves the old
+     * file or the new one, never a part */
+    io_atomic a;
+    adem_status st = io_atomic_begin(&a, path, __func__);
+    if (st) return st;
     h5_quiet q;
     quiet_begin(&q);
-    adem_status st = ADEM_OK;
-    hid_t fid = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t fid = H5Fcreate(a.tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (fid < 0) {
-        st = adem_fail(ADEM_ERR_IO, "%s: cannot create '%s'", __func__, tmp);
+        st = adem_fail(ADEM_ERR_IO, "%s: cannot create '%s'", __func__, a.tmp);
+        io_atomic_abort(&a);
         goto done;
     }
     int bad = write_file(spec, fid);
     if (H5Fclose(fid) < 0) bad = 1;
     if (bad) {
-        remove(tmp);
-        st = adem_fail(ADEM_ERR_IO, "%s: writing '%s' failed", __func__, tmp);
+        st = adem_fail(ADEM_ERR_IO, "%s: writing '%s' failed", __func__, a.tmp);
+        io_atomic_abort(&a);
         goto done;
     }
-    if (rename(tmp, path) != 0) {
-        remove(tmp);
-        st = adem_fail(ADEM_ERR_IO, "%s: cannot rename '%s' to '%s'", __func__, tmp, path);
-    }
+    st = io_atomic_commit(&a, __func__);
 done:
     quiet_end(&q);
-    free(tmp);
     return st;
 }
 
@@ -638,6 +636,7 @@ adem_status adem_specimen_load(adem_specimen **out, const char *path)
     ADEM_CHECK_NULL(out);
     *out = NULL;
     ADEM_CHECK_NULL(path);
+    io_atomic_clean(path); /* the temporaries of writers that died */
     FILE *fp = fopen(path, "rb");
     if (!fp) return adem_fail(ADEM_ERR_IO, "adem_specimen_load: cannot open '%s'", path);
     fclose(fp);
