@@ -84,6 +84,9 @@ struct adem_broadphase {
     double *spool[2]; /* the buckets' states: the current list's and the next one's */
     size_t spool_cap[2];
     int spool_cur;
+    /* the buckets of a checkpoint being restored, between bp_ckpt_reserve and _apply */
+    bp_bucket *ck_bk;
+    int ck_nbk;
 };
 
 static void *scratch(adem_broadphase *bp, int k, size_t bytes)
@@ -134,6 +137,7 @@ void bp_destroy(adem_broadphase *bp)
     for (size_t k = 0; k < sizeof p / sizeof p[0]; ++k) free(p[k]);
     for (int k = 0; k < SC_N; ++k) free(bp->sc[k]);
     free(bp->spool[0]), free(bp->spool[1]);
+    if (bp->ck_bk) free_buckets(bp->ck_bk, bp->ck_nbk);
     for (int t = 0; t < bp->ntl; ++t) {
         free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
     }
@@ -283,6 +287,79 @@ int bp_holds(const adem_broadphase *bp, const adem_store *s, double skin,
     double half = 0.5 * skin - extra_travel;
     return bp->valid && !s->sphere_order_changed && half > 0.0 && bound2 >= 0.0 &&
            bound2 <= half * half;
+}
+
+/* Room for the per-sphere gather lists of ns spheres, pos pairs and nb buckets (what
+ * fill_gather writes); what is there is kept. */
+static adem_status reserve_gather(adem_broadphase *bp, size_t ns, size_t pos, int nb)
+{
+    if (ns + 1 > bp->cap_gs) {
+        void *a = realloc(bp->gstart, (ns + 1) * sizeof(size_t));
+        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
+        bp->gstart = a;
+        bp->cap_gs = ns + 1;
+    }
+    if (pos + 1 > bp->cap_ge) {
+        if (pos > (size_t)UINT32_MAX)
+            return adem_fail(ADEM_ERR_CAPACITY, "%zu contact pairs exceed the limit of %lu", pos,
+                             (unsigned long)UINT32_MAX);
+        void *a = realloc(bp->gent, (pos + 1) * sizeof(uint32_t));
+        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
+        bp->gent = a;
+        bp->cap_ge = pos + 1;
+    }
+    if (ns + 1 > bp->cap_own) {
+        size_t c = ns + ns / 4 + 64;
+        uint8_t *nr = malloc(c);
+        uint32_t *sp = malloc(2 * c * sizeof *sp), *nl = malloc(c * sizeof *nl);
+        if (!nr || !sp || !nl) {
+            free(nr), free(sp), free(nl);
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        }
+        /* (kept: the store points to it until fill_gather writes it again) */
+        if (bp->near) memcpy(nr, bp->near, bp->cap_own);
+        free(bp->near), free(bp->span), free(bp->nonlocal);
+        bp->near = nr, bp->span = sp, bp->nonlocal = nl, bp->cap_own = c;
+    }
+    /* the run sums of the owners a thread does not add at once: one block per bucket (zero
+     * pages until used: only spheres near the ends of the threads' ranges are) */
+    size_t nown = (ns + 1) * (size_t)(nb > 0 ? nb : 1);
+    if (nown > bp->cap_ownb) {
+        double *o = adem_calloc(nown * OWN_W, sizeof *o);
+        if (!o) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+        free(bp->own);
+        bp->own = o, bp->cap_ownb = nown;
+    }
+    return ADEM_OK;
+}
+
+/* The per-sphere gather lists: the pairs where the sphere is side 2, in pair order; the
+ * owner sums; which spheres have neighbours (after reserve_gather; bp->perm has room for
+ * ns + 1). */
+static void fill_gather(adem_broadphase *bp, adem_store *s, size_t ns, size_t pos)
+{
+    bp->own_stride = ns + 1;
+    for (size_t i = 0; i < ns; ++i) bp->span[2 * i] = bp->span[2 * i + 1] = (uint32_t)i;
+    memset(bp->near, 0, ns);
+    memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
+    for (size_t c = 0; c < pos; ++c) {
+        uint32_t i = bp->pi[c], j = bp->pj[c];
+        bp->gstart[j + 1]++;
+        bp->near[i] = bp->near[j] = 1;
+        if (i < bp->span[2 * j]) bp->span[2 * j] = i;
+        if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
+    }
+    size_t rlo = 0, rhi = 0;
+    for (size_t i = 0; i < ns; ++i) {
+        size_t a = i - bp->span[2 * i], b = bp->span[2 * i + 1] - i;
+        rlo = a > rlo ? a : rlo, rhi = b > rhi ? b : rhi;
+    }
+    bp->reach_lo = rlo, bp->reach_hi = rhi;
+    for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
+    size_t *fillg = bp->perm; /* reuse as the fill pointers */
+    memcpy(fillg, bp->gstart, ns * sizeof(size_t));
+    for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = (uint32_t)c;
+    s->near = bp->near;
 }
 
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
@@ -744,64 +821,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
 
     /* 7. per-sphere gather lists: the pairs where the sphere is side 2, in pair order; the
      * owner sums; which spheres have neighbours */
-    if (ns + 1 > bp->cap_gs) {
-        void *a = realloc(bp->gstart, (ns + 1) * sizeof(size_t));
-        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
-        bp->gstart = a;
-        bp->cap_gs = ns + 1;
-    }
-    if (pos + 1 > bp->cap_ge) {
-        if (pos > (size_t)UINT32_MAX)
-            return adem_fail(ADEM_ERR_CAPACITY, "%zu contact pairs exceed the limit of %lu", pos,
-                             (unsigned long)UINT32_MAX);
-        void *a = realloc(bp->gent, (pos + 1) * sizeof(uint32_t));
-        if (!a) return adem_fail(ADEM_ERR_NOMEM, "out of memory for gather lists");
-        bp->gent = a;
-        bp->cap_ge = pos + 1;
-    }
-    if (ns + 1 > bp->cap_own) {
-        size_t c = ns + ns / 4 + 64;
-        uint8_t *nr = malloc(c);
-        uint32_t *sp = malloc(2 * c * sizeof *sp), *nl = malloc(c * sizeof *nl);
-        if (!nr || !sp || !nl) {
-            free(nr), free(sp), free(nl);
-            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
-        }
-        free(bp->near), free(bp->span), free(bp->nonlocal);
-        bp->near = nr, bp->span = sp, bp->nonlocal = nl, bp->cap_own = c;
-    }
-    /* the run sums of the owners a thread does not add at once: one block per bucket (zero
-     * pages until used: only spheres near the ends of the threads' ranges are) */
-    size_t nown = (ns + 1) * (size_t)(nb > 0 ? nb : 1);
-    if (nown > bp->cap_ownb) {
-        double *o = adem_calloc(nown * OWN_W, sizeof *o);
-        if (!o) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
-        free(bp->own);
-        bp->own = o, bp->cap_ownb = nown;
-    }
-    bp->own_stride = ns + 1;
-    for (size_t i = 0; i < ns; ++i) bp->span[2 * i] = bp->span[2 * i + 1] = (uint32_t)i;
-    memset(bp->near, 0, ns);
-    memset(bp->gstart, 0, (ns + 1) * sizeof(size_t));
-    for (size_t c = 0; c < pos; ++c) {
-        uint32_t i = bp->pi[c], j = bp->pj[c];
-        bp->gstart[j + 1]++;
-        bp->near[i] = bp->near[j] = 1;
-        if (i < bp->span[2 * j]) bp->span[2 * j] = i;
-        if (i > bp->span[2 * j + 1]) bp->span[2 * j + 1] = i;
-    }
-    size_t rlo = 0, rhi = 0;
-    for (size_t i = 0; i < ns; ++i) {
-        size_t a = i - bp->span[2 * i], b = bp->span[2 * i + 1] - i;
-        rlo = a > rlo ? a : rlo, rhi = b > rhi ? b : rhi;
-    }
-    bp->reach_lo = rlo, bp->reach_hi = rhi;
-    for (size_t i = 0; i < ns; ++i) bp->gstart[i + 1] += bp->gstart[i];
-    size_t *fillg = bp->perm; /* reuse as the fill pointers */
-    memcpy(fillg, bp->gstart, ns * sizeof(size_t));
-    for (size_t c = 0; c < pos; ++c) bp->gent[fillg[bp->pj[c]]++] = (uint32_t)c;
+    if ((st = reserve_gather(bp, ns, pos, nb))) return st;
+    fill_gather(bp, s, ns, pos);
     memcpy(bp->x0, s->x, 3 * ns * sizeof(double));
-    s->near = bp->near;
     s->sphere_order_changed = 0;
     bp->valid = 1;
     bp->rebuilds++;
@@ -1142,4 +1164,262 @@ void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken)
         }
     }
     *intact = a, *broken = z + bp->broken_gone;
+}
+
+/* ------------------------------------------------------------------ checkpoints */
+
+/* The table entry (a * nmat + b, a, b < nmat) where model m first appears, or -1. */
+static int64_t model_key(const adem_contact_model *m, adem_contact_model *const *table,
+                         int32_t nmat, int32_t capmat)
+{
+    for (int32_t a = 0; a < nmat; ++a)
+        for (int32_t b = 0; b < nmat; ++b)
+            if (table[a * capmat + b] == m) return (int64_t)a * nmat + b;
+    return -1;
+}
+
+adem_status bp_ckpt_save(const adem_broadphase *bp, const adem_store *s,
+                         adem_contact_model *const *table, int32_t nmat, int32_t capmat,
+                         ck_set *out)
+{
+    adem_status st = ADEM_OK;
+    int64_t *key = malloc(((size_t)bp->nbk + 1) * sizeof *key);
+    int64_t *cnt = malloc(((size_t)bp->nbk + 1) * sizeof *cnt);
+    size_t nstate = 0;
+    for (int b = 0; key && cnt && b < bp->nbk; ++b) {
+        key[b] = table ? model_key(bp->bk[b].model, table, nmat, capmat) : -1;
+        cnt[b] = (int64_t)bp->bk[b].n;
+        nstate += bp->bk[b].n * bp->bk[b].model->ops->state_size;
+        if (key[b] < 0 && !st)
+            st = adem_fail(ADEM_ERR_STATE, "adem_io_checkpoint_write: the contact models were "
+                           "changed since the last step (run a step before writing)");
+    }
+    if (st || !key || !cnt) {
+        free(key), free(cnt);
+        return st ? st : ADEM_ERR_NOMEM;
+    }
+    double *state = malloc((nstate + 1) * sizeof *state);
+    if (state) {
+        size_t o = 0;
+        for (int b = 0; b < bp->nbk; ++b) {
+            size_t k = bp->bk[b].n * bp->bk[b].model->ops->state_size;
+            if (k) memcpy(state + o, bp->bk[b].state, k * sizeof *state);
+            o += k;
+        }
+    }
+    const size_t np = bp->np, ns = s->ns;
+    if ((st = ck_put_owned(out, "bp/bucket_pair", NULL, CK_I64, (size_t)bp->nbk, key)) ||
+        (st = ck_put_owned(out, "bp/bucket_n", NULL, CK_I64, (size_t)bp->nbk, cnt)) ||
+        (st = ck_put_owned(out, "bp/state", "law", CK_F64, nstate, state)) ||
+        (st = ck_put_i1(out, "bp/valid", bp->valid)) ||
+        (st = ck_put_i1(out, "bp/rebuilds", bp->rebuilds)) ||
+        (st = ck_put_i1(out, "bp/broken_gone", bp->broken_gone)) ||
+        (st = ck_put_i1(out, "bp/sparse", bp->sparse)) ||
+        (st = ck_put_i1(out, "bp/dense_steps", bp->dense_steps)) ||
+        (st = ck_put_i1(out, "bp/periodic_any", bp->periodic_any)) ||
+        (st = ck_put(out, "bp/plen", "m", CK_F64, 3, bp->plen)) ||
+        (st = ck_put_u32(out, "bp/pi", np, bp->pi)) ||
+        (st = ck_put_u32(out, "bp/pj", np, bp->pj)) ||
+        (st = ck_put(out, "bp/tag", NULL, CK_I64, np, bp->tag)) ||
+        (st = ck_put(out, "bp/shift", "m", CK_F64, bp->periodic_any ? 3 * np : 0, bp->shift)) ||
+        (st = ck_put(out, "bp/out", "N, N m", CK_F64, PAIR_OUT * np, bp->out)) ||
+        (st = ck_put(out, "bp/kst", "N/m", CK_F64, np, bp->kst)) ||
+        (st = ck_put(out, "bp/ov", "m", CK_F64, np, bp->ov)) ||
+        (st = ck_put(out, "bp/pc", "law", CK_F64, np, bp->pc)) ||
+        (st = ck_put(out, "bp/x0", "m", CK_F64, bp->cap_sph >= ns && bp->x0 ? 3 * ns : 0,
+                     bp->x0)))
+        return st;
+    return ADEM_OK;
+}
+
+adem_status bp_ckpt_check(const ck_set *in, size_t ns, adem_contact_model *const *table,
+                          int32_t nmat, int32_t capmat)
+{
+    adem_status st = ADEM_OK;
+    const ck_array *key, *cnt, *a;
+    if ((st = ck_get(in, "bp/bucket_pair", CK_I64, CK_ANY, &key)) ||
+        (st = ck_get(in, "bp/bucket_n", CK_I64, key->n, &cnt)))
+        return st;
+    if (key->n > (size_t)nmat * (size_t)nmat)
+        return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/bucket_pair' has %zu buckets "
+                         "for %d materials", key->n, (int)nmat);
+    if ((st = ck_range(key, 0, (int64_t)nmat * nmat - 1))) return st;
+    const int64_t *K = key->data, *C = cnt->data;
+    size_t np = 0, nstate = 0;
+    for (size_t b = 0; b < key->n; ++b) {
+        const adem_contact_model *m = table ? table[(K[b] / nmat) * capmat + K[b] % nmat] : NULL;
+        if (!m)
+            return adem_fail(ADEM_ERR_STATE, "adem_io_checkpoint_restore: the checkpoint has "
+                             "contacts of materials (%lld, %lld), which have no contact model "
+                             "in the world", (long long)(K[b] / nmat), (long long)(K[b] % nmat));
+        for (size_t q = 0; q < b; ++q)
+            if (table[(K[q] / nmat) * capmat + K[q] % nmat] == m)
+                return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/bucket_pair' names "
+                                 "one model twice (buckets %zu and %zu)", q, b);
+        if (C[b] < 0 || C[b] > (int64_t)UINT32_MAX)
+            return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/bucket_n' value %zu = "
+                             "%lld is out of range", b, (long long)C[b]);
+        np += (size_t)C[b];
+        nstate += (size_t)C[b] * m->ops->state_size;
+    }
+    static const char *const flags[] = {"bp/valid", "bp/sparse", "bp/periodic_any"};
+    for (int k = 0; k < 3; ++k)
+        if ((st = ck_get(in, flags[k], CK_I64, 1, &a)) || (st = ck_range(a, 0, 1))) return st;
+    const ck_array *pa;
+    if ((st = ck_get(in, "bp/periodic_any", CK_I64, 1, &pa))) return st;
+    const int periodic = (int)*(const int64_t *)pa->data;
+    if ((st = ck_get(in, "bp/rebuilds", CK_I64, 1, &a)) || (st = ck_range(a, 0, INT64_MAX)) ||
+        (st = ck_get(in, "bp/broken_gone", CK_I64, 1, &a)) || (st = ck_range(a, 0, INT64_MAX)) ||
+        (st = ck_get(in, "bp/dense_steps", CK_I64, 1, &a)) ||
+        (st = ck_range(a, INT32_MIN, INT32_MAX)) ||
+        (st = ck_get(in, "bp/plen", CK_F64, 3, &a)) || (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/state", CK_F64, nstate, &a)) || (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/tag", CK_I64, np, &a)) || (st = ck_range(a, 0, ((int64_t)1 << 33))) ||
+        (st = ck_get(in, "bp/shift", CK_F64, periodic ? 3 * np : 0, &a)) ||
+        (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/out", CK_F64, PAIR_OUT * np, &a)) || (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/kst", CK_F64, np, &a)) || (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/ov", CK_F64, np, &a)) || (st = ck_finite(a)) ||
+        (st = ck_get(in, "bp/pc", CK_F64, np, &a)))
+        return st;
+    if ((st = ck_get(in, "bp/x0", CK_F64, CK_ANY, &a))) return st;
+    if (a->n != 0 && a->n != 3 * ns)
+        return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/x0' has %zu values, want 0 "
+                         "or %zu", a->n, 3 * ns);
+    if ((st = ck_finite(a))) return st;
+    const ck_array *pi, *pj;
+    if ((st = ck_get(in, "bp/pi", CK_I64, np, &pi)) || (st = ck_range(pi, 0, (int64_t)ns - 1)) ||
+        (st = ck_get(in, "bp/pj", CK_I64, np, &pj)) || (st = ck_range(pj, 0, (int64_t)ns - 1)))
+        return st;
+    /* within a bucket the pairs come by owner (the kernels' chunks and ranges rely on it) */
+    const int64_t *I = pi->data, *J = pj->data;
+    for (size_t b = 0, off = 0; b < key->n; off += (size_t)C[b], ++b)
+        for (size_t k = off; k < off + (size_t)C[b]; ++k) {
+            if (I[k] == J[k] || (k > off && I[k] < I[k - 1]))
+                return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/pi' pair %zu (%lld, "
+                                 "%lld) is out of order or joins a sphere to itself", k,
+                                 (long long)I[k], (long long)J[k]);
+        }
+    return ADEM_OK;
+}
+
+adem_status bp_ckpt_reserve(adem_broadphase *bp, adem_store *s, const ck_set *in)
+{
+    adem_status st = ADEM_OK;
+    const ck_array *key = NULL, *cnt = NULL, *pa = NULL, *sa = NULL;
+    if ((st = ck_get(in, "bp/bucket_pair", CK_I64, CK_ANY, &key)) ||
+        (st = ck_get(in, "bp/bucket_n", CK_I64, key->n, &cnt)) ||
+        (st = ck_get(in, "bp/periodic_any", CK_I64, 1, &pa)) ||
+        (st = ck_get(in, "bp/state", CK_F64, CK_ANY, &sa)))
+        return st;
+    const int64_t *C = cnt->data;
+    const int nb = (int)key->n;
+    size_t np = 0, ns = s->ns;
+    for (int b = 0; b < nb; ++b) np += (size_t)C[b];
+    const uint8_t *old_near = bp->near;
+    if ((st = grow_pairs(bp, np, (int)*(const int64_t *)pa->data))) return st;
+    if (ns + 1 > bp->cap_sph) {
+        size_t c = ns + ns / 4 + 64;
+        void *a = realloc(bp->cell_of, c * sizeof(size_t));
+        if (a) bp->cell_of = a;
+        void *b2 = realloc(bp->perm, c * sizeof(size_t));
+        if (b2) bp->perm = b2;
+        void *d = realloc(bp->img, 3 * c * sizeof(int32_t));
+        if (d) bp->img = d;
+        void *e = realloc(bp->x0, 3 * c * sizeof(double));
+        if (e) bp->x0 = e;
+        if (!a || !b2 || !d || !e) return adem_fail(ADEM_ERR_NOMEM, "out of memory restoring "
+                                                    "the neighbour list");
+        bp->cap_sph = c;
+    }
+    st = reserve_gather(bp, ns, np, nb);
+    if (s->near == old_near) s->near = bp->near; /* (the contents were kept) */
+    if (st) return st;
+    const int pool = bp->spool_cur;
+    if (sa->n + 1 > bp->spool_cap[pool]) {
+        /* (the current buckets' states move along: the list stays as it was until _apply) */
+        size_t used = 0;
+        for (int b = 0; b < bp->nbk; ++b) used += bp->bk[b].n * bp->bk[b].model->ops->state_size;
+        size_t cap = (used > sa->n ? used : sa->n) + 1;
+        double *q = malloc(cap * sizeof *q);
+        if (!q) return adem_fail(ADEM_ERR_NOMEM, "out of memory for the history of %zu pairs",
+                                 np);
+        for (int b = 0; b < bp->nbk; ++b) {
+            size_t k = bp->bk[b].n * bp->bk[b].model->ops->state_size;
+            double *moved = q + (bp->bk[b].state - bp->spool[pool]);
+            if (k) memcpy(moved, bp->bk[b].state, k * sizeof *q);
+            bp->bk[b].state = moved;
+        }
+        free(bp->spool[pool]);
+        bp->spool[pool] = q, bp->spool_cap[pool] = cap;
+    }
+    if (bp->ck_bk) free_buckets(bp->ck_bk, bp->ck_nbk);
+    bp->ck_bk = adem_calloc((size_t)nb + 1, sizeof *bp->ck_bk);
+    bp->ck_nbk = 0;
+    if (!bp->ck_bk) return ADEM_ERR_NOMEM;
+    bp->ck_nbk = nb;
+    for (int b = 0; b < nb; ++b) {
+        bp->ck_bk[b].chunk = malloc(((size_t)C[b] / BP_CHUNK + 2) * sizeof(size_t));
+        if (!bp->ck_bk[b].chunk) return ADEM_ERR_NOMEM;
+    }
+    return ADEM_OK;
+}
+
+void bp_ckpt_apply(adem_broadphase *bp, adem_store *s, const ck_set *in,
+                   adem_contact_model *const *table, int32_t nmat, int32_t capmat)
+{
+    adem_status st = ADEM_OK; /* (checked: every lookup succeeds) */
+    const int64_t *K = ck_i64(in, "bp/bucket_pair", CK_ANY, &st);
+    const ck_array *cnt;
+    ck_get(in, "bp/bucket_n", CK_I64, CK_ANY, &cnt);
+    const int64_t *C = cnt->data;
+    const double *state = ck_f64(in, "bp/state", CK_ANY, &st);
+    const int64_t *I = ck_i64(in, "bp/pi", CK_ANY, &st), *J = ck_i64(in, "bp/pj", CK_ANY, &st);
+    const ck_array *x0;
+    ck_get(in, "bp/x0", CK_F64, CK_ANY, &x0);
+    const int nb = (int)cnt->n;
+    size_t np = 0;
+    for (int b = 0; b < nb; ++b) np += (size_t)C[b];
+    for (size_t c = 0; c < np; ++c) bp->pi[c] = (uint32_t)I[c], bp->pj[c] = (uint32_t)J[c];
+    bp->periodic_any = (int)*ck_i64(in, "bp/periodic_any", 1, &st);
+    if (np) {
+        memcpy(bp->tag, ck_i64(in, "bp/tag", np, &st), np * sizeof *bp->tag);
+        if (bp->periodic_any) memcpy(bp->shift, ck_f64(in, "bp/shift", 3 * np, &st), 3 * np * 8);
+        memcpy(bp->out, ck_f64(in, "bp/out", PAIR_OUT * np, &st), PAIR_OUT * np * 8);
+        memcpy(bp->kst, ck_f64(in, "bp/kst", np, &st), np * sizeof(double));
+        memcpy(bp->ov, ck_f64(in, "bp/ov", np, &st), np * sizeof(double));
+        memcpy(bp->pc, ck_f64(in, "bp/pc", np, &st), np * sizeof(double));
+    }
+    memcpy(bp->plen, ck_f64(in, "bp/plen", 3, &st), sizeof bp->plen);
+    double *pool = bp->spool[bp->spool_cur];
+    size_t off = 0, soff = 0;
+    for (int b = 0; b < nb; ++b) {
+        bp_bucket *B = &bp->ck_bk[b];
+        B->model = table[(K[b] / nmat) * capmat + K[b] % nmat];
+        B->off = off, B->n = (size_t)C[b];
+        B->state = pool + soff;
+        size_t ss = B->model->ops->state_size;
+        if (B->n && ss) memcpy(B->state, state + soff, B->n * ss * sizeof(double));
+        soff += B->n * ss;
+        size_t q = 0;
+        B->chunk[q++] = off;
+        for (size_t k = 1; k < B->n; ++k)
+            if (off + k - B->chunk[q - 1] >= BP_CHUNK && bp->pi[off + k] != bp->pi[off + k - 1])
+                B->chunk[q++] = off + k;
+        B->chunk[q] = off + B->n;
+        B->nchunk = B->n ? q : 0;
+        off += B->n;
+    }
+    free_buckets(bp->bk, bp->nbk);
+    bp->bk = bp->ck_bk, bp->nbk = nb;
+    bp->ck_bk = NULL, bp->ck_nbk = 0;
+    bp->np = np;
+    fill_gather(bp, s, s->ns, np);
+    if (x0->n) memcpy(bp->x0, x0->data, x0->n * sizeof(double));
+    bp->valid = (int)*ck_i64(in, "bp/valid", 1, &st) && x0->n;
+    bp->rebuilds = *ck_i64(in, "bp/rebuilds", 1, &st);
+    bp->broken_gone = *ck_i64(in, "bp/broken_gone", 1, &st);
+    bp->sparse = (int)*ck_i64(in, "bp/sparse", 1, &st);
+    bp->dense_steps = (int)*ck_i64(in, "bp/dense_steps", 1, &st);
+    (void)st;
 }

@@ -21,6 +21,7 @@
 #include "contact/law.h"
 #include "core/part.h"
 #include "core/split.h"
+#include "io/ckset.h"
 #include "world/store.h"
 
 typedef struct adem_broadphase adem_broadphase;
@@ -100,5 +101,19 @@ void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
 adem_status bp_bond(adem_broadphase *bp, const adem_store *s, int32_t ma, int32_t mb,
                     double gap, int64_t *count);
 void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken);
+
+/* Checkpoints (io/ckset.h, group "bp/"): the list in its order, each pair's history and its
+ * last outputs, the reference positions and the counters; the buckets are named by the
+ * material pair (a * nmat + b, the first table entry of their model). _check validates a set
+ * for ns spheres and this table; _reserve makes room (the list stays as it was); _apply
+ * installs it (it cannot fail). */
+adem_status bp_ckpt_save(const adem_broadphase *bp, const adem_store *s,
+                         adem_contact_model *const *table, int32_t nmat, int32_t capmat,
+                         ck_set *out);
+adem_status bp_ckpt_check(const ck_set *in, size_t ns, adem_contact_model *const *table,
+                          int32_t nmat, int32_t capmat);
+adem_status bp_ckpt_reserve(adem_broadphase *bp, adem_store *s, const ck_set *in);
+void bp_ckpt_apply(adem_broadphase *bp, adem_store *s, const ck_set *in,
+                   adem_contact_model *const *table, int32_t nmat, int32_t capmat);
 
 #endif

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "core/core.h"
+#include "integrate/integrator_ckpt.h"
 #include "integrate/motion.h"
 #include "world/world_link.h"
 
@@ -216,4 +217,63 @@ adem_status adem_integrator_run_until(adem_integrator *it, double t_end, adem_st
         return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s is before the world's time %g s",
                          __func__, t_end, world_time(it->world));
     return run(it, -1, t_end, fn, user);
+}
+
+/* ------------------------------------------------------------------ checkpoints */
+
+const adem_world *integrator_world(const adem_integrator *it) { return it->world; }
+
+adem_status integrator_ckpt_save(const adem_integrator *it, ck_set *out)
+{
+    const adem_integrator_def *d = &it->def;
+    double f[7] = {it->dt, d->dt, d->safety, d->local_damping, d->max_speed, d->min_body_mass,
+                   0.0};
+    int64_t i[4] = {it->since_estimate, d->auto_dt_interval, d->density_scaling, d->plane_axis};
+    adem_status st;
+    if ((st = ck_put_copy(out, "integrator/scalars", "s, s, 1, 1, m/s, kg, -", CK_F64, 7, f)) ||
+        (st = ck_put_copy(out, "integrator/ints", NULL, CK_I64, 4, i)))
+        return st;
+    return ADEM_OK;
+}
+
+adem_status integrator_ckpt_check(const adem_integrator *it, const ck_set *in)
+{
+    adem_status st = ADEM_OK;
+    const ck_array *a;
+    if ((st = ck_get(in, "integrator/scalars", CK_F64, 7, &a)) || (st = ck_finite(a)))
+        return st;
+    const double *f = a->data;
+    const int64_t *i = ck_i64(in, "integrator/ints", 4, &st);
+    if (st) return st;
+    if (!(f[0] >= 0.0) || !(f[1] >= 0.0) || i[0] < 0)
+        return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'integrator/scalars' holds a "
+                         "negative step (%g s, %g s) or count", f[0], f[1]);
+    const adem_integrator_def *d = &it->def;
+    const char *what = NULL;
+    double have = 0.0, got = 0.0;
+    if (f[2] != d->safety) what = "safety", have = d->safety, got = f[2];
+    else if (f[3] != d->local_damping) what = "local_damping", have = d->local_damping, got = f[3];
+    else if (f[4] != d->max_speed) what = "max_speed", have = d->max_speed, got = f[4];
+    else if (f[5] != d->min_body_mass) what = "min_body_mass", have = d->min_body_mass, got = f[5];
+    else if (i[1] != d->auto_dt_interval)
+        what = "auto_dt_interval", have = d->auto_dt_interval, got = (double)i[1];
+    else if (i[2] != d->density_scaling)
+        what = "density_scaling", have = d->density_scaling, got = (double)i[2];
+    else if (i[3] != d->plane_axis) what = "plane_axis", have = d->plane_axis, got = (double)i[3];
+    else if ((f[1] == 0.0) != (d->dt == 0.0))
+        what = "dt (automatic or given)", have = d->dt, got = f[1];
+    if (what)
+        return adem_fail(ADEM_ERR_STATE, "adem_io_checkpoint_restore: the integrator's %s is %g "
+                         "in the checkpoint, %g in the integrator", what, got, have);
+    return ADEM_OK;
+}
+
+void integrator_ckpt_apply(adem_integrator *it, const ck_set *in)
+{
+    adem_status st = ADEM_OK;
+    const double *f = ck_f64(in, "integrator/scalars", 7, &st);
+    const int64_t *i = ck_i64(in, "integrator/ints", 4, &st);
+    if (st) return;
+    it->dt = f[0], it->def.dt = f[1];
+    it->since_estimate = i[0];
 }

@@ -618,3 +618,72 @@ double motion_critical_dt(const adem_store *s, const motion_params *p)
     }
     return best;
 }
+
+/* ------------------------------------------------------------------ checkpoints */
+
+adem_status motion_ckpt_save(const motion_ws *ws, const adem_store *s, ck_set *out)
+{
+    /* (the per-sphere masses are written only under scaling: otherwise the kicks read the
+     * store's own) */
+    const size_t ns = ws->scaled && ws->cap_s >= s->ns ? s->ns : 0;
+    const size_t nc = ws->cap_c >= s->nc ? s->nc : 0;
+    adem_status st;
+    if ((st = ck_put(out, "motion/inv_mass", "1/kg", CK_F64, ns, ws->im)) ||
+        (st = ck_put(out, "motion/inv_inertia", "1/(kg m^2)", CK_F64, ns, ws->ii)) ||
+        (st = ck_put(out, "motion/clump_inv_mass", "1/kg", CK_F64, nc, ws->cim)) ||
+        (st = ck_put(out, "motion/clump_inertia_scale", "1", CK_F64, nc, ws->cis)) ||
+        (st = ck_put_i1(out, "motion/scaled", ws->scaled)) ||
+        (st = ck_put_i1(out, "motion/plane", ws->plane)) ||
+        (st = ck_put_i1(out, "motion/ns_done", (int64_t)ws->ns_done)) ||
+        (st = ck_put_i1(out, "motion/nc_done", (int64_t)ws->nc_done)))
+        return st;
+    return ADEM_OK;
+}
+
+adem_status motion_ckpt_check(const ck_set *in, size_t ns, size_t nc)
+{
+    adem_status st;
+    const ck_array *a;
+    static const char *const names[] = {"motion/inv_mass", "motion/inv_inertia",
+                                        "motion/clump_inv_mass", "motion/clump_inertia_scale"};
+    for (int k = 0; k < 4; ++k) {
+        size_t n = k < 2 ? ns : nc;
+        if ((st = ck_get(in, names[k], CK_F64, CK_ANY, &a))) return st;
+        if (a->n != 0 && a->n != n)
+            return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset '%s' has %zu values, want 0 "
+                             "or %zu", names[k], a->n, n);
+        if ((st = ck_finite(a))) return st;
+    }
+    if ((st = ck_get(in, "motion/scaled", CK_I64, 1, &a)) || (st = ck_range(a, 0, 3)) ||
+        (st = ck_get(in, "motion/plane", CK_I64, 1, &a)) || (st = ck_range(a, 0, 3)) ||
+        (st = ck_get(in, "motion/ns_done", CK_I64, 1, &a)) ||
+        (st = ck_range(a, 0, (int64_t)ns)) || (st = ck_get(in, "motion/nc_done", CK_I64, 1, &a)) ||
+        (st = ck_range(a, 0, (int64_t)nc)))
+        return st;
+    return ADEM_OK;
+}
+
+adem_status motion_ckpt_reserve(motion_ws *ws, size_t ns, size_t nc)
+{
+    if (grow2(&ws->im, &ws->ii, &ws->cap_s, ns) || grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
+    return ADEM_OK;
+}
+
+void motion_ckpt_apply(motion_ws *ws, const ck_set *in)
+{
+    const ck_array *a;
+    if (!ck_get(in, "motion/inv_mass", CK_F64, CK_ANY, &a) && a->n)
+        memcpy(ws->im, a->data, a->n * sizeof(double));
+    if (!ck_get(in, "motion/inv_inertia", CK_F64, CK_ANY, &a) && a->n)
+        memcpy(ws->ii, a->data, a->n * sizeof(double));
+    if (!ck_get(in, "motion/clump_inv_mass", CK_F64, CK_ANY, &a) && a->n)
+        memcpy(ws->cim, a->data, a->n * sizeof(double));
+    if (!ck_get(in, "motion/clump_inertia_scale", CK_F64, CK_ANY, &a) && a->n)
+        memcpy(ws->cis, a->data, a->n * sizeof(double));
+    adem_status st = ADEM_OK;
+    ws->scaled = (int)*ck_i64(in, "motion/scaled", 1, &st);
+    ws->plane = (int)*ck_i64(in, "motion/plane", 1, &st);
+    ws->ns_done = (size_t)*ck_i64(in, "motion/ns_done", 1, &st);
+    ws->nc_done = (size_t)*ck_i64(in, "motion/nc_done", 1, &st);
+}

@@ -9,6 +9,7 @@
 #include "core/part.h"
 #include "core/split.h"
 #include "core/tslot.h"
+#include "io/ckset.h"
 #include "world/store.h"
 
 /* motion_params.density_scaling beyond the public modes: bodies lighter than min_mass get
@@ -106,5 +107,12 @@ adem_status motion_mass_scaling(const adem_store *s, const motion_ws *ws, double
 
 /* Critical step estimate (see adem_integrator_critical_dt). */
 double motion_critical_dt(const adem_store *s, const motion_params *p);
+
+/* Checkpoints (io/ckset.h, group "motion/"): the inertial masses of the last completion,
+ * which the next step's first half kick reads, and its mode. */
+adem_status motion_ckpt_save(const motion_ws *ws, const adem_store *s, ck_set *out);
+adem_status motion_ckpt_check(const ck_set *in, size_t ns, size_t nc);
+adem_status motion_ckpt_reserve(motion_ws *ws, size_t ns, size_t nc);
+void motion_ckpt_apply(motion_ws *ws, const ck_set *in);
 
 #endif

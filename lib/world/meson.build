@@ -1,1 +1,1 @@
-adem_sources += files('store.c', 'world.c', 'clump_mass.c', 'step.c')
+adem_sources += files('store.c', 'world.c', 'clump_mass.c', 'step.c', 'world_ckpt.c')
