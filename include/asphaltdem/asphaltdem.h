@@ -13,4 +13,5 @@
 #include <asphaltdem/specimen.h>
 #include <asphaltdem/experiment.h>
 #include <asphaltdem/wheel_tracking.h>
+#include <asphaltdem/io.h>
 #endif

@@ -9,5 +9,5 @@ version_h = configure_file(input : 'version.h.in', output : 'version.h',
 # One entry per public header; tests/headers compiles each alone with -pedantic.
 public_headers = ['asphaltdem.h', 'base.h', 'world.h', 'contact.h', 'fixture.h',
                   'integrator.h', 'material.h', 'specimen.h', 'experiment.h',
-                  'wheel_tracking.h']
+                  'wheel_tracking.h', 'io.h']
 install_headers(public_headers, subdir : 'asphaltdem')

@@ -1,2 +1,2 @@
-# sources of lib/io: crash-safe writes, the flat state sets of checkpoints
-adem_sources += files('atomic.c', 'ckset.c')
+# sources of lib/io: crash-safe writes, checkpoint/restart
+adem_sources += files('atomic.c', 'checkpoint.c', 'ckset.c')
