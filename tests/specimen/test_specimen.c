@@ -719,7 +719,8 @@ START_TEST(test_hdf5_round_trip)
     char path[512], tmp[600];
     tmp_path(path, sizeof path, "round.h5");
     ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    /* (the writer's temporary, io/atomic.h: path.tmp.<pid>) */
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
     ck_assert_msg(access(tmp, F_OK) != 0, "the .tmp file is left behind");
     adem_specimen *s = NULL;
     ADEM_OK_OR_FAIL(adem_specimen_load(&s, path));
@@ -748,8 +749,8 @@ START_TEST(test_hdf5_round_trip)
     adem_specimen_destroy(s);
     adem_specimen_destroy(sec);
 
-    /* Saving over a file: the .tmp path is a directory, so the write fails and the previous
-     * file stays readable. */
+    /* Saving over a file: the temporary's path is a directory, so the write fails and the
+     * previous file stays readable. */
     ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
     ck_assert_int_eq(mkdir(tmp, 0700), 0);
     ADEM_ASSERT_FAILS(adem_specimen_save(g_box, path), ADEM_ERR_IO, ".tmp");
