@@ -1208,10 +1208,13 @@ adem_status bp_ckpt_save(const adem_broadphase *bp, const adem_store *s,
         }
     }
     const size_t np = bp->np, ns = s->ns;
-    if ((st = ck_put_owned(out, "bp/bucket_pair", NULL, CK_I64, (size_t)bp->nbk, key)) ||
-        (st = ck_put_owned(out, "bp/bucket_n", NULL, CK_I64, (size_t)bp->nbk, cnt)) ||
-        (st = ck_put_owned(out, "bp/state", "law", CK_F64, nstate, state)) ||
-        (st = ck_put_i1(out, "bp/valid", bp->valid)) ||
+    /* (each buffer goes to the set, or is freed after a failure) */
+    st = ck_put_owned(out, "bp/bucket_pair", NULL, CK_I64, (size_t)bp->nbk, key);
+    if (st) free(cnt);
+    else st = ck_put_owned(out, "bp/bucket_n", NULL, CK_I64, (size_t)bp->nbk, cnt);
+    if (st) free(state);
+    else st = ck_put_owned(out, "bp/state", "law", CK_F64, nstate, state);
+    if (st || (st = ck_put_i1(out, "bp/valid", bp->valid)) ||
         (st = ck_put_i1(out, "bp/rebuilds", bp->rebuilds)) ||
         (st = ck_put_i1(out, "bp/broken_gone", bp->broken_gone)) ||
         (st = ck_put_i1(out, "bp/sparse", bp->sparse)) ||

@@ -41,14 +41,17 @@ adem_status world_ckpt_save(const adem_world *w, ck_set *out)
                 hash[a * nm + b] = m ? model_hash(m) : 0;
             }
         }
-    if ((st = ck_put_copy(out, "world/counts", NULL, CK_I64, 6, counts)) ||
+    /* (the owned buffers first: each goes to the set, or is freed after a failure) */
+    st = ck_put_owned(out, "world/material_density", "kg/m^3", CK_F64, nm, dens);
+    if (st) free(law);
+    else st = ck_put_owned(out, "world/model_law", NULL, CK_I64, nm * nm, law);
+    if (st) free(hash);
+    else st = ck_put_owned(out, "world/model_hash", NULL, CK_I64, nm * nm, hash);
+    if (st || (st = ck_put_copy(out, "world/counts", NULL, CK_I64, 6, counts)) ||
         (st = ck_put_copy(out, "world/flags", NULL, CK_I64, 4, flags)) ||
         (st = ck_put_i1(out, "world/steps", w->steps)) ||
         (st = ck_put_copy(out, "world/scalars", "s, s, m, m, s, m, m^2", CK_F64, 7, scal)) ||
         (st = ck_put(out, "world/gravity", "m/s^2", CK_F64, 3, w->def.gravity)) ||
-        (st = ck_put_owned(out, "world/material_density", "kg/m^3", CK_F64, nm, dens)) ||
-        (st = ck_put_owned(out, "world/model_law", NULL, CK_I64, nm * nm, law)) ||
-        (st = ck_put_owned(out, "world/model_hash", NULL, CK_I64, nm * nm, hash)) ||
         /* spheres, in the store's order */
         (st = ck_put(out, "world/x", "m", CK_F64, 3 * ns, s->x)) ||
         (st = ck_put(out, "world/v", "m/s", CK_F64, 3 * ns, s->v)) ||

@@ -29,7 +29,8 @@ Suite *io_suite(void);
 typedef struct scene {
     adem_world *w;
     adem_integrator *it;
-    adem_fixture *fx[2];
+    adem_fixture *fx[3];
+    double *user; /* a user fixture's own state (1 double, freed with its world), or NULL */
 } scene;
 
 static void scene_free(scene *s)
@@ -145,6 +146,15 @@ static scene scene_lattice(int threads, double mu)
  * history matters). */
 static double cyl_radius = 0.015;
 
+static int push_ball(adem_fixture *fx, adem_world *w, double time, double dt, void *user)
+{
+    (void)fx;
+    double *impulse = user;
+    double f[3] = {0, 1e-4 * (1.0 + sin(3000.0 * time)) + 10.0 * *impulse, 0};
+    *impulse += f[1] * dt;
+    return adem_world_set_external_force(w, 0, f, NULL) != ADEM_OK;
+}
+
 static scene scene_cylinder(int threads, double mu)
 {
     scene s = {0};
@@ -173,7 +183,48 @@ static scene scene_cylinder(int threads, double mu)
     cd.angular_velocity[1] = 0.3 / 0.015;
     cd.material = wall;
     ADEM_OK_OR_FAIL(adem_fixture_cylinder_create(&s.fx[1], s.w, &cd));
+    /* a user fixture with a state of its own (the impulse it has given), which the
+     * checkpoint carries as an extra array: it pushes ball 0 along +y with a force that
+     * grows with that impulse */
+    s.user = calloc(1, sizeof *s.user);
+    ck_assert(s.user);
+    ADEM_OK_OR_FAIL(adem_fixture_user_create(&s.fx[2], s.w, push_ball, s.user));
+    ADEM_OK_OR_FAIL(adem_fixture_set_user_free(s.fx[2], free));
     s.it = sc_integrator(s.w, 2e-6, 0.0);
+    return s;
+}
+
+/* (d) a periodic pack: 120 balls in a cell periodic along x and y (contacts across the
+ * boundaries: the pairs' image shifts) on a floor, random velocities, friction. */
+static scene scene_periodic(int threads, double mu)
+{
+    scene s = {0};
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    wd.gravity[2] = -300.0;
+    wd.hi[0] = wd.hi[1] = 0.04, wd.hi[2] = 0.1;
+    wd.periodic[0] = wd.periodic[1] = 1;
+    wd.threads = threads;
+    ADEM_OK_OR_FAIL(adem_world_create(&s.w, &wd));
+    int32_t m = sc_material(s.w, 2650.0);
+    sc_assign(s.w, m, m, sc_linear(2e4, 8e3, mu, 0.2));
+    uint64_t rng = 777;
+    for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 5; ++j)
+            for (int i = 0; i < 5; ++i) {
+                if (i + j + k == 0) continue;
+                double c[3] = {0.008 * i + 0.002, 0.008 * j + 0.002, 0.004 + 0.0085 * k};
+                int64_t id = 0;
+                ADEM_OK_OR_FAIL(adem_world_add_ball(s.w, m, c, 0.0034 + 0.0006 * sc_rand(&rng),
+                                                    &id));
+                double v[3] = {sc_rand(&rng) - 0.5, sc_rand(&rng) - 0.5, 0.0};
+                sc_set3(s.w, ADEM_STATE_VELOCITY, id, v);
+            }
+    adem_plane_def pd;
+    adem_plane_def_init(&pd);
+    pd.material = m;
+    ADEM_OK_OR_FAIL(adem_fixture_plane_create(&s.fx[0], s.w, &pd));
+    s.it = sc_integrator(s.w, 2e-5, 0.0);
     return s;
 }
 
@@ -273,10 +324,16 @@ static void continuation(scene_fn make, double mu, int64_t n, int64_t k, const c
     for (int c = 0; c < 3; ++c) {
         scene a = make(wt[c], mu);
         ADEM_OK_OR_FAIL(adem_integrator_run_steps(a.it, k, NULL, NULL));
-        ADEM_OK_OR_FAIL(adem_io_checkpoint_write(path, a.w, a.it, NULL, 0));
+        adem_io_extra ex = {"user_fixture", a.user, 1};
+        ADEM_OK_OR_FAIL(adem_io_checkpoint_write(path, a.w, a.it, &ex, a.user ? 1 : 0));
         scene_free(&a);
         scene b = make(rt[c], mu);
         ADEM_OK_OR_FAIL(adem_io_checkpoint_restore(b.w, b.it, path));
+        if (b.user) {
+            size_t cnt = 0;
+            ADEM_OK_OR_FAIL(adem_io_checkpoint_extra_get(b.user, 1, &cnt, path, "user_fixture"));
+            ck_assert(cnt == 1 && *b.user > 0.0);
+        }
         ck_assert_int_eq(sc_stats(b.w).steps, k);
         ADEM_OK_OR_FAIL(adem_integrator_run_steps(b.it, n - k, NULL, NULL));
         figures fb = measure(&b);
@@ -309,6 +366,12 @@ END_TEST
 START_TEST(test_continue_cylinder)
 {
     continuation(scene_cylinder, 0.6, 600, 230, "cylinder");
+}
+END_TEST
+
+START_TEST(test_continue_periodic)
+{
+    continuation(scene_periodic, 0.5, 600, 310, "periodic");
 }
 END_TEST
 
@@ -757,6 +820,7 @@ Suite *io_suite(void)
         {"continue_pack", test_continue_pack},
         {"continue_lattice", test_continue_lattice},
         {"continue_cylinder", test_continue_cylinder},
+        {"continue_periodic", test_continue_periodic},
         {"run_until_pieces", test_run_until_pieces},
         {"extras_and_bad_input", test_extras_and_bad_input},
         {"mismatched_world", test_mismatched_world},
