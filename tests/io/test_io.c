@@ -395,6 +395,28 @@ START_TEST(test_run_until_pieces)
 }
 END_TEST
 
+/* A checkpoint of a world that never stepped (no lists, no forces yet), restored into the
+ * same world after it ran: the run from it repeats bit for bit. */
+START_TEST(test_restore_before_first_step)
+{
+    char dir[64], path[128];
+    make_dir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/s0.h5", dir);
+    scene a = scene_pack(2, 0.5);
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_write(path, a.w, a.it, NULL, 0));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(a.it, 120, NULL, NULL));
+    figures f1 = measure(&a);
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_restore(a.w, a.it, path));
+    ck_assert_int_eq(sc_stats(a.w).steps, 0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(a.it, 120, NULL, NULL));
+    figures f2 = measure(&a);
+    assert_same(&f1, &f2, "restored at step 0 into the same world");
+    figures_free(&f1), figures_free(&f2);
+    scene_free(&a);
+    cleanup_dir(dir);
+}
+END_TEST
+
 /* ---------------------------------------------------------------- extras and bad input */
 
 START_TEST(test_extras_and_bad_input)
@@ -822,6 +844,7 @@ Suite *io_suite(void)
         {"continue_cylinder", test_continue_cylinder},
         {"continue_periodic", test_continue_periodic},
         {"run_until_pieces", test_run_until_pieces},
+        {"restore_before_first_step", test_restore_before_first_step},
         {"extras_and_bad_input", test_extras_and_bad_input},
         {"mismatched_world", test_mismatched_world},
         {"damaged_files", test_damaged_files},
