@@ -136,7 +136,8 @@ typedef struct adem_wheel_state {
     double load;          /**< measured load of the last step, N (reported) */
     double load_target;   /**< load the servo holds now (the ramp included), N (reported) */
     double servo_integral;/**< integral part of the vertical speed, m/s (set) */
-    int64_t contacts;     /**< wheel contacts of the last step (reported) */
+    int64_t contacts;     /**< wheel contacts of the last step (reported; set: > 0 gives the
+                               servo's gain the count of a wheel that lifts off) */
     int64_t passes_done;  /**< completed passes (set) */
     int64_t crossings;    /**< centre crossings recorded so far (set) */
     double crossing_height; /**< axle height at the last centre crossing, m (set) */
@@ -407,6 +408,26 @@ ADEM_API adem_status adem_wheel_tracking_parts_get(adem_world **world, adem_fixt
  *  caller when given as def->source). */
 ADEM_API adem_status adem_wheel_tracking_specimen_get(const adem_specimen **out,
                                                       const adem_wheel_tracking *wt);
+
+/**
+ * Writes a checkpoint of the test to `path` (adem_io_checkpoint_write: crash-safe, the previous
+ * file survives a crash mid-write): the world, the integrator, the wheel's state and the
+ * results of the passes so far. Call it between passes (after adem_wheel_tracking_run returns,
+ * or from its pass callback).
+ */
+ADEM_API adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_tracking *wt,
+                                                          const char *path);
+
+/**
+ * Restores a checkpoint of adem_wheel_tracking_checkpoint_write into `wt`, a test just created
+ * from the same definition (and so the same specimen): adem_wheel_tracking_run then continues
+ * bit-identically to the run that wrote it, and adem_wheel_tracking_passes_get lists the passes
+ * before it too. ADEM_ERR_STATE if `wt` has run already or was built differently (the message
+ * names what differs), and the checkpoint reader's errors (ADEM_ERR_FORMAT, ADEM_ERR_VERSION,
+ * ADEM_ERR_IO).
+ */
+ADEM_API adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt,
+                                                            const char *path);
 
 /* ---------------------------------------------------------------- micromechanics */
 

@@ -1,6 +1,7 @@
 /* The virtual wheel tracking test, built on the public API of the specimen, world, contact,
  * fixture and integrator modules (the wheel is lib/fixture/wheel.c). */
 #include <asphaltdem/asphaltdem.h>
+#include <asphaltdem/io.h>
 #include <asphaltdem/wheel_tracking.h>
 
 #include <stdlib.h>
@@ -92,12 +93,12 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "%s: def->" #f " = %g " unit " must be finite and >= 0", fn,              \
                          (double)d->f);
     POS(slice_width, "m")
-    NONNEG(section_thickness, "m") NONNEG(min_chip_area, "m^2") POS(macro.E1, "Pa")
-        POS(macro.eta1, "Pa s") POS(macro.E2, "Pa") POS(macro.eta2, "Pa s") NONNEG(micro_lambda, "")
-            NONNEG(aggregate_stiffness, "N/m") POS(aggregate_stiffness_ratio, "") NONNEG(
-                aggregate_friction, "") POS(patch_length, "m") NONNEG(wheel_friction, "")
-                NONNEG(mould_friction, "") POS(minutes, "min") POS(passes_per_minute, "1/min")
-                    NONNEG(dt, "s") NONNEG(local_damping, "")
+    NONNEG(section_thickness, "m")
+    NONNEG(min_chip_area, "m^2") POS(macro.E1, "Pa") POS(macro.eta1, "Pa s") POS(macro.E2, "Pa")
+        POS(macro.eta2, "Pa s") NONNEG(micro_lambda, "") NONNEG(aggregate_stiffness, "N/m")
+            POS(aggregate_stiffness_ratio, "") NONNEG(aggregate_friction, "") POS(patch_length, "m")
+                NONNEG(wheel_friction, "") NONNEG(mould_friction, "") POS(minutes, "min")
+                    POS(passes_per_minute, "1/min") NONNEG(dt, "s") NONNEG(local_damping, "")
 #undef POS
 #undef NONNEG
                         if (!(isfinite(d->nu) && d->nu > -1.0 && d->nu < 0.5)) return adem_fail(
@@ -784,6 +785,126 @@ adem_status adem_wheel_tracking_specimen_get(const adem_specimen **out,
     *out = NULL;
     ADEM_CHECK_NULL(wt);
     *out = wt->spec;
+    return ADEM_OK;
+}
+
+/* ---------------------------------------------------------------- checkpoints */
+
+#define PASS_FIELDS 12
+#define WHEEL_FIELDS 12
+
+static void pass_pack(const adem_wheel_tracking_pass *p, double *v)
+{
+    double f[PASS_FIELDS] = {(double)p->pass,    p->lab_minutes,   p->rut,
+                             p->settlement,      p->load_mean,     p->load_error_crossing,
+                             p->load_error_mean, p->patch,         p->pressure,
+                             p->ke_ratio,        (double)p->steps, p->wall_seconds};
+    memcpy(v, f, sizeof f);
+}
+
+static void pass_unpack(const double *v, adem_wheel_tracking_pass *p)
+{
+    p->pass = (int64_t)v[0], p->lab_minutes = v[1], p->rut = v[2], p->settlement = v[3];
+    p->load_mean = v[4], p->load_error_crossing = v[5], p->load_error_mean = v[6];
+    p->patch = v[7], p->pressure = v[8], p->ke_ratio = v[9], p->steps = (int64_t)v[10];
+    p->wall_seconds = v[11];
+}
+
+adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_tracking *wt, const char *path)
+{
+    ADEM_CHECK_NULL(wt);
+    ADEM_CHECK_NULL(path);
+    adem_wheel_state s;
+    adem_status st = adem_fixture_wheel_state_get(&s, wt->wheel);
+    if (st) return st;
+    double wv[WHEEL_FIELDS] = {
+        s.position[0],    s.position[1],         s.position[2],       s.clock,
+        s.servo_integral, (double)s.passes_done, (double)s.crossings, s.crossing_height,
+        s.crossing_time,  s.crossing_load,       (double)s.contacts,  0.0};
+    double tv[4] = {wt->h_first, (double)wt->crossings_seen, wt->patch_cross, (double)wt->nres};
+    double *rv = malloc((wt->nres ? wt->nres : 1) * PASS_FIELDS * sizeof *rv);
+    if (!rv) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
+    for (size_t k = 0; k < wt->nres; ++k)
+        pass_pack(&wt->res[k], rv + PASS_FIELDS * k);
+    adem_io_extra ex[3] = {{"wheel_tracking_state", tv, 4},
+                           {"wheel_state", wv, WHEEL_FIELDS},
+                           {"wheel_tracking_passes", rv, wt->nres * PASS_FIELDS}};
+    st = adem_io_checkpoint_write(path, wt->world, wt->it, ex, 3);
+    free(rv);
+    return st;
+}
+
+static adem_status extra_exact(double *out, size_t n, const char *path, const char *name)
+{
+    size_t got = 0;
+    adem_status st = adem_io_checkpoint_extra_get(out, n, &got, path, name);
+    if (st) return st;
+    if (got != n)
+        return adem_fail(ADEM_ERR_FORMAT,
+                         "adem_wheel_tracking_checkpoint_restore: %s: extra '%s' has %zu values, "
+                         "expected %zu",
+                         path, name, got, n);
+    return ADEM_OK;
+}
+
+adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, const char *path)
+{
+    ADEM_CHECK_NULL(wt);
+    ADEM_CHECK_NULL(path);
+    if (wt->nres > 0)
+        return adem_fail(ADEM_ERR_STATE,
+                         "%s: the test has run %zu passes already: restore into a new one",
+                         __func__, wt->nres);
+    /* everything read and checked before anything changes */
+    double tv[4], wv[WHEEL_FIELDS];
+    adem_status st = extra_exact(tv, 4, path, "wheel_tracking_state");
+    if (!st) st = extra_exact(wv, WHEEL_FIELDS, path, "wheel_state");
+    if (st) return st;
+    for (int k = 0; k < WHEEL_FIELDS; ++k)
+        if (!isfinite(wv[k]) && !(k >= 7 && k <= 9))
+            return adem_fail(ADEM_ERR_FORMAT, "%s: %s: wheel_state[%d] = %g is not finite",
+                             __func__, path, k, wv[k]);
+    if (!(tv[3] >= 0.0 && tv[3] <= 1e9 && tv[3] == floor(tv[3])))
+        return adem_fail(ADEM_ERR_FORMAT, "%s: %s: pass count %g", __func__, path, tv[3]);
+    size_t np = (size_t)tv[3];
+    double *rv = malloc((np ? np : 1) * PASS_FIELDS * sizeof *rv);
+    adem_wheel_tracking_pass *res = malloc((np ? np : 1) * sizeof *res);
+    if (!rv || !res) {
+        free(rv), free(res);
+        return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
+    }
+    if ((st = extra_exact(rv, np * PASS_FIELDS, path, "wheel_tracking_passes"))) {
+        free(rv), free(res);
+        return st;
+    }
+    for (size_t k = 0; k < np; ++k) {
+        pass_unpack(rv + PASS_FIELDS * k, &res[k]);
+        if (res[k].pass != (int64_t)k + 1) {
+            free(rv), free(res);
+            return adem_fail(ADEM_ERR_FORMAT, "%s: %s: pass record %zu is numbered %lld", __func__,
+                             path, k, (long long)res[k].pass);
+        }
+    }
+    free(rv);
+    if ((st = adem_io_checkpoint_restore(wt->world, wt->it, path))) {
+        free(res);
+        return st;
+    }
+    adem_wheel_state s;
+    memset(&s, 0, sizeof s);
+    for (int k = 0; k < 3; ++k)
+        s.position[k] = wv[k];
+    s.clock = wv[3], s.servo_integral = wv[4];
+    s.passes_done = (int64_t)wv[5], s.crossings = (int64_t)wv[6];
+    s.crossing_height = wv[7], s.crossing_time = wv[8], s.crossing_load = wv[9];
+    s.contacts = (int64_t)wv[10];
+    if ((st = adem_fixture_wheel_state_set(wt->wheel, &s))) {
+        free(res);
+        return st;
+    }
+    free(wt->res);
+    wt->res = res, wt->nres = wt->capres = np;
+    wt->h_first = tv[0], wt->crossings_seen = (int64_t)tv[1], wt->patch_cross = tv[2];
     return ADEM_OK;
 }
 

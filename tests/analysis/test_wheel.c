@@ -4,6 +4,7 @@
  * bit-identical on 1 and 2 threads, and bad input. */
 #include "testutil.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -347,6 +348,66 @@ START_TEST(test_small_section)
 }
 END_TEST
 
+/* ---- checkpoint and restart ---------------------------------------------------------------- */
+
+START_TEST(test_checkpoint_restart)
+{
+    /* 4 passes in one go against 2 passes, a checkpoint, a new test of the same definition
+     * restored from it, and 2 more passes: bit-identical (state hash, every pass record but its
+     * wall time), on 1 thread and restored onto 2 */
+    adem_specimen *src = small_box();
+    const char *path = "wheel_ckpt_test.h5";
+    adem_wheel_tracking_def d;
+    small_def(&d, src, 1);
+    adem_wheel_tracking *a, *b;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&a, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(a, 4, NULL, NULL));
+    adem_world *wa, *wb;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wa, NULL, NULL, a));
+    uint64_t ha = adem_world_state_hash(wa);
+    adem_wheel_tracking_pass Pa[4], Pb[4];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(Pa, 4, &n, a));
+    for (int threads = 1; threads <= 2; ++threads) {
+        small_def(&d, src, 1);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&b, &d));
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_run(b, 2, NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_checkpoint_write(b, path));
+        adem_wheel_tracking_destroy(b);
+        small_def(&d, src, threads);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&b, &d));
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_checkpoint_restore(b, path));
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(NULL, 0, &n, b));
+        ck_assert_int_eq(n, 2);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_run(b, 4, NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wb, NULL, NULL, b));
+        ck_assert_msg(adem_world_state_hash(wb) == ha,
+                      "restored onto %d threads: hash %016llx vs %016llx uninterrupted", threads,
+                      (unsigned long long)adem_world_state_hash(wb), (unsigned long long)ha);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(Pb, 4, &n, b));
+        for (int k = 0; k < 4; ++k)
+            ck_assert_msg(Pa[k].rut == Pb[k].rut && Pa[k].settlement == Pb[k].settlement &&
+                              Pa[k].load_mean == Pb[k].load_mean && Pa[k].patch == Pb[k].patch &&
+                              Pa[k].steps == Pb[k].steps,
+                          "pass %d differs after the restart", k + 1);
+        /* a test that has run refuses a restore */
+        ADEM_ASSERT_FAILS(adem_wheel_tracking_checkpoint_restore(b, path), ADEM_ERR_STATE,
+                          "restore into a new one");
+        adem_wheel_tracking_destroy(b);
+    }
+    /* another lambda: another model, refused by the checkpoint's make-up check */
+    small_def(&d, src, 1);
+    d.lambda = 500.0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&b, &d));
+    adem_status st = adem_wheel_tracking_checkpoint_restore(b, path);
+    ck_assert_msg(st != ADEM_OK, "a checkpoint of lambda 1000 restored into lambda 500");
+    adem_wheel_tracking_destroy(b);
+    adem_wheel_tracking_destroy(a);
+    remove(path);
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 /* ---- bad input --------------------------------------------------------------------------- */
 
 START_TEST(test_bad_input)
@@ -442,6 +503,7 @@ Suite *wheel_suite(void)
                  {"wheel_pass_records", test_wheel_pass_records},
                  {"ds", test_ds},
                  {"small_section", test_small_section},
+                 {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);
