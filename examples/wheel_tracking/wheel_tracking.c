@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,6 +76,11 @@ static void usage(FILE *f)
         "                           (PREFIX_burgers.txt, with its lambda)\n"
         "  --output-every K         aggregate/contact outputs every K passes (default 4)\n"
         "  --out DIR                output folder (default ./wheel_tracking_out)\n"
+        "  --checkpoint-every S     keep DIR/checkpoint.h5 current every S wall seconds (default\n"
+        "                           300; also at the end and on SIGINT/SIGTERM, which stop)\n"
+        "  --resume FILE            go on from a checkpoint (give the options of the first run;\n"
+        "                           --passes N or --minutes M is the total to reach); the CSV\n"
+        "                           files in DIR continue where the checkpoint stopped\n"
         "  --quiet                  no progress lines\n"
         "  -h, --help               this text\n",
         DEFAULT_PASSES);
@@ -90,7 +96,28 @@ typedef struct run_ctx {
     size_t n_aggs;
     adem_wheel_tracking_chain *ch;
     size_t cap_ch;
+    char ckpt[4096];              /* DIR/checkpoint.h5 */
+    double ckpt_every, ckpt_last; /* wall seconds between checkpoints; time of the last */
+    int64_t first_pass;           /* passes done when this process started (a resumed run) */
 } run_ctx;
+
+static volatile sig_atomic_t g_stop; /* SIGINT / SIGTERM: checkpoint after the pass and stop */
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void checkpoint(adem_wheel_tracking *wt, run_ctx *c, int64_t pass)
+{
+    if (adem_wheel_tracking_checkpoint_write(wt, c->ckpt))
+        fprintf(stderr, "adem-wheel-tracking: checkpoint %s failed: %s\n", c->ckpt,
+                adem_last_error());
+    else if (!c->quiet)
+        fprintf(stderr, "checkpoint after pass %lld: %s\n", (long long)pass, c->ckpt);
+    c->ckpt_last = now();
+}
 
 static const char *type_name[ADEM_WT_CONTACT_TYPES] = {"agg-agg", "agg-mastic", "mastic-mastic",
                                                        "wheel", "mould"};
@@ -125,8 +152,8 @@ static void write_outputs(adem_wheel_tracking *wt, const adem_wheel_tracking_pas
             if (q[0] == 0) continue;
             fprintf(c->aggs_stats, "%lld,%.4f,%.1f,%.1f,%s,%d,%.6f,%.6f,%.5f,%.5f\n",
                     (long long)p->pass, p->lab_minutes, 1e3 * H * l / NL, 1e3 * H * (l + 1) / NL,
-                    z ? "outside" : "under_travel", (int)q[0], 1e3 * q[1] / q[0],
-                    1e3 * q[2] / q[0], q[3] / q[0], sqrt(q[4] / q[0]));
+                    z ? "outside" : "under_travel", (int)q[0], 1e3 * q[1] / q[0], 1e3 * q[2] / q[0],
+                    q[3] / q[0], sqrt(q[4] / q[0]));
         }
     adem_wheel_tracking_contacts cs[2 * ADEM_WT_CONTACT_TYPES];
     int64_t broken = 0;
@@ -177,7 +204,8 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
         fflush(c->agg), fflush(c->aggs_stats), fflush(c->con), fflush(c->chains);
     }
     if (!c->quiet) {
-        double el = now() - c->t0, eta = el / (double)p->pass * (double)(c->planned - p->pass);
+        double el = now() - c->t0, done = (double)(p->pass - c->first_pass);
+        double eta = el / (done > 0 ? done : 1) * (double)(c->planned - p->pass);
         fprintf(stderr,
                 "pass %4lld/%lld  lab %6.3f min  rut %7.4f mm  settlement %7.4f mm  load %+6.2f %%"
                 "  p %.3f MPa  patch %5.1f mm  KE/E %.2e  %5.1f s/pass  ETA %.0f s\n",
@@ -185,7 +213,8 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
                 1e3 * p->settlement, 100.0 * p->load_error_mean, p->pressure / 1e6, 1e3 * p->patch,
                 p->ke_ratio, p->wall_seconds, eta);
     }
-    return 0;
+    if (g_stop || now() - c->ckpt_last >= c->ckpt_every) checkpoint(wt, c, p->pass);
+    return g_stop ? 1 : 0;
 }
 
 /* PREFIX_burgers.txt of adem-creep-calibration: "name value" lines (K_mn ... C_ks, lambda). */
@@ -240,6 +269,30 @@ static FILE *open_out(const char *dir, const char *name, const char *head, int a
     return f;
 }
 
+/* Keeps the header and the rows of passes <= max_pass of DIR/name (a resumed run goes on from
+ * its checkpoint; rows written after it are dropped). */
+static void csv_keep(const char *dir, const char *name, int64_t max_pass)
+{
+    char path[4096], tmp[4200], line[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(tmp, sizeof tmp, "%s.resume", path);
+    FILE *in = fopen(path, "r");
+    if (!in) return;
+    FILE *o = fopen(tmp, "w");
+    if (!o) {
+        fclose(in);
+        return;
+    }
+    int first = 1;
+    while (fgets(line, sizeof line, in)) {
+        if (first || atoll(line) <= max_pass) fputs(line, o);
+        first = 0;
+    }
+    fclose(in);
+    fclose(o);
+    rename(tmp, path);
+}
+
 static void cpu_name(char *out, size_t n)
 {
     snprintf(out, n, "unknown");
@@ -264,7 +317,8 @@ int main(int argc, char **argv)
     adem_wheel_tracking_def d;
     adem_wheel_tracking_def_init(&d);
     d.threads = 2;
-    const char *out_dir = "wheel_tracking_out", *spec_file = NULL, *burgers = NULL;
+    const char *out_dir = "wheel_tracking_out", *spec_file = NULL, *burgers = NULL, *resume = NULL;
+    double ckpt_every = 300.0;
     double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
     long long passes = 0;
     int every = 4, quiet = 0;
@@ -284,7 +338,9 @@ int main(int argc, char **argv)
         O_BURG,
         O_EVERY,
         O_OUT,
-        O_QUIET
+        O_QUIET,
+        O_RESUME,
+        O_CKPT
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -302,6 +358,8 @@ int main(int argc, char **argv)
                                          {"output-every", required_argument, 0, O_EVERY},
                                          {"out", required_argument, 0, O_OUT},
                                          {"quiet", no_argument, 0, O_QUIET},
+                                         {"resume", required_argument, 0, O_RESUME},
+                                         {"checkpoint-every", required_argument, 0, O_CKPT},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -389,6 +447,12 @@ int main(int argc, char **argv)
         }
         case O_OUT:
             out_dir = optarg;
+            break;
+        case O_RESUME:
+            resume = optarg;
+            break;
+        case O_CKPT:
+            NUM(ckpt_every, strtod(optarg, &end));
             break;
         case O_QUIET:
             quiet = 1;
@@ -491,30 +555,59 @@ int main(int argc, char **argv)
     }
     run_ctx c = {0};
     c.every = every, c.quiet = quiet, c.planned = planned, c.thickness = info.thickness;
+    snprintf(c.ckpt, sizeof c.ckpt, "%s/checkpoint.h5", out_dir);
+    c.ckpt_every = ckpt_every > 0.0 ? ckpt_every : 300.0;
+    int append = 0;
+    if (resume) {
+        CHECK(adem_wheel_tracking_checkpoint_restore(wt, resume));
+        size_t done = 0;
+        CHECK(adem_wheel_tracking_passes_get(NULL, 0, &done, wt));
+        c.first_pass = (int64_t)done;
+        printf("resumed from %s after pass %zu\n", resume, done);
+        fflush(stdout);
+        const char *files[] = {"rut.csv", "aggregates.csv", "aggregate_stats.csv", "contacts.csv",
+                               "force_chains.csv"};
+        for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k)
+            csv_keep(out_dir, files[k], (int64_t)done);
+        append = 1;
+    }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    c.ckpt_last = now();
     c.rut = open_out(out_dir, "rut.csv",
                      "pass,lab_time_min,rut_mm,settlement_mm,wheel_force_N,contact_pressure_MPa,"
                      "patch_mm,ke_ratio",
-                     0);
+                     append);
     c.agg = open_out(out_dir, "aggregates.csv",
-                     "pass,lab_time_min,id,sieve_size_mm,x0_mm,z0_mm,dx_mm,dz_mm,rot_deg", 0);
+                     "pass,lab_time_min,id,sieve_size_mm,x0_mm,z0_mm,dx_mm,dz_mm,rot_deg", append);
     c.aggs_stats = open_out(out_dir, "aggregate_stats.csv",
                             "pass,lab_time_min,depth_from_mm,depth_to_mm,zone,count,dx_mean_mm,"
                             "dz_mean_mm,rot_abs_mean_deg,rot_rms_deg",
-                            0);
-    for (int k = 0; k < 3; ++k) c.lo[k] = info.lo[k], c.hi[k] = info.hi[k];
+                            append);
+    for (int k = 0; k < 3; ++k)
+        c.lo[k] = info.lo[k], c.hi[k] = info.hi[k];
     c.travel = d.wheel.travel;
     c.con = open_out(out_dir, "contacts.csv",
                      "pass,lab_time_min,type,bonded,count,fn_mean_N,fn_p95_N,fn_max_N,fs_mean_N,"
                      "broken_bonds,agg_coordination",
-                     0);
-    c.chains =
-        open_out(out_dir, "force_chains.csv",
-                 "pass,lab_time_min,body0,body1,x0_mm,z0_mm,x1_mm,z1_mm,x_mm,y_mm,z_mm,fn_N", 0);
+                     append);
+    c.chains = open_out(out_dir, "force_chains.csv",
+                        "pass,lab_time_min,body0,body1,x0_mm,z0_mm,x1_mm,z1_mm,x_mm,y_mm,z_mm,fn_N",
+                        append);
     c.n_aggs = (size_t)info.aggregates;
     c.aggs = malloc((c.n_aggs ? c.n_aggs : 1) * sizeof *c.aggs);
     if (!c.aggs) return 1;
     c.t0 = now();
-    CHECK(adem_wheel_tracking_run(wt, planned, on_pass, &c));
+    adem_status rst = adem_wheel_tracking_run(wt, planned, on_pass, &c);
+    if (rst == ADEM_ERR_CALLBACK && g_stop) {
+        printf("stopped by a signal; go on with --resume %s (and the same options)\n", c.ckpt);
+        fclose(c.rut), fclose(c.agg), fclose(c.aggs_stats), fclose(c.con), fclose(c.chains);
+        adem_wheel_tracking_destroy(wt);
+        adem_specimen_destroy(given);
+        return 130;
+    }
+    CHECK(rst);
+    checkpoint(wt, &c, planned);
     double t_end = now();
     fclose(c.rut), fclose(c.agg), fclose(c.aggs_stats), fclose(c.con), fclose(c.chains);
 
