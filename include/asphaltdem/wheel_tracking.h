@@ -294,14 +294,16 @@ typedef struct adem_wheel_tracking_def {
     int64_t passes;  /**< passes to run (> 0 overrides minutes); default 0 */
     double passes_per_minute; /**< default 42 */
     /* ---- acceleration and integration */
-    double lambda;         /**< time scaling (>= 1); default 100 */
+    double lambda;         /**< time scaling (>= 1); default 50 (tests/bench/README.md: the
+                                mean settlement after 8 passes within 2.3 % of lambda 25, where
+                                lambda 100 errs by 13 %) */
     double density_scale;  /**< density factor f (>= 1); default 1 */
     int raise_light_bodies;/**< 1: density scaling of the bodies whose critical step is below
                                 dt / safety (default 1) */
     double dt;             /**< s; 0 (default) = safety x the critical step of a mastic ball
                                 (and of the aggregates without raise_light_bodies), rounded
                                 down to a whole number of steps per pass */
-    double safety;         /**< (0, 1]; default 0.3 */
+    double safety;         /**< (0, 1]; default 0.5 (0.3 -> 0.6 moves the settlement by 0.8 %) */
     double local_damping;  /**< PFC local damping; default 0.7 */
     int threads;           /**< world threads (0 = OpenMP default); default 0 */
 } adem_wheel_tracking_def;

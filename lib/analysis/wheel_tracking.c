@@ -64,10 +64,10 @@ void adem_wheel_tracking_def_init(adem_wheel_tracking_def *def)
     def->mould_friction = 0.5;
     def->minutes = 60.0;
     def->passes_per_minute = 42.0;
-    def->lambda = 100.0;
+    def->lambda = 50.0;
     def->density_scale = 1.0;
     def->raise_light_bodies = 1;
-    def->safety = 0.3;
+    def->safety = 0.5;
     def->local_damping = 0.7;
 }
 
@@ -880,9 +880,10 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     for (size_t k = 0; k < np; ++k) {
         pass_unpack(rv + PASS_FIELDS * k, &res[k]);
         if (res[k].pass != (int64_t)k + 1) {
+            long long got = (long long)res[k].pass;
             free(rv), free(res);
             return adem_fail(ADEM_ERR_FORMAT, "%s: %s: pass record %zu is numbered %lld", __func__,
-                             path, k, (long long)res[k].pass);
+                             path, k, got);
         }
     }
     free(rv);

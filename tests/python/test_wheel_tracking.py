@@ -37,8 +37,8 @@ def test_tracking_defaults_are_the_c_ones():
         (0.0, 100.0, 0.5)
     assert (d.patch_length, d.wheel_friction, d.mould_friction) == (0.022, 0.5, 0.5)
     assert (d.minutes, d.passes, d.passes_per_minute) == (60.0, 0, 42.0)
-    assert (getattr(d, "lambda"), d.density_scale, d.raise_light_bodies) == (100.0, 1.0, 1)
-    assert (d.dt, d.safety, d.local_damping, d.threads) == (0.0, 0.3, 0.7, 0)
+    assert (getattr(d, "lambda"), d.density_scale, d.raise_light_bodies) == (50.0, 1.0, 1)
+    assert (d.dt, d.safety, d.local_damping, d.threads) == (0.0, 0.5, 0.7, 0)
     assert WT._definition_dict(d.wheel) == WT._definition_dict(WT.wheel_def())
     # nested fields: only those given change
     d, _ = WT.tracking_def(specimen="slab", wheel={"travel": 0.05}, macro={"E1": 1e6},
@@ -213,9 +213,9 @@ def test_info_after_create_reports_the_protocol(small_box):
     # everything but the travel (the box is 100 mm long) at the study's protocol
     with adem.WheelTracking(source=small_box, wheel={"travel": 0.05}) as wt:
         i = wt.info()
-        assert i["lambda"] == 100.0 and i["passes_planned"] == 2520
+        assert i["lambda"] == 50.0 and i["passes_planned"] == 2520
         assert i["lab_minutes"] == pytest.approx(60.0, rel=1e-12)
-        assert i["density_scale"] == 1.0 and i["acceleration"] == 100.0
+        assert i["density_scale"] == 1.0 and i["acceleration"] == 50.0
         assert i["plane_mode"] == 1 and i["lo"].shape == (3,) and i["hi"].shape == (3,)
         assert set(i["micro"]) == set(WT._MICRO_FIELDS)
         assert wt.passes_done == 0 and len(wt.passes()) == 0
