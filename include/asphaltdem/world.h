@@ -173,6 +173,18 @@ ADEM_API adem_status adem_world_get_state(const adem_world *world, adem_state_fi
                                           size_t cap);
 
 /**
+ * Copies the state of every sphere (each ball and each pebble of a clump) in the order of
+ * creation (a ball's sphere, a clump's pebbles in the order of its def): `pos` (3 per sphere,
+ * m), `radius` (m), `velocity` (3 per sphere, m/s: a pebble's is its clump's motion at its
+ * centre), `body` (the id of its body) and `material`; each output may be NULL, and each
+ * holds `cap` spheres. `*count` gets the number of spheres (adem_world_sphere_count);
+ * ADEM_ERR_CAPACITY if cap is smaller (nothing is written).
+ */
+ADEM_API adem_status adem_world_spheres_get(double *pos, double *radius, double *velocity,
+                                            int64_t *body, int32_t *material, size_t cap,
+                                            size_t *count, const adem_world *world);
+
+/**
  * Sets position, velocity, angular velocity or orientation of bodies [first, first + count)
  * from `in` (count x width doubles). Moving bodies triggers a neighbour-list rebuild; contact
  * history is kept where the pair still exists.

@@ -843,3 +843,34 @@ adem_status adem_world_bond_counts(const adem_world *w, int64_t *out_intact, int
     if (out_broken) *out_broken = b;
     return ADEM_OK;
 }
+
+adem_status adem_world_spheres_get(double *pos, double *radius, double *velocity, int64_t *body,
+                                   int32_t *material, size_t cap, size_t *count,
+                                   const adem_world *w)
+{
+    ADEM_CHECK_NULL(count);
+    *count = 0;
+    ADEM_CHECK_NULL(w);
+    const adem_store *s = &w->s;
+    *count = s->ns;
+    if ((pos || radius || velocity || body || material) && cap < s->ns)
+        return adem_fail(ADEM_ERR_CAPACITY, "%s: cap = %zu spheres < %zu", __func__, cap, s->ns);
+    /* stable sphere ids are 0, 1, ... in order of creation (spheres are never removed) */
+    for (size_t i = 0; i < s->ns; ++i) {
+        size_t q = (size_t)s->sid[i];
+        if (q >= s->ns)
+            return adem_fail(ADEM_ERR_STATE, "%s: sphere id %lld out of range", __func__,
+                             (long long)s->sid[i]);
+    }
+    for (size_t i = 0; i < s->ns; ++i) {
+        size_t q = (size_t)s->sid[i];
+        for (int d = 0; d < 3; ++d) {
+            if (pos) pos[3 * q + d] = s->x[3 * i + d];
+            if (velocity) velocity[3 * q + d] = s->v[3 * i + d];
+        }
+        if (radius) radius[q] = s->r[i];
+        if (body) body[q] = s->body[i];
+        if (material) material[q] = s->mat[i];
+    }
+    return ADEM_OK;
+}

@@ -6,3 +6,8 @@
 # killed with SIGKILL at random points), all unit.
 test_sources += files('test_io.c')
 check_suites += [['io', 'unit', 120]]
+# snapshots for viewing: 3 steps of balls, a clump, a plane and a moving cylinder read back
+# with the HDF5 C API (shapes, units, values against the world), the XDMF checked
+# (well-formed, its datasets exist with its shapes), one file per step, bad input; unit.
+test_sources += files('test_snapshot.c')
+check_suites += [['snapshot', 'unit', 120]]
