@@ -81,6 +81,9 @@ static void usage(FILE *f)
         "  --resume FILE            go on from a checkpoint (give the options of the first run;\n"
         "                           --passes N or --minutes M is the total to reach); the CSV\n"
         "                           files in DIR continue where the checkpoint stopped\n"
+        "  --snapshot-every N       DIR/snapshots.h5 + .xdmf for ParaView (spheres, contacts, the\n"
+        "                           wheel and the mould) at the start and every N passes\n"
+        "                           (default 0: none; a resumed run starts a new series)\n"
         "  --quiet                  no progress lines\n"
         "  -h, --help               this text\n",
         DEFAULT_PASSES);
@@ -99,6 +102,8 @@ typedef struct run_ctx {
     char ckpt[4096];              /* DIR/checkpoint.h5 */
     double ckpt_every, ckpt_last; /* wall seconds between checkpoints; time of the last */
     int64_t first_pass;           /* passes done when this process started (a resumed run) */
+    adem_snapshot *snap;          /* DIR/snapshots.h5 (--snapshot-every), or NULL */
+    int64_t snap_every;
 } run_ctx;
 
 static volatile sig_atomic_t g_stop; /* SIGINT / SIGTERM: checkpoint after the pass and stop */
@@ -117,6 +122,16 @@ static void checkpoint(adem_wheel_tracking *wt, run_ctx *c, int64_t pass)
     else if (!c->quiet)
         fprintf(stderr, "checkpoint after pass %lld: %s\n", (long long)pass, c->ckpt);
     c->ckpt_last = now();
+}
+
+static void snapshot(adem_wheel_tracking *wt, run_ctx *c)
+{
+    adem_world *w = NULL;
+    adem_world_stats ws;
+    CHECK(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    CHECK(adem_world_get_stats(w, &ws));
+    if (adem_snapshot_write(c->snap, w, ws.time))
+        fprintf(stderr, "adem-wheel-tracking: snapshot failed: %s\n", adem_last_error());
 }
 
 static const char *type_name[ADEM_WT_CONTACT_TYPES] = {"agg-agg", "agg-mastic", "mastic-mastic",
@@ -213,6 +228,7 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
                 1e3 * p->settlement, 100.0 * p->load_error_mean, p->pressure / 1e6, 1e3 * p->patch,
                 p->ke_ratio, p->wall_seconds, eta);
     }
+    if (c->snap && p->pass % c->snap_every == 0) snapshot(wt, c);
     if (g_stop || now() - c->ckpt_last >= c->ckpt_every) checkpoint(wt, c, p->pass);
     return g_stop ? 1 : 0;
 }
@@ -320,7 +336,7 @@ int main(int argc, char **argv)
     const char *out_dir = "wheel_tracking_out", *spec_file = NULL, *burgers = NULL, *resume = NULL;
     double ckpt_every = 300.0;
     double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
-    long long passes = 0;
+    long long passes = 0, snap_every = 0;
     int every = 4, quiet = 0;
     enum {
         O_SPEC = 256,
@@ -340,7 +356,8 @@ int main(int argc, char **argv)
         O_OUT,
         O_QUIET,
         O_RESUME,
-        O_CKPT
+        O_CKPT,
+        O_SNAP
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -360,6 +377,7 @@ int main(int argc, char **argv)
                                          {"quiet", no_argument, 0, O_QUIET},
                                          {"resume", required_argument, 0, O_RESUME},
                                          {"checkpoint-every", required_argument, 0, O_CKPT},
+                                         {"snapshot-every", required_argument, 0, O_SNAP},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -453,6 +471,9 @@ int main(int argc, char **argv)
             break;
         case O_CKPT:
             NUM(ckpt_every, strtod(optarg, &end));
+            break;
+        case O_SNAP:
+            NUM(snap_every, strtoll(optarg, &end, 10));
             break;
         case O_QUIET:
             quiet = 1;
@@ -597,8 +618,23 @@ int main(int argc, char **argv)
     c.n_aggs = (size_t)info.aggregates;
     c.aggs = malloc((c.n_aggs ? c.n_aggs : 1) * sizeof *c.aggs);
     if (!c.aggs) return 1;
+    if (snap_every > 0) {
+        char sp[4096];
+        snprintf(sp, sizeof sp, "%s/snapshots.h5", out_dir);
+        adem_snapshot_def sd;
+        adem_snapshot_def_init(&sd);
+        adem_fixture *wheel = NULL, *cyl = NULL, *mould = NULL;
+        CHECK(adem_wheel_tracking_parts_get(NULL, &wheel, &mould, wt));
+        CHECK(adem_fixture_wheel_cylinder_get(&cyl, wheel));
+        CHECK(adem_snapshot_create(&c.snap, sp, &sd));
+        CHECK(adem_snapshot_fixture_add(c.snap, cyl, "wheel"));
+        CHECK(adem_snapshot_fixture_add(c.snap, mould, "mould"));
+        c.snap_every = snap_every;
+        snapshot(wt, &c);
+    }
     c.t0 = now();
     adem_status rst = adem_wheel_tracking_run(wt, planned, on_pass, &c);
+    adem_snapshot_close(c.snap);
     if (rst == ADEM_ERR_CALLBACK && g_stop) {
         printf("stopped by a signal; go on with --resume %s (and the same options)\n", c.ckpt);
         fclose(c.rut), fclose(c.agg), fclose(c.aggs_stats), fclose(c.con), fclose(c.chains);

@@ -114,6 +114,7 @@ ADEM_API adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_
  *   spheres/velocity          (n, 3) float64  m/s
  *   spheres/body              (n)    int64           body id of each sphere
  *   spheres/material          (n)    int32           material id
+ *   spheres/id                (n)    int64           0, 1, ..., n - 1 (the vertex cells)
  *   bodies/position           (b, 3) float64  m      centre of mass, by body id
  *   bodies/velocity           (b, 3) float64  m/s
  *   bodies/orientation        (b, 4) float64  1      quaternion (w, x, y, z), body -> world
@@ -121,6 +122,7 @@ ADEM_API adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_
  *   bodies/type               (b)    int32           0 ball, 1 clump (aggregates and mastic
  *                                                    differ by material)
  *   bodies/material           (b)    int32           material (a clump's first pebble's)
+ *   bodies/id                 (b)    int64           0, 1, ..., b - 1: the body ids
  *   contacts/body             (c, 2) int64           the two body ids (adem_contact_info)
  *   contacts/bonded           (c)    int32           0 no bond, 1 intact, 2 broken in contact
  *   contacts/normal_force     (c)    float64  N      F . n, > 0 pushing apart, < 0 a bond
@@ -134,12 +136,13 @@ ADEM_API adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_
  * dataset has a `units` attribute where it has units ("1": dimensionless), is chunked and,
  * with def.deflate > 0, shuffled and deflated. A plane with half extents is its rectangle
  * (2 triangles); an infinite plane is clipped to the box of the spheres at the first write
- * (1.2 times its size plus the largest diameter; 1 m about the plane's point if there are
- * none then), projected on the plane; a box is its six faces; a cylinder is a closed surface
+ * (1.2 times its size plus the largest diameter; a 1 m square about the plane's point if
+ * there are none then), projected on the plane; a box is its six faces; a cylinder is a closed surface
  * of 48 segments (lateral surface and both ends).
  *
  * XDMF (version 3): one Temporal collection; each step is a Spatial collection of the grids
- * `spheres` (Polyvertex, attributes radius, velocity, body, material), `bodies` (Polyvertex,
+ * `spheres` (Polyvertex, one vertex cell per point over spheres/id; attributes radius,
+ * velocity, body, material), `bodies` (Polyvertex over bodies/id,
  * velocity, orientation, angular_velocity, type, material), `contacts` (Polyline from body
  * centre to body centre over the bodies' points, cell attributes bonded, normal_force,
  * shear_force, point; left out of a step without contacts) and one Triangle grid per fixture
@@ -149,7 +152,9 @@ ADEM_API adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_
  * is replaced (crash-safe, as checkpoints) by one that lists the steps written so far: a
  * crash between writes leaves an XDMF of the complete steps (a crash inside a write may leave
  * the .h5 damaged past that step, as HDF5 1.10 gives no stronger guarantee). With
- * one_file_per_step each step is its own file path_000000.h5, ... written crash-safe. */
+ * one_file_per_step each step is its own file path_000000.h5, ... written crash-safe. To
+ * read a time series while it is written, open it read-only with HDF5's file locking off
+ * (HDF5_USE_FILE_LOCKING=FALSE). */
 
 /** Schema version of the snapshot files this library writes. */
 #define ADEM_SNAPSHOT_SCHEMA_VERSION 1

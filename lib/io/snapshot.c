@@ -177,6 +177,7 @@ typedef struct step_data {
     int64_t *cbody; /* contacts */
     int32_t *cbond;
     double *cfn, *cfs, *cpt;
+    int64_t *iota; /* 0, 1, ... max(n, nb) - 1: the vertex cells of the XDMF */
     double *fp; /* the surfaces of all fixtures, one after the other */
     int64_t *ft;
     int32_t *fw;
@@ -187,7 +188,7 @@ static void step_free(step_data *d)
 {
     void *p[] = {d->x,   d->r,   d->v,     d->sbody, d->smat,  d->bx,    d->bv,
                  d->bq,  d->bw,  d->btype, d->bmat,  d->cbody, d->cbond, d->cfn,
-                 d->cfs, d->cpt, d->fp,    d->ft,    d->fw};
+                 d->cfs, d->cpt, d->iota, d->fp,    d->ft,    d->fw};
     for (size_t k = 0; k < sizeof p / sizeof *p; ++k)
         free(p[k]);
 }
@@ -301,10 +302,12 @@ static adem_status gather(adem_snapshot *s, const adem_world *w, step_data *d, c
     d->bx = malloc(3 * mb * sizeof *d->bx), d->bv = malloc(3 * mb * sizeof *d->bv);
     d->bw = malloc(3 * mb * sizeof *d->bw), d->bq = malloc(4 * mb * sizeof *d->bq);
     d->btype = malloc(mb * sizeof *d->btype), d->bmat = malloc(mb * sizeof *d->bmat);
-    if (!d->x || !d->v || !d->r || !d->sbody || !d->smat || !d->bx || !d->bv || !d->bw || !d->bq ||
+    d->iota = malloc((m > mb ? m : mb) * sizeof *d->iota);
+    if (!d->iota || !d->x || !d->v || !d->r || !d->sbody || !d->smat || !d->bx || !d->bv || !d->bw || !d->bq ||
         !d->btype || !d->bmat)
         return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu spheres", fn, n);
     if ((st = adem_world_spheres_get(d->x, d->r, d->v, d->sbody, d->smat, n, &n, w))) return st;
+    for (size_t i = 0; i < (m > mb ? m : mb); ++i) d->iota[i] = (int64_t)i;
     if (nb && ((st = adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, d->bx, 3 * mb)) ||
                (st = adem_world_get_state(w, ADEM_STATE_VELOCITY, 0, nb, d->bv, 3 * mb)) ||
                (st = adem_world_get_state(w, ADEM_STATE_ANGVEL, 0, nb, d->bw, 3 * mb)) ||
@@ -395,7 +398,8 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
           write_ds(sg, "radius", "m", DS_F64, d->n, 0, d->r, L) ||
           write_ds(sg, "velocity", "m/s", DS_F64, d->n, 3, d->v, L) ||
           write_ds(sg, "body", NULL, DS_I64, d->n, 0, d->sbody, L) ||
-          write_ds(sg, "material", NULL, DS_I32, d->n, 0, d->smat, L);
+          write_ds(sg, "material", NULL, DS_I32, d->n, 0, d->smat, L) ||
+          write_ds(sg, "id", NULL, DS_I64, d->n, 0, d->iota, L);
     if (sg >= 0) H5Gclose(sg);
     hid_t bg = bad ? -1 : H5Gcreate2(g, "bodies", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     bad = bad || bg < 0 || write_ds(bg, "position", "m", DS_F64, d->nb, 3, d->bx, L) ||
@@ -403,7 +407,8 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
           write_ds(bg, "orientation", "1", DS_F64, d->nb, 4, d->bq, L) ||
           write_ds(bg, "angular_velocity", "rad/s", DS_F64, d->nb, 3, d->bw, L) ||
           write_ds(bg, "type", NULL, DS_I32, d->nb, 0, d->btype, L) ||
-          write_ds(bg, "material", NULL, DS_I32, d->nb, 0, d->bmat, L);
+          write_ds(bg, "material", NULL, DS_I32, d->nb, 0, d->bmat, L) ||
+          write_ds(bg, "id", NULL, DS_I64, d->nb, 0, d->iota, L);
     if (bg >= 0) H5Gclose(bg);
     if (!bad && s->def.contacts) {
         hid_t cg = H5Gcreate2(g, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -505,8 +510,10 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         sb_printf(b,
                   "        <Grid Name=\"spheres\" GridType=\"Uniform\">\n"
                   "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"1\"/>\n",
+                  "NodesPerElement=\"1\">\n            ",
                   d->n);
+        xd_item(&x, "spheres/id", DS_I64, d->n, 0);
+        sb_printf(b, "\n          </Topology>\n");
         xd_points(&x, "spheres/position", d->n);
         xd_attr(&x, "radius", "Scalar", "Node", "spheres/radius", DS_F64, d->n, 0);
         xd_attr(&x, "velocity", "Vector", "Node", "spheres/velocity", DS_F64, d->n, 3);
@@ -518,8 +525,10 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         sb_printf(b,
                   "        <Grid Name=\"bodies\" GridType=\"Uniform\">\n"
                   "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"1\"/>\n",
+                  "NodesPerElement=\"1\">\n            ",
                   d->nb);
+        xd_item(&x, "bodies/id", DS_I64, d->nb, 0);
+        sb_printf(b, "\n          </Topology>\n");
         xd_points(&x, "bodies/position", d->nb);
         xd_attr(&x, "velocity", "Vector", "Node", "bodies/velocity", DS_F64, d->nb, 3);
         xd_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", DS_F64, d->nb,

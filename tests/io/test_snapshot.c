@@ -242,6 +242,9 @@ static void check_step(hid_t fid, int64_t k, const expect *e, int deflate, int c
     ck_assert_msg(!memcmp(v, e->v, 3 * e->n * sizeof *v), "%s: sphere velocities differ", grp);
     ck_assert_msg(!memcmp(body, e->body, e->n * sizeof *body), "%s: sphere bodies differ", grp);
     ck_assert_msg(!memcmp(mat, e->mat, e->n * sizeof *mat), "%s: sphere materials differ", grp);
+    int64_t *sid = read_ds(sg, "id", H5T_NATIVE_INT64, e->n, 0, NULL, deflate);
+    for (size_t i = 0; i < e->n; ++i) ck_assert(sid[i] == (int64_t)i);
+    free(sid);
     free(x), free(r), free(v), free(body), free(mat);
     H5Gclose(sg);
 
@@ -252,6 +255,9 @@ static void check_step(hid_t fid, int64_t k, const expect *e, int deflate, int c
     free(read_ds(bg, "angular_velocity", H5T_NATIVE_DOUBLE, e->nb, 3, "rad/s", deflate));
     int32_t *type = read_ds(bg, "type", H5T_NATIVE_INT32, e->nb, 0, NULL, deflate);
     int32_t *bmat = read_ds(bg, "material", H5T_NATIVE_INT32, e->nb, 0, NULL, deflate);
+    int64_t *bid = read_ds(bg, "id", H5T_NATIVE_INT64, e->nb, 0, NULL, deflate);
+    for (size_t i = 0; i < e->nb; ++i) ck_assert(bid[i] == (int64_t)i);
+    free(bid);
     ck_assert_msg(!memcmp(bx, e->bx, 3 * e->nb * sizeof *bx), "%s: body positions differ", grp);
     ck_assert_msg(!memcmp(bq, e->bq, 4 * e->nb * sizeof *bq), "%s: orientations differ", grp);
     for (size_t b = 0; b < e->nb; ++b) {

@@ -13,3 +13,17 @@ if py.found()
     timeout : 300,
     depends : adem_lib.get_shared_lib())
 endif
+
+# ParaView loads the XDMF of a snapshot series (3 time steps, the points and cells of each
+# grid); its own suite, not in the default run: meson test -C build --suite paraview. Exits
+# 77 (skip) without pvpython/pvbatch.
+if py.found()
+  test('paraview', py,
+    args : [meson.current_source_dir() / 'paraview_snapshot.py'],
+    env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(), 'OMP_WAIT_POLICY=PASSIVE',
+           'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
+           'PYTHONDONTWRITEBYTECODE=1'],
+    suite : 'paraview',
+    timeout : 300,
+    depends : adem_lib.get_shared_lib())
+endif

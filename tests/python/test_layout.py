@@ -41,6 +41,7 @@ ADEM_DEF_VERSION = 0x41440001
 TAGGED_DEF_INITS = [
     (S.WheelDef, "adem_wheel_def_init", 0x57480001),
     (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540001),
+    (S.SnapshotDef, "adem_snapshot_def_init", 0x534E0001),
 ]
 
 
@@ -116,7 +117,7 @@ def _compiler():
 @pytest.mark.skipif(_compiler() is None, reason="no C compiler to read the C layout")
 @pytest.mark.skipif(not os.path.isdir(INCLUDE_DIR), reason="headers not found")
 def test_offsets_match_the_c_compiler(tmp_path):
-    headers = ["world.h", "contact.h", "fixture.h", "integrator.h"]
+    headers = ["world.h", "contact.h", "fixture.h", "integrator.h", "io.h"]
     structs = list(S.C_NAMES)
     if asphaltdem.has_material:
         # wheel_tracking.h embeds material.h's structs (and includes specimen.h)

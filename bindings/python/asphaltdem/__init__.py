@@ -9,7 +9,8 @@ The C headers (include/asphaltdem/*.h) are the reference; this package mirrors t
 - asphaltdem.material (material.h): the macro Burger's model, when the library has it;
 - Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections;
 - Wheel, WheelTracking (wheel_tracking.h, asphaltdem.wheel_tracking): the loaded rolling
-  wheel and the virtual wheel tracking test (rut depth, DS, the skeleton's micromechanics).
+  wheel and the virtual wheel tracking test (rut depth, DS, the skeleton's micromechanics);
+- Snapshot (io.h, asphaltdem.snapshot): HDF5 + XDMF snapshots that ParaView opens.
 
 Every failing C call raises asphaltdem.Error (a RuntimeError) with .status, .name and the
 library's message. Units are SI throughout. The library is found through ASPHALTDEM_LIBRARY,
@@ -51,3 +52,8 @@ from . import wheel_tracking  # noqa: F401
 from .wheel_tracking import Wheel, WheelTracking, has_wheel_tracking
 
 __all__ += ["Wheel", "WheelTracking", "has_wheel_tracking", "wheel_tracking"]
+
+from . import snapshot  # noqa: F401
+from .snapshot import Snapshot, has_snapshot
+
+__all__ += ["Snapshot", "has_snapshot", "snapshot"]

@@ -236,8 +236,16 @@ WHEEL_TRACKING_STRUCTS = (WheelDef, WheelState, WheelPass, WheelTrackingDef, Whe
                           WheelTrackingChain)
 
 
+# ---------------------------------------------------------------- io.h (snapshots)
+
+class SnapshotDef(_Struct):
+    _fields_ = [("version", _u32), ("one_file_per_step", _i), ("contacts", _i),
+                ("deflate", _i)]
+
+
 # The C name of every mirrored struct, for the layout test.
 C_NAMES = {
+    SnapshotDef: "adem_snapshot_def",
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
     ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
