@@ -723,7 +723,9 @@ int main(int argc, char **argv)
     printf(
         "ran %zu passes in %.1f s (%.2f s a pass); rut %.4f mm, settlement %.4f mm after %.3f lab "
         "minutes\n",
-        np, t_end - c.t0, np ? (t_end - c.t0) / (double)np : 0.0, last ? 1e3 * last->rut : 0.0,
+        np - (size_t)c.first_pass, t_end - c.t0,
+        np > (size_t)c.first_pass ? (t_end - c.t0) / (double)(np - (size_t)c.first_pass) : 0.0,
+        last ? 1e3 * last->rut : 0.0,
         last ? 1e3 * last->settlement : 0.0, last ? last->lab_minutes : 0.0);
     if (ds_reason)
         printf("DS: not computed (%s)\n", ds_reason);
