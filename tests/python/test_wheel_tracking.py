@@ -349,3 +349,22 @@ def test_a_given_section_runs_as_it_is(small_box, tmp_path):
         section.close()  # the test runs it as it is: saving it now is refused, not a crash
         with pytest.raises(adem.ClosedError):
             wt.specimen_save(str(tmp_path / "s.h5"))
+
+
+def test_checkpoint_restart_is_bit_identical(small_box, tmp_path):
+    # 2 passes in one go against 1 pass, a checkpoint, a new test restored from it and 1 more
+    with small(small_box) as a:
+        a.run()
+        want, ruts = a.state_hash(), a.passes()["rut"].copy()
+    path = str(tmp_path / "ckpt.h5")
+    with small(small_box) as b:
+        b.run(passes=1)
+        b.checkpoint_write(path)
+    with small(small_box) as c:
+        c.checkpoint_restore(path)
+        assert len(c.passes()) == 1
+        c.run()
+        assert c.state_hash() == want
+        assert (c.passes()["rut"] == ruts).all()
+        with pytest.raises(adem.Error, match="restore into a new one"):
+            c.checkpoint_restore(path)

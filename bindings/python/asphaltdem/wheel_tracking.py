@@ -60,6 +60,9 @@ _PROTOS = {
     "adem_wheel_tracking_ds_compute": (_i, [_cd_p, _d, _d, _d]),
     "adem_wheel_tracking_parts_get": (_i, [_vpp, _vpp, _vpp, _vp]),
     "adem_wheel_tracking_specimen_get": (_i, [_vpp, _vp]),
+    "adem_wheel_tracking_checkpoint_write": (_i, [_vp, ctypes.c_char_p]),
+    "adem_wheel_tracking_checkpoint_restore": (_i, [_vp, ctypes.c_char_p]),
+    "adem_fixture_wheel_load_set": (_i, [_vp, _d]),
     "adem_wheel_tracking_aggregates_get": (_i, [_vp, _sz, _ptr(_sz), _vp]),
     "adem_wheel_tracking_contacts_get": (_i, [_ptr(S.WheelTrackingContacts), _sz, _ptr(_i64),
                                               _cd_p, _vp]),
@@ -705,6 +708,16 @@ class WheelTracking(Handle):
         out = {name: np.ascontiguousarray(arr[name]) for name in CHAIN_DTYPE.names}
         out["fn_mean"] = mean.value
         return out
+
+    def checkpoint_write(self, path):
+        """Writes a checkpoint of the test (world, integrator, wheel, pass records) to `path`,
+        crash-safe (adem_wheel_tracking_checkpoint_write); call it between passes."""
+        call(lib.adem_wheel_tracking_checkpoint_write, self._require(), os.fsencode(path))
+
+    def checkpoint_restore(self, path):
+        """Restores a checkpoint into this test, which must be new and built from the same
+        definition: run() then continues bit-identically (adem_wheel_tracking_checkpoint_restore)."""
+        call(lib.adem_wheel_tracking_checkpoint_restore, self._require(), os.fsencode(path))
 
     def specimen_save(self, path):
         """Saves the specimen the test runs (the plane section in SECTION) to an HDF5 file
