@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "specimen/geom.h"
+#include "specimen/heap.h"
 #include "specimen/rng.h"
 
 #define FN "adem_specimen_plane_section_create"
@@ -169,48 +170,6 @@ typedef struct pagg {
     double union_area, union_vol, shape_err;
     int dropped; /* no ball could bond it to the cluster */
 } pagg;
-
-typedef struct heap_item {
-    double key;
-    int32_t idx;
-} heap_item;
-
-static int heap_before(const heap_item *a, const heap_item *b)
-{
-    return a->key > b->key || (a->key == b->key && a->idx < b->idx);
-}
-
-static void heap_push(heap_item *hp, int *n, heap_item it)
-{
-    int i = (*n)++;
-    hp[i] = it;
-    while (i > 0) {
-        int p = (i - 1) / 2;
-        if (!heap_before(&hp[i], &hp[p])) break;
-        heap_item t = hp[i];
-        hp[i] = hp[p];
-        hp[p] = t;
-        i = p;
-    }
-}
-
-static heap_item heap_pop(heap_item *hp, int *n)
-{
-    heap_item top = hp[0];
-    hp[0] = hp[--(*n)];
-    int i = 0;
-    for (;;) {
-        int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < *n && heap_before(&hp[l], &hp[m])) m = l;
-        if (r < *n && heap_before(&hp[r], &hp[m])) m = r;
-        if (m == i) break;
-        heap_item t = hp[i];
-        hp[i] = hp[m];
-        hp[m] = t;
-        i = m;
-    }
-    return top;
-}
 
 /* Counts (mark 0) or marks (mark 1) the uncovered inside grid points within r of point c. */
 static int disk_pass(const int n[2], double h, const double *rin, unsigned char *cov, int c,

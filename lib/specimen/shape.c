@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "specimen/geom.h"
+#include "specimen/heap.h"
 #include "specimen/rng.h"
 
 void adem_spc_agg_free(adem_spc_agg *a)
@@ -158,48 +159,6 @@ static double select_kth(double *x, size_t n, size_t k)
             return x[k];
     }
     return x[k];
-}
-
-typedef struct heap_item {
-    double key;
-    int32_t idx;
-} heap_item;
-
-static int heap_before(const heap_item *a, const heap_item *b)
-{
-    return a->key > b->key || (a->key == b->key && a->idx < b->idx);
-}
-
-static void heap_push(heap_item *h, int *n, heap_item it)
-{
-    int i = (*n)++;
-    h[i] = it;
-    while (i > 0) {
-        int p = (i - 1) / 2;
-        if (!heap_before(&h[i], &h[p])) break;
-        heap_item t = h[i];
-        h[i] = h[p];
-        h[p] = t;
-        i = p;
-    }
-}
-
-static heap_item heap_pop(heap_item *h, int *n)
-{
-    heap_item top = h[0];
-    h[0] = h[--(*n)];
-    int i = 0;
-    for (;;) {
-        int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < *n && heap_before(&h[l], &h[m])) m = l;
-        if (r < *n && heap_before(&h[r], &h[m])) m = r;
-        if (m == i) break;
-        heap_item t = h[i];
-        h[i] = h[m];
-        h[m] = t;
-        i = m;
-    }
-    return top;
 }
 
 typedef struct cover_grid {
