@@ -9,73 +9,23 @@
 #include "integrate/integrator_ckpt.h"
 #include "io/atomic.h"
 #include "io/ckset.h"
+#include "io/h5util.h"
 #include "world/world_ckpt.h"
 
 #define FORMAT_NAME "asphaltdem-checkpoint"
 #define MAX_DATASETS 4096
-#define CHUNK_MAX ((hsize_t)1 << 16) /* values per chunk */
-
-/* HDF5 prints its own error stack by default; the library reports through adem_fail. */
-typedef struct h5_quiet {
-    H5E_auto2_t fn;
-    void *data;
-} h5_quiet;
-
-static void quiet_begin(h5_quiet *q)
-{
-    H5Eget_auto2(H5E_DEFAULT, &q->fn, &q->data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const h5_quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->fn, q->data); }
+#define CHUNK_MAX ((size_t)1 << 16) /* values per chunk */
 
 /* ---------------------------------------------------------------- writing */
-
-static int write_string_attr(hid_t loc, const char *name, const char *value)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0) return -1;
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, t, value) < 0;
-    if (a >= 0) H5Aclose(a);
-    if (sp >= 0) H5Sclose(sp);
-    H5Tclose(t);
-    return bad ? -1 : 0;
-}
-
-static int write_num_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, const void *v)
-{
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, mtype, v) < 0;
-    if (a >= 0) H5Aclose(a);
-    if (sp >= 0) H5Sclose(sp);
-    return bad ? -1 : 0;
-}
 
 /* One 1-D dataset, chunked, shuffled, deflated and checksummed. */
 static int write_dataset(hid_t fid, hid_t lcpl, const char *name, const char *units, ck_type t,
                          size_t n, const void *data)
 {
-    hsize_t dim = (hsize_t)n, maxdim = H5S_UNLIMITED;
-    hsize_t chunk = dim < 1 ? 1 : dim > CHUNK_MAX ? CHUNK_MAX : dim;
-    hid_t sp = H5Screate_simple(1, &dim, &maxdim), dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    int bad = sp < 0 || dcpl < 0 || H5Pset_chunk(dcpl, 1, &chunk) < 0 ||
-              H5Pset_shuffle(dcpl) < 0 || H5Pset_deflate(dcpl, 1) < 0 ||
-              H5Pset_fletcher32(dcpl) < 0;
     hid_t ftype = t == CK_F64 ? H5T_IEEE_F64LE : H5T_STD_I64LE;
     hid_t mtype = t == CK_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
-    hid_t ds = bad ? -1 : H5Dcreate2(fid, name, ftype, sp, lcpl, dcpl, H5P_DEFAULT);
-    if (ds < 0) bad = 1;
-    if (!bad && n && H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) bad = 1;
-    if (!bad && units && write_string_attr(ds, "units", units)) bad = 1;
-    if (ds >= 0) H5Dclose(ds);
-    if (dcpl >= 0) H5Pclose(dcpl);
-    if (sp >= 0) H5Sclose(sp);
-    return bad ? -1 : 0;
+    return adem_h5_write_chunked(fid, name, lcpl, ftype, mtype, n, 0, CHUNK_MAX, 1, 1, units,
+                                 data);
 }
 
 static adem_status check_extras(const adem_io_extra *extra, size_t n_extra, const char *fn)
@@ -122,8 +72,8 @@ adem_status adem_io_checkpoint_write(const char *path, const adem_world *world,
         ck_free(&set);
         return st;
     }
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     hid_t fid = H5Fcreate(a.tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
     int bad = fid < 0 || lcpl < 0 || H5Pset_create_intermediate_group(lcpl, 1) < 0;
@@ -133,11 +83,12 @@ adem_status adem_io_checkpoint_write(const char *path, const adem_world *world,
         adem_world_get_stats(world, &ws);
         double time = ws.time;
         int64_t steps = ws.steps;
-        bad = write_string_attr(fid, "format", FORMAT_NAME) ||
-              write_num_attr(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT, &schema) ||
-              write_string_attr(fid, "library_version", adem_version()) ||
-              write_num_attr(fid, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time) ||
-              write_num_attr(fid, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
+        bad = adem_h5_write_string_attr(fid, "format", FORMAT_NAME) ||
+              adem_h5_write_num_attr(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT,
+                                     &schema) ||
+              adem_h5_write_string_attr(fid, "library_version", adem_version()) ||
+              adem_h5_write_num_attr(fid, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time) ||
+              adem_h5_write_num_attr(fid, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
     }
     for (size_t k = 0; k < set.n && !bad; ++k) {
         const ck_array *c = &set.a[k];
@@ -156,7 +107,7 @@ adem_status adem_io_checkpoint_write(const char *path, const adem_world *world,
     } else {
         st = io_atomic_commit(&a, __func__);
     }
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     ck_free(&set);
     return st;
 }
@@ -323,8 +274,8 @@ adem_status adem_io_checkpoint_restore(adem_world *world, adem_integrator *it, c
     io_atomic_clean(path); /* the temporaries of writers that died */
     ck_set set = {0};
     reader r = {.path = path, .fn = __func__, .set = &set};
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     hid_t fid = open_checkpoint(&r);
     if (fid >= 0) {
         herr_t e = H5Lvisit(fid, H5_INDEX_NAME, H5_ITER_INC, visit, &r);
@@ -333,7 +284,7 @@ adem_status adem_io_checkpoint_restore(adem_world *world, adem_integrator *it, c
                              __func__, path);
         H5Fclose(fid);
     }
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     adem_status st = r.st;
     /* all checked before anything changes */
     if (!st) st = world_ckpt_check(world, &set);
@@ -357,8 +308,8 @@ adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_t *count,
     io_atomic_clean(path);
     ck_set set = {0};
     reader r = {.path = path, .fn = __func__, .set = &set};
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     hid_t fid = open_checkpoint(&r);
     if (fid >= 0) {
         char full[80];
@@ -392,6 +343,6 @@ adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_t *count,
         }
         H5Fclose(fid);
     }
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     return r.st;
 }

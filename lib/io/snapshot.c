@@ -9,6 +9,7 @@
 
 #include "fixture/fixture_set.h"
 #include "io/atomic.h"
+#include "io/h5util.h"
 
 #define FORMAT_NAME "asphaltdem-snapshot"
 #define CHUNK_ROWS ((size_t)16384)
@@ -90,44 +91,6 @@ static const char *base_name(const char *path)
 
 /* ---------------------------------------------------------------- HDF5 */
 
-typedef struct h5_quiet {
-    H5E_auto2_t fn;
-    void *data;
-} h5_quiet;
-
-static void quiet_begin(h5_quiet *q)
-{
-    H5Eget_auto2(H5E_DEFAULT, &q->fn, &q->data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const h5_quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->fn, q->data); }
-
-static int attr_str(hid_t loc, const char *name, const char *value)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0) return -1;
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, t, value) < 0;
-    if (a >= 0) H5Aclose(a);
-    if (sp >= 0) H5Sclose(sp);
-    H5Tclose(t);
-    return bad ? -1 : 0;
-}
-
-static int attr_num(hid_t loc, const char *name, hid_t ftype, hid_t mtype, const void *v)
-{
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = sp < 0 ? -1 : H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, mtype, v) < 0;
-    if (a >= 0) H5Aclose(a);
-    if (sp >= 0) H5Sclose(sp);
-    return bad ? -1 : 0;
-}
-
 typedef enum ds_type { DS_F64, DS_I64, DS_I32 } ds_type;
 
 /* A dataset of `rows` x `cols` values (cols = 0: 1-D), chunked by rows, shuffled and
@@ -135,34 +98,21 @@ typedef enum ds_type { DS_F64, DS_I64, DS_I32 } ds_type;
 static int write_ds(hid_t loc, const char *name, const char *units, ds_type t, size_t rows,
                     size_t cols, const void *data, int level)
 {
-    hsize_t dim[2] = {rows, cols}, maxd[2] = {H5S_UNLIMITED, cols};
-    size_t crow = rows < 1 ? 1 : rows > CHUNK_ROWS ? CHUNK_ROWS : rows;
-    hsize_t chunk[2] = {crow, cols};
-    int rank = cols ? 2 : 1;
     hid_t ftype = t == DS_F64 ? H5T_IEEE_F64LE : t == DS_I64 ? H5T_STD_I64LE : H5T_STD_I32LE;
     hid_t mtype = t == DS_F64   ? H5T_NATIVE_DOUBLE
                   : t == DS_I64 ? H5T_NATIVE_INT64
                                 : H5T_NATIVE_INT32;
-    hid_t sp = H5Screate_simple(rank, dim, maxd), dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    int bad = sp < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0;
-    if (!bad && level > 0)
-        bad = H5Pset_shuffle(dcpl) < 0 || H5Pset_deflate(dcpl, (unsigned)level) < 0;
-    hid_t ds = bad ? -1 : H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-    if (ds < 0) bad = 1;
-    if (!bad && rows && H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) bad = 1;
-    if (!bad && units && attr_str(ds, "units", units)) bad = 1;
-    if (ds >= 0) H5Dclose(ds);
-    if (dcpl >= 0) H5Pclose(dcpl);
-    if (sp >= 0) H5Sclose(sp);
-    return bad ? -1 : 0;
+    return adem_h5_write_chunked(loc, name, H5P_DEFAULT, ftype, mtype, rows, cols, CHUNK_ROWS,
+                                 level, 0, units, data);
 }
 
 static int write_root_attrs(hid_t fid)
 {
     int schema = ADEM_SNAPSHOT_SCHEMA_VERSION;
-    return attr_str(fid, "format", FORMAT_NAME) ||
-           attr_num(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT, &schema) ||
-           attr_str(fid, "library_version", adem_version());
+    return adem_h5_write_string_attr(fid, "format", FORMAT_NAME) ||
+           adem_h5_write_num_attr(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT,
+                                  &schema) ||
+           adem_h5_write_string_attr(fid, "library_version", adem_version());
 }
 
 /* ---------------------------------------------------------------- one step */
@@ -389,10 +339,11 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
     adem_world_stats ws;
     adem_world_get_stats(w, &ws);
     int64_t idx = s->nsteps;
-    int bad = attr_num(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time) ||
-              attr_str(g, "time_units", "s") ||
-              attr_num(g, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &ws.steps) ||
-              attr_num(g, "index", H5T_STD_I64LE, H5T_NATIVE_INT64, &idx);
+    int bad = adem_h5_write_num_attr(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time) ||
+              adem_h5_write_string_attr(g, "time_units", "s") ||
+              adem_h5_write_num_attr(g, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                                     &ws.steps) ||
+              adem_h5_write_num_attr(g, "index", H5T_STD_I64LE, H5T_NATIVE_INT64, &idx);
     hid_t sg = bad ? -1 : H5Gcreate2(g, "spheres", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     bad = bad || sg < 0 || write_ds(sg, "position", "m", DS_F64, d->n, 3, d->x, L) ||
           write_ds(sg, "radius", "m", DS_F64, d->n, 0, d->r, L) ||
@@ -618,10 +569,10 @@ void adem_snapshot_close(adem_snapshot *s)
 {
     if (!s) return;
     if (s->fid >= 0) {
-        h5_quiet q;
-        quiet_begin(&q);
+        adem_h5_quiet q;
+        adem_h5_quiet_begin(&q);
         H5Fclose(s->fid);
-        quiet_end(&q);
+        adem_h5_quiet_end(&q);
     }
     free(s->h5), free(s->xdmf), free(s->stem), free(s->fx), free(s->grids.s);
     free(s);
@@ -664,11 +615,11 @@ adem_status adem_snapshot_create(adem_snapshot **out, const char *path_h5,
     memcpy(s->h5, path_h5, n + 1);
     adem_status st = ADEM_OK;
     if (!def->one_file_per_step) {
-        h5_quiet q;
-        quiet_begin(&q);
+        adem_h5_quiet q;
+        adem_h5_quiet_begin(&q);
         s->fid = H5Fcreate(s->h5, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
         int bad = s->fid < 0 || write_root_attrs(s->fid) || H5Fflush(s->fid, H5F_SCOPE_GLOBAL) < 0;
-        quiet_end(&q);
+        adem_h5_quiet_end(&q);
         if (bad) {
             st = adem_fail(ADEM_ERR_IO, "%s: cannot create '%s'", __func__, s->h5);
             if (s->fid >= 0) remove(s->h5);
@@ -746,8 +697,8 @@ adem_status adem_snapshot_write(adem_snapshot *s, const adem_world *world, doubl
     }
     char grp[32];
     snprintf(grp, sizeof grp, "step_%06lld", (long long)s->nsteps);
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     char *file = NULL;
     if (!s->def.one_file_per_step) {
         if (write_step(s, s->fid, grp, &d, world, time) || H5Fflush(s->fid, H5F_SCOPE_GLOBAL) < 0) {
@@ -777,7 +728,7 @@ adem_status adem_snapshot_write(adem_snapshot *s, const adem_world *world, doubl
             }
         }
     }
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     if (!st) {
         /* (if the XDMF cannot be replaced now, the step is in the .h5 and the next XDMF
          * lists it) */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "io/atomic.h"
+#include "io/h5util.h"
 
 #define FORMAT_NAME "asphaltdem-specimen"
 
@@ -103,46 +104,7 @@ static const def_field plane_fields[] = {
 #undef PF
 #define N_PLANE_FIELDS (sizeof plane_fields / sizeof plane_fields[0])
 
-/* HDF5 prints its own error stack by default; the library reports through adem_fail, so the
- * printing is switched off for the duration of a call and restored afterwards. */
-typedef struct h5_quiet {
-    H5E_auto2_t fn;
-    void *data;
-} h5_quiet;
-
-static void quiet_begin(h5_quiet *q)
-{
-    H5Eget_auto2(H5E_DEFAULT, &q->fn, &q->data);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const h5_quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->fn, q->data); }
-
 /* ---------------------------------------------------------------- writing */
-
-static int write_attr(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int n,
-                      const void *data)
-{
-    hsize_t dim = (hsize_t)n;
-    hid_t sp = n == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &dim, NULL);
-    if (sp < 0) return -1;
-    hid_t a = H5Acreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, mtype, data) < 0;
-    if (a >= 0) H5Aclose(a);
-    H5Sclose(sp);
-    return bad ? -1 : 0;
-}
-
-static int write_string_attr(hid_t loc, const char *name, const char *value)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    if (t < 0) return -1;
-    H5Tset_size(t, strlen(value) + 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    int bad = write_attr(loc, name, t, t, 0, value);
-    H5Tclose(t);
-    return bad;
-}
 
 static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int64_t n, int width,
                     const void *data)
@@ -165,16 +127,16 @@ static int write_fields(hid_t g, const void *base, const def_field *fields, size
         const char *p = (const char *)base + f->offset;
         int n = f->count == 1 ? 0 : f->count, bad;
         if (f->kind == F_DOUBLE)
-            bad = write_attr(g, f->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, p);
+            bad = adem_h5_write_attr(g, f->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, p);
         else if (f->kind == F_U64)
-            bad = write_attr(g, f->name, H5T_STD_U64LE, H5T_NATIVE_UINT64, n, p);
+            bad = adem_h5_write_attr(g, f->name, H5T_STD_U64LE, H5T_NATIVE_UINT64, n, p);
         else if (f->kind == F_I64)
-            bad = write_attr(g, f->name, H5T_STD_I64LE, H5T_NATIVE_INT64, n, p);
+            bad = adem_h5_write_attr(g, f->name, H5T_STD_I64LE, H5T_NATIVE_INT64, n, p);
         else {
             int iv;
             memcpy(&iv, p, sizeof iv); /* ints and enums (all of int size) */
             int32_t v = (int32_t)iv;
-            bad = write_attr(g, f->name, H5T_STD_I32LE, H5T_NATIVE_INT32, 0, &v);
+            bad = adem_h5_write_attr(g, f->name, H5T_STD_I32LE, H5T_NATIVE_INT32, 0, &v);
         }
         if (bad) return -1;
     }
@@ -186,16 +148,17 @@ static int write_file(const adem_specimen *s, hid_t fid)
     const hid_t D = H5T_IEEE_F64LE, MD = H5T_NATIVE_DOUBLE, L = H5T_STD_I64LE,
                 ML = H5T_NATIVE_INT64, I = H5T_STD_I32LE, MI = H5T_NATIVE_INT32;
     int32_t schema = ADEM_SPECIMEN_SCHEMA_VERSION, loose = s->loose;
-    if (write_string_attr(fid, "format", FORMAT_NAME) ||
-        write_attr(fid, "schema_version", I, MI, 0, &schema) ||
-        write_string_attr(fid, "library_version", adem_version()) ||
-        write_attr(fid, "loose", I, MI, 0, &loose) || write_attr(fid, "lo", D, MD, 3, s->lo) ||
-        write_attr(fid, "hi", D, MD, 3, s->hi) ||
-        write_attr(fid, "unplaced", L, ML, 0, &s->unplaced) ||
-        write_attr(fid, "mastic_sites", L, ML, 0, &s->mastic_sites) ||
-        write_attr(fid, "mastic_deleted", L, ML, 0, &s->mastic_deleted) ||
-        write_attr(fid, "share_volume", D, MD, 0, &s->share_volume) ||
-        write_attr(fid, "compaction_steps", L, ML, 0, &s->compaction_steps))
+    if (adem_h5_write_string_attr(fid, "format", FORMAT_NAME) ||
+        adem_h5_write_attr(fid, "schema_version", I, MI, 0, &schema) ||
+        adem_h5_write_string_attr(fid, "library_version", adem_version()) ||
+        adem_h5_write_attr(fid, "loose", I, MI, 0, &loose) ||
+        adem_h5_write_attr(fid, "lo", D, MD, 3, s->lo) ||
+        adem_h5_write_attr(fid, "hi", D, MD, 3, s->hi) ||
+        adem_h5_write_attr(fid, "unplaced", L, ML, 0, &s->unplaced) ||
+        adem_h5_write_attr(fid, "mastic_sites", L, ML, 0, &s->mastic_sites) ||
+        adem_h5_write_attr(fid, "mastic_deleted", L, ML, 0, &s->mastic_deleted) ||
+        adem_h5_write_attr(fid, "share_volume", D, MD, 0, &s->share_volume) ||
+        adem_h5_write_attr(fid, "compaction_steps", L, ML, 0, &s->compaction_steps))
         return -1;
     hid_t g = H5Gcreate2(fid, "def", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
@@ -230,7 +193,7 @@ static int write_file(const adem_specimen *s, hid_t fid)
 
     g = H5Gcreate2(fid, "mastic", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    bad = write_attr(g, "radius", D, MD, 0, &s->def.mastic_radius) ||
+    bad = adem_h5_write_attr(g, "radius", D, MD, 0, &s->def.mastic_radius) ||
           write_ds(g, "position", D, MD, s->n_mastic, 3, s->mastic_pos);
     H5Gclose(g);
     if (bad) return -1;
@@ -247,15 +210,15 @@ static int write_file(const adem_specimen *s, hid_t fid)
         g = H5Gcreate2(fid, "section", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         if (g < 0) return -1;
         int32_t axis = s->cut_axis;
-        bad = write_attr(g, "point", D, MD, 3, s->sec_point) ||
-              write_attr(g, "normal", D, MD, 3, s->sec_normal) ||
-              write_attr(g, "thickness", D, MD, 0, &s->sec_thickness) ||
-              write_attr(g, "cut_axis", I, MI, 0, &axis) ||
-              write_attr(g, "max_protrusion", D, MD, 0, &s->sec_protrusion);
+        bad = adem_h5_write_attr(g, "point", D, MD, 3, s->sec_point) ||
+              adem_h5_write_attr(g, "normal", D, MD, 3, s->sec_normal) ||
+              adem_h5_write_attr(g, "thickness", D, MD, 0, &s->sec_thickness) ||
+              adem_h5_write_attr(g, "cut_axis", I, MI, 0, &axis) ||
+              adem_h5_write_attr(g, "max_protrusion", D, MD, 0, &s->sec_protrusion);
         if (!bad && s->plane.on) {
             const adem_spc_plane *P = &s->plane;
             int32_t one = 1;
-            bad = write_attr(g, "plane", I, MI, 0, &one) ||
+            bad = adem_h5_write_attr(g, "plane", I, MI, 0, &one) ||
                   write_fields(g, P, plane_fields, N_PLANE_FIELDS) ||
                   write_ds(g, "polygon_offset", L, ML, na + 1, 1, P->poly_off) ||
                   write_ds(g, "polygon_vertices", D, MD, P->n_poly_v, 3, P->poly_v) ||
@@ -279,8 +242,8 @@ adem_status adem_specimen_save(const adem_specimen *spec, const char *path)
     io_atomic a;
     adem_status st = io_atomic_begin(&a, path, __func__);
     if (st) return st;
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     hid_t fid = H5Fcreate(a.tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (fid < 0) {
         st = adem_fail(ADEM_ERR_IO, "%s: cannot create '%s'", __func__, a.tmp);
@@ -296,7 +259,7 @@ adem_status adem_specimen_save(const adem_specimen *spec, const char *path)
     }
     st = io_atomic_commit(&a, __func__);
 done:
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     return st;
 }
 
@@ -640,8 +603,8 @@ adem_status adem_specimen_load(adem_specimen **out, const char *path)
     FILE *fp = fopen(path, "rb");
     if (!fp) return adem_fail(ADEM_ERR_IO, "adem_specimen_load: cannot open '%s'", path);
     fclose(fp);
-    h5_quiet q;
-    quiet_begin(&q);
+    adem_h5_quiet q;
+    adem_h5_quiet_begin(&q);
     reader r = {path, ADEM_OK};
     adem_specimen *s = NULL;
     hid_t fid = -1;
@@ -665,7 +628,7 @@ adem_status adem_specimen_load(adem_specimen **out, const char *path)
     read_file(&r, fid, s);
 done:
     if (fid >= 0) H5Fclose(fid);
-    quiet_end(&q);
+    adem_h5_quiet_end(&q);
     if (r.st) {
         adem_specimen_destroy(s);
         return r.st;
