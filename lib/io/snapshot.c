@@ -448,6 +448,21 @@ static void xd_points(const xd_ctx *x, const char *ds, size_t n)
     sb_printf(x->b, "\n          </Geometry>\n");
 }
 
+/* The head of a uniform grid `name`: its topology of n elements of `nodes` nodes each,
+ * connected by the int64 dataset `conn` (cols columns, 0: 1-D), and its points. */
+static void xd_grid_head(const xd_ctx *x, const char *name, const char *topo, size_t n, int nodes,
+                         const char *conn, size_t cols, const char *points, size_t np)
+{
+    sb_printf(x->b,
+              "        <Grid Name=\"%s\" GridType=\"Uniform\">\n"
+              "          <Topology TopologyType=\"%s\" NumberOfElements=\"%zu\" "
+              "NodesPerElement=\"%d\">\n            ",
+              name, topo, n, nodes);
+    xd_item(x, conn, DS_I64, n, cols);
+    sb_printf(x->b, "\n          </Topology>\n");
+    xd_points(x, points, np);
+}
+
 static void xd_step(adem_snapshot *s, const char *file, const char *grp, double time,
                     const step_data *d)
 {
@@ -458,14 +473,8 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
               "        <Time Value=\"%.17g\"/>\n",
               grp, time);
     if (d->n) {
-        sb_printf(b,
-                  "        <Grid Name=\"spheres\" GridType=\"Uniform\">\n"
-                  "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"1\">\n            ",
-                  d->n);
-        xd_item(&x, "spheres/id", DS_I64, d->n, 0);
-        sb_printf(b, "\n          </Topology>\n");
-        xd_points(&x, "spheres/position", d->n);
+        xd_grid_head(&x, "spheres", "Polyvertex", d->n, 1, "spheres/id", 0, "spheres/position",
+                     d->n);
         xd_attr(&x, "radius", "Scalar", "Node", "spheres/radius", DS_F64, d->n, 0);
         xd_attr(&x, "velocity", "Vector", "Node", "spheres/velocity", DS_F64, d->n, 3);
         xd_attr(&x, "body", "Scalar", "Node", "spheres/body", DS_I64, d->n, 0);
@@ -473,14 +482,8 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         sb_printf(b, "        </Grid>\n");
     }
     if (d->nb) {
-        sb_printf(b,
-                  "        <Grid Name=\"bodies\" GridType=\"Uniform\">\n"
-                  "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"1\">\n            ",
-                  d->nb);
-        xd_item(&x, "bodies/id", DS_I64, d->nb, 0);
-        sb_printf(b, "\n          </Topology>\n");
-        xd_points(&x, "bodies/position", d->nb);
+        xd_grid_head(&x, "bodies", "Polyvertex", d->nb, 1, "bodies/id", 0, "bodies/position",
+                     d->nb);
         xd_attr(&x, "velocity", "Vector", "Node", "bodies/velocity", DS_F64, d->nb, 3);
         xd_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", DS_F64, d->nb,
                 3);
@@ -490,14 +493,8 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         sb_printf(b, "        </Grid>\n");
     }
     if (s->def.contacts && d->nc && d->nb) {
-        sb_printf(b,
-                  "        <Grid Name=\"contacts\" GridType=\"Uniform\">\n"
-                  "          <Topology TopologyType=\"Polyline\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"2\">\n            ",
-                  d->nc);
-        xd_item(&x, "contacts/body", DS_I64, d->nc, 2);
-        sb_printf(b, "\n          </Topology>\n");
-        xd_points(&x, "bodies/position", d->nb);
+        xd_grid_head(&x, "contacts", "Polyline", d->nc, 2, "contacts/body", 2, "bodies/position",
+                     d->nb);
         xd_attr(&x, "bonded", "Scalar", "Cell", "contacts/bonded", DS_I32, d->nc, 0);
         xd_attr(&x, "normal_force", "Scalar", "Cell", "contacts/normal_force", DS_F64, d->nc, 0);
         xd_attr(&x, "shear_force", "Scalar", "Cell", "contacts/shear_force", DS_F64, d->nc, 0);
@@ -511,14 +508,7 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         snprintf(p, sizeof p, "fixtures/%s/points", f->name);
         snprintf(t, sizeof t, "fixtures/%s/triangles", f->name);
         snprintf(wl, sizeof wl, "fixtures/%s/wall", f->name);
-        sb_printf(b,
-                  "        <Grid Name=\"%s\" GridType=\"Uniform\">\n"
-                  "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"3\">\n            ",
-                  f->name, f->nt);
-        xd_item(&x, t, DS_I64, f->nt, 3);
-        sb_printf(b, "\n          </Topology>\n");
-        xd_points(&x, p, f->np);
+        xd_grid_head(&x, f->name, "Triangle", f->nt, 3, t, 3, p, f->np);
         xd_attr(&x, "wall", "Scalar", "Cell", wl, DS_I32, f->nt, 0);
         sb_printf(b, "        </Grid>\n");
     }

@@ -1097,6 +1097,21 @@ static int section_rect(const adem_specimen *src, int axis, double pos, double l
     return 1;
 }
 
+/* Room for one more bond in the bond arrays, doubled when full (nbond == cap); 0 when out of
+ * memory (the arrays that could grow have grown, *cap is the new size). */
+static int bonds_reserve(int64_t **bb, int32_t **bp, int32_t **bt, size_t *cap, size_t nbond)
+{
+    if (nbond != *cap) return 1;
+    *cap *= 2;
+    int64_t *b2 = realloc(*bb, *cap * 2 * sizeof *b2);
+    if (b2) *bb = b2;
+    int32_t *p2 = realloc(*bp, *cap * 2 * sizeof *p2);
+    if (p2) *bp = p2;
+    int32_t *t2 = realloc(*bt, *cap * sizeof *t2);
+    if (t2) *bt = t2;
+    return b2 && p2 && t2;
+}
+
 /* ---------------------------------------------------------------- create */
 
 adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_specimen *src,
@@ -1667,17 +1682,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
             }
             const int32_t a0 = c.downer[k], a = (int32_t)amap[a0];
             for (int q = 0; q < nt2 && ok; ++q) {
-                if (nbond == cap) {
-                    cap *= 2;
-                    int64_t *b2 = realloc(bb, cap * 2 * sizeof *b2);
-                    if (b2) bb = b2;
-                    int32_t *p2 = realloc(bp, cap * 2 * sizeof *p2);
-                    if (p2) bp = p2;
-                    int32_t *t2 = realloc(bt, cap * sizeof *t2);
-                    if (t2) bt = t2;
-                    ok = b2 && p2 && t2;
-                    if (!ok) break;
-                }
+                if (!(ok = bonds_reserve(&bb, &bp, &bt, &cap, nbond))) break;
                 bb[2 * nbond] = a, bb[2 * nbond + 1] = na + tmp[q];
                 bp[2 * nbond] = (int32_t)(k - dfirst[a0]), bp[2 * nbond + 1] = -1;
                 bt[nbond] = ADEM_BOND_MASTIC_AGGREGATE;
@@ -1708,17 +1713,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                 }
             }
             for (int q = 0; q < nt2 && ok; ++q) {
-                if (nbond == cap) {
-                    cap *= 2;
-                    int64_t *b2 = realloc(bb, cap * 2 * sizeof *b2);
-                    if (b2) bb = b2;
-                    int32_t *p2 = realloc(bp, cap * 2 * sizeof *p2);
-                    if (p2) bp = p2;
-                    int32_t *t2 = realloc(bt, cap * sizeof *t2);
-                    if (t2) bt = t2;
-                    ok = b2 && p2 && t2;
-                    if (!ok) break;
-                }
+                if (!(ok = bonds_reserve(&bb, &bp, &bt, &cap, nbond))) break;
                 bb[2 * nbond] = na + map[i], bb[2 * nbond + 1] = na + tmp[q];
                 bp[2 * nbond] = bp[2 * nbond + 1] = -1;
                 bt[nbond] = ADEM_BOND_MASTIC_MASTIC;
