@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "specimen/geom.h"
+#include "specimen/heap.h"
 #include "specimen/rng.h"
 
 #define FN "adem_specimen_plane_section_create"
@@ -169,48 +170,6 @@ typedef struct pagg {
     double union_area, union_vol, shape_err;
     int dropped; /* no ball could bond it to the cluster */
 } pagg;
-
-typedef struct heap_item {
-    double key;
-    int32_t idx;
-} heap_item;
-
-static int heap_before(const heap_item *a, const heap_item *b)
-{
-    return a->key > b->key || (a->key == b->key && a->idx < b->idx);
-}
-
-static void heap_push(heap_item *hp, int *n, heap_item it)
-{
-    int i = (*n)++;
-    hp[i] = it;
-    while (i > 0) {
-        int p = (i - 1) / 2;
-        if (!heap_before(&hp[i], &hp[p])) break;
-        heap_item t = hp[i];
-        hp[i] = hp[p];
-        hp[p] = t;
-        i = p;
-    }
-}
-
-static heap_item heap_pop(heap_item *hp, int *n)
-{
-    heap_item top = hp[0];
-    hp[0] = hp[--(*n)];
-    int i = 0;
-    for (;;) {
-        int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < *n && heap_before(&hp[l], &hp[m])) m = l;
-        if (r < *n && heap_before(&hp[r], &hp[m])) m = r;
-        if (m == i) break;
-        heap_item t = hp[i];
-        hp[i] = hp[m];
-        hp[m] = t;
-        i = m;
-    }
-    return top;
-}
 
 /* Counts (mark 0) or marks (mark 1) the uncovered inside grid points within r of point c. */
 static int disk_pass(const int n[2], double h, const double *rin, unsigned char *cov, int c,
@@ -1138,6 +1097,21 @@ static int section_rect(const adem_specimen *src, int axis, double pos, double l
     return 1;
 }
 
+/* Room for one more bond in the bond arrays, doubled when full (nbond == cap); 0 when out of
+ * memory (the arrays that could grow have grown, *cap is the new size). */
+static int bonds_reserve(int64_t **bb, int32_t **bp, int32_t **bt, size_t *cap, size_t nbond)
+{
+    if (nbond != *cap) return 1;
+    *cap *= 2;
+    int64_t *b2 = realloc(*bb, *cap * 2 * sizeof *b2);
+    if (b2) *bb = b2;
+    int32_t *p2 = realloc(*bp, *cap * 2 * sizeof *p2);
+    if (p2) *bp = p2;
+    int32_t *t2 = realloc(*bt, *cap * sizeof *t2);
+    if (t2) *bt = t2;
+    return b2 && p2 && t2;
+}
+
 /* ---------------------------------------------------------------- create */
 
 adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_specimen *src,
@@ -1708,17 +1682,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
             }
             const int32_t a0 = c.downer[k], a = (int32_t)amap[a0];
             for (int q = 0; q < nt2 && ok; ++q) {
-                if (nbond == cap) {
-                    cap *= 2;
-                    int64_t *b2 = realloc(bb, cap * 2 * sizeof *b2);
-                    if (b2) bb = b2;
-                    int32_t *p2 = realloc(bp, cap * 2 * sizeof *p2);
-                    if (p2) bp = p2;
-                    int32_t *t2 = realloc(bt, cap * sizeof *t2);
-                    if (t2) bt = t2;
-                    ok = b2 && p2 && t2;
-                    if (!ok) break;
-                }
+                if (!(ok = bonds_reserve(&bb, &bp, &bt, &cap, nbond))) break;
                 bb[2 * nbond] = a, bb[2 * nbond + 1] = na + tmp[q];
                 bp[2 * nbond] = (int32_t)(k - dfirst[a0]), bp[2 * nbond + 1] = -1;
                 bt[nbond] = ADEM_BOND_MASTIC_AGGREGATE;
@@ -1749,17 +1713,7 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                 }
             }
             for (int q = 0; q < nt2 && ok; ++q) {
-                if (nbond == cap) {
-                    cap *= 2;
-                    int64_t *b2 = realloc(bb, cap * 2 * sizeof *b2);
-                    if (b2) bb = b2;
-                    int32_t *p2 = realloc(bp, cap * 2 * sizeof *p2);
-                    if (p2) bp = p2;
-                    int32_t *t2 = realloc(bt, cap * sizeof *t2);
-                    if (t2) bt = t2;
-                    ok = b2 && p2 && t2;
-                    if (!ok) break;
-                }
+                if (!(ok = bonds_reserve(&bb, &bp, &bt, &cap, nbond))) break;
                 bb[2 * nbond] = na + map[i], bb[2 * nbond + 1] = na + tmp[q];
                 bp[2 * nbond] = bp[2 * nbond + 1] = -1;
                 bt[nbond] = ADEM_BOND_MASTIC_MASTIC;
