@@ -248,9 +248,11 @@ typedef struct adem_wheel_tracking_def {
     uint32_t version; /**< set by adem_wheel_tracking_def_init() */
     /* ---- specimen */
     adem_wheel_tracking_specimen specimen; /**< default ADEM_WHEEL_TRACKING_SECTION */
-    const adem_specimen *source; /**< a 3-D specimen to use (kept by the caller; the test
-                                      makes its own copy of what it needs), or a plane
-                                      section to run as it is; NULL (default) = generate the
+    const adem_specimen *source; /**< a 3-D specimen to cut (SECTION: the test makes its own
+                                      plane section of it), or one to run as it is (a plane
+                                      section, or the 3-D specimen in SLAB: it must then
+                                      outlive the test, which records its world ids in it,
+                                      adem_specimen_get_world_ids); NULL (default) = generate the
                                       AC13 specimen with `seed`: for SECTION a box of
                                       300 x `slice_width` x 50 mm (its middle is the slab's
                                       interior: the cut does not see the mould's y walls), for
