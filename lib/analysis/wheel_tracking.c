@@ -420,11 +420,12 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     wt->x_centre = 0.5 * (lo[0] + hi[0]);
     double R = d->wheel.radius;
     if (wt->travel + 2.0 * rm > hi[0] - lo[0]) {
+        double travel = wt->travel; /* (d is wt's, gone with it) */
         adem_wheel_tracking_destroy(wt);
         return adem_fail(ADEM_ERR_INVALID,
                          "adem_wheel_tracking_create: def->wheel.travel = %g m is longer than the "
                          "specimen (%g m along x)",
-                         d->wheel.travel, hi[0] - lo[0]);
+                         travel, hi[0] - lo[0]);
     }
     /* ---- densities: the specimen's, times the density factor */
     double rho_m = 0.0, rho_a = 0.0;
