@@ -62,13 +62,22 @@ static adem_status update_lists(adem_world *w, double wall_travel, double bound2
     }
     int rebuilt = 0;
     double exact2;
-    adem_status st = bp_update(w->bp, &w->s, &cfg, wall_travel, bound2, &rebuilt, &exact2);
+    /* the pair lists by the spheres' displacement alone; the wall candidates apart, by that
+     * displacement, the one at their own last rebuild and the walls' travel */
+    adem_status st = bp_update(w->bp, &w->s, &cfg, 0.0, bound2, &rebuilt, &exact2);
     if (st) return st;
     if (exact2 >= 0.0) w->drift = sqrt(exact2); /* measured: the tighter bound */
     if (rebuilt) {
         w->drift = 0.0;
+        w->wall_disp0 = 0.0;
         st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table, rthreads);
         world_free_retired(w); /* no list refers to a replaced model any more */
+        return st;
+    }
+    double disp = exact2 >= 0.0 ? sqrt(exact2) : sqrt(bound2);
+    if (disp + w->wall_disp0 + wall_travel > 0.5 * w->skin) {
+        st = fs_rebuild(w->fs, &w->s, w->skin, cfg.nmat, cfg.table, rthreads);
+        w->wall_disp0 = disp;
     }
     return st;
 }
@@ -229,7 +238,7 @@ static void step_move(adem_world *w, step_run *S)
 /* Whether the lists surely hold after step_move (update_lists has nothing to do). */
 static int step_lists_hold(adem_world *w, const step_run *S)
 {
-    return w->skin > 0 && bp_holds(w->bp, &w->s, w->skin, S->travel, S->bound2);
+    return w->skin > 0 && bp_holds(w->bp, &w->s, w->skin, S->travel + w->wall_disp0, S->bound2);
 }
 
 /* The lists (rebuilt if the spheres moved too far) and what the team needs. */

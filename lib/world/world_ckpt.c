@@ -28,8 +28,8 @@ adem_status world_ckpt_save(const adem_world *w, ck_set *out)
     int64_t counts[6] = {(int64_t)nb, (int64_t)ns, (int64_t)nc, (int64_t)s->npeb, w->nmat,
                          s->next_sid};
     int64_t flags[4] = {s->sphere_order_changed, s->f_zero, w->forces_valid, w->half_done};
-    double scal[7] = {w->time, w->dt_last, w->skin, w->drift, w->half_dt, w->half_drift,
-                      w->half_peb2};
+    double scal[8] = {w->time,    w->dt_last,    w->skin,      w->drift,
+                      w->half_dt, w->half_drift, w->half_peb2, w->wall_disp0};
     double *dens = malloc((nm + 1) * sizeof *dens);
     int64_t *law = malloc((nm * nm + 1) * sizeof *law), *hash = malloc((nm * nm + 1) * 8);
     if (dens && law && hash)
@@ -50,7 +50,7 @@ adem_status world_ckpt_save(const adem_world *w, ck_set *out)
     if (st || (st = ck_put_copy(out, "world/counts", NULL, CK_I64, 6, counts)) ||
         (st = ck_put_copy(out, "world/flags", NULL, CK_I64, 4, flags)) ||
         (st = ck_put_i1(out, "world/steps", w->steps)) ||
-        (st = ck_put_copy(out, "world/scalars", "s, s, m, m, s, m, m^2", CK_F64, 7, scal)) ||
+        (st = ck_put_copy(out, "world/scalars", "s, s, m, m, s, m, m^2, m", CK_F64, 8, scal)) ||
         (st = ck_put(out, "world/gravity", "m/s^2", CK_F64, 3, w->def.gravity)) ||
         /* spheres, in the store's order */
         (st = ck_put(out, "world/x", "m", CK_F64, 3 * ns, s->x)) ||
@@ -243,10 +243,10 @@ adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
     if ((st = get_range(in, "world/steps", 1, 0, INT64_MAX, &a)) ||
         (st = get_range(in, "world/flags", 4, 0, 1, &a)) ||
         (st = get_finite(in, "world/gravity", 3, &a)) ||
-        (st = get_finite(in, "world/scalars", 7, &a)))
+        (st = get_finite(in, "world/scalars", 8, &a)))
         return st;
     const double *sc = a->data;
-    for (int k = 1; k < 7; ++k)
+    for (int k = 1; k < 8; ++k)
         if (sc[k] < 0.0)
             return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'world/scalars' value %d = %g "
                              "must be >= 0", k, sc[k]);
@@ -323,9 +323,9 @@ adem_status world_ckpt_load(adem_world *w, const ck_set *in)
     s->sphere_order_changed = (int)fl[0], s->f_zero = (int)fl[1];
     w->forces_valid = (int)fl[2], w->half_done = (int)fl[3];
     w->steps = *ck_i64(in, "world/steps", 1, &st);
-    const double *sc = ck_f64(in, "world/scalars", 7, &st);
+    const double *sc = ck_f64(in, "world/scalars", 8, &st);
     w->time = sc[0], w->dt_last = sc[1], w->skin = sc[2], w->drift = sc[3];
-    w->half_dt = sc[4], w->half_drift = sc[5], w->half_peb2 = sc[6];
+    w->half_dt = sc[4], w->half_drift = sc[5], w->half_peb2 = sc[6], w->wall_disp0 = sc[7];
     memcpy(w->def.gravity, ck_f64(in, "world/gravity", 3, &st), sizeof w->def.gravity);
     w->unstable = 0;
     motion_ckpt_apply(&w->ws, in);

@@ -45,6 +45,11 @@ struct adem_world {
     int64_t steps;
     double time, dt_last;
     double drift; /* bound on the free spheres' displacement since the last list build, m */
+    /* bound on the spheres' displacement since the pair lists' build, as it was when the wall
+     * candidates were last rebuilt on their own (0 when they were rebuilt with the pairs): the
+     * candidates hold while it plus the displacement now plus the walls' travel stay within
+     * half the skin, so that a fast wall (a wheel) rebuilds them alone, not the pair lists */
+    double wall_disp0;
     /* 1: the last step already ran the first half of the next one (world_step's chain),
      * with time step half_dt; its drift bound and pebble displacement */
     int half_done;
