@@ -27,8 +27,8 @@
 #endif
 
 /* Passes of the default run: the full 2520 of the protocol need the cycle jumping of a later
- * release; this many fit in a few minutes on two cores (README gives the time measured). */
-#define DEFAULT_PASSES 24
+ * release; the first lab minute (42 passes) fits in ~5 minutes on two cores (README). */
+#define DEFAULT_PASSES 42
 
 static const double PI_ = 3.14159265358979323846;
 
