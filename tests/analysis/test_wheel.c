@@ -348,6 +348,54 @@ START_TEST(test_small_section)
 }
 END_TEST
 
+/* ---- the 3-D option ------------------------------------------------------------------------ */
+
+START_TEST(test_slab_mode)
+{
+    /* the same small box with its 3-D mastic, run as a slab in its mould (bottom, ends, sides):
+     * it builds, bonds, runs a pass with the wheel loaded as given (not per thickness), and
+     * no body leaves the mould's y range by more than a ball radius */
+    adem_specimen_def sd;
+    adem_specimen_def_init(&sd);
+    sd.mould = ADEM_MOULD_BOX;
+    sd.mould_size[0] = 0.1, sd.mould_size[1] = 0.03, sd.mould_size[2] = 0.03;
+    sd.seed = 7;
+    sd.threads = 1;
+    adem_specimen *src = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_generate(&src, &sd));
+    adem_wheel_tracking_def d;
+    small_def(&d, src, 2);
+    d.specimen = ADEM_WHEEL_TRACKING_SLAB;
+    d.passes = 1;
+    adem_wheel_tracking *wt;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+    adem_wheel_tracking_info I;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+    ck_assert_int_eq(I.plane_mode, 0);
+    ck_assert_msg(I.wheel_load == d.wheel.load, "slab: the full load (%g N)", I.wheel_load);
+    ck_assert_msg(I.bonds > 0, "slab bonded");
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
+    adem_wheel_tracking_pass P[1];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
+    ck_assert_int_eq(n, 1);
+    ck_assert_msg(P[0].settlement > 0.0, "slab settles: %g m", P[0].settlement);
+    ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "slab: mean load error %g",
+                  P[0].load_error_mean);
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    int64_t nb = adem_world_body_count(w);
+    double *x = malloc(3 * (size_t)nb * sizeof *x);
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
+    for (int64_t k = 0; k < nb; ++k)
+        ck_assert_msg(x[3 * k + 1] > I.lo[1] - 1e-3 && x[3 * k + 1] < I.hi[1] + 1e-3,
+                      "body %lld left the mould's sides: y = %g", (long long)k, x[3 * k + 1]);
+    free(x);
+    adem_wheel_tracking_destroy(wt);
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 /* ---- checkpoint and restart ---------------------------------------------------------------- */
 
 START_TEST(test_checkpoint_restart)
@@ -503,6 +551,7 @@ Suite *wheel_suite(void)
                  {"wheel_pass_records", test_wheel_pass_records},
                  {"ds", test_ds},
                  {"small_section", test_small_section},
+                 {"slab_mode", test_slab_mode},
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
