@@ -128,3 +128,28 @@ def test_snapshot_options_and_bad_input(tmp_path):
         snap.write(w)
     snap.close()
     snap.close()
+
+
+def test_read_snapshots_into_numpy(tmp_path):
+    w, it, floor, wheel, clump = _scene()
+    path = tmp_path / "series.h5"
+    times, pos = [], []
+    with adem.Snapshot(path) as snap:
+        snap.add_fixture(floor, "floor")
+        for k in range(3):
+            it.run_steps(100)
+            times.append(w.stats()["time"])
+            pos.append(w.get("position"))
+            snap.write(w)
+    t, data = adem.read_snapshots(path, fields=("bodies/position", "contacts/normal_force",
+                                                "no/such"))
+    assert t.tolist() == times
+    assert len(data["bodies/position"]) == 3
+    for k in range(3):
+        assert (data["bodies/position"][k] == pos[k]).all()  # written as read: exact
+    assert all(x is None for x in data["no/such"])
+    with pytest.raises(ValueError, match="not an asphaltdem snapshot"):
+        bad = tmp_path / "bad.h5"
+        with h5py.File(bad, "w") as f:
+            f.attrs["format"] = "something else"
+        adem.read_snapshots(bad)

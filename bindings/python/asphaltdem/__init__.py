@@ -54,6 +54,6 @@ from .wheel_tracking import Wheel, WheelTracking, has_wheel_tracking
 __all__ += ["Wheel", "WheelTracking", "has_wheel_tracking", "wheel_tracking"]
 
 from . import snapshot  # noqa: F401
-from .snapshot import Snapshot, has_snapshot
+from .snapshot import Snapshot, has_snapshot, read_snapshots
 
-__all__ += ["Snapshot", "has_snapshot", "snapshot"]
+__all__ += ["Snapshot", "has_snapshot", "read_snapshots", "snapshot"]

@@ -84,3 +84,29 @@ class Snapshot(Handle):
     def __repr__(self):
         return "Snapshot(%r, %s)" % (self.path, "closed" if self.closed else
                                      "%d steps" % self.step_count)
+
+
+def read_snapshots(path, fields=("spheres/position",)):
+    """Reads a snapshot series (the .h5 of Snapshot or adem_snapshot_create) into numpy arrays
+    with h5py (Debian: python3-h5py): returns ``(times, data)`` where ``times`` is a float64
+    array of the steps' times (s) and ``data[field]`` a list with one array per step (the
+    dataset ``step_NNNNNN/<field>``, e.g. "spheres/position", "bodies/orientation",
+    "contacts/normal_force"; a step without that dataset gives None). Raises ImportError
+    without h5py and ValueError for a file that is not a snapshot series."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(path, "r") as f:
+        fmt = f.attrs.get("format")
+        if isinstance(fmt, bytes):
+            fmt = fmt.decode()
+        if fmt != "asphaltdem-snapshot":
+            raise ValueError("%s: not an asphaltdem snapshot file (format %r)" % (path, fmt))
+        if int(f.attrs.get("schema_version", 0)) > SCHEMA_VERSION:
+            raise ValueError("%s: schema version %s is newer than %d" %
+                             (path, f.attrs.get("schema_version"), SCHEMA_VERSION))
+        steps = sorted(k for k in f.keys() if k.startswith("step_"))
+        times = np.array([float(f[k].attrs["time"]) for k in steps], dtype=np.float64)
+        data = {field: [np.asarray(f[k][field]) if field in f[k] else None for k in steps]
+                for field in fields}
+    return times, data
