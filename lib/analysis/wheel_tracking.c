@@ -94,8 +94,9 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          (double)d->f);
     POS(slice_width, "m")
     NONNEG(section_thickness, "m")
-    NONNEG(min_chip_area, "m^2") POS(macro.E1, "Pa") POS(macro.eta1, "Pa s") POS(macro.E2, "Pa")
-        POS(macro.eta2, "Pa s") NONNEG(micro_lambda, "") NONNEG(aggregate_stiffness, "N/m")
+    NONNEG(min_chip_area, "m^2")
+    POS(macro.E1, "Pa") POS(macro.eta1, "Pa s") POS(macro.E2, "Pa") POS(macro.eta2, "Pa s")
+        NONNEG(micro_lambda, "") NONNEG(aggregate_stiffness, "N/m")
             POS(aggregate_stiffness_ratio, "") NONNEG(aggregate_friction, "") POS(patch_length, "m")
                 NONNEG(wheel_friction, "") NONNEG(mould_friction, "") POS(minutes, "min")
                     POS(passes_per_minute, "1/min") NONNEG(dt, "s") NONNEG(local_damping, "")
@@ -628,27 +629,36 @@ adem_status adem_wheel_tracking_info_get(adem_wheel_tracking_info *out,
     ADEM_CHECK_NULL(out);
     ADEM_CHECK_NULL(wt);
     *out = wt->info;
-    if (wt->info.mass_added_fraction == 0.0 && wt->def.raise_light_bodies) {
-        double add = 0.0, mx = 1.0;
-        if (!adem_integrator_mass_scaling_get(&add, &mx, wt->it))
-            out->mass_added_fraction = add, out->mass_max_factor = mx;
-    }
+    /* the masses of the last step (none before one: the zeros stay) */
+    double add = 0.0, mx = 1.0;
+    if (wt->def.raise_light_bodies && !adem_integrator_mass_scaling_get(&add, &mx, wt->it))
+        out->mass_added_fraction = add, out->mass_max_factor = mx;
     return ADEM_OK;
+}
+
+/* The active contacts of wall fixture fx into wt->wc (grown as needed); *n gets their count. */
+static adem_status wall_contacts_now(adem_wheel_tracking *wt, const adem_fixture *fx, size_t *n)
+{
+    adem_status st = adem_fixture_contacts_get(NULL, 0, n, fx);
+    if (st) return st;
+    if (*n > wt->capwc) {
+        free(wt->wc);
+        wt->capwc = *n + *n / 2 + 16;
+        wt->wc = malloc(wt->capwc * sizeof *wt->wc);
+        if (!wt->wc) {
+            wt->capwc = 0;
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for the wall contacts");
+        }
+    }
+    return adem_fixture_contacts_get(wt->wc, wt->capwc, n, fx);
 }
 
 /* The extent of the wheel's contacts along the travel, m. */
 static adem_status patch_now(adem_wheel_tracking *wt, double *out)
 {
     size_t n = 0;
-    adem_status st = adem_fixture_contacts_get(NULL, 0, &n, wt->cyl);
+    adem_status st = wall_contacts_now(wt, wt->cyl, &n);
     if (st) return st;
-    if (n > wt->capwc) {
-        free(wt->wc);
-        wt->capwc = n + n / 2 + 16;
-        wt->wc = malloc(wt->capwc * sizeof *wt->wc);
-        if (!wt->wc) return adem_fail(ADEM_ERR_NOMEM, "out of memory for the wheel's contacts");
-    }
-    if ((st = adem_fixture_contacts_get(wt->wc, wt->capwc, &n, wt->cyl))) return st;
     double a = INFINITY, b = -INFINITY;
     for (size_t k = 0; k < n; ++k) {
         if (wt->wc[k].point[0] < a) a = wt->wc[k].point[0];
@@ -726,11 +736,6 @@ adem_status adem_wheel_tracking_run(adem_wheel_tracking *wt, int64_t passes,
                              "%s: the pass callback stopped the run after pass "
                              "%lld",
                              __func__, (long long)wt->nres);
-    }
-    if (wt->def.raise_light_bodies) {
-        double add = 0.0, mx = 1.0;
-        if (!adem_integrator_mass_scaling_get(&add, &mx, wt->it))
-            wt->info.mass_added_fraction = add, wt->info.mass_max_factor = mx;
     }
     return ADEM_OK;
 }
@@ -961,6 +966,15 @@ static adem_status contacts_now(adem_wheel_tracking *wt, size_t *n)
     return adem_world_get_contacts(wt->world, wt->ci, wt->capci, n);
 }
 
+/* The normal component (along the unit normal n) and the shear magnitude of a force F. */
+static void split_force(const double F[3], const double n[3], double *fn, double *fs)
+{
+    double f = v3_dot(F, n), t[3];
+    for (int d = 0; d < 3; ++d)
+        t[d] = F[d] - f * n[d];
+    *fn = f, *fs = v3_norm(t);
+}
+
 static int cmp_d(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -1016,35 +1030,17 @@ adem_status adem_wheel_tracking_contacts_get(adem_wheel_tracking_contacts *out, 
                    : a0 || a1 ? ADEM_WT_CONTACT_AGG_MASTIC
                               : ADEM_WT_CONTACT_MASTIC_MASTIC;
         if (type == ADEM_WT_CONTACT_AGG_AGG) agg_contacts++;
-        double f_n = v3_dot(c->force, c->normal);
-        double t[3];
-        for (int d = 0; d < 3; ++d)
-            t[d] = c->force[d] - f_n * c->normal[d];
         /* force on side 1 along the normal from 0 to 1: compression pushes side 1 away */
-        fn[k] = f_n, fs[k] = v3_norm(t);
+        split_force(c->force, c->normal, &fn[k], &fs[k]);
         cls[k] = 2 * type + (c->bond == 1);
     }
     size_t m = n;
     for (int q = -1; q < wt->n_mould; ++q) {
         adem_fixture *fx = q < 0 ? wt->cyl : wt->mould[q];
         size_t c = 0;
-        if ((st = adem_fixture_contacts_get(NULL, 0, &c, fx))) break;
-        if (c > wt->capwc) {
-            free(wt->wc);
-            wt->capwc = c + c / 2 + 16;
-            wt->wc = malloc(wt->capwc * sizeof *wt->wc);
-            if (!wt->wc) {
-                st = adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
-                break;
-            }
-        }
-        if ((st = adem_fixture_contacts_get(wt->wc, wt->capwc, &c, fx))) break;
+        if ((st = wall_contacts_now(wt, fx, &c))) break;
         for (size_t k = 0; k < c && m < tot; ++k) {
-            const adem_wall_contact_info *wc = &wt->wc[k];
-            double f_n = v3_dot(wc->force, wc->normal), t[3];
-            for (int d = 0; d < 3; ++d)
-                t[d] = wc->force[d] - f_n * wc->normal[d];
-            fn[m] = f_n, fs[m] = v3_norm(t);
+            split_force(wt->wc[k].force, wt->wc[k].normal, &fn[m], &fs[m]);
             cls[m++] = 2 * (q < 0 ? ADEM_WT_CONTACT_WHEEL : ADEM_WT_CONTACT_MOULD);
         }
     }

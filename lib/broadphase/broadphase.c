@@ -289,6 +289,25 @@ int bp_holds(const adem_broadphase *bp, const adem_store *s, double skin,
            bound2 <= half * half;
 }
 
+/* Room for the per-sphere arrays of ns spheres (cell of each, the permutation, periodic
+ * images, reference positions); what is there is kept. Nonzero: out of memory. */
+static int grow_spheres(adem_broadphase *bp, size_t ns)
+{
+    if (ns + 1 <= bp->cap_sph) return 0;
+    size_t c = ns + ns / 4 + 64;
+    void *a = realloc(bp->cell_of, c * sizeof(size_t));
+    if (a) bp->cell_of = a;
+    void *b2 = realloc(bp->perm, c * sizeof(size_t));
+    if (b2) bp->perm = b2;
+    void *d = realloc(bp->img, 3 * c * sizeof(int32_t));
+    if (d) bp->img = d;
+    void *e = realloc(bp->x0, 3 * c * sizeof(double));
+    if (e) bp->x0 = e;
+    if (!a || !b2 || !d || !e) return 1;
+    bp->cap_sph = c;
+    return 0;
+}
+
 /* Room for the per-sphere gather lists of ns spheres, pos pairs and nb buckets (what
  * fill_gather writes); what is there is kept. */
 static adem_status reserve_gather(adem_broadphase *bp, size_t ns, size_t pos, int nb)
@@ -496,21 +515,9 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     for (int k = 0; k < 3; ++k) csz[k] = (hi[k] - lo[k]) / nc[k];
     size_t ncell = (size_t)nc[0] * nc[1] * nc[2];
 
-    if (ns + 1 > bp->cap_sph) {
-        size_t c = ns + ns / 4 + 64;
-        void *a = realloc(bp->cell_of, c * sizeof(size_t));
-        if (a) bp->cell_of = a;
-        void *b2 = realloc(bp->perm, c * sizeof(size_t));
-        if (b2) bp->perm = b2;
-        void *d = realloc(bp->img, 3 * c * sizeof(int32_t));
-        if (d) bp->img = d;
-        void *e = realloc(bp->x0, 3 * c * sizeof(double));
-        if (e) bp->x0 = e;
-        if (!a || !b2 || !d || !e) {
-            st = adem_fail(ADEM_ERR_NOMEM, "out of memory in the neighbour search");
-            goto fail;
-        }
-        bp->cap_sph = c;
+    if (grow_spheres(bp, ns)) {
+        st = adem_fail(ADEM_ERR_NOMEM, "out of memory in the neighbour search");
+        goto fail;
     }
     if (ncell + 1 > bp->cap_cells) {
         void *a = realloc(bp->cell_start, (ncell + 1) * sizeof(size_t));
@@ -1321,20 +1328,8 @@ adem_status bp_ckpt_reserve(adem_broadphase *bp, adem_store *s, const ck_set *in
     for (int b = 0; b < nb; ++b) np += (size_t)C[b];
     const uint8_t *old_near = bp->near;
     if ((st = grow_pairs(bp, np, (int)*(const int64_t *)pa->data))) return st;
-    if (ns + 1 > bp->cap_sph) {
-        size_t c = ns + ns / 4 + 64;
-        void *a = realloc(bp->cell_of, c * sizeof(size_t));
-        if (a) bp->cell_of = a;
-        void *b2 = realloc(bp->perm, c * sizeof(size_t));
-        if (b2) bp->perm = b2;
-        void *d = realloc(bp->img, 3 * c * sizeof(int32_t));
-        if (d) bp->img = d;
-        void *e = realloc(bp->x0, 3 * c * sizeof(double));
-        if (e) bp->x0 = e;
-        if (!a || !b2 || !d || !e) return adem_fail(ADEM_ERR_NOMEM, "out of memory restoring "
-                                                    "the neighbour list");
-        bp->cap_sph = c;
-    }
+    if (grow_spheres(bp, ns))
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory restoring the neighbour list");
     st = reserve_gather(bp, ns, np, nb);
     if (s->near == old_near) s->near = bp->near; /* (the contents were kept) */
     if (st) return st;
