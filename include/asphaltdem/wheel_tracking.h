@@ -350,6 +350,13 @@ typedef struct adem_wheel_tracking_info {
     double mass_max_factor;  /**< largest scaled / true mass of a body, at the last step */
     int plane_mode;          /**< 1 for SECTION */
     double lo[3], hi[3];     /**< the mould's box, m */
+    /* the rubber's tuning on the frozen surface (wheel_stiffness is its result) */
+    double rubber_patch_mean; /**< mean patch at the load over positions along the path, m
+                                   (the target, patch_length, to the staircase of the fit) */
+    double rubber_patch_sd;   /**< its standard deviation over the positions (the surface's
+                                   roughness), m */
+    double rubber_pressure;   /**< load / (rubber_patch_mean x thickness), Pa */
+    double rubber_deflection; /**< mean sinking of the wheel below its first touch, m */
 } adem_wheel_tracking_info;
 
 /** Reads what the test was built with. */

@@ -10,6 +10,7 @@
 #include "core/core.h"
 #include "core/omp.h"
 #include "core/vec.h"
+#include "analysis/rubber.h"
 #include "fixture/wheel_check.h"
 
 #define MAX_MOULD 5
@@ -484,7 +485,6 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     TRY(burgers_model(w, wt->mat_mastic, wt->mat_agg, &ma, d->lambda));
     TRY(linear_model(w, wt->mat_mould, wt->mat_agg, ka, ka / 2.5, d->mould_friction));
     TRY(linear_model(w, wt->mat_mould, wt->mat_mastic, mm.K_mn, mm.K_ms, d->mould_friction));
-    /* ---- the rubber: the patch 2a at the load, with delta = a^2 / (2 R) */
     wt->load = section ? d->wheel.load * thickness / d->wheel.width : d->wheel.load;
     I->wheel_load = wt->load;
     sphere_set S;
@@ -495,11 +495,23 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
         adem_wheel_tracking_destroy(wt);
         return st;
     }
+    /* ---- the rubber: the stiffness at which the wheel makes the patch on the frozen surface
+     * (the standard's rigid plate is the specimen's own surface: rubber.h), over positions
+     * 1 mm apart along the loaded path (5 mm in the slab, whose band is 25 times wider) */
+    rubber_surface rs = {.x = S.x, .r = S.r, .n = S.n, .y_centre = wt->y_plane,
+                         .half_width = 0.5 * (section ? thickness : d->wheel.width),
+                         .x_from = wt->x_centre - 0.5 * wt->travel,
+                         .x_to = wt->x_centre + 0.5 * wt->travel, .radius = R, .load = wt->load};
+    rs.samples = 1 + (int)floor(wt->travel / (section ? 1e-3 : 5e-3));
+    rubber_fit rf;
+    st = rubber_fit_compute(&rf, &rs, d->patch_length);
     spheres_free(&S);
-    double a = 0.5 * d->patch_length, delta = a * a / (2.0 * R);
-    double per_width = section ? 1.0 : d->wheel.width / (2.0 * rm); /* surface rows under it */
-    double kw = wt->load * spacing / ((4.0 / 3.0) * a * delta * per_width);
+    TRY(st);
+    double kw = rf.stiffness;
     I->wheel_stiffness = kw, I->surface_spacing = spacing;
+    I->rubber_patch_mean = rf.patch_mean, I->rubber_patch_sd = rf.patch_sd;
+    I->rubber_pressure = wt->load / (rf.patch_mean * (section ? thickness : d->wheel.width));
+    I->rubber_deflection = rf.sink_mean;
     TRY(linear_model(w, wt->mat_wheel, wt->mat_agg, kw, kw * 2.0 / 7.0, d->wheel_friction));
     TRY(linear_model(w, wt->mat_wheel, wt->mat_mastic, kw, kw * 2.0 / 7.0, d->wheel_friction));
     /* ---- bodies and bonds */
@@ -599,7 +611,7 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     if (whd.max_velocity == 0.0) {
         double V = wt->travel / (wt->pass_time * (1.0 - whd.reversal_fraction));
         double ramp = whd.load_ramp_time > 0.0 ? whd.load_ramp_time : wt->start_delay;
-        whd.max_velocity = fmax(0.25 * V, 4.0 * delta / ramp);
+        whd.max_velocity = fmax(0.25 * V, 4.0 * rf.sink_mean / ramp);
     }
     if (!isfinite(z_touch)) {
         adem_wheel_tracking_destroy(wt);

@@ -4,6 +4,8 @@
  * bit-identical on 1 and 2 threads, and bad input. */
 #include "testutil.h"
 
+#include "analysis/rubber.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -290,6 +292,17 @@ START_TEST(test_small_section)
         ck_assert_int_eq(I.passes_planned, 4);
         ck_assert_int_eq(I.plane_mode, 1);
         ck_assert_msg(I.bonds > 0 && I.aggregates > 0 && I.mastic_balls > 0, "a bonded section");
+        /* the rubber is tuned on the frozen surface to the 22 mm patch (to its staircase: one
+         * contact more or less at one of the 51 positions moves the mean by ~0.04 mm), so the
+         * nominal pressure is the standard's 0.7 MPa within its +-0.05 */
+        ck_assert_msg(fabs(I.rubber_patch_mean - 0.022) < 1e-4, "rubber patch %g mm",
+                      1e3 * I.rubber_patch_mean);
+        ck_assert_msg(fabs(I.rubber_pressure - 0.7e6) < 0.05e6, "rubber pressure %g MPa",
+                      1e-6 * I.rubber_pressure);
+        ck_assert_msg(I.rubber_patch_sd > 0.0 && I.rubber_deflection > 0.0 &&
+                          I.wheel_stiffness > 0.0,
+                      "patch sd %g, deflection %g, k %g", I.rubber_patch_sd,
+                      I.rubber_deflection, I.wheel_stiffness);
         int calls = 0;
         ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, count_pass, &calls));
         ck_assert_int_eq(calls, 4);
@@ -540,6 +553,138 @@ START_TEST(test_bad_input)
 }
 END_TEST
 
+/* ---- the rubber's tuning (lib/analysis/rubber.c) ------------------------------------------ */
+
+/* A flat row of equal spheres (radius r, spacing s, centres on z = 0) under a wheel of radius
+ * R: in the limit s -> 0 the sum of overlaps at a sinking e is the integral
+ * (1/s) int_{-a}^{a} [(R + r) - sqrt(x^2 + c^2)] dx = (a (R + r) - c^2 asinh(a / c)) / s, with
+ * c = R + r - e and a^2 = (R + r)^2 - c^2, and the contacts' extent (their points on the lines
+ * to the centres, at R from the axle as delta -> 0 at the edge) is 2 a R / (R + r). So the
+ * stiffness that makes a patch P under the load F is k = F s / (a (R + r) - c^2 asinh(a / c))
+ * with a = P (R + r) / (2 R). s = 20 um: the outermost contact lies within s of a (0.2 % of a,
+ * 0.6 % of k ~ a^-3) and the midpoint sum errs by O(s^2): 1 % tolerance. */
+START_TEST(test_rubber_fit_closed_form)
+{
+    const double R = 0.1, r = 1e-5, sp = 2e-5, F = 30.6, P = 0.022;
+    const size_t n = 10001;
+    double *x = calloc(3 * n, sizeof *x), *rad = malloc(n * sizeof *rad);
+    ck_assert_ptr_nonnull(x);
+    ck_assert_ptr_nonnull(rad);
+    for (size_t i = 0; i < n; ++i)
+        x[3 * i] = -0.1 + sp * (double)i, rad[i] = r;
+    rubber_surface rs = {.x = x, .r = rad, .n = n, .y_centre = 0.0, .half_width = 1e-3,
+                         .x_from = 0.0, .x_to = 0.0, .samples = 1, .radius = R, .load = F};
+    rubber_fit fit;
+    ADEM_OK_OR_FAIL(rubber_fit_compute(&fit, &rs, P));
+    double a = P * (R + r) / (2.0 * R), c = sqrt((R + r) * (R + r) - a * a);
+    double k = F * sp / (a * (R + r) - c * c * asinh(a / c));
+    ADEM_ASSERT_REL(fit.stiffness, k, 1e-2, "rubber stiffness against the closed form");
+    ADEM_ASSERT_REL(fit.patch_mean, P, 2.0 * sp / P, "the fitted patch");
+    ADEM_ASSERT_REL(fit.sink_mean, R + r - c, 1e-2, "the rubber's deflection");
+    ck_assert_int_eq(fit.positions, 1);
+    /* the patch falls as the rubber stiffens; no sphere under the path is ILL_POSED */
+    rubber_fit stiff;
+    ADEM_OK_OR_FAIL(rubber_patch_at(&stiff, &rs, 2.0 * fit.stiffness));
+    ck_assert_msg(stiff.patch_mean < fit.patch_mean, "patch %g at 2k", stiff.patch_mean);
+    rs.y_centre = 1.0;
+    ck_assert_int_eq(rubber_fit_compute(&fit, &rs, P), ADEM_ERR_ILL_POSED);
+    free(x), free(rad);
+}
+END_TEST
+
+/* The fit's geometry is the DEM's: a wheel standing with the load on a row of fixed balls
+ * (r = 0.5 mm, 1 mm apart) with the stiffness the fit gives for a 22 mm patch comes to rest at
+ * the axle height and with the patch that the fit predicts. The servo holds the load to 0.2 %,
+ * which moves the axle by 0.2 % of the ~0.9 mm deflection (2 um: tolerance 5 um); the patch
+ * matches to one ball spacing a side (a threshold contact may or may not be in). */
+START_TEST(test_rubber_fit_dem)
+{
+    const double R = 0.1, r = 5e-4, F = 30.6;
+    const size_t n = 201;
+    double x[3 * 201] = {0}, rad[201];
+    for (size_t i = 0; i < n; ++i)
+        x[3 * i] = -0.1 + 1e-3 * (double)i, x[3 * i + 2] = r, rad[i] = r;
+    const double xw = -0.005; /* the wheel stands at the start of a 10 mm travel about 0 */
+    rubber_surface rs = {.x = x, .r = rad, .n = n, .y_centre = 0.0, .half_width = 1e-3,
+                         .x_from = xw, .x_to = xw, .samples = 1, .radius = R, .load = F};
+    rubber_fit fit;
+    ADEM_OK_OR_FAIL(rubber_fit_compute(&fit, &rs, 0.022));
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    wdf.gravity[2] = 0.0;
+    wdf.lo[0] = -0.12, wdf.lo[1] = -0.02, wdf.lo[2] = -0.01;
+    wdf.hi[0] = 0.12, wdf.hi[1] = 0.02, wdf.hi[2] = 0.25;
+    wdf.threads = 1;
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t ball, rubber;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ball));
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &rubber));
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.kn = fit.stiffness, ld.ks = fit.stiffness * 2.0 / 7.0, ld.friction = 0.5;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&m, &ld));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, ball, rubber, m));
+    adem_contact_model_destroy(m);
+    int64_t first;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, ball, n, x, rad, &first));
+    for (size_t k = 0; k < n; ++k)
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + (int64_t)k, 1));
+    adem_wheel_def wd;
+    adem_wheel_def_init(&wd);
+    wd.radius = R, wd.width = 2e-3, wd.travel = 0.01, wd.pass_time = 0.1;
+    wd.load = F, wd.load_ramp_time = 0.004, wd.start_delay = 1.0;
+    wd.centre[0] = 0.0, wd.centre[1] = 0.0, wd.centre[2] = R + 2.0 * r + 1e-4;
+    wd.contact_stiffness = fit.stiffness, wd.max_velocity = 0.5, wd.material = rubber;
+    adem_fixture *wheel, *cyl;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_create(&wheel, w, &wd));
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_cylinder_get(&cyl, wheel));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = 1e-6;
+    adem_integrator *it;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 20000, NULL, NULL));
+    adem_wheel_state s;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, wheel));
+    ADEM_ASSERT_REL(s.load, F, 2e-3, "the standing wheel's load");
+    ck_assert_msg(fabs(s.position[0] - xw) < 1e-12, "the wheel stands at %g", s.position[0]);
+    double z_fit = R + 2.0 * r - fit.sink_mean;
+    ck_assert_msg(fabs(s.position[2] - z_fit) < 5e-6, "axle at %.7f m, the fit says %.7f m",
+                  s.position[2], z_fit);
+    /* the contacts: the same set and points as the fit's model at the DEM's axle height (each
+     * point on the line from the axle to the centre, delta / 2 inside the wheel's surface) */
+    adem_wall_contact_info ci[64];
+    size_t nc = 0;
+    ADEM_OK_OR_FAIL(adem_fixture_contacts_get(ci, 64, &nc, cyl));
+    ck_assert_msg(nc > 10 && nc < 64, "%zu wheel contacts", nc);
+    double lo = INFINITY, hi = -INFINITY, elo = INFINITY, ehi = -INFINITY, sum = 0.0;
+    size_t ne = 0;
+    for (size_t k = 0; k < nc; ++k)
+        lo = fmin(lo, ci[k].point[0]), hi = fmax(hi, ci[k].point[0]), sum += ci[k].overlap;
+    for (size_t i = 0; i < n; ++i) {
+        double dx = x[3 * i] - s.position[0], dz = x[3 * i + 2] - s.position[2];
+        double d = sqrt(dx * dx + dz * dz), delta = R + r - d;
+        if (delta <= 0.0) continue;
+        double xp = s.position[0] + dx * (R - 0.5 * delta) / d;
+        elo = fmin(elo, xp), ehi = fmax(ehi, xp), ++ne;
+    }
+    ck_assert_int_eq(nc, ne);
+    ck_assert_msg(fabs(lo - elo) < 1e-9 && fabs(hi - ehi) < 1e-9,
+                  "DEM patch %.9f .. %.9f m, the model's %.9f .. %.9f m", lo, hi, elo, ehi);
+    ADEM_ASSERT_REL(fit.stiffness * sum, F, 2e-3, "k x the sum of overlaps is the load");
+    /* and the fit's patch is the model's at its own height: within one spacing a side of the
+     * DEM's (here the outermost pair sits at the threshold: 0.3 um deeper brings it in) */
+    ck_assert_msg(fabs((hi - lo) - fit.patch_mean) <= 2e-3 + 1e-9, "DEM patch %g mm, fit %g mm",
+                  1e3 * (hi - lo), 1e3 * fit.patch_mean);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
 Suite *wheel_suite(void)
 {
     Suite *s = suite_create("wheel");
@@ -553,7 +698,9 @@ Suite *wheel_suite(void)
                  {"small_section", test_small_section},
                  {"slab_mode", test_slab_mode},
                  {"checkpoint_restart", test_checkpoint_restart},
-                 {"bad_input", test_bad_input}};
+                 {"bad_input", test_bad_input},
+                 {"rubber_fit_closed_form", test_rubber_fit_closed_form},
+                 {"rubber_fit_dem", test_rubber_fit_dem}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);
         tcase_set_timeout(tc, 300);

@@ -206,7 +206,9 @@ class WheelTrackingInfo(_Struct):
                 ("thickness", _d), ("wheel_load", _d), ("wheel_stiffness", _d),
                 ("surface_spacing", _d), ("aggregate_stiffness", _d), ("lattice_factor", _d),
                 ("micro", BurgersMicro), ("mass_added_fraction", _d), ("mass_max_factor", _d),
-                ("plane_mode", _i), ("lo", _d * 3), ("hi", _d * 3)]
+                ("plane_mode", _i), ("lo", _d * 3), ("hi", _d * 3),
+                ("rubber_patch_mean", _d), ("rubber_patch_sd", _d), ("rubber_pressure", _d),
+                ("rubber_deflection", _d)]
 
 
 class WheelTrackingPass(_Struct):
