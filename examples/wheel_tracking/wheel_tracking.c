@@ -555,6 +555,10 @@ int main(int argc, char **argv)
            (long long)info.steps_per_pass, info.wheel_load, info.wheel_stiffness,
            1e3 * info.surface_spacing, info.aggregate_stiffness,
            info.aggregate_stiffness / info.micro.K_mn, info.lattice_factor);
+    printf("rubber tuned on the frozen surface: patch %.2f +- %.2f mm (sd over the path), "
+           "pressure %.3f MPa, deflection %.3f mm\n",
+           1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd, 1e-6 * info.rubber_pressure,
+           1e3 * info.rubber_deflection);
     fflush(stdout);
 
     adem_plane_section_stats ps;
@@ -691,6 +695,11 @@ int main(int argc, char **argv)
             (long long)info.steps_per_pass);
     fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
             info.mass_added_fraction, info.mass_max_factor);
+    fprintf(js,
+            "  \"rubber\": {\"stiffness_N_per_m\": %.6g, \"patch_mm\": %.4f, \"patch_sd_mm\": "
+            "%.4f, \"pressure_MPa\": %.4f, \"deflection_mm\": %.4f},\n",
+            info.wheel_stiffness, 1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd,
+            1e-6 * info.rubber_pressure, 1e3 * info.rubber_deflection);
     fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n", last ? 1e3 * last->rut : 0.0,
             last ? 1e3 * last->settlement : 0.0);
     if (isnan(d45))
