@@ -299,6 +299,13 @@ START_TEST(test_small_section)
                       1e3 * I.rubber_patch_mean);
         ck_assert_msg(fabs(I.rubber_pressure - 0.7e6) < 0.05e6, "rubber pressure %g MPa",
                       1e-6 * I.rubber_pressure);
+        /* the lattice factor maps the mastic's plane-strain modulus E / (1 - nu^2) onto the
+         * hexagonal monolayer's E_2D / k_n = 2 sqrt(3) (1 + b) / (3 + b) (test_hex_lattice_modulus
+         * checks that closed form against the DEM) */
+        double bb = I.micro.K_ms / I.micro.K_mn;
+        ADEM_ASSERT_REL(I.lattice_factor,
+                        1.0 / (1.0 - 0.35 * 0.35) / (2.0 * sqrt(3.0) * (1.0 + bb) / (3.0 + bb)),
+                        1e-12, "the section's lattice factor");
         ck_assert_msg(I.rubber_patch_sd > 0.0 && I.rubber_deflection > 0.0 &&
                           I.wheel_stiffness > 0.0,
                       "patch sd %g, deflection %g, k %g", I.rubber_patch_sd,
@@ -685,6 +692,110 @@ START_TEST(test_rubber_fit_dem)
 }
 END_TEST
 
+/* ---- the section's mastic lattice: the hexagonal monolayer's modulus ---------------------- */
+
+/* A triangular (hexagonal close-packed) monolayer of balls of diameter d joined by springs k_n
+ * and k_s = b k_n, strained uniformly by eps, carries the 2-D stress
+ *   sigma = (2 / sqrt 3) [ (3/8)(k_n - k_s) tr(eps) I + (3/4)(k_n + k_s) eps ]
+ * (the sum over its three bond directions, 60 degrees apart, of d n (x) f per cell area
+ * sqrt(3) d^2 / 2), so its in-plane Young's modulus is E_2D = 2 sqrt(3) k_n (1 + b) / (3 + b)
+ * and its Poisson ratio nu_2D = (1 - b) / (3 + b): the closed form the wheel tracking's
+ * lattice factor divides by. The DEM check: a 24 x 21 patch of bonded Burger's contacts (rigid
+ * Kelvin element, no Maxwell dashpot: the spring K_m alone) in plane mode, every ball driven
+ * along the affine field of uniaxial stress (eps_zz = -1e-4, eps_xx = nu_2D 1e-4) over 100
+ * steps; the contact forces then give, on the top row's middle balls, the traction
+ * sigma_zz d = E_2D eps_zz d per ball and none along x, and nothing on the interior balls.
+ * Tolerance 1e-3: the bonds rotate by O(eps) and the incremental shear springs see the
+ * geometry change at O(eps) of the force. */
+START_TEST(test_hex_lattice_modulus)
+{
+    const double r = 5e-4, dd = 2.0 * r, kn = 1e5, b = 0.4, ks = b * kn;
+    const int NX = 24, NZ = 21;
+    const double E2 = 2.0 * sqrt(3.0) * kn * (1.0 + b) / (3.0 + b), nu2 = (1.0 - b) / (3.0 + b);
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    wdf.gravity[2] = 0.0;
+    wdf.lo[0] = -0.01, wdf.lo[1] = -0.005, wdf.lo[2] = -0.01;
+    wdf.hi[0] = 0.04, wdf.hi[1] = 0.005, wdf.hi[2] = 0.04;
+    wdf.threads = 1;
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t mat;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mat));
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    bd.K_mn = kn, bd.C_mn = INFINITY, bd.K_kn = INFINITY, bd.C_kn = 0.0;
+    bd.K_ms = ks, bd.C_ms = INFINITY, bd.K_ks = INFINITY, bd.C_ks = 0.0;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_burgers_create(&m, &bd));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mat, mat, m));
+    adem_contact_model_destroy(m);
+    const int n = NX * NZ;
+    double *x = calloc(3 * (size_t)n, sizeof *x), *rad = malloc((size_t)n * sizeof *rad);
+    double *v = calloc(3 * (size_t)n, sizeof *v), *f = calloc(3 * (size_t)n, sizeof *f);
+    ck_assert_ptr_nonnull(x);
+    ck_assert_ptr_nonnull(rad);
+    ck_assert_ptr_nonnull(v);
+    ck_assert_ptr_nonnull(f);
+    for (int j = 0; j < NZ; ++j)
+        for (int i = 0; i < NX; ++i) {
+            int k = j * NX + i;
+            x[3 * k] = (i + 0.5 * (j % 2)) * dd, x[3 * k + 2] = j * dd * sqrt(3.0) / 2.0;
+            rad[k] = r;
+        }
+    int64_t first;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, mat, (size_t)n, x, rad, &first));
+    int64_t nb = 0;
+    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, mat, mat, 1e-9, &nb));
+    /* bonds: 3 per ball less the boundary's */
+    /* NZ rows of NX - 1 horizontal bonds, NZ - 1 gaps of 2 NX - 1 diagonal ones */
+    ck_assert_int_eq(nb, (int64_t)(NZ * (NX - 1) + (NZ - 1) * (2 * NX - 1)));
+    const double ezz = -1e-4, exx = nu2 * 1e-4, T = 1e-3;
+    const int steps = 100;
+    for (int k = 0; k < n; ++k) {
+        v[3 * k] = exx / T * x[3 * k], v[3 * k + 2] = ezz / T * x[3 * k + 2];
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + k, 1));
+    }
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, first, n, v));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = T / steps, id.plane_axis = 1;
+    adem_integrator *it;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, steps, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_FORCE, first, n, f, 3 * (size_t)n));
+    /* the top row's middle half: each ball carries sigma_zz d (pulled up by the compressed
+     * lattice below: the contact force on it is +|sigma_zz| d along z) */
+    const double want = -E2 * ezz * dd;
+    for (int i = NX / 4; i < 3 * NX / 4; ++i) {
+        int k = (NZ - 1) * NX + i;
+        ADEM_ASSERT_REL(f[3 * k + 2], want, 1e-3, "top-row traction = E_2D eps_zz d");
+        ck_assert_msg(fabs(f[3 * k]) < 1e-3 * want, "top ball %d: shear traction %g N", i,
+                      f[3 * k]);
+    }
+    /* uniaxial stress: no net traction on a side (the zigzag edge's balls alternate: summed
+     * over pairs of rows), equilibrium inside */
+    double worst_side = 0.0, worst_inside = 0.0;
+    for (int j = 2; j < NZ - 2; ++j) {
+        if (j % 2 == 0) {
+            double fx = f[3 * (j * NX)] + f[3 * ((j + 1) * NX)];
+            worst_side = fmax(worst_side, fabs(fx));
+        }
+        for (int i = 2; i < NX - 2; ++i) {
+            int k = j * NX + i;
+            worst_inside = fmax(worst_inside, hypot(f[3 * k], f[3 * k + 2]));
+        }
+    }
+    ck_assert_msg(worst_side < 1e-3 * want, "side traction %g N against %g", worst_side, want);
+    ck_assert_msg(worst_inside < 1e-3 * want, "interior force %g N against %g", worst_inside, want);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    free(x), free(rad), free(v), free(f);
+}
+END_TEST
+
 Suite *wheel_suite(void)
 {
     Suite *s = suite_create("wheel");
@@ -700,7 +811,8 @@ Suite *wheel_suite(void)
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},
-                 {"rubber_fit_dem", test_rubber_fit_dem}};
+                 {"rubber_fit_dem", test_rubber_fit_dem},
+                 {"hex_lattice_modulus", test_hex_lattice_modulus}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);
         tcase_set_timeout(tc, 300);
