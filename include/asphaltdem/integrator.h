@@ -38,7 +38,10 @@ typedef struct adem_integrator adem_integrator;
 typedef struct adem_integrator_def {
     uint32_t version;       /**< set by adem_integrator_def_init() */
     double dt;              /**< time step, s; 0 = automatic: safety x the critical step
-                                 estimate (see adem_integrator_critical_dt); default 0 */
+                                 estimate (see adem_integrator_critical_dt), estimated at the
+                                 first step, every auto_dt_interval steps and whenever bodies,
+                                 fixtures or contact models were added, changed or removed, or
+                                 bodies fixed or freed, since the last estimate; default 0 */
     double safety;          /**< safety factor of the automatic step, in (0, 1]; default 0.2 */
     int auto_dt_interval;   /**< with dt = 0, re-estimate the step every this many steps
                                  (0 = only at the first step); default 0 */
@@ -89,9 +92,15 @@ typedef int (*adem_step_fn)(adem_world *world, int64_t step, double time, void *
 
 /**
  * Runs `nsteps` steps, calling `fn` (may be NULL) after each. A step is unstable when a
- * body's speed exceeds max_speed, when it moves more than half its radius in one step, or when
- * a force or velocity is not finite; the run then stops with ADEM_ERR_UNSTABLE and a message
- * naming the step, the body and what diverged. The world keeps the state of that step (the
+ * body's speed exceeds max_speed, when it moves more than half its radius in one step, when
+ * a force or velocity is not finite, or when the body's total force (or torque) has reversed
+ * its direction and grown at each of the last 16 steps: the signature of a mode above the
+ * stability limit of the explicit step (omega dt > 2: Verlet then amplifies it by a real
+ * factor below -1 a step), which a mode the step resolves does not show (even at omega dt =
+ * 1.9976 it grows for fewer steps in a row), caught while its amplitude is still small,
+ * before it throws the body about with status OK. The run then stops with
+ * ADEM_ERR_UNSTABLE and a message naming the step, the body, what diverged, dt and the
+ * critical step estimate. The world keeps the state of that step (the
  * step counter includes it) for inspection, and refuses to run on (ADEM_ERR_STATE) until
  * its state is set again with adem_world_set_state.
  */
@@ -120,7 +129,12 @@ ADEM_API adem_status adem_integrator_set_dt(adem_integrator *it, double dt);
  * the sum of the normal and shear stiffnesses of the body's contacts (at least one contact
  * with the stiffest model its material can meet), and likewise sqrt(I / (K r^2)) for
  * rotation (r: the ball radius or the clump's bounding radius; K includes the normal
- * stiffness, a conservative bound).
+ * stiffness, a conservative bound). The contacts are those of the last step whose count is
+ * a multiple of 64 (the steps sum the stiffnesses then, and at every step under density
+ * scaling), or of the present state before the first step and after a change of bodies,
+ * fixtures or contact models. The true masses: under density scaling or min_body_mass the
+ * bodies move with larger ones. A fixed dt up to about 1.5 times this estimate is often
+ * still stable (the rotational bound is conservative); the run's instability check tells.
  */
 ADEM_API adem_status adem_integrator_critical_dt(adem_integrator *it, double *out);
 

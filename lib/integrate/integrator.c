@@ -12,6 +12,7 @@ struct adem_integrator {
     adem_integrator_def def;
     double dt;        /* current step (auto or fixed) */
     int64_t since_estimate;
+    uint64_t revision; /* world_revision at the last estimate of an automatic step */
 };
 
 void adem_integrator_def_init(adem_integrator_def *def)
@@ -94,6 +95,7 @@ static adem_status estimate(adem_integrator *it)
                          "assigned to its material), give dt explicitly");
     it->dt = it->def.safety * dc;
     it->since_estimate = 0;
+    it->revision = world_revision(it->world);
     return ADEM_OK;
 }
 
@@ -152,8 +154,10 @@ static adem_status run(adem_integrator *it, int64_t nsteps, double t_end, adem_s
     adem_world *w = it->world;
     for (int64_t k = 0; nsteps < 0 || k < nsteps; ++k) {
         adem_status st;
+        /* an automatic step: estimated at the first step, every auto_dt_interval steps, and
+         * whenever bodies, fixtures or contact models changed since the last estimate */
         if (it->def.dt == 0.0 &&
-            (it->dt == 0.0 ||
+            (it->dt == 0.0 || world_revision(w) != it->revision ||
              (it->def.auto_dt_interval > 0 && it->since_estimate >= it->def.auto_dt_interval))) {
             if ((st = estimate(it))) return st;
         }
@@ -276,4 +280,6 @@ void integrator_ckpt_apply(adem_integrator *it, const ck_set *in)
     if (st) return;
     it->dt = f[0], it->def.dt = f[1];
     it->since_estimate = i[0];
+    /* the restored step is that of the restored world: no new estimate at the next step */
+    it->revision = world_revision(it->world);
 }

@@ -7,7 +7,7 @@
 
 void motion_ws_free(motion_ws *ws)
 {
-    free(ws->im), free(ws->ii), free(ws->cim), free(ws->cis);
+    free(ws->im), free(ws->ii), free(ws->cim), free(ws->cis), free(ws->calt), free(ws->calt_n);
     adem_tslots_free(&ws->red);
     memset(ws, 0, sizeof *ws);
 }
@@ -23,7 +23,49 @@ static double kfloor_of(const motion_params *p, int32_t mat, double r)
     return p->kfloor ? p->kfloor(p->kfloor_ctx, mat, r) : 0.0;
 }
 
-static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step);
+static adem_status diagnose(const adem_store *s, const motion_ws *ws, const motion_params *p,
+                            int64_t step);
+
+/* The instability check of one body. An unstable mode of the explicit step (omega dt > 2 for
+ * the body's contacts: the amplification lambda of Verlet is then real and below -1) reverses
+ * the body's force (or torque) at every step and multiplies it by |lambda|; a motion the step
+ * resolves reverses it at most every other step, and even a stable mode at the very limit
+ * (omega dt = 2 cos(eps / 2): its samples follow an envelope |cos(eps k)| over the steps k)
+ * grows for at most pi / (2 eps) steps in a row, so MOTION_ALT_STEPS = 16 steps in a row needs
+ * omega dt > 1.9976, beyond any mode the step resolves. The check follows the force's and the
+ * torque's projections on fixed directions u (two scalars a body: a mode's force keeps its
+ * direction, and a direction is orthogonal to it only by accident; plane mode gives the
+ * components it drops the weight 0, as they do not move the body), before local damping:
+ * h holds the last step's two projections, n the steps in a row in which one of them reversed
+ * and grew. Returns 1 at MOTION_ALT_STEPS. */
+typedef struct alt_dirs {
+    double f[3], t[3];
+} alt_dirs;
+
+static alt_dirs alt_dirs_of(int plane)
+{
+    alt_dirs u = {{1.0, 0.7548776662, 0.5698402910}, {0.5698402910, 1.0, 0.7548776662}};
+    if (plane) {
+        const int a = plane - 1;
+        u.f[a] = 0.0;
+        u.t[(a + 1) % 3] = u.t[(a + 2) % 3] = 0.0;
+    }
+    return u;
+}
+
+static inline int alt_check(double *restrict h, uint8_t *restrict n, const alt_dirs *u,
+                            double f0, double f1, double f2, double t0, double t1, double t2)
+{
+    const double pf = u->f[0] * f0 + u->f[1] * f1 + u->f[2] * f2;
+    const double pt = u->t[0] * t0 + u->t[1] * t1 + u->t[2] * t2;
+    const double hf = h[0], ht = h[1];
+    /* reversed and grown: p h < 0 and |p| > |h|, that is h (p + h) < 0 */
+    const unsigned grew = (unsigned)(hf * (pf + hf) < 0.0) | (unsigned)(ht * (pt + ht) < 0.0);
+    const unsigned c = grew * (*n + (*n < 255u));
+    *n = (uint8_t)c;
+    h[0] = pf, h[1] = pt;
+    return c >= MOTION_ALT_STEPS;
+}
 
 /* How far a sphere drifting at the largest squared speed vv moves in one step: dt |v|, the
  * margin covering the rounding of the drift. */
@@ -146,6 +188,9 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
     const double hdt = 0.5 * p->dt, dt2 = p->dt * p->dt;
     const double vmax2 = p->max_speed * p->max_speed;
     const uint8_t *restrict NB = s->near;
+    double *restrict ALT = s->alt;
+    uint8_t *restrict ALTN = s->alt_n;
+    const alt_dirs U = alt_dirs_of(plane);
     /* the next step's first half in the same pass (motion_finish_job.half): then the
      * totals go into registers only, and f and t are left zero for the next force
      * evaluation (store.f_zero), which would clear them first */
@@ -182,6 +227,8 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     const double *e = ext + 6 * s->body[i];
                     f0 += e[0], f1 += e[1], f2 += e[2], t0 += e[3], t1 += e[4], t2 += e[5];
                 }
+                const int grow = kick && m > 0.0 &&
+                                 alt_check(ALT + 2 * i, ALTN + i, &U, f0, f1, f2, t0, t1, t2);
                 if (alpha > 0.0) {
                     f0 = damp(f0, v[0], alpha), f1 = damp(f1, v[1], alpha);
                     f2 = damp(f2, v[2], alpha);
@@ -233,7 +280,7 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     double r = Rad[i];
                     int near = NB && NB[i];
                     int fast = !(vv <= vmax2), jump = near && !(vv * dt2 <= 0.25 * r * r);
-                    b = fast | jump | !(ww < INFINITY);
+                    b = fast | jump | !(ww < INFINITY) | grow;
                     bad |= b;
                     if (half && !b) {
                         /* as motion_first_half, operation for operation */
@@ -288,6 +335,9 @@ ADEM_HOT_CLONES static void finish_part(motion_finish_job *job, const adem_part 
                     const double *e = ext + 6 * s->cbody[c];
                     for (int k = 0; k < 3; ++k) F[k] += e[k], T[k] += e[3 + k];
                 }
+                if (kick && alt_check(ws->calt + 2 * c, ws->calt_n + c, &U, F[0], F[1], F[2],
+                                      T[0], T[1], T[2]))
+                    bad = 1;
                 if (alpha > 0.0)
                     for (int k = 0; k < 3; ++k) {
                         F[k] = damp(F[k], s->cv[3 * c + k], alpha);
@@ -407,6 +457,18 @@ adem_status motion_finish_begin(motion_finish_job *job, adem_store *s, motion_ws
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu spheres", ns);
     if (grow2(&ws->cim, &ws->cis, &ws->cap_c, nc))
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
+    if (nc > ws->cap_alt) {
+        /* (a new clump's history starts at zero) */
+        size_t c = ws->cap_c;
+        double *a = realloc(ws->calt, 2 * c * sizeof *a);
+        if (a) ws->calt = a;
+        uint8_t *n = realloc(ws->calt_n, c);
+        if (n) ws->calt_n = n;
+        if (!a || !n) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu clumps", nc);
+        memset(ws->calt + 2 * ws->cap_alt, 0, 2 * (c - ws->cap_alt) * sizeof *a);
+        memset(ws->calt_n + ws->cap_alt, 0, c - ws->cap_alt);
+        ws->cap_alt = c;
+    }
     return ADEM_OK;
 }
 
@@ -425,7 +487,7 @@ adem_status motion_finish_end(motion_finish_job *job, int64_t step)
     job->drift = job->half ? drift_of(p, job->vv) : 0.0;
     /* the fused half left f and t zero (finish_part), unless a body diverged */
     if (job->half && job->kick && !job->bad) ADEM_SET(job->s->f_zero, 1);
-    if (job->bad) return diagnose(job->s, p, step);
+    if (job->bad) return diagnose(job->s, job->ws, p, step);
     ADEM_SET(job->ws->scaled, p->density_scaling);
     ADEM_SET(job->ws->plane, p->plane);
     ADEM_SET(job->ws->ns_done, job->s->ns);
@@ -509,8 +571,11 @@ double motion_first_half(adem_store *s, motion_ws *ws, const motion_params *p,
     return slots_max(&ws->red, job.nth, 0); /* a NaN means "rebuild" */
 }
 
-static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t step)
+static adem_status diagnose(const adem_store *s, const motion_ws *ws, const motion_params *p,
+                            int64_t step)
 {
+    /* the critical step estimate of the failed step's contacts, for the message */
+    const double dc = motion_critical_dt(s, p);
     /* find the first body (lowest id) that diverged and say what */
     for (size_t b = 0; b < s->nb; ++b) {
         size_t k = s->bidx[b];
@@ -522,25 +587,35 @@ static adem_status diagnose(const adem_store *s, const motion_params *p, int64_t
         if (!isfinite(v3_dot(f, f)))
             return adem_fail(ADEM_ERR_UNSTABLE,
                              "step %lld: the force on body %zu is not finite (position %g %g %g m): "
-                             "reduce the time step",
-                             (long long)step, b, x[0], x[1], x[2]);
+                             "reduce the time step (dt = %g s, critical step estimate %g s)",
+                             (long long)step, b, x[0], x[1], x[2], p->dt, dc);
         if (!(sp <= p->max_speed))
             return adem_fail(ADEM_ERR_UNSTABLE,
                              "step %lld: body %zu moves at %g m/s > max_speed %g m/s "
-                             "(position %g %g %g m): the time step %g s is probably above the "
-                             "critical step",
-                             (long long)step, b, sp, p->max_speed, x[0], x[1], x[2], p->dt);
+                             "(position %g %g %g m): dt = %g s is probably above the stability "
+                             "limit (critical step estimate %g s)",
+                             (long long)step, b, sp, p->max_speed, x[0], x[1], x[2], p->dt, dc);
         size_t i0 = s->bkind[b] ? s->peb_idx[s->peb_start[k]] : k;
         int near = s->near && s->near[i0];
         if (near && !(sp * p->dt <= 0.5 * rad))
             return adem_fail(ADEM_ERR_UNSTABLE,
                              "step %lld: body %zu moves %g m in one step, more than half its "
-                             "radius %g m (speed %g m/s, position %g %g %g m): the time step %g s "
-                             "is probably above the critical step",
-                             (long long)step, b, sp * p->dt, rad, sp, x[0], x[1], x[2], p->dt);
+                             "radius %g m (speed %g m/s, position %g %g %g m): dt = %g s is "
+                             "probably above the stability limit (critical step estimate %g s)",
+                             (long long)step, b, sp * p->dt, rad, sp, x[0], x[1], x[2], p->dt, dc);
+        unsigned na = s->bkind[b] ? (k < ws->cap_alt ? ws->calt_n[k] : 0u) : s->alt_n[k];
+        if (na >= MOTION_ALT_STEPS)
+            return adem_fail(ADEM_ERR_UNSTABLE,
+                             "step %lld: the force (or torque) on body %zu has reversed and grown "
+                             "at each of the last %u steps (position %g %g %g m, speed %g m/s): "
+                             "dt = %g s is above the stability limit of its contacts (critical "
+                             "step estimate %g s)",
+                             (long long)step, b, na, x[0], x[1], x[2], sp, p->dt, dc);
     }
-    return adem_fail(ADEM_ERR_UNSTABLE, "step %lld: a non-finite angular velocity appeared",
-                     (long long)step);
+    return adem_fail(ADEM_ERR_UNSTABLE,
+                     "step %lld: a non-finite angular velocity appeared (dt = %g s, critical step "
+                     "estimate %g s)",
+                     (long long)step, p->dt, dc);
 }
 
 void motion_plane_project(adem_store *s, int a)
@@ -686,4 +761,9 @@ void motion_ckpt_apply(motion_ws *ws, const ck_set *in)
     ws->plane = (int)*ck_i64(in, "motion/plane", 1, &st);
     ws->ns_done = (size_t)*ck_i64(in, "motion/ns_done", 1, &st);
     ws->nc_done = (size_t)*ck_i64(in, "motion/nc_done", 1, &st);
+    /* the instability check's history starts again, as in a new run */
+    if (ws->cap_alt) {
+        memset(ws->calt, 0, 2 * ws->cap_alt * sizeof *ws->calt);
+        memset(ws->calt_n, 0, ws->cap_alt);
+    }
 }

@@ -16,10 +16,17 @@
  * that inertial mass (adem_integrator_def.min_body_mass). */
 #define MOTION_SCALE_MIN_MASS 3
 
+/* A body whose total force or torque reverses and grows at this many steps in a row is
+ * unstable (see alt_check in motion.c). */
+#define MOTION_ALT_STEPS 16
+
 typedef struct motion_ws {
     size_t cap_s, cap_c;
     double *im, *ii;   /* per sphere: inverse (possibly scaled) mass and inertia */
     double *cim, *cis; /* per clump: inverse scaled mass, inertia scale factor */
+    double *calt;      /* 2 per clump: force and torque of the last step, projected (motion.c) */
+    uint8_t *calt_n;   /* per clump: the steps in a row whose force or torque reversed, grew */
+    size_t cap_alt;
     int scaled;
     int plane; /* motion_params.plane of the last completion */
     size_t ns_done, nc_done; /* spheres and clumps of the last completion */

@@ -252,8 +252,13 @@ static adem_status step_lists(adem_world *w, step_run *S)
     S->t3 = adem_omp_time();
     ADEM_SET(S->ctx.dt, S->p.dt);
     ADEM_SET(S->ctx.update, 1);
+    /* the contacts' stiffness: at every step under density scaling, which reads it, and
+     * every WORLD_STIFFNESS_EVERY steps for the critical step estimate
+     * (adem_integrator_critical_dt, the integrator's checks and messages): it then sees the
+     * contacts of at most that many steps ago (a sum at every step costs 2 % of a step) */
     ADEM_SET(S->ctx.want_stiffness, S->p.density_scaling == ADEM_DENSITY_SCALING_ALL ||
-                                         S->p.density_scaling == ADEM_DENSITY_SCALING_RAISE);
+                                         S->p.density_scaling == ADEM_DENSITY_SCALING_RAISE ||
+                                         w->steps % WORLD_STIFFNESS_EVERY == 0);
     return ADEM_OK;
 }
 

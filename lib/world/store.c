@@ -28,6 +28,8 @@ adem_status store_reserve_spheres(adem_store *s, size_t n)
     GROW(inv_i, c, sizeof(double));
     GROW(inv_mb, c, sizeof(double));
     GROW(kstiff, c, sizeof(double));
+    GROW(alt, 2 * c, sizeof(double));
+    GROW(alt_n, c, 1);
     GROW(mat, c, sizeof(int32_t));
     GROW(clump, c, sizeof(int32_t));
     GROW(sid, c, sizeof(int64_t));
@@ -90,9 +92,9 @@ adem_status store_reserve_clumps(adem_store *s, size_t nc, size_t npeb)
 void store_free(adem_store *s)
 {
     void *ptrs[] = {s->x, s->v, s->w, s->f, s->t, s->r, s->m_dyn, s->inv_m, s->inv_i,
-                    s->inv_mb, s->kstiff, s->mat, s->clump, s->sid, s->body, s->cx, s->cv,
-                    s->cL, s->cw, s->cq, s->cI, s->cm, s->cvol, s->crad, s->cf, s->ct,
-                    s->cfixed, s->cbody, s->peb_start, s->peb_idx, s->peb_b, s->bkind,
+                    s->inv_mb, s->kstiff, s->alt, s->alt_n, s->mat, s->clump, s->sid, s->body,
+                    s->cx, s->cv, s->cL, s->cw, s->cq, s->cI, s->cm, s->cvol, s->crad, s->cf,
+                    s->ct, s->cfixed, s->cbody, s->peb_start, s->peb_idx, s->peb_b, s->bkind,
                     s->bidx, s->bx0, s->bext, s->bfixed, s->scratch};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; ++k) free(ptrs[k]);
     memset(s, 0, sizeof *s);
@@ -124,7 +126,8 @@ adem_status store_permute(adem_store *s, const size_t *perm, int threads)
         {s->t, 3 * sizeof(double)},   {s->r, sizeof(double)},
         {s->m_dyn, sizeof(double)},   {s->inv_m, sizeof(double)},
         {s->inv_i, sizeof(double)},   {s->inv_mb, sizeof(double)},
-        {s->kstiff, sizeof(double)},  {s->mat, sizeof(int32_t)},
+        {s->kstiff, sizeof(double)},  {s->alt, 2 * sizeof(double)},
+        {s->alt_n, 1},                {s->mat, sizeof(int32_t)},
         {s->clump, sizeof(int32_t)},  {s->sid, sizeof(int64_t)},
         {s->body, sizeof(int64_t)},
     };

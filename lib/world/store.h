@@ -25,6 +25,10 @@ typedef struct adem_store {
     double *inv_m, *inv_i; /* ns: inverse mass and inertia of a ball (0 for pebbles/fixed) */
     double *inv_mb;        /* ns: inverse mass of the sphere's body (0 if fixed), for damping */
     double *kstiff;        /* ns: sum of contact stiffnesses of the last force evaluation */
+    double *alt;           /* 2 ns: a ball's total force and torque of the last step (before
+                              damping) projected on fixed directions, for the instability
+                              check (motion.c) */
+    uint8_t *alt_n;        /* ns: the steps in a row whose force or torque reversed and grew */
     int32_t *mat;          /* ns */
     int32_t *clump;        /* ns: clump index, -1 for a ball */
     int64_t *sid;          /* ns: stable sphere id */

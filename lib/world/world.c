@@ -114,7 +114,9 @@ void world_invalidate(adem_world *w)
 {
     bp_invalidate(w->bp);
     w->forces_valid = 0;
+    w->revision++;
 }
+uint64_t world_revision(const adem_world *w) { return w->revision; }
 double world_time(const adem_world *w) { return w->time; }
 int64_t world_steps(const adem_world *w) { return w->steps; }
 int world_forces_valid(const adem_world *w) { return w->forces_valid; }
@@ -234,6 +236,8 @@ static void push_sphere(adem_store *s, const double *x, double r, int32_t mat, i
     s->sid[i] = s->next_sid++;
     s->body[i] = body;
     s->kstiff[i] = 0.0;
+    s->alt[2 * i] = s->alt[2 * i + 1] = 0.0;
+    s->alt_n[i] = 0;
     if (clump < 0) {
         s->m_dyn[i] = mass;
         s->inv_m[i] = 1.0 / mass;

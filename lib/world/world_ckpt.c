@@ -294,6 +294,9 @@ adem_status world_ckpt_load(adem_world *w, const ck_set *in)
     F64(inv_i, "world/inv_i", ns);
     F64(inv_mb, "world/inv_mb", ns);
     F64(kstiff, "world/kstiff", ns);
+    /* (the instability check's history is not saved: it starts again, as in a new run) */
+    memset(s->alt, 0, 2 * ns * sizeof(double));
+    memset(s->alt_n, 0, ns);
     I64(mat, "world/mat", ns, int32_t);
     I64(clump, "world/clump", ns, int32_t);
     I64(sid, "world/sid", ns, int64_t);

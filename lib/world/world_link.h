@@ -15,6 +15,9 @@ int32_t world_nmat(const adem_world *w);
 adem_contact_model *const *world_table(const adem_world *w);
 /* Marks contact lists invalid (bodies or walls added, moved, or models changed). */
 void world_invalidate(adem_world *w);
+/* Counts the calls of world_invalidate: bodies, fixtures or contact models added, changed or
+ * removed, bodies fixed or freed (the integrator's automatic step is estimated again). */
+uint64_t world_revision(const adem_world *w);
 /* Frees the models replaced since the last rebuild of the contact lists. */
 void world_free_retired(adem_world *w);
 /* Largest contact-law stiffness a sphere of material `mat` and radius r can meet (N/m). */
@@ -41,6 +44,9 @@ adem_status world_step_chained(adem_world *w, const step_params *p, int64_t n);
 /* Evaluates the forces of the current state without advancing history (run set-up). */
 adem_status world_setup_forces(adem_world *w);
 int world_forces_valid(const adem_world *w);
+/* The steps compute the contacts' stiffness sums (store.kstiff) at every step whose count
+ * is a multiple of this (and at every step under density scaling). */
+#define WORLD_STIFFNESS_EVERY 64
 /* Critical-step estimate of the current state (forces must be valid), s. */
 double world_critical_dt(adem_world *w);
 adem_status world_setup_forces_p(adem_world *w, const step_params *p);

@@ -28,6 +28,7 @@ struct adem_world {
     fixture_set *fs;
     double skin;               /* resolved skin */
     int forces_valid;
+    uint64_t revision; /* counts the changes of bodies, fixtures, contact models, fixing */
     int unstable;
     motion_ws ws;              /* masses used by the kicks of the current step */
     adem_split split;          /* per-thread shares of the per-sphere passes */

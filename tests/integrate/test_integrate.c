@@ -263,6 +263,38 @@ START_TEST(test_critical_and_automatic_dt)
     ADEM_OK_OR_FAIL(adem_integrator_set_dt(it, 0.0));
     ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
     ADEM_ASSERT_REL(sc_stats(w).dt_last, 0.2 * want, 1e-12, "automatic again after set_dt(0)");
+    /* a stiffer contact model is estimated again at the next step (auto_dt_interval = 0) */
+    sc_assign(w, m, m, sc_linear(100.0 * kn, 100.0 * ks, 0.5, 0.0));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+    ADEM_ASSERT_REL(sc_stats(w).dt_last, 0.02 * want, 1e-12, "re-estimated for the new model");
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(it, &dc));
+    ADEM_ASSERT_REL(dc, 0.1 * want, 1e-12, "critical step of the new model");
+    /* the estimate follows the contacts that form in a run: the ball (no longer touching the
+     * floor) falls into the pocket of three fixed balls and then has three contacts: the
+     * estimate of the last step (its stiffness sums come every 64 steps) is sqrt(0.4 m / (3
+     * (k_n + k_s))), not the one contact's floor it had in the air */
+    const double s3 = 1.02 * 2.0 * r / sqrt(3.0), zp = 0.05; /* (the three apart) */
+    const double pocket[9] = {0.5 + s3, 0.5, zp, 0.5 - 0.5 * s3, 0.5 + 0.5 * sqrt(3.0) * s3, zp,
+                              0.5 - 0.5 * s3, 0.5 - 0.5 * sqrt(3.0) * s3, zp};
+    const double rr[3] = {r, r, r};
+    int64_t first = 0;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 3, pocket, rr, &first));
+    for (int k = 0; k < 3; ++k) ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + k, 1));
+    const double above[3] = {0.5, 0.5, zp + 2.0 * r}, still[3] = {0, 0, 0};
+    sc_set3(w, ADEM_STATE_POSITION, 0, above);
+    sc_set3(w, ADEM_STATE_VELOCITY, 0, still);
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(it, &dc));
+    ADEM_ASSERT_REL(dc, 0.1 * want, 1e-12, "in the air: the floor of one contact");
+    ADEM_OK_OR_FAIL(adem_integrator_set_dt(it, 1e-6));
+    adem_integrator_def_init(&id);
+    id.dt = 1e-6, id.local_damping = 0.7;
+    adem_integrator *settle = NULL;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&settle, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(settle, 100000, NULL, NULL));
+    ck_assert_int_eq(sc_stats(w).contacts, 3);
+    ADEM_OK_OR_FAIL(adem_integrator_critical_dt(settle, &dc));
+    ADEM_ASSERT_REL(dc, 0.1 * want / sqrt(3.0), 1e-12, "three contacts");
+    adem_integrator_destroy(settle);
     adem_integrator_destroy(it);
     adem_world_destroy(w);
 }
@@ -435,6 +467,123 @@ START_TEST(test_stable_below_critical)
 }
 END_TEST
 
+/* ---- the dt sweep: instability is never silent -------------------------------------------- */
+
+typedef struct sweep_log {
+    double e0, emax;
+} sweep_log;
+
+static int sweep_energy(adem_world *w, int64_t step, double time, void *user)
+{
+    (void)step, (void)time;
+    sweep_log *l = user;
+    double e = sc_energy(w);
+    if (!(e <= l->emax)) l->emax = e;
+    return 0;
+}
+
+/* The prestressed periodic pack of 27 stiff balls (no damping, no gravity: its energy
+ * ke + pe_elastic is conserved by a stable Verlet run, with a bounded oscillation) at 0.5, 0.9,
+ * 1.5, 2 and 5 times the critical estimate: OK at 0.5 and 0.9 with the energy bounded; at every
+ * factor either OK with the energy bounded (within 2x its start: a blow-up multiplies it by
+ * orders of magnitude) or ADEM_ERR_UNSTABLE, whose message names dt and the estimate;
+ * ADEM_ERR_UNSTABLE at 5x. */
+START_TEST(test_dt_sweep)
+{
+    const double factor[5] = {0.5, 0.9, 1.5, 2.0, 5.0};
+    for (int k = 0; k < 5; ++k) {
+        double dc;
+        adem_integrator *it;
+        adem_world *w = stiff_pack(&dc, &it, factor[k]);
+        sweep_log l = {sc_energy(w), sc_energy(w)};
+        adem_clear_error();
+        adem_status st = adem_integrator_run_steps(it, 20000, sweep_energy, &l);
+        sc_note("dt sweep: %.1f x the critical step %.3g s: %s after %lld steps, energy max %.3g "
+                "x its start%s%s", factor[k], dc, adem_status_name(st),
+                (long long)sc_stats(w).steps, l.emax / l.e0, st ? ": " : "",
+                st ? adem_last_error() : "");
+        ck_assert_msg(st == ADEM_OK || st == ADEM_ERR_UNSTABLE, "%s", adem_status_name(st));
+        if (st == ADEM_OK)
+            ck_assert_msg(l.emax < 2.0 * l.e0, "%.1f x: OK with the energy at %.3g x its start",
+                          factor[k], l.emax / l.e0);
+        else
+            ck_assert_msg(adem_test_contains(adem_last_error(), "dt") &&
+                              adem_test_contains(adem_last_error(), "critical"),
+                          "the message names dt and the critical estimate: '%s'",
+                          adem_last_error());
+        if (factor[k] < 1.0) ck_assert_int_eq(st, ADEM_OK);
+        if (factor[k] >= 5.0) ck_assert_int_eq(st, ADEM_ERR_UNSTABLE);
+        adem_integrator_destroy(it);
+        adem_world_destroy(w);
+    }
+}
+END_TEST
+
+/* A body resting on a floor under gravity (linear contacts k, no damping), nudged by 1e-9 of
+ * its overlap: a ball (one contact: its bounce mode has omega = sqrt(k / m)) and a clump of two
+ * separate pebbles side by side (two contacts: omega = sqrt(2 k / M); its rocking mode is
+ * slower). At dt = 1.99 / omega (stable, at the very limit of Verlet's 2 / omega) the run is OK
+ * for 1e5 steps with the energy as it started (to 1e-9: the nudge's energy is ~1e-16 of it); at
+ * dt = 2.05 / omega the mode grows by 1.4x a step and, unchecked, the body bounces off the floor
+ * with ever more energy (a ball reached 300 m, 1.6e5 x its energy, with status OK): the run
+ * returns ADEM_ERR_UNSTABLE (the force reversed and grew at 16 steps in a row) within 40
+ * steps, long before it could reach max_speed or jump half its radius. */
+START_TEST(test_unstable_bounce_detected)
+{
+    const double theta[2] = {1.99, 2.05}, kn = 1e5, r = 0.005, rho = 2650.0;
+    for (int body = 0; body < 2; ++body)
+        for (int k = 0; k < 2; ++k) {
+            const double g[3] = {0, 0, -9.81}, lo[3] = {-0.1, -0.1, -0.1}, hi[3] = {0.1, 0.1, 0.1};
+            adem_world *w = sc_world(g, lo, hi);
+            int32_t m = sc_material(w, rho);
+            sc_assign(w, m, m, sc_linear(kn, 4e4, 0.5, 0.0));
+            adem_plane_def pd;
+            adem_plane_def_init(&pd);
+            pd.normal[2] = 1.0, pd.material = m;
+            adem_fixture *floor;
+            ADEM_OK_OR_FAIL(adem_fixture_plane_create(&floor, w, &pd));
+            const double mb = rho * 4.0 / 3.0 * 3.14159265358979 * r * r * r;
+            const double M = body ? 2.0 * mb : mb, K = body ? 2.0 * kn : kn;
+            const double z = r - M * 9.81 / K * (1.0 + 1e-9);
+            if (body == 0) {
+                double x[3] = {0, 0, z};
+                ADEM_OK_OR_FAIL(adem_world_add_balls(w, m, 1, x, &r, NULL));
+            } else {
+                double x[6] = {-1.5 * r, 0, z, 1.5 * r, 0, z}, rr[2] = {r, r};
+                adem_clump_def cd;
+                adem_clump_def_init(&cd);
+                cd.material = m, cd.n_pebbles = 2, cd.pebble_pos = x, cd.pebble_radius = rr;
+                ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, NULL));
+            }
+            adem_integrator *it = sc_integrator(w, theta[k] * sqrt(M / K), 0.0);
+            /* (the floor contact's energy counts from the first step, which finds it) */
+            ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+            sweep_log l = {sc_energy(w), sc_energy(w)};
+            adem_clear_error();
+            adem_status st = adem_integrator_run_steps(it, 100000, sweep_energy, &l);
+            sc_note("%s on a floor at omega dt = %.2f: %s after %lld steps, energy %.3g x its "
+                    "start%s%s",
+                    body ? "clump" : "ball", theta[k], adem_status_name(st),
+                    (long long)sc_stats(w).steps, l.emax / l.e0, st ? ": " : "",
+                    st ? adem_last_error() : "");
+            if (k == 0) {
+                ck_assert_int_eq(st, ADEM_OK);
+                ck_assert_msg(fabs(l.emax / l.e0 - 1.0) < 1e-9, "energy %.3g x", l.emax / l.e0);
+            } else {
+                ck_assert_msg(st == ADEM_ERR_UNSTABLE, "omega dt = 2.05: %s, energy %.3g x",
+                              adem_status_name(st), l.emax / l.e0);
+                ck_assert_msg(sc_stats(w).steps < 40, "detected at step %lld",
+                              (long long)sc_stats(w).steps);
+                ck_assert_msg(adem_test_contains(adem_last_error(), "reversed and grown") &&
+                                  adem_test_contains(adem_last_error(), "body 0"),
+                              "message '%s'", adem_last_error());
+            }
+            adem_integrator_destroy(it);
+            adem_world_destroy(w);
+        }
+}
+END_TEST
+
 Suite *integrate_suite(void)
 {
     Suite *s = suite_create("integrate");
@@ -452,6 +601,8 @@ Suite *integrate_suite(void)
         {"instability_keeps_failed_step_state", test_instability_keeps_failed_step_state},
         {"instability_detected_in_a_box", test_instability_detected_in_a_box},
         {"stable_below_critical", test_stable_below_critical},
+        {"dt_sweep", test_dt_sweep},
+        {"unstable_bounce_detected", test_unstable_bounce_detected},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         TCase *tc = tcase_create(cases[k].name);
