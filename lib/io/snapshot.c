@@ -3,13 +3,13 @@
 
 #include <hdf5.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fixture/fixture_set.h"
 #include "io/atomic.h"
 #include "io/h5util.h"
+#include "io/xdmf.h"
 
 #define FORMAT_NAME "asphaltdem-snapshot"
 #define CHUNK_ROWS ((size_t)16384)
@@ -22,12 +22,6 @@ typedef struct snap_fixture {
     size_t np, nt; /* of the step being written */
 } snap_fixture;
 
-typedef struct strbuf {
-    char *s;
-    size_t n, cap;
-    int bad; /* out of memory once: the text is lost */
-} strbuf;
-
 struct adem_snapshot {
     adem_snapshot_def def;
     char *h5, *xdmf, *stem; /* the .h5 and .xdmf paths; the .h5 path without ".h5" */
@@ -37,70 +31,19 @@ struct adem_snapshot {
     size_t nfx, capfx;
     int clip_set;                /* 1: clip box set, 2: no spheres at the first write */
     double clip_c[3], clip_h[3]; /* infinite planes are clipped to this box */
-    strbuf grids;                /* the XDMF grids of the steps written */
+    io_text grids;                /* the XDMF grids of the steps written */
 };
-
-/* ---------------------------------------------------------------- text */
-
-static void sb_printf(strbuf *b, const char *fmt, ...) ADEM_PRINTF(2, 3);
-
-static void sb_printf(strbuf *b, const char *fmt, ...)
-{
-    if (b->bad) return;
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        size_t room = b->cap - b->n;
-        int k = vsnprintf(b->s ? b->s + b->n : NULL, b->s ? room : 0, fmt, ap);
-        va_end(ap);
-        if (k < 0) {
-            b->bad = 1;
-            return;
-        }
-        if (b->s && (size_t)k < room) {
-            b->n += (size_t)k;
-            return;
-        }
-        size_t cap = 2 * b->cap + (size_t)k + 4096;
-        char *s = realloc(b->s, cap);
-        if (!s) {
-            b->bad = 1;
-            return;
-        }
-        b->s = s, b->cap = cap;
-    }
-}
-
-/* path with its ".h5" ending replaced by `ext` (or `ext` appended) */
-static char *path_with(const char *path, const char *ext)
-{
-    size_t n = strlen(path);
-    if (n > 3 && !strcmp(path + n - 3, ".h5")) n -= 3;
-    char *p = malloc(n + strlen(ext) + 1);
-    if (!p) return NULL;
-    memcpy(p, path, n);
-    strcpy(p + n, ext);
-    return p;
-}
-
-static const char *base_name(const char *path)
-{
-    const char *s = strrchr(path, '/');
-    return s ? s + 1 : path;
-}
 
 /* ---------------------------------------------------------------- HDF5 */
 
-typedef enum ds_type { DS_F64, DS_I64, DS_I32 } ds_type;
-
 /* A dataset of `rows` x `cols` values (cols = 0: 1-D), chunked by rows, shuffled and
  * deflated at `level` (0: neither), with a `units` attribute unless units is NULL. */
-static int write_ds(hid_t loc, const char *name, const char *units, ds_type t, size_t rows,
+static int write_ds(hid_t loc, const char *name, const char *units, io_dtype t, size_t rows,
                     size_t cols, const void *data, int level)
 {
-    hid_t ftype = t == DS_F64 ? H5T_IEEE_F64LE : t == DS_I64 ? H5T_STD_I64LE : H5T_STD_I32LE;
-    hid_t mtype = t == DS_F64   ? H5T_NATIVE_DOUBLE
-                  : t == DS_I64 ? H5T_NATIVE_INT64
+    hid_t ftype = t == IO_F64 ? H5T_IEEE_F64LE : t == IO_I64 ? H5T_STD_I64LE : H5T_STD_I32LE;
+    hid_t mtype = t == IO_F64   ? H5T_NATIVE_DOUBLE
+                  : t == IO_I64 ? H5T_NATIVE_INT64
                                 : H5T_NATIVE_INT32;
     return adem_h5_write_chunked(loc, name, H5P_DEFAULT, ftype, mtype, rows, cols, CHUNK_ROWS,
                                  level, 0, units, data);
@@ -345,29 +288,29 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
                                      &ws.steps) ||
               adem_h5_write_num_attr(g, "index", H5T_STD_I64LE, H5T_NATIVE_INT64, &idx);
     hid_t sg = bad ? -1 : H5Gcreate2(g, "spheres", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    bad = bad || sg < 0 || write_ds(sg, "position", "m", DS_F64, d->n, 3, d->x, L) ||
-          write_ds(sg, "radius", "m", DS_F64, d->n, 0, d->r, L) ||
-          write_ds(sg, "velocity", "m/s", DS_F64, d->n, 3, d->v, L) ||
-          write_ds(sg, "body", NULL, DS_I64, d->n, 0, d->sbody, L) ||
-          write_ds(sg, "material", NULL, DS_I32, d->n, 0, d->smat, L) ||
-          write_ds(sg, "id", NULL, DS_I64, d->n, 0, d->iota, L);
+    bad = bad || sg < 0 || write_ds(sg, "position", "m", IO_F64, d->n, 3, d->x, L) ||
+          write_ds(sg, "radius", "m", IO_F64, d->n, 0, d->r, L) ||
+          write_ds(sg, "velocity", "m/s", IO_F64, d->n, 3, d->v, L) ||
+          write_ds(sg, "body", NULL, IO_I64, d->n, 0, d->sbody, L) ||
+          write_ds(sg, "material", NULL, IO_I32, d->n, 0, d->smat, L) ||
+          write_ds(sg, "id", NULL, IO_I64, d->n, 0, d->iota, L);
     if (sg >= 0) H5Gclose(sg);
     hid_t bg = bad ? -1 : H5Gcreate2(g, "bodies", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    bad = bad || bg < 0 || write_ds(bg, "position", "m", DS_F64, d->nb, 3, d->bx, L) ||
-          write_ds(bg, "velocity", "m/s", DS_F64, d->nb, 3, d->bv, L) ||
-          write_ds(bg, "orientation", "1", DS_F64, d->nb, 4, d->bq, L) ||
-          write_ds(bg, "angular_velocity", "rad/s", DS_F64, d->nb, 3, d->bw, L) ||
-          write_ds(bg, "type", NULL, DS_I32, d->nb, 0, d->btype, L) ||
-          write_ds(bg, "material", NULL, DS_I32, d->nb, 0, d->bmat, L) ||
-          write_ds(bg, "id", NULL, DS_I64, d->nb, 0, d->iota, L);
+    bad = bad || bg < 0 || write_ds(bg, "position", "m", IO_F64, d->nb, 3, d->bx, L) ||
+          write_ds(bg, "velocity", "m/s", IO_F64, d->nb, 3, d->bv, L) ||
+          write_ds(bg, "orientation", "1", IO_F64, d->nb, 4, d->bq, L) ||
+          write_ds(bg, "angular_velocity", "rad/s", IO_F64, d->nb, 3, d->bw, L) ||
+          write_ds(bg, "type", NULL, IO_I32, d->nb, 0, d->btype, L) ||
+          write_ds(bg, "material", NULL, IO_I32, d->nb, 0, d->bmat, L) ||
+          write_ds(bg, "id", NULL, IO_I64, d->nb, 0, d->iota, L);
     if (bg >= 0) H5Gclose(bg);
     if (!bad && s->def.contacts) {
         hid_t cg = H5Gcreate2(g, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        bad = cg < 0 || write_ds(cg, "body", NULL, DS_I64, d->nc, 2, d->cbody, L) ||
-              write_ds(cg, "bonded", NULL, DS_I32, d->nc, 0, d->cbond, L) ||
-              write_ds(cg, "normal_force", "N", DS_F64, d->nc, 0, d->cfn, L) ||
-              write_ds(cg, "shear_force", "N", DS_F64, d->nc, 0, d->cfs, L) ||
-              write_ds(cg, "point", "m", DS_F64, d->nc, 3, d->cpt, L);
+        bad = cg < 0 || write_ds(cg, "body", NULL, IO_I64, d->nc, 2, d->cbody, L) ||
+              write_ds(cg, "bonded", NULL, IO_I32, d->nc, 0, d->cbond, L) ||
+              write_ds(cg, "normal_force", "N", IO_F64, d->nc, 0, d->cfn, L) ||
+              write_ds(cg, "shear_force", "N", IO_F64, d->nc, 0, d->cfs, L) ||
+              write_ds(cg, "point", "m", IO_F64, d->nc, 3, d->cpt, L);
         if (cg >= 0) H5Gclose(cg);
     }
     if (!bad && s->nfx) {
@@ -377,9 +320,9 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
         for (size_t k = 0; k < s->nfx && !bad; ++k) {
             const snap_fixture *f = &s->fx[k];
             hid_t h = H5Gcreate2(fg, f->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-            bad = h < 0 || write_ds(h, "points", "m", DS_F64, f->np, 3, d->fp + 3 * p0, L) ||
-                  write_ds(h, "triangles", NULL, DS_I64, f->nt, 3, d->ft + 3 * t0, L) ||
-                  write_ds(h, "wall", NULL, DS_I32, f->nt, 0, d->fw + t0, L);
+            bad = h < 0 || write_ds(h, "points", "m", IO_F64, f->np, 3, d->fp + 3 * p0, L) ||
+                  write_ds(h, "triangles", NULL, IO_I64, f->nt, 3, d->ft + 3 * t0, L) ||
+                  write_ds(h, "wall", NULL, IO_I32, f->nt, 0, d->fw + t0, L);
             if (h >= 0) H5Gclose(h);
             p0 += f->np, t0 += f->nt;
         }
@@ -391,115 +334,43 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
 
 /* ---------------------------------------------------------------- XDMF */
 
-static void xml_escaped(strbuf *b, const char *t)
-{
-    for (; *t; ++t) {
-        switch (*t) {
-        case '&':
-            sb_printf(b, "&amp;");
-            break;
-        case '<':
-            sb_printf(b, "&lt;");
-            break;
-        case '>':
-            sb_printf(b, "&gt;");
-            break;
-        case '"':
-            sb_printf(b, "&quot;");
-            break;
-        default:
-            sb_printf(b, "%c", *t);
-        }
-    }
-}
-
-typedef struct xd_ctx {
-    strbuf *b;
-    const char *file, *grp;
-} xd_ctx;
-
-/* <DataItem> of dataset `ds` (below the step's group) of rows x cols (cols 0: 1-D) */
-static void xd_item(const xd_ctx *x, const char *ds, ds_type t, size_t rows, size_t cols)
-{
-    strbuf *b = x->b;
-    sb_printf(b, "<DataItem Dimensions=\"%zu", rows);
-    if (cols) sb_printf(b, " %zu", cols);
-    sb_printf(b, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">",
-              t == DS_F64 ? "Float" : "Int", t == DS_I32 ? 4 : 8);
-    xml_escaped(b, x->file);
-    sb_printf(b, ":/%s/%s</DataItem>", x->grp, ds);
-}
-
-static void xd_attr(const xd_ctx *x, const char *name, const char *type, const char *center,
-                    const char *ds, ds_type t, size_t rows, size_t cols)
-{
-    sb_printf(x->b,
-              "          <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"%s\">\n"
-              "            ",
-              name, type, center);
-    xd_item(x, ds, t, rows, cols);
-    sb_printf(x->b, "\n          </Attribute>\n");
-}
-
-static void xd_points(const xd_ctx *x, const char *ds, size_t n)
-{
-    sb_printf(x->b, "          <Geometry GeometryType=\"XYZ\">\n            ");
-    xd_item(x, ds, DS_F64, n, 3);
-    sb_printf(x->b, "\n          </Geometry>\n");
-}
-
-/* The head of a uniform grid `name`: its topology of n elements of `nodes` nodes each,
- * connected by the int64 dataset `conn` (cols columns, 0: 1-D), and its points. */
-static void xd_grid_head(const xd_ctx *x, const char *name, const char *topo, size_t n, int nodes,
-                         const char *conn, size_t cols, const char *points, size_t np)
-{
-    sb_printf(x->b,
-              "        <Grid Name=\"%s\" GridType=\"Uniform\">\n"
-              "          <Topology TopologyType=\"%s\" NumberOfElements=\"%zu\" "
-              "NodesPerElement=\"%d\">\n            ",
-              name, topo, n, nodes);
-    xd_item(x, conn, DS_I64, n, cols);
-    sb_printf(x->b, "\n          </Topology>\n");
-    xd_points(x, points, np);
-}
-
 static void xd_step(adem_snapshot *s, const char *file, const char *grp, double time,
                     const step_data *d)
 {
-    strbuf *b = &s->grids;
-    xd_ctx x = {b, file, grp};
-    sb_printf(b,
+    io_text *b = &s->grids;
+    io_xdmf x = {b, file, grp};
+    io_text_printf(b,
               "      <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
               "        <Time Value=\"%.17g\"/>\n",
               grp, time);
     if (d->n) {
-        xd_grid_head(&x, "spheres", "Polyvertex", d->n, 1, "spheres/id", 0, "spheres/position",
+        io_xdmf_grid_head(&x, "spheres", "Polyvertex", d->n, 1, "spheres/id", 0, "spheres/position",
                      d->n);
-        xd_attr(&x, "radius", "Scalar", "Node", "spheres/radius", DS_F64, d->n, 0);
-        xd_attr(&x, "velocity", "Vector", "Node", "spheres/velocity", DS_F64, d->n, 3);
-        xd_attr(&x, "body", "Scalar", "Node", "spheres/body", DS_I64, d->n, 0);
-        xd_attr(&x, "material", "Scalar", "Node", "spheres/material", DS_I32, d->n, 0);
-        sb_printf(b, "        </Grid>\n");
+        io_xdmf_attr(&x, "radius", "Scalar", "Node", "spheres/radius", IO_F64, d->n, 0);
+        io_xdmf_attr(&x, "velocity", "Vector", "Node", "spheres/velocity", IO_F64, d->n, 3);
+        io_xdmf_attr(&x, "body", "Scalar", "Node", "spheres/body", IO_I64, d->n, 0);
+        io_xdmf_attr(&x, "material", "Scalar", "Node", "spheres/material", IO_I32, d->n, 0);
+        io_text_printf(b, "        </Grid>\n");
     }
     if (d->nb) {
-        xd_grid_head(&x, "bodies", "Polyvertex", d->nb, 1, "bodies/id", 0, "bodies/position",
+        io_xdmf_grid_head(&x, "bodies", "Polyvertex", d->nb, 1, "bodies/id", 0, "bodies/position",
                      d->nb);
-        xd_attr(&x, "velocity", "Vector", "Node", "bodies/velocity", DS_F64, d->nb, 3);
-        xd_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", DS_F64, d->nb,
+        io_xdmf_attr(&x, "velocity", "Vector", "Node", "bodies/velocity", IO_F64, d->nb, 3);
+        io_xdmf_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", IO_F64, d->nb,
                 3);
-        xd_attr(&x, "orientation", "Matrix", "Node", "bodies/orientation", DS_F64, d->nb, 4);
-        xd_attr(&x, "type", "Scalar", "Node", "bodies/type", DS_I32, d->nb, 0);
-        xd_attr(&x, "material", "Scalar", "Node", "bodies/material", DS_I32, d->nb, 0);
-        sb_printf(b, "        </Grid>\n");
+        io_xdmf_attr(&x, "orientation", "Matrix", "Node", "bodies/orientation", IO_F64, d->nb, 4);
+        io_xdmf_attr(&x, "type", "Scalar", "Node", "bodies/type", IO_I32, d->nb, 0);
+        io_xdmf_attr(&x, "material", "Scalar", "Node", "bodies/material", IO_I32, d->nb, 0);
+        io_text_printf(b, "        </Grid>\n");
     }
     if (s->def.contacts && d->nc && d->nb) {
-        xd_grid_head(&x, "contacts", "Polyline", d->nc, 2, "contacts/body", 2, "bodies/position",
+        io_xdmf_grid_head(&x, "contacts", "Polyline", d->nc, 2, "contacts/body", 2, "bodies/position",
                      d->nb);
-        xd_attr(&x, "bonded", "Scalar", "Cell", "contacts/bonded", DS_I32, d->nc, 0);
-        xd_attr(&x, "normal_force", "Scalar", "Cell", "contacts/normal_force", DS_F64, d->nc, 0);
-        xd_attr(&x, "shear_force", "Scalar", "Cell", "contacts/shear_force", DS_F64, d->nc, 0);
-        xd_attr(&x, "point", "Vector", "Cell", "contacts/point", DS_F64, d->nc, 3);
-        sb_printf(b, "        </Grid>\n");
+        io_xdmf_attr(&x, "bonded", "Scalar", "Cell", "contacts/bonded", IO_I32, d->nc, 0);
+        io_xdmf_attr(&x, "normal_force", "Scalar", "Cell", "contacts/normal_force", IO_F64, d->nc, 0);
+        io_xdmf_attr(&x, "shear_force", "Scalar", "Cell", "contacts/shear_force", IO_F64, d->nc, 0);
+        io_xdmf_attr(&x, "point", "Vector", "Cell", "contacts/point", IO_F64, d->nc, 3);
+        io_text_printf(b, "        </Grid>\n");
     }
     for (size_t k = 0; k < s->nfx; ++k) {
         const snap_fixture *f = &s->fx[k];
@@ -508,40 +379,17 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
         snprintf(p, sizeof p, "fixtures/%s/points", f->name);
         snprintf(t, sizeof t, "fixtures/%s/triangles", f->name);
         snprintf(wl, sizeof wl, "fixtures/%s/wall", f->name);
-        xd_grid_head(&x, f->name, "Triangle", f->nt, 3, t, 3, p, f->np);
-        xd_attr(&x, "wall", "Scalar", "Cell", wl, DS_I32, f->nt, 0);
-        sb_printf(b, "        </Grid>\n");
+        io_xdmf_grid_head(&x, f->name, "Triangle", f->nt, 3, t, 3, p, f->np);
+        io_xdmf_attr(&x, "wall", "Scalar", "Cell", wl, IO_I32, f->nt, 0);
+        io_text_printf(b, "        </Grid>\n");
     }
-    sb_printf(b, "      </Grid>\n");
+    io_text_printf(b, "      </Grid>\n");
 }
 
 /* Replaces the XDMF (crash-safe) by the steps written so far. */
 static adem_status xdmf_write(adem_snapshot *s, const char *fn)
 {
-    if (s->grids.bad) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for the XDMF", fn);
-    static const char head[] =
-        "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-        "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
-        "  <Domain>\n"
-        "    <Grid Name=\"asphaltdem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    static const char tail[] = "    </Grid>\n  </Domain>\n</Xdmf>\n";
-    io_atomic a;
-    adem_status st = io_atomic_begin(&a, s->xdmf, fn);
-    if (st) return st;
-    FILE *f = fopen(a.tmp, "wb");
-    int bad = !f;
-    if (f) {
-        bad = fwrite(head, 1, sizeof head - 1, f) != sizeof head - 1 ||
-              (s->grids.n && fwrite(s->grids.s, 1, s->grids.n, f) != s->grids.n) ||
-              fwrite(tail, 1, sizeof tail - 1, f) != sizeof tail - 1;
-        if (fclose(f) != 0) bad = 1;
-    }
-    if (bad) {
-        st = adem_fail(ADEM_ERR_IO, "%s: cannot write '%s'", fn, a.tmp);
-        io_atomic_abort(&a);
-        return st;
-    }
-    return io_atomic_commit(&a, fn);
+    return io_xdmf_save(s->xdmf, "Temporal", &s->grids, fn);
 }
 
 /* ---------------------------------------------------------------- API */
@@ -596,8 +444,8 @@ adem_status adem_snapshot_create(adem_snapshot **out, const char *path_h5,
     s->fid = -1;
     size_t n = strlen(path_h5);
     s->h5 = malloc(n + 1);
-    s->xdmf = path_with(path_h5, ".xdmf");
-    s->stem = path_with(path_h5, "");
+    s->xdmf = io_path_with(path_h5, ".xdmf");
+    s->stem = io_path_with(path_h5, "");
     if (!s->h5 || !s->xdmf || !s->stem) {
         adem_snapshot_close(s);
         return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
@@ -722,7 +570,7 @@ adem_status adem_snapshot_write(adem_snapshot *s, const adem_world *world, doubl
     if (!st) {
         /* (if the XDMF cannot be replaced now, the step is in the .h5 and the next XDMF
          * lists it) */
-        xd_step(s, base_name(file ? file : s->h5), grp, time, &d);
+        xd_step(s, io_base_name(file ? file : s->h5), grp, time, &d);
         ++s->nsteps;
         st = xdmf_write(s, __func__);
     }
