@@ -7,7 +7,7 @@
  * Outputs in --out DIR (lengths mm, forces N, angles degrees, times lab minutes): rut.csv,
  * summary.json, aggregates.csv, aggregate_stats.csv (by depth layer and inside/outside the
  * travel), contacts.csv, force_chains.csv, specimen.h5 (the specimen it
- * ran, for --specimen-file) and, where /usr/bin/python3 has matplotlib, rut.png,
+ * ran, for --specimen-file; specimen.xdmf beside it opens it in ParaView) and, where /usr/bin/python3 has matplotlib, rut.png,
  * aggregates.png and force_network.png. */
 #include <asphaltdem/asphaltdem.h>
 
@@ -732,7 +732,7 @@ int main(int argc, char **argv)
     else
         printf("d45 %.4f mm, d60 %.4f mm, DS %.0f passes/mm\n", 1e3 * d45, 1e3 * d60, ds);
     printf("wrote %s/{rut.csv,summary.json,aggregates.csv,aggregate_stats.csv,contacts.csv,"
-           "force_chains.csv,specimen.h5}\n",
+           "force_chains.csv,specimen.h5,specimen.xdmf}\n",
            out_dir);
 
     char cmd[8192];

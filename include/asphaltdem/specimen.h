@@ -703,20 +703,36 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
 
 /* ---------------------------------------------------------------- files */
 
-/** Schema version written into, and required from, specimen files. */
-#define ADEM_SPECIMEN_SCHEMA_VERSION 1
+/** Schema version of the specimen files this library writes, and the newest it reads (it
+ *  also reads schema 1, the contiguous layout of earlier releases). */
+#define ADEM_SPECIMEN_SCHEMA_VERSION 2
+
+/** adem_specimen_load() refuses a dataset of more rows than this (2^31 - 1). */
+#define ADEM_SPECIMEN_MAX_FILE_ROWS 2147483647
 
 /**
- * Saves the specimen to an HDF5 file. Writes `path` + ".tmp" and renames it over `path`, so a
- * crash mid-write leaves a previous file intact.
+ * Saves the specimen to an HDF5 file `path` and an XDMF file beside it (path with ".h5"
+ * replaced by ".xdmf", or ".xdmf" appended) that ParaView opens (File > Open, the Xdmf3
+ * reader): the pebbles and the mastic balls as two point sets with a `radius` point
+ * attribute (Glyph filter, Sphere, scale by radius, factor 2).
  *
- * Schema (version 1; n_a aggregates, n_p pebbles, n_v vertices, n_f faces, n_m mastic balls,
- * n_b bonds; double = IEEE little-endian 64-bit, int64 and int32 little-endian):
+ * Crash-safe: each file is written to a temporary name in its folder (path.tmp.<pid>),
+ * flushed to disk and renamed over its target, so a crash mid-write leaves the previous file
+ * whole; the temporaries of writers that died are removed at the next save or load of the
+ * same path. The .h5 is complete before the .xdmf is replaced.
+ *
+ * Schema (version 2; n_a aggregates, n_p pebbles, n_v vertices, n_f faces, n_m mastic balls,
+ * n_b bonds; double = IEEE little-endian 64-bit, int64 and int32 little-endian). Every
+ * dataset is chunked (16384 rows), shuffled, deflate-compressed (level 4) and Fletcher-32
+ * checksummed, and those with a unit carry a string attribute `units` ("m", "m^2", "m^3",
+ * "1" for dimensionless); indices and counts have none. Zero-length datasets have shape (0)
+ * or (0, k).
  * @verbatim
  * /                         attributes:
  *   format          string  "asphaltdem-specimen"
- *   schema_version  int32   1
+ *   schema_version  int32   2
  *   library_version string  "major.minor.patch" of the writer
+ *   units           string  the unit system (SI) of the attributes below
  *   loose           int32   1 = not yet compacted
  *   lo, hi          double[3]  mould bounding box, m
  *   unplaced        int64   aggregates that could not be placed
@@ -726,15 +742,15 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
  *   compaction_steps int64
  * /def                      group; one attribute per adem_specimen_def field, same name
  *                           (arrays for sieve_size, passing_pct, mould_size; enums int32;
- *                           seed uint64), except version
+ *                           seed uint64), except version; units those of the def's fields
  * /aggregates               group
- *   sieve_size      double[n_a]
+ *   sieve_size      double[n_a]     m
  *   volume          double[n_a]     polyhedron volume, m^3
- *   volume_error    double[n_a]
- *   shape_error     double[n_a]
+ *   volume_error    double[n_a]     1
+ *   shape_error     double[n_a]     1
  *   centroid        double[n_a][3]  m
  *   extent          double[n_a][3]  principal extents L, I, S, m
- *   angularity      double[n_a]
+ *   angularity      double[n_a]     1
  *   pebble_offset   int64[n_a + 1]  aggregate a owns pebbles [off[a], off[a+1])
  *   vertex_offset   int64[n_a + 1]
  *   face_offset     int64[n_a + 1]
@@ -743,16 +759,21 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
  * /pebbles                  group
  *   position        double[n_p][3]  m
  *   radius          double[n_p]     m
+ *   id              int64[n_p]      0, 1, ..., n_p - 1 (the XDMF's vertex cells; not read)
  * /mastic                   group, attribute radius (double, m)
  *   position        double[n_m][3]  m
+ *   radius          double[n_m]     m, the attribute's value for each ball (for viewing; not
+ *                                   read)
+ *   id              int64[n_m]      0, 1, ..., n_m - 1 (the XDMF's vertex cells; not read)
  * /bonds                    group
- *   body            int64[n_b][2]   specimen body indices
+ *   body            int64[n_b][2]   specimen body indices (aggregates, then mastic balls)
  *   pebble          int32[n_b][2]   pebble index within the aggregate, -1 for a ball
  *   type            int32[n_b]      adem_bond_type
- * /section                  group, only in sections; attributes point (double[3]),
- *                           normal (double[3]), thickness (double), cut_axis (int32),
- *                           max_protrusion (double); a plane section
- *                           (adem_specimen_plane_section_create) adds:
+ * /section                  group, only in sections; attributes point (double[3], m),
+ *                           normal (double[3], unit), thickness (double, m), cut_axis
+ *                           (int32: 0, 1, 2, or -1 for an oblique cut), max_protrusion
+ *                           (double, m); a plane section (adem_specimen_plane_section_create)
+ *                           adds:
  *   (attributes)            plane int32 1; axis, pebble_max, rows int32; position,
  *                           air_target_pct, min_chip_area, row_spacing_ratio, area_before
  *                           (m^2), base_void_area (m^2) double; rect_lo, rect_hi double[2]
@@ -765,16 +786,25 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
  *   union_area      double[n_a]     area of the union of its disks, m^2
  *   union_volume    double[n_a]     volume of the union of its disks as spheres, m^3
  *   polygon_shape_error double[n_a] A(polygon XOR union) / A(polygon)
- *   (readers of version 1 without plane sections read such a file as a plain section)
  * @endverbatim
- * Zero-length datasets are written with shape (0) or (0, k). Fails with ADEM_ERR_IO.
+ * Schema 1 (earlier releases) is the same without the chunking, compression, checksums,
+ * `units` attributes, the root `units` and the /pebbles/id, /mastic/radius, /mastic/id
+ * datasets. Fails with ADEM_ERR_IO (the previous files are then left as they were; if only
+ * the XDMF could not be written the .h5 is new).
  */
 ADEM_API adem_status adem_specimen_save(const adem_specimen *spec, const char *path);
 
 /**
- * Loads a specimen saved by adem_specimen_save(). Fails with ADEM_ERR_IO (cannot open),
- * ADEM_ERR_FORMAT (not an HDF5 file, truncated, missing or mis-shaped dataset, inconsistent
- * offsets; the message names it), ADEM_ERR_VERSION (schema_version other than
+ * Loads a specimen saved by adem_specimen_save() (schema 1 or 2). Everything read is
+ * checked before use, so that a damaged or hostile file gets an error, never a crash: the
+ * type class and shape of every dataset, and its row count against the others, against
+ * ADEM_SPECIMEN_MAX_FILE_ROWS and against the bytes the file stores for it, all before
+ * anything is allocated; the definition in /def (as adem_specimen_generate checks it); radii,
+ * volumes and sieve sizes finite and > 0, every other value finite; offsets non-decreasing
+ * from 0 to their total; face, bond and pebble indices in range; bond types, the cut axis and
+ * the section's normal. Fails with ADEM_ERR_IO (cannot open), ADEM_ERR_FORMAT (not an HDF5
+ * file, truncated or damaged, missing or mis-shaped dataset, a value out of range; the
+ * message names the dataset or attribute), ADEM_ERR_VERSION (a schema_version newer than
  * ADEM_SPECIMEN_SCHEMA_VERSION). `*out` is NULL on failure.
  */
 ADEM_API adem_status adem_specimen_load(adem_specimen **out, const char *path);

@@ -31,7 +31,7 @@ struct adem_snapshot {
     size_t nfx, capfx;
     int clip_set;                /* 1: clip box set, 2: no spheres at the first write */
     double clip_c[3], clip_h[3]; /* infinite planes are clipped to this box */
-    io_text grids;                /* the XDMF grids of the steps written */
+    io_text grids;               /* the XDMF grids of the steps written */
 };
 
 /* ---------------------------------------------------------------- HDF5 */
@@ -53,8 +53,7 @@ static int write_root_attrs(hid_t fid)
 {
     int schema = ADEM_SNAPSHOT_SCHEMA_VERSION;
     return adem_h5_write_string_attr(fid, "format", FORMAT_NAME) ||
-           adem_h5_write_num_attr(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT,
-                                  &schema) ||
+           adem_h5_write_num_attr(fid, "schema_version", H5T_STD_I32LE, H5T_NATIVE_INT, &schema) ||
            adem_h5_write_string_attr(fid, "library_version", adem_version());
 }
 
@@ -71,7 +70,7 @@ typedef struct step_data {
     int32_t *cbond;
     double *cfn, *cfs, *cpt;
     int64_t *iota; /* 0, 1, ... max(n, nb) - 1: the vertex cells of the XDMF */
-    double *fp; /* the surfaces of all fixtures, one after the other */
+    double *fp;    /* the surfaces of all fixtures, one after the other */
     int64_t *ft;
     int32_t *fw;
     size_t fnp, fnt;
@@ -81,7 +80,7 @@ static void step_free(step_data *d)
 {
     void *p[] = {d->x,   d->r,   d->v,     d->sbody, d->smat,  d->bx,    d->bv,
                  d->bq,  d->bw,  d->btype, d->bmat,  d->cbody, d->cbond, d->cfn,
-                 d->cfs, d->cpt, d->iota, d->fp,    d->ft,    d->fw};
+                 d->cfs, d->cpt, d->iota,  d->fp,    d->ft,    d->fw};
     for (size_t k = 0; k < sizeof p / sizeof *p; ++k)
         free(p[k]);
 }
@@ -196,11 +195,12 @@ static adem_status gather(adem_snapshot *s, const adem_world *w, step_data *d, c
     d->bw = malloc(3 * mb * sizeof *d->bw), d->bq = malloc(4 * mb * sizeof *d->bq);
     d->btype = malloc(mb * sizeof *d->btype), d->bmat = malloc(mb * sizeof *d->bmat);
     d->iota = malloc((m > mb ? m : mb) * sizeof *d->iota);
-    if (!d->iota || !d->x || !d->v || !d->r || !d->sbody || !d->smat || !d->bx || !d->bv || !d->bw || !d->bq ||
-        !d->btype || !d->bmat)
+    if (!d->iota || !d->x || !d->v || !d->r || !d->sbody || !d->smat || !d->bx || !d->bv ||
+        !d->bw || !d->bq || !d->btype || !d->bmat)
         return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu spheres", fn, n);
     if ((st = adem_world_spheres_get(d->x, d->r, d->v, d->sbody, d->smat, n, &n, w))) return st;
-    for (size_t i = 0; i < (m > mb ? m : mb); ++i) d->iota[i] = (int64_t)i;
+    for (size_t i = 0; i < (m > mb ? m : mb); ++i)
+        d->iota[i] = (int64_t)i;
     if (nb && ((st = adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, d->bx, 3 * mb)) ||
                (st = adem_world_get_state(w, ADEM_STATE_VELOCITY, 0, nb, d->bv, 3 * mb)) ||
                (st = adem_world_get_state(w, ADEM_STATE_ANGVEL, 0, nb, d->bw, 3 * mb)) ||
@@ -284,8 +284,7 @@ static int write_step(const adem_snapshot *s, hid_t fid, const char *grp, const 
     int64_t idx = s->nsteps;
     int bad = adem_h5_write_num_attr(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time) ||
               adem_h5_write_string_attr(g, "time_units", "s") ||
-              adem_h5_write_num_attr(g, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64,
-                                     &ws.steps) ||
+              adem_h5_write_num_attr(g, "steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &ws.steps) ||
               adem_h5_write_num_attr(g, "index", H5T_STD_I64LE, H5T_NATIVE_INT64, &idx);
     hid_t sg = bad ? -1 : H5Gcreate2(g, "spheres", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     bad = bad || sg < 0 || write_ds(sg, "position", "m", IO_F64, d->n, 3, d->x, L) ||
@@ -340,12 +339,12 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
     io_text *b = &s->grids;
     io_xdmf x = {b, file, grp};
     io_text_printf(b,
-              "      <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
-              "        <Time Value=\"%.17g\"/>\n",
-              grp, time);
+                   "      <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+                   "        <Time Value=\"%.17g\"/>\n",
+                   grp, time);
     if (d->n) {
         io_xdmf_grid_head(&x, "spheres", "Polyvertex", d->n, 1, "spheres/id", 0, "spheres/position",
-                     d->n);
+                          d->n);
         io_xdmf_attr(&x, "radius", "Scalar", "Node", "spheres/radius", IO_F64, d->n, 0);
         io_xdmf_attr(&x, "velocity", "Vector", "Node", "spheres/velocity", IO_F64, d->n, 3);
         io_xdmf_attr(&x, "body", "Scalar", "Node", "spheres/body", IO_I64, d->n, 0);
@@ -354,20 +353,21 @@ static void xd_step(adem_snapshot *s, const char *file, const char *grp, double 
     }
     if (d->nb) {
         io_xdmf_grid_head(&x, "bodies", "Polyvertex", d->nb, 1, "bodies/id", 0, "bodies/position",
-                     d->nb);
+                          d->nb);
         io_xdmf_attr(&x, "velocity", "Vector", "Node", "bodies/velocity", IO_F64, d->nb, 3);
-        io_xdmf_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", IO_F64, d->nb,
-                3);
+        io_xdmf_attr(&x, "angular_velocity", "Vector", "Node", "bodies/angular_velocity", IO_F64,
+                     d->nb, 3);
         io_xdmf_attr(&x, "orientation", "Matrix", "Node", "bodies/orientation", IO_F64, d->nb, 4);
         io_xdmf_attr(&x, "type", "Scalar", "Node", "bodies/type", IO_I32, d->nb, 0);
         io_xdmf_attr(&x, "material", "Scalar", "Node", "bodies/material", IO_I32, d->nb, 0);
         io_text_printf(b, "        </Grid>\n");
     }
     if (s->def.contacts && d->nc && d->nb) {
-        io_xdmf_grid_head(&x, "contacts", "Polyline", d->nc, 2, "contacts/body", 2, "bodies/position",
-                     d->nb);
+        io_xdmf_grid_head(&x, "contacts", "Polyline", d->nc, 2, "contacts/body", 2,
+                          "bodies/position", d->nb);
         io_xdmf_attr(&x, "bonded", "Scalar", "Cell", "contacts/bonded", IO_I32, d->nc, 0);
-        io_xdmf_attr(&x, "normal_force", "Scalar", "Cell", "contacts/normal_force", IO_F64, d->nc, 0);
+        io_xdmf_attr(&x, "normal_force", "Scalar", "Cell", "contacts/normal_force", IO_F64, d->nc,
+                     0);
         io_xdmf_attr(&x, "shear_force", "Scalar", "Cell", "contacts/shear_force", IO_F64, d->nc, 0);
         io_xdmf_attr(&x, "point", "Vector", "Cell", "contacts/point", IO_F64, d->nc, 3);
         io_text_printf(b, "        </Grid>\n");

@@ -1,6 +1,8 @@
 #include "specimen/specimen_impl.h"
 
 #include <hdf5.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,8 +10,21 @@
 
 #include "io/atomic.h"
 #include "io/h5util.h"
+#include "io/xdmf.h"
 
 #define FORMAT_NAME "asphaltdem-specimen"
+/* Datasets are chunked by this many rows (384 KiB chunks of positions), shuffled, deflated
+ * at this level and checksummed (a damaged chunk reads as an error); the level was measured
+ * against the file size of the default slab (tests/bench/README.md, adem-bench-io). */
+#define CHUNK_ROWS ((size_t)16384)
+#define DEFLATE_LEVEL 4
+/* The oldest schema the loader reads (1: contiguous datasets without units or ids). */
+#define OLDEST_SCHEMA 1
+/* The loader refuses datasets of more rows (ADEM_SPECIMEN_MAX_FILE_ROWS in specimen.h). */
+#define MAX_ROWS ((hsize_t)ADEM_SPECIMEN_MAX_FILE_ROWS)
+/* Deflate packs at most 1032 bytes into one (a run of one byte value): a dataset that claims
+ * more than this many bytes per stored byte is not backed by its file. */
+#define DEFLATE_MAX_RATIO 1100
 
 /* The definition's fields as attributes of /def: one table for writing and reading. */
 typedef enum { F_DOUBLE, F_INT, F_ENUM, F_U64, F_I64 } field_kind;
@@ -106,18 +121,18 @@ static const def_field plane_fields[] = {
 
 /* ---------------------------------------------------------------- writing */
 
-static int write_ds(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int64_t n, int width,
-                    const void *data)
+/* A dataset of n rows of `width` values (width 1: 1-D), chunked, shuffled, deflated and
+ * checksummed, with a `units` attribute unless units is NULL. */
+static int write_ds(hid_t loc, const char *name, io_dtype t, int64_t n, int width,
+                    const char *units, const void *data)
 {
-    hsize_t dims[2] = {(hsize_t)n, (hsize_t)width};
-    hid_t sp = H5Screate_simple(width > 1 ? 2 : 1, dims, NULL);
-    if (sp < 0) return -1;
-    hid_t d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = d < 0;
-    if (!bad && n > 0) bad = H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0;
-    if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
-    return bad ? -1 : 0;
+    hid_t ftype = t == IO_F64 ? H5T_IEEE_F64LE : t == IO_I64 ? H5T_STD_I64LE : H5T_STD_I32LE;
+    hid_t mtype = t == IO_F64   ? H5T_NATIVE_DOUBLE
+                  : t == IO_I64 ? H5T_NATIVE_INT64
+                                : H5T_NATIVE_INT32;
+    return adem_h5_write_chunked(loc, name, H5P_DEFAULT, ftype, mtype, (size_t)n,
+                                 width > 1 ? (size_t)width : 0, CHUNK_ROWS, DEFLATE_LEVEL, 1, units,
+                                 data);
 }
 
 static int write_fields(hid_t g, const void *base, const def_field *fields, size_t nfields)
@@ -143,14 +158,35 @@ static int write_fields(hid_t g, const void *base, const def_field *fields, size
     return 0;
 }
 
+/* The vertex cells of n points for the XDMF (0, 1, ..., n - 1) and, for the mastic, the
+ * radius of each ball: datasets for viewing that the loader does not read. */
+static int write_view(hid_t g, int64_t n, const double *radius)
+{
+    int64_t *id = malloc(((size_t)n + 1) * sizeof *id);
+    double *r = radius ? malloc(((size_t)n + 1) * sizeof *r) : NULL;
+    int bad = !id || (radius && !r);
+    for (int64_t i = 0; i < n && !bad; ++i) {
+        id[i] = i;
+        if (r) r[i] = *radius;
+    }
+    bad = bad || write_ds(g, "id", IO_I64, n, 1, NULL, id) ||
+          (r && write_ds(g, "radius", IO_F64, n, 1, "m", r));
+    free(id), free(r);
+    return bad ? -1 : 0;
+}
+
 static int write_file(const adem_specimen *s, hid_t fid)
 {
     const hid_t D = H5T_IEEE_F64LE, MD = H5T_NATIVE_DOUBLE, L = H5T_STD_I64LE,
                 ML = H5T_NATIVE_INT64, I = H5T_STD_I32LE, MI = H5T_NATIVE_INT32;
+    const io_dtype F64 = IO_F64, I64 = IO_I64, I32 = IO_I32;
     int32_t schema = ADEM_SPECIMEN_SCHEMA_VERSION, loose = s->loose;
     if (adem_h5_write_string_attr(fid, "format", FORMAT_NAME) ||
         adem_h5_write_attr(fid, "schema_version", I, MI, 0, &schema) ||
         adem_h5_write_string_attr(fid, "library_version", adem_version()) ||
+        adem_h5_write_string_attr(fid, "units",
+                                  "SI: m, m^2, m^3, kg/m^3; each dataset with a unit carries "
+                                  "its own 'units' attribute") ||
         adem_h5_write_attr(fid, "loose", I, MI, 0, &loose) ||
         adem_h5_write_attr(fid, "lo", D, MD, 3, s->lo) ||
         adem_h5_write_attr(fid, "hi", D, MD, 3, s->hi) ||
@@ -169,40 +205,41 @@ static int write_file(const adem_specimen *s, hid_t fid)
     const int64_t na = s->n_agg;
     g = H5Gcreate2(fid, "aggregates", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    bad = write_ds(g, "sieve_size", D, MD, na, 1, s->agg_size) ||
-          write_ds(g, "volume", D, MD, na, 1, s->agg_volume) ||
-          write_ds(g, "volume_error", D, MD, na, 1, s->agg_err) ||
-          write_ds(g, "shape_error", D, MD, na, 1, s->agg_shape_err) ||
-          write_ds(g, "centroid", D, MD, na, 3, s->agg_centroid) ||
-          write_ds(g, "extent", D, MD, na, 3, s->agg_extent) ||
-          write_ds(g, "angularity", D, MD, na, 1, s->agg_angularity) ||
-          write_ds(g, "pebble_offset", L, ML, na + 1, 1, s->peb_off) ||
-          write_ds(g, "vertex_offset", L, ML, na + 1, 1, s->vert_off) ||
-          write_ds(g, "face_offset", L, ML, na + 1, 1, s->face_off) ||
-          write_ds(g, "vertices", D, MD, s->n_vert, 3, s->vert) ||
-          write_ds(g, "faces", I, MI, s->n_face, 3, s->face);
+    bad = write_ds(g, "sieve_size", F64, na, 1, "m", s->agg_size) ||
+          write_ds(g, "volume", F64, na, 1, "m^3", s->agg_volume) ||
+          write_ds(g, "volume_error", F64, na, 1, "1", s->agg_err) ||
+          write_ds(g, "shape_error", F64, na, 1, "1", s->agg_shape_err) ||
+          write_ds(g, "centroid", F64, na, 3, "m", s->agg_centroid) ||
+          write_ds(g, "extent", F64, na, 3, "m", s->agg_extent) ||
+          write_ds(g, "angularity", F64, na, 1, "1", s->agg_angularity) ||
+          write_ds(g, "pebble_offset", I64, na + 1, 1, NULL, s->peb_off) ||
+          write_ds(g, "vertex_offset", I64, na + 1, 1, NULL, s->vert_off) ||
+          write_ds(g, "face_offset", I64, na + 1, 1, NULL, s->face_off) ||
+          write_ds(g, "vertices", F64, s->n_vert, 3, "m", s->vert) ||
+          write_ds(g, "faces", I32, s->n_face, 3, NULL, s->face);
     H5Gclose(g);
     if (bad) return -1;
 
     g = H5Gcreate2(fid, "pebbles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    bad = write_ds(g, "position", D, MD, s->n_peb, 3, s->peb_pos) ||
-          write_ds(g, "radius", D, MD, s->n_peb, 1, s->peb_rad);
+    bad = write_ds(g, "position", F64, s->n_peb, 3, "m", s->peb_pos) ||
+          write_ds(g, "radius", F64, s->n_peb, 1, "m", s->peb_rad) || write_view(g, s->n_peb, NULL);
     H5Gclose(g);
     if (bad) return -1;
 
     g = H5Gcreate2(fid, "mastic", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
     bad = adem_h5_write_attr(g, "radius", D, MD, 0, &s->def.mastic_radius) ||
-          write_ds(g, "position", D, MD, s->n_mastic, 3, s->mastic_pos);
+          write_ds(g, "position", F64, s->n_mastic, 3, "m", s->mastic_pos) ||
+          write_view(g, s->n_mastic, &s->def.mastic_radius);
     H5Gclose(g);
     if (bad) return -1;
 
     g = H5Gcreate2(fid, "bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    bad = write_ds(g, "body", L, ML, s->n_bond, 2, s->bond_body) ||
-          write_ds(g, "pebble", I, MI, s->n_bond, 2, s->bond_peb) ||
-          write_ds(g, "type", I, MI, s->n_bond, 1, s->bond_type);
+    bad = write_ds(g, "body", I64, s->n_bond, 2, NULL, s->bond_body) ||
+          write_ds(g, "pebble", I32, s->n_bond, 2, NULL, s->bond_peb) ||
+          write_ds(g, "type", I32, s->n_bond, 1, NULL, s->bond_type);
     H5Gclose(g);
     if (bad) return -1;
 
@@ -220,17 +257,42 @@ static int write_file(const adem_specimen *s, hid_t fid)
             int32_t one = 1;
             bad = adem_h5_write_attr(g, "plane", I, MI, 0, &one) ||
                   write_fields(g, P, plane_fields, N_PLANE_FIELDS) ||
-                  write_ds(g, "polygon_offset", L, ML, na + 1, 1, P->poly_off) ||
-                  write_ds(g, "polygon_vertices", D, MD, P->n_poly_v, 3, P->poly_v) ||
-                  write_ds(g, "polygon_area", D, MD, na, 1, P->poly_area) ||
-                  write_ds(g, "union_area", D, MD, na, 1, P->union_area) ||
-                  write_ds(g, "union_volume", D, MD, na, 1, P->union_volume) ||
-                  write_ds(g, "polygon_shape_error", D, MD, na, 1, P->shape_err);
+                  write_ds(g, "polygon_offset", I64, na + 1, 1, NULL, P->poly_off) ||
+                  write_ds(g, "polygon_vertices", F64, P->n_poly_v, 3, "m", P->poly_v) ||
+                  write_ds(g, "polygon_area", F64, na, 1, "m^2", P->poly_area) ||
+                  write_ds(g, "union_area", F64, na, 1, "m^2", P->union_area) ||
+                  write_ds(g, "union_volume", F64, na, 1, "m^3", P->union_volume) ||
+                  write_ds(g, "polygon_shape_error", F64, na, 1, "1", P->shape_err);
         }
         H5Gclose(g);
         if (bad) return -1;
     }
     return 0;
+}
+
+/* The XDMF beside the file: pebbles and mastic balls as points with their radius. */
+static adem_status write_xdmf(const adem_specimen *s, const char *h5, const char *fn)
+{
+    char *path = io_path_with(h5, ".xdmf");
+    if (!path) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", fn);
+    io_text b = {0};
+    const char *file = io_base_name(h5);
+    const struct {
+        const char *grp;
+        int64_t n;
+    } grids[2] = {{"pebbles", s->n_peb}, {"mastic", s->n_mastic}};
+    for (int k = 0; k < 2; ++k) {
+        size_t n = (size_t)grids[k].n;
+        if (!n) continue;
+        io_xdmf x = {&b, file, grids[k].grp};
+        io_xdmf_grid_head(&x, grids[k].grp, "Polyvertex", n, 1, "id", 0, "position", n);
+        io_xdmf_attr(&x, "radius", "Scalar", "Node", "radius", IO_F64, n, 0);
+        io_text_printf(&b, "        </Grid>\n");
+    }
+    adem_status st = io_xdmf_save(path, "Spatial", &b, fn);
+    free(b.s);
+    free(path);
+    return st;
 }
 
 adem_status adem_specimen_save(const adem_specimen *spec, const char *path)
@@ -258,6 +320,7 @@ adem_status adem_specimen_save(const adem_specimen *spec, const char *path)
         goto done;
     }
     st = io_atomic_commit(&a, __func__);
+    if (!st) st = write_xdmf(spec, path, __func__);
 done:
     adem_h5_quiet_end(&q);
     return st;
@@ -270,16 +333,27 @@ typedef struct reader {
     adem_status st;
 } reader;
 
+static void fail(reader *r, adem_status st, const char *fmt, ...) ADEM_PRINTF(3, 4);
+
+/* Sets the reader's status (once) with "adem_specimen_load: 'path': " and the message. */
+static void fail(reader *r, adem_status st, const char *fmt, ...)
+{
+    if (r->st) return;
+    char msg[768];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    r->st = adem_fail(st, "adem_specimen_load: '%s': %s", r->path, msg);
+}
+
 /* Reads attribute `name` of `loc` with `n` elements (0 = scalar or 1 element). */
 static int read_attr(reader *r, hid_t loc, const char *where, const char *name, hid_t mtype, int n,
                      void *data)
 {
     if (r->st) return -1;
     if (H5Aexists(loc, name) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': attribute %s/%s is "
-                          "missing",
-                          r->path, where, name);
+        fail(r, ADEM_ERR_FORMAT, "attribute %s/%s is missing", where, name);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -289,10 +363,9 @@ static int read_attr(reader *r, hid_t loc, const char *where, const char *name, 
     if (sp >= 0) H5Sclose(sp);
     if (a >= 0) H5Aclose(a);
     if (bad)
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': attribute %s/%s has %lld "
-                          "elements or an unreadable type (expected %d)",
-                          r->path, where, name, (long long)cnt, n == 0 ? 1 : n);
+        fail(r, ADEM_ERR_FORMAT,
+             "attribute %s/%s has %lld elements or an unreadable type (expected %d)", where, name,
+             (long long)cnt, n == 0 ? 1 : n);
     return bad ? -1 : 0;
 }
 
@@ -301,10 +374,7 @@ static int read_string_attr(reader *r, hid_t loc, const char *name, char *buf, s
     if (r->st) return -1;
     buf[0] = '\0';
     if (H5Aexists(loc, name) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': attribute /%s is missing "
-                          "(not a specimen file)",
-                          r->path, name);
+        fail(r, ADEM_ERR_FORMAT, "attribute /%s is missing (not a specimen file)", name);
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
@@ -321,69 +391,8 @@ static int read_string_attr(reader *r, hid_t loc, const char *name, char *buf, s
         bad = 1;
     if (ft >= 0) H5Tclose(ft);
     if (a >= 0) H5Aclose(a);
-    if (bad)
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': attribute /%s is not a "
-                          "short fixed-length string",
-                          r->path, name);
+    if (bad) fail(r, ADEM_ERR_FORMAT, "attribute /%s is not a short fixed-length string", name);
     return bad ? -1 : 0;
-}
-
-/* Reads dataset `name` into a new buffer: shape (n) if width == 1, else (n, width); n must
- * equal `expect` unless expect < 0, and comes back in *n_out. */
-static void *read_ds(reader *r, hid_t loc, const char *where, const char *name, hid_t mtype,
-                     size_t esize, int width, int64_t expect, int64_t *n_out)
-{
-    if (r->st) return NULL;
-    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': dataset %s/%s is "
-                          "missing",
-                          r->path, where, name);
-        return NULL;
-    }
-    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
-    hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
-    int rank = sp >= 0 ? H5Sget_simple_extent_ndims(sp) : -1;
-    hsize_t dims[2] = {0, 0};
-    if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(sp, dims, NULL);
-    int shape_ok = (width == 1 ? rank == 1 : rank == 2 && dims[1] == (hsize_t)width) &&
-                   (expect < 0 || dims[0] == (hsize_t)expect);
-    void *buf = NULL;
-    if (!shape_ok) {
-        char shape[64];
-        if (rank == 2)
-            snprintf(shape, sizeof shape, "(%llu, %llu)", (unsigned long long)dims[0],
-                     (unsigned long long)dims[1]);
-        else if (rank == 1)
-            snprintf(shape, sizeof shape, "(%llu)", (unsigned long long)dims[0]);
-        else
-            snprintf(shape, sizeof shape, "of rank %d", rank);
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': dataset %s/%s has shape "
-                          "%s, expected (%lld%s)",
-                          r->path, where, name, shape, (long long)expect,
-                          width == 1   ? ""
-                          : width == 2 ? ", 2"
-                                       : ", 3");
-    } else {
-        size_t n = (size_t)dims[0];
-        buf = malloc((n + 1) * (size_t)width * esize);
-        if (!buf)
-            r->st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory");
-        else if (n > 0 && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-            r->st = adem_fail(ADEM_ERR_FORMAT,
-                              "adem_specimen_load: '%s': dataset %s/%s cannot "
-                              "be read (truncated file?)",
-                              r->path, where, name);
-            free(buf);
-            buf = NULL;
-        }
-        if (n_out) *n_out = (int64_t)n;
-    }
-    if (sp >= 0) H5Sclose(sp);
-    if (d >= 0) H5Dclose(d);
-    return buf;
 }
 
 static int read_fields(reader *r, hid_t g, const char *where, void *base, const def_field *fields,
@@ -409,6 +418,208 @@ static int read_fields(reader *r, hid_t g, const char *where, void *base, const 
     return r->st ? -1 : 0;
 }
 
+/* The datasets the loader reads, in this order. Each has a row count: the first dataset of
+ * a count fixes it (C_FIRST...), the others must match, all before anything is allocated. */
+enum { C_AGG, C_VERT, C_FACE, C_PEB, C_MASTIC, C_BOND, C_POLY_V, N_COUNTS, C_AGG1 = N_COUNTS };
+typedef struct ds_spec {
+    const char *grp, *name;
+    io_dtype t;
+    int width;
+    int count;  /* C_AGG ... C_POLY_V, or C_AGG1 for n_agg + 1 rows */
+    size_t dst; /* offset of the array pointer in adem_specimen */
+    int plane;  /* only in plane sections */
+} ds_spec;
+
+#define DS(grp, name, t, width, count, field, plane)                                               \
+    {                                                                                              \
+        grp, name, t, width, count, offsetof(adem_specimen, field), plane                          \
+    }
+static const ds_spec datasets[] = {
+    DS("aggregates", "sieve_size", IO_F64, 1, C_AGG, agg_size, 0),
+    DS("aggregates", "volume", IO_F64, 1, C_AGG, agg_volume, 0),
+    DS("aggregates", "volume_error", IO_F64, 1, C_AGG, agg_err, 0),
+    DS("aggregates", "shape_error", IO_F64, 1, C_AGG, agg_shape_err, 0),
+    DS("aggregates", "centroid", IO_F64, 3, C_AGG, agg_centroid, 0),
+    DS("aggregates", "extent", IO_F64, 3, C_AGG, agg_extent, 0),
+    DS("aggregates", "angularity", IO_F64, 1, C_AGG, agg_angularity, 0),
+    DS("aggregates", "pebble_offset", IO_I64, 1, C_AGG1, peb_off, 0),
+    DS("aggregates", "vertex_offset", IO_I64, 1, C_AGG1, vert_off, 0),
+    DS("aggregates", "face_offset", IO_I64, 1, C_AGG1, face_off, 0),
+    DS("aggregates", "vertices", IO_F64, 3, C_VERT, vert, 0),
+    DS("aggregates", "faces", IO_I32, 3, C_FACE, face, 0),
+    DS("pebbles", "position", IO_F64, 3, C_PEB, peb_pos, 0),
+    DS("pebbles", "radius", IO_F64, 1, C_PEB, peb_rad, 0),
+    DS("mastic", "position", IO_F64, 3, C_MASTIC, mastic_pos, 0),
+    DS("bonds", "body", IO_I64, 2, C_BOND, bond_body, 0),
+    DS("bonds", "pebble", IO_I32, 2, C_BOND, bond_peb, 0),
+    DS("bonds", "type", IO_I32, 1, C_BOND, bond_type, 0),
+    DS("section", "polygon_offset", IO_I64, 1, C_AGG1, plane.poly_off, 1),
+    DS("section", "polygon_vertices", IO_F64, 3, C_POLY_V, plane.poly_v, 1),
+    DS("section", "polygon_area", IO_F64, 1, C_AGG, plane.poly_area, 1),
+    DS("section", "union_area", IO_F64, 1, C_AGG, plane.union_area, 1),
+    DS("section", "union_volume", IO_F64, 1, C_AGG, plane.union_volume, 1),
+    DS("section", "polygon_shape_error", IO_F64, 1, C_AGG, plane.shape_err, 1),
+};
+#undef DS
+#define N_DATASETS (sizeof datasets / sizeof datasets[0])
+
+static const char *type_name(io_dtype t)
+{
+    return t == IO_F64 ? "float64" : t == IO_I64 ? "int64" : "int32";
+}
+
+/* Opens dataset grp/name of spec `d` and checks, without reading it, its type, its shape
+ * (rows, d->width), a row count within MAX_ROWS and storage in the file that can hold it.
+ * Returns the dataset (the caller closes it) with *rows, or -1 with the reader failed. */
+static hid_t ds_open(reader *r, hid_t fid, const ds_spec *d, hsize_t *rows)
+{
+    char full[96];
+    snprintf(full, sizeof full, "%s/%s", d->grp, d->name);
+    if (H5Lexists(fid, full, H5P_DEFAULT) <= 0) {
+        fail(r, ADEM_ERR_FORMAT, "dataset /%s is missing", full);
+        return -1;
+    }
+    hid_t ds = H5Dopen2(fid, full, H5P_DEFAULT);
+    hid_t sp = ds >= 0 ? H5Dget_space(ds) : -1, ft = ds >= 0 ? H5Dget_type(ds) : -1;
+    hid_t dcpl = ds >= 0 ? H5Dget_create_plist(ds) : -1;
+    int rank = sp >= 0 ? H5Sget_simple_extent_ndims(sp) : -1;
+    hsize_t dims[2] = {0, 0};
+    if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(sp, dims, NULL);
+    H5T_class_t cls = ft >= 0 ? H5Tget_class(ft) : H5T_NO_CLASS;
+    size_t esize = ft >= 0 ? H5Tget_size(ft) : 0;
+    int filtered = dcpl >= 0 && H5Pget_nfilters(dcpl) > 0;
+    hsize_t stored = ds >= 0 ? H5Dget_storage_size(ds) : 0;
+    if (sp >= 0) H5Sclose(sp);
+    if (ft >= 0) H5Tclose(ft);
+    if (dcpl >= 0) H5Pclose(dcpl);
+    size_t want = d->t == IO_I32 ? 4 : 8;
+    if (ds < 0 || rank < 0)
+        fail(r, ADEM_ERR_FORMAT, "dataset /%s cannot be opened", full);
+    else if (!(d->t == IO_F64 ? cls == H5T_FLOAT : cls == H5T_INTEGER) || esize > want)
+        fail(r, ADEM_ERR_FORMAT,
+             "dataset /%s holds %s of %zu bytes, expected %s (an HDF5 %s of at most %zu "
+             "bytes)",
+             full,
+             cls == H5T_INTEGER ? "integers"
+             : cls == H5T_FLOAT ? "floats"
+                                : "non-numbers",
+             esize, type_name(d->t), d->t == IO_F64 ? "float" : "integer", want);
+    else if (d->width == 1 ? rank != 1 : rank != 2 || dims[1] != (hsize_t)d->width) {
+        char shape[64];
+        if (rank == 2)
+            snprintf(shape, sizeof shape, "(%llu, %llu)", (unsigned long long)dims[0],
+                     (unsigned long long)dims[1]);
+        else if (rank == 1)
+            snprintf(shape, sizeof shape, "(%llu)", (unsigned long long)dims[0]);
+        else
+            snprintf(shape, sizeof shape, "of rank %d", rank);
+        fail(r, ADEM_ERR_FORMAT, "dataset /%s has shape %s, expected (n%s)", full, shape,
+             d->width == 1   ? ""
+             : d->width == 2 ? ", 2"
+                             : ", 3");
+    } else if (dims[0] > MAX_ROWS)
+        fail(r, ADEM_ERR_FORMAT, "dataset /%s claims %llu rows, more than the limit %llu", full,
+             (unsigned long long)dims[0], (unsigned long long)MAX_ROWS);
+    else {
+        /* what the file holds must be able to hold it: exactly so without filters, at
+         * deflate's best ratio with them */
+        double bytes = (double)dims[0] * (double)d->width * (double)esize;
+        double room = (double)stored * (filtered ? DEFLATE_MAX_RATIO : 1) + 4096.0;
+        if (bytes > room)
+            fail(r, ADEM_ERR_FORMAT,
+                 "dataset /%s claims %llu rows (%.0f bytes) but the file stores %llu bytes of "
+                 "it",
+                 full, (unsigned long long)dims[0], bytes, (unsigned long long)stored);
+    }
+    if (r->st) {
+        if (ds >= 0) H5Dclose(ds);
+        return -1;
+    }
+    *rows = dims[0];
+    return ds;
+}
+
+/* Opens and checks every dataset, matches their row counts, then allocates and reads them
+ * into s (n_agg ... n_bond, plane.n_poly_v set). */
+static void read_datasets(reader *r, hid_t fid, adem_specimen *s, int plane)
+{
+    hid_t ds[N_DATASETS];
+    hsize_t rows[N_DATASETS] = {0}, count[N_COUNTS] = {0};
+    int have[N_COUNTS] = {0};
+    size_t i;
+    for (i = 0; i < N_DATASETS; ++i)
+        ds[i] = -1;
+    for (i = 0; i < N_DATASETS && !r->st; ++i) {
+        const ds_spec *d = &datasets[i];
+        if (d->plane && !plane) continue;
+        ds[i] = ds_open(r, fid, d, &rows[i]);
+        if (r->st) break;
+        int c = d->count == C_AGG1 ? C_AGG : d->count;
+        hsize_t n = d->count == C_AGG1 ? rows[i] - 1 : rows[i];
+        if (d->count == C_AGG1 && rows[i] == 0) {
+            fail(r, ADEM_ERR_FORMAT, "dataset /%s/%s has 0 rows, expected n_aggregates + 1", d->grp,
+                 d->name);
+            break;
+        }
+        if (!have[c]) {
+            have[c] = 1, count[c] = n;
+        } else if (n != count[c]) {
+            const ds_spec *f = datasets;
+            while (f->count != c)
+                ++f;
+            fail(r, ADEM_ERR_FORMAT, "dataset /%s/%s has %llu rows, expected %llu%s (as /%s/%s)",
+                 d->grp, d->name, (unsigned long long)rows[i],
+                 (unsigned long long)(count[c] + (d->count == C_AGG1)),
+                 d->count == C_AGG1 ? " = n_aggregates + 1" : "", f->grp, f->name);
+        }
+    }
+    for (i = 0; i < N_DATASETS && !r->st; ++i) {
+        const ds_spec *d = &datasets[i];
+        if (ds[i] < 0) continue;
+        size_t esize = d->t == IO_I32 ? 4 : 8, n = (size_t)rows[i] * (size_t)d->width;
+        void *buf = malloc((n + 1) * esize);
+        if (!buf) {
+            r->st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory for /%s/%s",
+                              d->grp, d->name);
+            break;
+        }
+        memcpy((char *)s + d->dst, &buf, sizeof buf);
+        hid_t mt = d->t == IO_F64   ? H5T_NATIVE_DOUBLE
+                   : d->t == IO_I64 ? H5T_NATIVE_INT64
+                                    : H5T_NATIVE_INT32;
+        if (n > 0 && H5Dread(ds[i], mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+            fail(r, ADEM_ERR_FORMAT, "dataset /%s/%s cannot be read (truncated or damaged file?)",
+                 d->grp, d->name);
+    }
+    for (i = 0; i < N_DATASETS; ++i)
+        if (ds[i] >= 0) H5Dclose(ds[i]);
+    if (r->st) return;
+    s->n_agg = (int64_t)count[C_AGG];
+    s->n_vert = (int64_t)count[C_VERT];
+    s->n_face = (int64_t)count[C_FACE];
+    s->n_peb = (int64_t)count[C_PEB];
+    s->n_mastic = (int64_t)count[C_MASTIC];
+    s->n_bond = (int64_t)count[C_BOND];
+    if (plane) s->plane.n_poly_v = (int64_t)count[C_POLY_V];
+}
+
+/* The first value of v[0..n) that is not finite (or not > 0 if positive), or -1. */
+static int64_t first_bad(const double *v, int64_t n, int positive)
+{
+    for (int64_t i = 0; i < n; ++i)
+        if (!isfinite(v[i]) || (positive && !(v[i] > 0.0))) return i;
+    return -1;
+}
+
+static void check_values(reader *r, const char *name, const double *v, int64_t rows, int width,
+                         int positive)
+{
+    int64_t i = r->st ? -1 : first_bad(v, rows * width, positive);
+    if (i >= 0)
+        fail(r, ADEM_ERR_FORMAT, "%s row %lld holds %g, which must be finite%s", name,
+             (long long)(i / width), v[i], positive ? " and > 0" : "");
+}
+
 static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total, const char *name)
 {
     if (r->st) return -1;
@@ -416,10 +627,9 @@ static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total
     for (int64_t i = 0; i < n && ok; ++i)
         ok = off[i] <= off[i + 1];
     if (!ok)
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': /aggregates/%s is not a "
-                          "non-decreasing offset table from 0 to %lld",
-                          r->path, name, (long long)total);
+        fail(r, ADEM_ERR_FORMAT,
+             "/aggregates/%s is not a non-decreasing offset table from 0 to %lld", name,
+             (long long)total);
     return ok ? 0 : -1;
 }
 
@@ -429,16 +639,19 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     int32_t schema = 0, loose = 0;
     if (read_string_attr(r, fid, "format", fmt, sizeof fmt)) return;
     if (strcmp(fmt, FORMAT_NAME) != 0) {
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s' is a '%s' file, not '%s'",
-                          r->path, fmt, FORMAT_NAME);
+        fail(r, ADEM_ERR_FORMAT, "a '%s' file, not '%s'", fmt, FORMAT_NAME);
         return;
     }
     if (read_attr(r, fid, "", "schema_version", H5T_NATIVE_INT32, 0, &schema)) return;
-    if (schema != ADEM_SPECIMEN_SCHEMA_VERSION) {
-        r->st = adem_fail(ADEM_ERR_VERSION,
-                          "adem_specimen_load: '%s' has schema_version %d; "
-                          "this library reads %d",
-                          r->path, schema, ADEM_SPECIMEN_SCHEMA_VERSION);
+    if (schema > ADEM_SPECIMEN_SCHEMA_VERSION) {
+        fail(r, ADEM_ERR_VERSION,
+             "schema_version %d is newer than this library (%s), which reads %d to %d", schema,
+             adem_version(), OLDEST_SCHEMA, ADEM_SPECIMEN_SCHEMA_VERSION);
+        return;
+    }
+    if (schema < OLDEST_SCHEMA) {
+        fail(r, ADEM_ERR_FORMAT, "schema_version %d is not a specimen schema (%d to %d)", schema,
+             OLDEST_SCHEMA, ADEM_SPECIMEN_SCHEMA_VERSION);
         return;
     }
     read_attr(r, fid, "", "loose", H5T_NATIVE_INT32, 0, &loose);
@@ -450,15 +663,34 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     read_attr(r, fid, "", "share_volume", H5T_NATIVE_DOUBLE, 0, &s->share_volume);
     read_attr(r, fid, "", "compaction_steps", H5T_NATIVE_INT64, 0, &s->compaction_steps);
     if (r->st) return;
-    s->loose = loose != 0;
+    if (loose != 0 && loose != 1)
+        fail(r, ADEM_ERR_FORMAT, "attribute /loose = %d is not 0 or 1", loose);
+    for (int k = 0; k < 3; ++k)
+        if (!(isfinite(s->lo[k]) && isfinite(s->hi[k]) && s->lo[k] < s->hi[k]))
+            fail(r, ADEM_ERR_FORMAT,
+                 "the box /lo, /hi [%g, %g] m along axis %d is not finite "
+                 "and increasing",
+                 s->lo[k], s->hi[k], k);
+    if (s->unplaced < 0 || s->mastic_sites < 0 || s->mastic_deleted < 0 ||
+        s->compaction_steps < 0 || !(isfinite(s->share_volume) && s->share_volume >= 0.0))
+        fail(r, ADEM_ERR_FORMAT,
+             "a negative count or share_volume in the root attributes (unplaced %lld, "
+             "mastic_sites %lld, mastic_deleted %lld, compaction_steps %lld, share_volume %g)",
+             (long long)s->unplaced, (long long)s->mastic_sites, (long long)s->mastic_deleted,
+             (long long)s->compaction_steps, s->share_volume);
+    if (r->st) return;
+    s->loose = loose;
     const char *groups[] = {"def", "aggregates", "pebbles", "mastic", "bonds"};
     for (size_t i = 0; i < sizeof groups / sizeof *groups; ++i)
         if (H5Lexists(fid, groups[i], H5P_DEFAULT) <= 0) {
-            r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': group /%s is missing",
-                              r->path, groups[i]);
+            fail(r, ADEM_ERR_FORMAT, "group /%s is missing", groups[i]);
             return;
         }
     hid_t g = H5Gopen2(fid, "def", H5P_DEFAULT);
+    if (g < 0) {
+        fail(r, ADEM_ERR_FORMAT, "/def is not a group");
+        return;
+    }
     adem_specimen_def_init(&s->def);
     read_fields(r, g, "/def", &s->def, def_fields, N_DEF_FIELDS);
     H5Gclose(g);
@@ -467,70 +699,89 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     if (st) {
         char msg[600];
         snprintf(msg, sizeof msg, "%s", adem_last_error());
-        r->st = adem_fail(ADEM_ERR_FORMAT, "adem_specimen_load: '%s': /def is invalid: %s", r->path,
-                          msg);
+        fail(r, ADEM_ERR_FORMAT, "/def is invalid: %s", msg);
         return;
     }
-
-    g = H5Gopen2(fid, "aggregates", H5P_DEFAULT);
-    int64_t na = 0, nv = 0, nf = 0, np = 0, nm = 0, nb = 0, n1 = 0;
-    const hid_t MD = H5T_NATIVE_DOUBLE, ML = H5T_NATIVE_INT64, MI = H5T_NATIVE_INT32;
-    const char *A = "/aggregates";
-    s->agg_size = read_ds(r, g, A, "sieve_size", MD, sizeof(double), 1, -1, &na);
-    s->agg_volume = read_ds(r, g, A, "volume", MD, sizeof(double), 1, na, NULL);
-    s->agg_err = read_ds(r, g, A, "volume_error", MD, sizeof(double), 1, na, NULL);
-    s->agg_shape_err = read_ds(r, g, A, "shape_error", MD, sizeof(double), 1, na, NULL);
-    s->agg_centroid = read_ds(r, g, A, "centroid", MD, sizeof(double), 3, na, NULL);
-    s->agg_extent = read_ds(r, g, A, "extent", MD, sizeof(double), 3, na, NULL);
-    s->agg_angularity = read_ds(r, g, A, "angularity", MD, sizeof(double), 1, na, NULL);
-    s->peb_off = read_ds(r, g, A, "pebble_offset", ML, sizeof(int64_t), 1, na + 1, &n1);
-    s->vert_off = read_ds(r, g, A, "vertex_offset", ML, sizeof(int64_t), 1, na + 1, NULL);
-    s->face_off = read_ds(r, g, A, "face_offset", ML, sizeof(int64_t), 1, na + 1, NULL);
-    s->vert = read_ds(r, g, A, "vertices", MD, sizeof(double), 3, -1, &nv);
-    s->face = read_ds(r, g, A, "faces", MI, sizeof(int32_t), 3, -1, &nf);
-    H5Gclose(g);
-    s->n_agg = na;
-    s->n_vert = nv;
-    s->n_face = nf;
-    g = H5Gopen2(fid, "pebbles", H5P_DEFAULT);
-    s->peb_pos = read_ds(r, g, "/pebbles", "position", MD, sizeof(double), 3, -1, &np);
-    s->peb_rad = read_ds(r, g, "/pebbles", "radius", MD, sizeof(double), 1, np, NULL);
-    H5Gclose(g);
-    s->n_peb = np;
-    g = H5Gopen2(fid, "mastic", H5P_DEFAULT);
     double rm = 0;
-    read_attr(r, g, "/mastic", "radius", MD, 0, &rm);
-    s->mastic_pos = read_ds(r, g, "/mastic", "position", MD, sizeof(double), 3, -1, &nm);
-    H5Gclose(g);
-    s->n_mastic = nm;
-    g = H5Gopen2(fid, "bonds", H5P_DEFAULT);
-    s->bond_body = read_ds(r, g, "/bonds", "body", ML, sizeof(int64_t), 2, -1, &nb);
-    s->bond_peb = read_ds(r, g, "/bonds", "pebble", MI, sizeof(int32_t), 2, nb, NULL);
-    s->bond_type = read_ds(r, g, "/bonds", "type", MI, sizeof(int32_t), 1, nb, NULL);
-    H5Gclose(g);
-    s->n_bond = nb;
-    if (r->st) return;
-    if (rm != s->def.mastic_radius) {
-        r->st = adem_fail(ADEM_ERR_FORMAT,
-                          "adem_specimen_load: '%s': /mastic radius %g m "
-                          "differs from /def mastic_radius %g m",
-                          r->path, rm, s->def.mastic_radius);
+    g = H5Gopen2(fid, "mastic", H5P_DEFAULT);
+    if (g < 0) {
+        fail(r, ADEM_ERR_FORMAT, "/mastic is not a group");
         return;
     }
+    read_attr(r, g, "/mastic", "radius", H5T_NATIVE_DOUBLE, 0, &rm);
+    H5Gclose(g);
+    if (!r->st && rm != s->def.mastic_radius)
+        fail(r, ADEM_ERR_FORMAT, "/mastic radius %g m differs from /def mastic_radius %g m", rm,
+             s->def.mastic_radius);
+
+    /* the section's attributes first: a plane section has datasets of its own */
+    int plane = 0;
+    if (!r->st && H5Lexists(fid, "section", H5P_DEFAULT) > 0) {
+        g = H5Gopen2(fid, "section", H5P_DEFAULT);
+        if (g < 0) {
+            fail(r, ADEM_ERR_FORMAT, "/section is not a group");
+            return;
+        }
+        int32_t axis = -1;
+        read_attr(r, g, "/section", "point", H5T_NATIVE_DOUBLE, 3, s->sec_point);
+        read_attr(r, g, "/section", "normal", H5T_NATIVE_DOUBLE, 3, s->sec_normal);
+        read_attr(r, g, "/section", "thickness", H5T_NATIVE_DOUBLE, 0, &s->sec_thickness);
+        read_attr(r, g, "/section", "cut_axis", H5T_NATIVE_INT32, 0, &axis);
+        read_attr(r, g, "/section", "max_protrusion", H5T_NATIVE_DOUBLE, 0, &s->sec_protrusion);
+        s->is_section = 1;
+        s->cut_axis = axis;
+        plane = !r->st && H5Aexists(g, "plane") > 0;
+        if (plane) read_fields(r, g, "/section", &s->plane, plane_fields, N_PLANE_FIELDS);
+        H5Gclose(g);
+        const double *p = s->sec_point, *nv = s->sec_normal;
+        double nn = nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2];
+        if (!r->st && (axis < -1 || axis > 2))
+            fail(r, ADEM_ERR_FORMAT, "/section cut_axis %d is not -1 (oblique), 0, 1 or 2", axis);
+        if (!r->st &&
+            !(isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]) && isfinite(nn) &&
+              fabs(nn - 1.0) < 1e-9 && isfinite(s->sec_thickness) && s->sec_thickness >= 0.0 &&
+              isfinite(s->sec_protrusion) && s->sec_protrusion >= 0.0))
+            fail(r, ADEM_ERR_FORMAT,
+                 "/section point (%g, %g, %g) m, normal (%g, %g, %g), thickness %g m or "
+                 "max_protrusion %g m is not finite, unit or >= 0",
+                 p[0], p[1], p[2], nv[0], nv[1], nv[2], s->sec_thickness, s->sec_protrusion);
+        if (!r->st && axis >= 0 && !(fabs(fabs(nv[axis]) - 1.0) <= 1e-12))
+            fail(r, ADEM_ERR_FORMAT, "/section normal (%g, %g, %g) is not along the cut axis %d",
+                 nv[0], nv[1], nv[2], axis);
+        if (plane && !r->st && (s->plane.axis < 0 || s->plane.axis > 2 || s->plane.axis != axis))
+            fail(r, ADEM_ERR_FORMAT, "/section axis %d is not the cut axis %d", s->plane.axis,
+                 axis);
+    }
+    if (r->st) return;
+
+    read_datasets(r, fid, s, plane);
+    if (r->st) return;
+    const int64_t na = s->n_agg, np = s->n_peb;
+    check_values(r, "/aggregates/sieve_size", s->agg_size, na, 1, 1);
+    check_values(r, "/aggregates/volume", s->agg_volume, na, 1, 1);
+    check_values(r, "/aggregates/volume_error", s->agg_err, na, 1, 0);
+    check_values(r, "/aggregates/shape_error", s->agg_shape_err, na, 1, 0);
+    check_values(r, "/aggregates/centroid", s->agg_centroid, na, 3, 0);
+    check_values(r, "/aggregates/extent", s->agg_extent, na, 3, 0);
+    check_values(r, "/aggregates/angularity", s->agg_angularity, na, 1, 0);
+    check_values(r, "/aggregates/vertices", s->vert, s->n_vert, 3, 0);
+    check_values(r, "/pebbles/position", s->peb_pos, np, 3, 0);
+    check_values(r, "/pebbles/radius", s->peb_rad, np, 1, 1);
+    check_values(r, "/mastic/position", s->mastic_pos, s->n_mastic, 3, 0);
     check_offsets(r, s->peb_off, na, np, "pebble_offset");
-    check_offsets(r, s->vert_off, na, nv, "vertex_offset");
-    check_offsets(r, s->face_off, na, nf, "face_offset");
+    check_offsets(r, s->vert_off, na, s->n_vert, "vertex_offset");
+    check_offsets(r, s->face_off, na, s->n_face, "face_offset");
     if (r->st) return;
     for (int64_t a = 0; a < na; ++a)
         for (int64_t f = 3 * s->face_off[a]; f < 3 * s->face_off[a + 1]; ++f)
             if (s->face[f] < 0 || s->face[f] >= s->vert_off[a + 1] - s->vert_off[a]) {
-                r->st = adem_fail(ADEM_ERR_FORMAT,
-                                  "adem_specimen_load: '%s': /aggregates/faces "
-                                  "row %lld refers to vertex %d outside aggregate %lld",
-                                  r->path, (long long)(f / 3), s->face[f], (long long)a);
+                fail(r, ADEM_ERR_FORMAT,
+                     "/aggregates/faces row %lld refers to vertex %d outside aggregate %lld",
+                     (long long)(f / 3), s->face[f], (long long)a);
                 return;
             }
-    for (int64_t b = 0; b < nb; ++b)
+    const int64_t nm = s->n_mastic;
+    for (int64_t b = 0; b < s->n_bond; ++b)
         for (int k = 0; k < 2; ++k) {
             int64_t body = s->bond_body[2 * b + k];
             int32_t p = s->bond_peb[2 * b + k];
@@ -539,58 +790,33 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
             ok = ok && (s->bond_type[b] == ADEM_BOND_MASTIC_MASTIC ||
                         s->bond_type[b] == ADEM_BOND_MASTIC_AGGREGATE);
             if (!ok) {
-                r->st = adem_fail(ADEM_ERR_FORMAT,
-                                  "adem_specimen_load: '%s': bond %lld "
-                                  "(body %lld, pebble %d, type %d) is out of range",
-                                  r->path, (long long)b, (long long)body, p, s->bond_type[b]);
+                fail(r, ADEM_ERR_FORMAT,
+                     "/bonds row %lld (body %lld, pebble %d, type %d) is out of range",
+                     (long long)b, (long long)body, p, s->bond_type[b]);
                 return;
             }
         }
-    if (H5Lexists(fid, "section", H5P_DEFAULT) > 0) {
-        g = H5Gopen2(fid, "section", H5P_DEFAULT);
-        int32_t axis = -1;
-        read_attr(r, g, "/section", "point", MD, 3, s->sec_point);
-        read_attr(r, g, "/section", "normal", MD, 3, s->sec_normal);
-        read_attr(r, g, "/section", "thickness", MD, 0, &s->sec_thickness);
-        read_attr(r, g, "/section", "cut_axis", MI, 0, &axis);
-        read_attr(r, g, "/section", "max_protrusion", MD, 0, &s->sec_protrusion);
-        s->is_section = 1;
-        s->cut_axis = axis;
-        if (!r->st && H5Aexists(g, "plane") > 0) {
-            adem_spc_plane *P = &s->plane;
-            const char *S = "/section";
-            int64_t npv = 0;
-            read_fields(r, g, S, P, plane_fields, N_PLANE_FIELDS);
-            P->poly_off = read_ds(r, g, S, "polygon_offset", ML, sizeof(int64_t), 1, na + 1, NULL);
-            P->poly_v = read_ds(r, g, S, "polygon_vertices", MD, sizeof(double), 3, -1, &npv);
-            P->poly_area = read_ds(r, g, S, "polygon_area", MD, sizeof(double), 1, na, NULL);
-            P->union_area = read_ds(r, g, S, "union_area", MD, sizeof(double), 1, na, NULL);
-            P->union_volume = read_ds(r, g, S, "union_volume", MD, sizeof(double), 1, na, NULL);
-            P->shape_err = read_ds(r, g, S, "polygon_shape_error", MD, sizeof(double), 1, na, NULL);
-            P->n_poly_v = npv;
-            if (!r->st && (P->axis < 0 || P->axis > 2 || P->axis != axis))
-                r->st = adem_fail(ADEM_ERR_FORMAT,
-                                  "adem_specimen_load: '%s': /section axis %d is not the cut "
-                                  "axis %d",
-                                  r->path, P->axis, axis);
-            if (!r->st) {
-                int ok = P->poly_off[0] == 0 && P->poly_off[na] == npv;
-                for (int64_t a = 0; a < na && ok; ++a)
-                    ok = P->poly_off[a + 1] - P->poly_off[a] >= 3;
-                if (!ok)
-                    r->st = adem_fail(ADEM_ERR_FORMAT,
-                                      "adem_specimen_load: '%s': /section/polygon_offset is not "
-                                      "an offset table from 0 to %lld with 3 or more vertices "
-                                      "per polygon",
-                                      r->path, (long long)npv);
-            }
-            if (!r->st) {
-                P->on = 1;
-                P->iu = axis == 0 ? 1 : 0;
-                P->iv = axis == 2 ? 1 : 2;
-            }
+    if (plane) {
+        adem_spc_plane *P = &s->plane;
+        check_values(r, "/section/polygon_vertices", P->poly_v, P->n_poly_v, 3, 0);
+        check_values(r, "/section/polygon_area", P->poly_area, na, 1, 0);
+        check_values(r, "/section/union_area", P->union_area, na, 1, 0);
+        check_values(r, "/section/union_volume", P->union_volume, na, 1, 0);
+        check_values(r, "/section/polygon_shape_error", P->shape_err, na, 1, 0);
+        if (r->st) return;
+        int ok = P->poly_off[0] == 0 && P->poly_off[na] == P->n_poly_v;
+        for (int64_t a = 0; a < na && ok; ++a)
+            ok = P->poly_off[a + 1] - P->poly_off[a] >= 3;
+        if (!ok) {
+            fail(r, ADEM_ERR_FORMAT,
+                 "/section/polygon_offset is not an offset table from 0 to %lld with 3 or more "
+                 "vertices per polygon",
+                 (long long)P->n_poly_v);
+            return;
         }
-        H5Gclose(g);
+        P->on = 1;
+        P->iu = P->axis == 0 ? 1 : 0;
+        P->iv = P->axis == 2 ? 1 : 2;
     }
 }
 
@@ -622,7 +848,7 @@ adem_status adem_specimen_load(adem_specimen **out, const char *path)
     }
     s = adem_spc_alloc();
     if (!s) {
-        r.st = ADEM_ERR_NOMEM;
+        r.st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory");
         goto done;
     }
     read_file(&r, fid, s);

@@ -15,15 +15,19 @@ if py.found()
 endif
 
 # ParaView loads the XDMF of a snapshot series (3 time steps, the points and cells of each
-# grid); its own suite, not in the default run: meson test -C build --suite paraview. Exits
-# 77 (skip) without pvpython/pvbatch.
+# grid: paraview) and of a specimen file (pebbles and mastic balls with their radii:
+# paraview-specimen); their own suite, not in the default run: meson test -C build --suite
+# paraview. Exit 77 (skip) without pvpython/pvbatch.
 if py.found()
-  test('paraview', py,
-    args : [meson.current_source_dir() / 'paraview_snapshot.py'],
-    env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(), 'OMP_WAIT_POLICY=PASSIVE',
-           'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
-           'PYTHONDONTWRITEBYTECODE=1'],
-    suite : 'paraview',
-    timeout : 300,
-    depends : adem_lib.get_shared_lib())
+  foreach t : [['paraview', 'paraview_snapshot.py'], ['paraview-specimen', 'paraview_specimen.py']]
+    test(t[0], py,
+      args : [meson.current_source_dir() / t[1]],
+      env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(),
+             'OMP_WAIT_POLICY=PASSIVE',
+             'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
+             'PYTHONDONTWRITEBYTECODE=1'],
+      suite : 'paraview',
+      timeout : 300,
+      depends : adem_lib.get_shared_lib())
+  endforeach
 endif
