@@ -17,6 +17,11 @@
  *     --out PREFIX      output files PREFIX.csv, PREFIX_fit.csv, PREFIX.h5, PREFIX.png and
  *                       PREFIX_burgers.txt (the corrected contact parameters with their
  *                       lambda, for adem-wheel-tracking --burgers; default creep_calibration)
+ *     --snapshot-every N  also PREFIX_snapshots.h5 + PREFIX_snapshots.xdmf (io.h snapshots,
+ *                       for ParaView): the DEM specimen of the creep run with the corrected
+ *                       parameters at every N-th of its 40 output times (N, 2N, ...),
+ *                       stamped with the physical time; default 0 = none
+ *     --no-plot         no PREFIX.png
  */
 #include <asphaltdem/asphaltdem.h>
 #include <asphaltdem/experiment.h>
@@ -84,6 +89,23 @@ static void print_micro(const char *title, const adem_burgers_micro *m)
     printf("%s\n  normal: K_mn = %.4e N/m  C_mn = %.4e N s/m  K_kn = %.4e N/m  C_kn = %.4e N s/m\n"
            "  shear:  K_ms = %.4e N/m  C_ms = %.4e N s/m  K_ks = %.4e N/m  C_ks = %.4e N s/m\n",
            title, m->K_mn, m->C_mn, m->K_kn, m->C_kn, m->K_ms, m->C_ms, m->K_ks, m->C_ks);
+}
+
+/* Snapshots of the creep run after the correction (stage CREEP, run > 0: run 0 is the run
+ * before it) at every n-th output. */
+typedef struct snap_ctx {
+    adem_snapshot *snap;
+    size_t every;
+} snap_ctx;
+
+static int snapshot_output(const adem_world *world, double time, size_t index,
+                           const adem_creep_progress *p, void *user)
+{
+    snap_ctx *c = user;
+    if (p->stage != ADEM_CREEP_STAGE_CREEP || p->run == 0 || (index + 1) % c->every) return 0;
+    adem_status st = adem_snapshot_write(c->snap, world, time);
+    if (st) fprintf(stderr, "snapshot at t = %g s: %s\n", time, adem_last_error());
+    return st != ADEM_OK;
 }
 
 /* ---- HDF5 (serial C API) ---------------------------------------------------------------- */
@@ -162,7 +184,8 @@ int main(int argc, char **argv)
     const char *csv = ADEM_SOURCE_DIR "/examples/data/mastic_creep_60C.csv";
     const char *prefix = "creep_calibration";
     double diameter = 0.012, height = 0.018, lambda = 0.0;
-    int threads = -1, full = 0;
+    int threads = -1, full = 0, plot = 1;
+    long snapshot_every = 0;
     for (int a = 1; a < argc; ++a) {
         if (!strcmp(argv[a], "--full"))
             full = 1;
@@ -176,12 +199,21 @@ int main(int argc, char **argv)
             threads = atoi(argv[++a]);
         else if (!strcmp(argv[a], "--out") && a + 1 < argc)
             prefix = argv[++a];
-        else if (argv[a][0] != '-')
+        else if (!strcmp(argv[a], "--no-plot"))
+            plot = 0;
+        else if (!strcmp(argv[a], "--snapshot-every") && a + 1 < argc) {
+            char *end;
+            snapshot_every = strtol(argv[++a], &end, 10);
+            if (*end || snapshot_every < 0) {
+                fprintf(stderr, "--snapshot-every %s: expected a whole number >= 0\n", argv[a]);
+                return 2;
+            }
+        } else if (argv[a][0] != '-')
             csv = argv[a];
         else {
             fprintf(stderr,
                     "usage: %s [--full] [--diameter M] [--height M] [--lambda L] "
-                    "[--threads N] [--out PREFIX] [data.csv]\n",
+                    "[--threads N] [--out PREFIX] [--snapshot-every N] [--no-plot] [data.csv]\n",
                     argv[0]);
             return 2;
         }
@@ -238,9 +270,20 @@ int main(int argc, char **argv)
            "correction: fit-and-rescale (%d iteration)\n",
            1e3 * diameter, 1e3 * height, sigma0 / 1e6, td.duration, t_ramp, lambda,
            td.fit_iterations);
+    char snappath[1024];
+    snprintf(snappath, sizeof snappath, "%s_snapshots.h5", prefix);
+    snap_ctx sc = {NULL, (size_t)snapshot_every};
+    if (snapshot_every > 0) {
+        adem_snapshot_def sd;
+        adem_snapshot_def_init(&sd);
+        CHECK(adem_snapshot_create(&sc.snap, snappath, &sd));
+        td.on_output = snapshot_output, td.output_user = &sc;
+    }
     int last[2] = {-1, -10};
     adem_creep_calibration cal;
     CHECK(adem_creep_test_calibrate(&cal, &td, progress, last));
+    int64_t nsnap = adem_snapshot_step_count(sc.snap);
+    adem_snapshot_close(sc.snap);
     print_table("DEM with the Liu/Dai/You parameters", &cal.before);
     print_table("DEM with the corrected parameters", &cal.after);
     printf("\nelastic run: strain %.5e, factor %.4f (the lattice's Maxwell modulus is %.4f E1)\n",
@@ -311,10 +354,16 @@ int main(int argc, char **argv)
             lambda, r);
     fclose(fo);
     printf("\nwrote %s, %s, %s, %s\n", path, fitpath, h5path, bpath);
+    if (snapshot_every > 0)
+        printf("wrote %s and %s_snapshots.xdmf: %lld snapshots of the corrected run, every %ld "
+               "outputs\n",
+               snappath, prefix, (long long)nsnap, snapshot_every);
 
     char cmd[4096];
     snprintf(cmd, sizeof cmd, "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null");
-    if (system(cmd) != 0) {
+    if (!plot) {
+        printf("plot skipped (--no-plot)\n");
+    } else if (system(cmd) != 0) {
         printf("plot skipped: /usr/bin/python3 with matplotlib is not available\n");
     } else {
         snprintf(cmd, sizeof cmd,

@@ -183,6 +183,25 @@ typedef enum adem_creep_correction {
     ADEM_CREEP_CORRECT_FIT = 1
 } adem_creep_correction;
 
+struct adem_creep_progress;
+
+/**
+ * Output callback of a virtual creep test (adem_creep_test_def.on_output): called at each
+ * output time of every creep run, after the strain and stress of that output are recorded,
+ * with the test's `world` as it stands then (valid during the call only; read it with the
+ * world's getters, write it with adem_snapshot_write, do not keep it), the physical `time`
+ * of the output (s), its `index` (0 .. n_output - 1) and the `progress` of the run at that
+ * output (stage, run, strain, stress, steps). Return nonzero to stop the test (it then
+ * returns ADEM_ERR_CALLBACK).
+ */
+typedef int (*adem_creep_output_fn)(const adem_world *world, double time, size_t index,
+                                    const struct adem_creep_progress *progress, void *user);
+
+/** Version of adem_creep_test_def (set by adem_creep_test_def_init()): 2 since the def
+ *  ends with on_output and output_user; a def of the earlier layout (version
+ *  ADEM_DEF_VERSION) is refused with ADEM_ERR_UNINIT. */
+#define ADEM_CREEP_TEST_DEF_VERSION 0x43540002u
+
 /**
  * Definition of a virtual creep test; fill with adem_creep_test_def_init().
  *
@@ -210,7 +229,8 @@ typedef enum adem_creep_correction {
  * to the nominal loading, a linear ramp to `stress` over `ramp_time` and hold.
  */
 typedef struct adem_creep_test_def {
-    uint32_t version;      /**< set by adem_creep_test_def_init(); do not touch */
+    uint32_t version;      /**< set by adem_creep_test_def_init() to
+                                ADEM_CREEP_TEST_DEF_VERSION; do not touch */
     double diameter;       /**< cylinder diameter, m (>= 4 ball_radius); default 0.1 */
     double height;         /**< cylinder height, m (>= 4 ball_radius); default 0.15 */
     double ball_radius;    /**< mastic ball radius r, m (> 0); default 1e-3 */
@@ -259,6 +279,12 @@ typedef struct adem_creep_test_def {
                                            ADEM_CREEP_CORRECT_FIT */
     int fit_iterations;    /**< fit-and-rescale iterations of ADEM_CREEP_CORRECT_FIT (>= 0;
                                 0 = the elastic factor); default 1 */
+    adem_creep_output_fn on_output; /**< called at every output time of every creep run (of
+                                         adem_creep_test_calibrate: the runs before and after
+                                         the correction and the fit runs, not the elastic
+                                         run), with the world: for snapshots of the specimen
+                                         (adem_creep_output_fn); default NULL (none) */
+    void *output_user;     /**< passed to on_output; default NULL */
 } adem_creep_test_def;
 
 /** Fills `def` with the defaults listed in adem_creep_test_def. NULL is a no-op. */
@@ -272,7 +298,7 @@ typedef enum adem_creep_stage {
 } adem_creep_stage;
 
 /** Progress of a virtual creep test, passed to the callback at each output time and about
- *  every 2 % of the run. */
+ *  every 2 % of the run (and to the output callback at each output time). */
 typedef struct adem_creep_progress {
     adem_creep_stage stage; /**< what is running */
     int run;                /**< number of the DEM run in this call, from 0 */

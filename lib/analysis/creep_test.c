@@ -16,7 +16,7 @@ void adem_creep_test_def_init(adem_creep_test_def *def)
 {
     if (!def) return;
     memset(def, 0, sizeof *def);
-    def->version = ADEM_DEF_VERSION;
+    def->version = ADEM_CREEP_TEST_DEF_VERSION;
     def->diameter = 0.1;
     def->height = 0.15;
     def->ball_radius = 1e-3;
@@ -84,7 +84,11 @@ static adem_status check_micro(const adem_burgers_micro *m, const char *fn)
 
 static adem_status check_def(const adem_creep_test_def *def, const char *fn)
 {
-    ADEM_CHECK_DEF(def);
+    if (def->version != ADEM_CREEP_TEST_DEF_VERSION)
+        return adem_fail(ADEM_ERR_UNINIT,
+                         "%s: 'def' was not initialised by adem_creep_test_def_init (version "
+                         "field 0x%x, expected 0x%x)",
+                         fn, (unsigned)def->version, (unsigned)ADEM_CREEP_TEST_DEF_VERSION);
 #define POS(x, unit)                                                                               \
     do {                                                                                           \
         if (!adem_pos(def->x))                                                                     \
@@ -222,9 +226,8 @@ typedef struct run_ctx {
     void *user;
 } run_ctx;
 
-static int report(run_ctx *c, adem_world *w, double t_dem)
+static void progress_now(const run_ctx *c, adem_world *w, double t_dem, adem_creep_progress *out)
 {
-    if (!c->progress) return 0;
     adem_creep_progress p;
     memset(&p, 0, sizeof p);
     p.stage = c->spec->stage;
@@ -240,6 +243,14 @@ static int report(run_ctx *c, adem_world *w, double t_dem)
     adem_world_get_stats(w, &ws);
     p.steps = ws.steps - c->steps0;
     p.wall_seconds = wall_clock() - c->t0_wall;
+    *out = p;
+}
+
+static int report(run_ctx *c, adem_world *w, double t_dem)
+{
+    if (!c->progress) return 0;
+    adem_creep_progress p;
+    progress_now(c, w, t_dem, &p);
     return c->progress(&p, c->user);
 }
 
@@ -416,6 +427,17 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
                                "at t = %g s",
                                t_out[i]);
                 goto done;
+            }
+            if (def->on_output) {
+                adem_creep_progress p;
+                progress_now(&c, w, t_out[i] / lambda, &p);
+                if (def->on_output(w, t_out[i], i, &p, def->output_user)) {
+                    st = adem_fail(ADEM_ERR_CALLBACK,
+                                   "def->on_output stopped the creep test at output %zu, "
+                                   "t = %g s",
+                                   i, t_out[i]);
+                    goto done;
+                }
             }
         }
     }

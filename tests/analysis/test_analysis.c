@@ -164,6 +164,30 @@ static int stop_progress(const adem_creep_progress *p, void *user)
     return 1;
 }
 
+/* What the creep test's output callback saw, call by call. */
+#define LOG_MAX 64
+typedef struct out_log {
+    size_t calls, stop_at; /* stop_at: return 1 at that call (0: never) */
+    double t[LOG_MAX], strain[LOG_MAX], world_time[LOG_MAX];
+    size_t index[LOG_MAX];
+    int run[LOG_MAX];
+    adem_creep_stage stage[LOG_MAX];
+    int64_t spheres[LOG_MAX];
+} out_log;
+
+static int log_output(const adem_world *w, double time, size_t index, const adem_creep_progress *p,
+                      void *user)
+{
+    out_log *L = user;
+    size_t k = L->calls++;
+    if (k >= LOG_MAX) return 1;
+    adem_world_stats ws;
+    if (adem_world_get_stats(w, &ws)) return 1;
+    L->t[k] = time, L->index[k] = index, L->run[k] = p->run, L->stage[k] = p->stage;
+    L->strain[k] = p->strain, L->spheres[k] = ws.spheres, L->world_time[k] = ws.time;
+    return L->stop_at && L->calls == L->stop_at;
+}
+
 /* Elastic contact parameters: the Burger's model reduced to its Maxwell springs. */
 static adem_burgers_micro elastic_micro(double kn, double ks)
 {
@@ -499,8 +523,20 @@ START_TEST(test_creep_elastic_correction)
     d.n_output = 12, d.error_from = 5.0;
     d.correction = ADEM_CREEP_CORRECT_ELASTIC;
     d.threads = 1;
+    out_log L;
+    memset(&L, 0, sizeof L);
+    d.on_output = log_output, d.output_user = &L;
     adem_creep_calibration cal;
     ADEM_OK_OR_FAIL(adem_creep_test_calibrate(&cal, &d, NULL, NULL));
+    /* the output callback: every output of the runs before (run 0) and after (run 2) the
+     * correction, none of the elastic run (run 1) */
+    ck_assert_uint_eq(L.calls, 2 * d.n_output);
+    for (size_t i = 0; i < L.calls; ++i) {
+        size_t j = i % d.n_output;
+        const adem_creep_result *r = i < d.n_output ? &cal.before : &cal.after;
+        ck_assert(L.run[i] == (i < d.n_output ? 0 : 2) && L.stage[i] == ADEM_CREEP_STAGE_CREEP);
+        ck_assert(L.index[i] == j && L.t[i] == r->t[j] && L.strain[i] == r->strain[j]);
+    }
     ck_assert_int_eq(cal.fit_used, 0);
     ck_assert_int_eq(cal.iterations, 0);
     for (int k = 0; k < 4; ++k)
@@ -580,6 +616,51 @@ START_TEST(test_creep_threads_identical)
                   r[1].strain[r[1].n - 1]);
     for (int k = 0; k < 2; ++k)
         adem_creep_result_free(&r[k]);
+}
+END_TEST
+
+START_TEST(test_creep_output_callback)
+{
+    /* def->on_output: once per output time, in order, with the test's own world (its ball
+     * count, its time at the output: the last whole step at or before it) and the strain
+     * the result records there; a nonzero return stops the test. */
+    adem_creep_test_def d;
+    adem_creep_test_def_init(&d);
+    ck_assert_uint_eq(d.version, ADEM_CREEP_TEST_DEF_VERSION);
+    ck_assert_ptr_null(d.on_output);
+    ck_assert_ptr_null(d.output_user);
+    d.diameter = 0.010, d.height = 0.015, d.duration = 20.0, d.lambda = 4000.0;
+    d.n_output = 7, d.threads = 1;
+    out_log L;
+    memset(&L, 0, sizeof L);
+    d.on_output = log_output, d.output_user = &L;
+    adem_creep_result res;
+    ADEM_OK_OR_FAIL(adem_creep_test_run(&res, &d, NULL, NULL));
+    ck_assert_uint_eq(L.calls, d.n_output);
+    ck_assert_uint_eq(res.n, d.n_output);
+    for (size_t i = 0; i < L.calls; ++i) {
+        ck_assert_uint_eq(L.index[i], i);
+        ck_assert(L.t[i] == res.t[i]); /* the output times themselves */
+        ck_assert(i == 0 || L.t[i] > L.t[i - 1]);
+        ck_assert_int_eq(L.spheres[i], res.balls);
+        ck_assert_int_eq(L.run[i], 0);
+        ck_assert_int_eq(L.stage[i], ADEM_CREEP_STAGE_CREEP);
+        ck_assert_msg(L.strain[i] == res.strain[i], "output %zu: strain %.17g, result %.17g", i,
+                      L.strain[i], res.strain[i]);
+        /* the world stands at the output: DEM time = t / lambda, to less than one step */
+        double t_dem = res.t[i] / d.lambda;
+        ck_assert_msg(L.world_time[i] <= t_dem * (1 + 1e-12) && L.world_time[i] > t_dem - res.dt,
+                      "output %zu: world time %.17g s, output %.17g s, step %.3g s", i,
+                      L.world_time[i], t_dem, res.dt);
+    }
+    adem_creep_result_free(&res);
+    /* stopped at the third output */
+    memset(&L, 0, sizeof L);
+    L.stop_at = 3;
+    ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &d, NULL, NULL), ADEM_ERR_CALLBACK,
+                      "on_output stopped the creep test at output 2");
+    ck_assert_uint_eq(L.calls, 3);
+    ck_assert_ptr_null(res.t);
 }
 END_TEST
 
@@ -686,6 +767,10 @@ START_TEST(test_creep_bad_input)
     ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, NULL, NULL), ADEM_ERR_UNINIT, "_def_init");
     ADEM_ASSERT_FAILS(adem_creep_test_calibrate(&cal, &bad, NULL, NULL), ADEM_ERR_UNINIT,
                       "_def_init");
+    /* a def of the layout before on_output (the shared version tag) */
+    bad = d, bad.version = ADEM_DEF_VERSION;
+    ADEM_ASSERT_FAILS(adem_creep_test_run(&res, &bad, NULL, NULL), ADEM_ERR_UNINIT,
+                      "version field 0x41440001, expected 0x43540002");
     static const double times_bad[3] = {1.0, 0.5, 2.0};
     static const double times_late[2] = {1.0, 4000.0};
 #define BAD(field, value, needle)                                                                  \
@@ -758,6 +843,7 @@ Suite *analysis_suite(void)
         {"creep_elastic_correction", test_creep_elastic_correction, 120},
         {"time_scaling", test_time_scaling, 300},
         {"creep_threads_identical", test_creep_threads_identical, 300},
+        {"creep_output_callback", test_creep_output_callback, 120},
         {"servo_bad_input", test_servo_bad_input, 30},
         {"creep_bad_input", test_creep_bad_input, 60},
     };

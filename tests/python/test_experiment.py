@@ -15,6 +15,7 @@ if not X.has_experiment:
                 % ", ".join(X.experiment_missing), allow_module_level=True)
 
 ADEM_DEF_VERSION = 0x41440001
+ADEM_CREEP_TEST_DEF_VERSION = 0x43540002  # experiment.h: the def ends with on_output
 
 
 def fcc_cylinder(D, H, r):
@@ -36,16 +37,17 @@ def fcc_cylinder(D, H, r):
     return np.array(pts)
 
 
-@pytest.mark.parametrize("cls,fn", [(X.ServoDef, "adem_servo_def_init"),
-                                    (X.CreepTestDef, "adem_creep_test_def_init")])
-def test_def_init_writes_exactly_the_struct(cls, fn):
+@pytest.mark.parametrize("cls,fn,tag", [(X.ServoDef, "adem_servo_def_init", ADEM_DEF_VERSION),
+                                        (X.CreepTestDef, "adem_creep_test_def_init",
+                                         ADEM_CREEP_TEST_DEF_VERSION)])
+def test_def_init_writes_exactly_the_struct(cls, fn, tag):
     guard = 64
     size = ctypes.sizeof(cls)
     buf = (ctypes.c_ubyte * (size + guard))(*([0xAB] * (size + guard)))
     getattr(_lib.lib, fn)(ctypes.cast(buf, ctypes.POINTER(cls)))
     assert bytes(buf[size:]) == b"\xab" * guard, "C wrote past the ctypes struct"
     d = cls.from_buffer(buf)
-    assert d.version == ADEM_DEF_VERSION
+    assert d.version == tag
 
 
 def test_defaults_land_in_named_fields():
@@ -57,6 +59,7 @@ def test_defaults_land_in_named_fields():
     assert d.duration == 1800.0 and getattr(d, "lambda") == 1000.0
     assert (d.safety, d.local_damping, d.n_output, d.error_from) == (0.8, 0.7, 40, 5.0)
     assert (d.correction, d.fit_iterations) == (1, 1)
+    assert d.on_output is None and d.output_user is None
     s = X.ServoDef()
     _lib.lib.adem_servo_def_init(ctypes.byref(s))
     assert (s.mode, s.target, s.relax, s.interval) == (0, 0.07e6, 0.5, 1)
@@ -173,3 +176,5 @@ def test_creep_test_bad_def_names_field(field, value, needle):
         assert ei.value.name == "ADEM_ERR_INVALID"
     with pytest.raises(TypeError, match="no_such"):
         adem.creep_test_run(no_such=1.0)
+    with pytest.raises(TypeError, match="on_output"):  # the C callback is not bound
+        adem.creep_test_run(on_output=1)

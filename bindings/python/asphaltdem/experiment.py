@@ -51,7 +51,9 @@ class CreepTestDef(S._Struct):
                 ("ramp_time", _d), ("duration", _d), ("lambda", _d), ("dt", _d),
                 ("safety", _d), ("local_damping", _d), ("bond_gap", _d),
                 ("output_times", _cd_p), ("n_output", _sz), ("error_from", _d),
-                ("threads", _i), ("correction", _i), ("fit_iterations", _i)]
+                ("threads", _i), ("correction", _i), ("fit_iterations", _i),
+                # adem_creep_output_fn and its user pointer (not bound: left NULL)
+                ("on_output", ctypes.c_void_p), ("output_user", ctypes.c_void_p)]
 
 
 class CreepProgress(S._Struct):
@@ -283,7 +285,7 @@ def _creep_def(kw):
     d = CreepTestDef()
     lib.adem_creep_test_def_init(ctypes.byref(d))
     keep = []
-    names = {n for n, _ in CreepTestDef._fields_} - {"version"}
+    names = {n for n, _ in CreepTestDef._fields_} - {"version", "on_output", "output_user"}
     unknown = set(kw) - names
     if unknown:
         raise TypeError("unknown adem_creep_test_def field(s): %s" % ", ".join(sorted(unknown)))
