@@ -10,7 +10,9 @@ The C headers (include/asphaltdem/*.h) are the reference; this package mirrors t
 - Specimen (specimen.h, asphaltdem.specimen): virtual asphalt specimens, files, sections;
 - Wheel, WheelTracking (wheel_tracking.h, asphaltdem.wheel_tracking): the loaded rolling
   wheel and the virtual wheel tracking test (rut depth, DS, the skeleton's micromechanics);
-- Snapshot (io.h, asphaltdem.snapshot): HDF5 + XDMF snapshots that ParaView opens.
+- Snapshot (io.h, asphaltdem.snapshot): HDF5 + XDMF snapshots that ParaView opens;
+- checkpoint_write, checkpoint_restore, checkpoint_extra (io.h, asphaltdem.checkpoint): stop
+  a run of a world and go on later, bit for bit.
 
 Every failing C call raises asphaltdem.Error (a RuntimeError) with .status, .name and the
 library's message. Units are SI throughout. The library is found through ASPHALTDEM_LIBRARY,
@@ -57,3 +59,9 @@ from . import snapshot  # noqa: F401
 from .snapshot import Snapshot, has_snapshot, read_snapshots
 
 __all__ += ["Snapshot", "has_snapshot", "read_snapshots", "snapshot"]
+
+from . import checkpoint  # noqa: F401
+from .checkpoint import checkpoint_extra, checkpoint_restore, checkpoint_write, has_checkpoint
+
+__all__ += ["checkpoint", "checkpoint_extra", "checkpoint_restore", "checkpoint_write",
+            "has_checkpoint"]

@@ -243,9 +243,13 @@ class SnapshotDef(_Struct):
                 ("deflate", _i)]
 
 
+class IoExtra(_Struct):
+    _fields_ = [("name", ctypes.c_char_p), ("data", ctypes.POINTER(_d)), ("n", ctypes.c_size_t)]
+
+
 # The C name of every mirrored struct, for the layout test.
 C_NAMES = {
-    SnapshotDef: "adem_snapshot_def",
+    SnapshotDef: "adem_snapshot_def", IoExtra: "adem_io_extra",
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
     ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
