@@ -290,7 +290,8 @@ class Specimen(Handle):
 
     @classmethod
     def load(cls, path):
-        """Loads a specimen saved by save() (adem_specimen_load)."""
+        """Loads a specimen saved by save() (adem_specimen_load: every value is checked, a
+        damaged or hostile file raises asphaltdem.Error)."""
         return cls._wrap(lib.adem_specimen_load, os.fsencode(path))
 
     # ------------------------------------------------------------ life cycle
@@ -303,7 +304,8 @@ class Specimen(Handle):
     # ------------------------------------------------------------ files
 
     def save(self, path):
-        """Saves to an HDF5 file (adem_specimen_save; atomic via path + '.tmp')."""
+        """Saves to an HDF5 file and an XDMF file beside it for ParaView (path with .h5
+        replaced by .xdmf), each crash-safe (adem_specimen_save; schema in specimen.h)."""
         call(lib.adem_specimen_save, self._require(), os.fsencode(path))
 
     # ------------------------------------------------------------ description
