@@ -163,8 +163,8 @@ static void specimen_file(const char *dir)
            "mastic balls, %lld bonds; generated in %.1f s):\n"
            "  save %.2f s  load %.2f s  %lld bytes (%.1f MB)\n",
            ADEM_SPECIMEN_SCHEMA_VERSION, (long long)o.aggregates, (long long)o.pebbles,
-           (long long)o.mastic_balls, (long long)o.bonds, t1 - t0, t2 - t1, t3 - t2,
-           file_size(h5), 1e-6 * (double)file_size(h5));
+           (long long)o.mastic_balls, (long long)o.bonds, t1 - t0, t2 - t1, t3 - t2, file_size(h5),
+           1e-6 * (double)file_size(h5));
     adem_specimen_destroy(s);
     adem_specimen_destroy(t);
     remove(h5);
@@ -187,8 +187,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[a], "--specimen"))
             specimen = 1;
         else {
-            fprintf(stderr, "usage: %s [--n N] [--threads T] [--dir DIR] [--specimen]\n",
-                    argv[0]);
+            fprintf(stderr, "usage: %s [--n N] [--threads T] [--dir DIR] [--specimen]\n", argv[0]);
             return 2;
         }
     }
@@ -213,8 +212,8 @@ int main(int argc, char **argv)
             if (!c && levels[k] != 0 && levels[k] != 4) continue;
             double sec, bytes;
             bench_snapshot(&s, dir, levels[k], c, &sec, &bytes);
-            printf("  %-8d %-8s %12.4f %14.2f %14.1f%s\n", levels[k], c ? "yes" : "no",
-                   sec * per, 1e-6 * bytes * per, bytes / (double)n,
+            printf("  %-8d %-8s %12.4f %14.2f %14.1f%s\n", levels[k], c ? "yes" : "no", sec * per,
+                   1e-6 * bytes * per, bytes / (double)n,
                    levels[k] == 4 && c ? "   (the default)" : "");
         }
     scene_free(&s);

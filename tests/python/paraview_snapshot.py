@@ -9,7 +9,23 @@ import subprocess
 import sys
 import tempfile
 
-PV_SCRIPT = r'''
+# pvpython code shared with paraview_specimen.py: calls leaf(dataset, block name) for every
+# dataset of a reader's output
+PV_WALK = r'''
+def walk(o, name, leaf):
+    if o.IsA("vtkMultiBlockDataSet"):
+        for i in range(o.GetNumberOfBlocks()):
+            md = o.GetMetaData(i)
+            nm = md.Get(o.NAME()) if md is not None and md.Has(o.NAME()) else name
+            walk(o.GetBlock(i), nm, leaf)
+    elif o.IsA("vtkMultiPieceDataSet"):
+        for i in range(o.GetNumberOfPieces()):
+            walk(o.GetPiece(i), name, leaf)
+    elif o is not None:
+        leaf(o, name)
+'''
+
+PV_SCRIPT = PV_WALK + r'''
 import sys
 from paraview.simple import Xdmf3ReaderS
 from paraview import servermanager as sm
@@ -18,18 +34,8 @@ print("times", len(r.TimestepValues))
 for t in r.TimestepValues:
     r.UpdatePipeline(t)
     seen = []
-    def walk(o, name):
-        if o.IsA("vtkMultiBlockDataSet"):
-            for i in range(o.GetNumberOfBlocks()):
-                md = o.GetMetaData(i)
-                nm = md.Get(o.NAME()) if md is not None and md.Has(o.NAME()) else name
-                walk(o.GetBlock(i), nm)
-        elif o.IsA("vtkMultiPieceDataSet"):
-            for i in range(o.GetNumberOfPieces()):
-                walk(o.GetPiece(i), name)
-        elif o is not None:
-            seen.append("%s %d %d" % (name, o.GetNumberOfPoints(), o.GetNumberOfCells()))
-    walk(sm.Fetch(r), "?")
+    walk(sm.Fetch(r), "?", lambda o, name: seen.append(
+        "%s %d %d" % (name, o.GetNumberOfPoints(), o.GetNumberOfCells())))
     print("step", " | ".join(seen))
 '''
 

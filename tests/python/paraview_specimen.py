@@ -11,29 +11,23 @@ import subprocess
 import sys
 import tempfile
 
-PV_SCRIPT = r'''
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from paraview_snapshot import PV_WALK  # noqa: E402
+
+PV_SCRIPT = PV_WALK + r'''
 import sys
 from paraview.simple import Xdmf3ReaderT, XDMFReader
 from paraview import servermanager as sm
-def walk(o, name):
-    if o.IsA("vtkMultiBlockDataSet"):
-        for i in range(o.GetNumberOfBlocks()):
-            md = o.GetMetaData(i)
-            nm = md.Get(o.NAME()) if md is not None and md.Has(o.NAME()) else name
-            walk(o.GetBlock(i), nm)
-    elif o.IsA("vtkMultiPieceDataSet"):
-        for i in range(o.GetNumberOfPieces()):
-            walk(o.GetPiece(i), name)
-    elif o is not None:
-        a = o.GetPointData().GetArray("radius")
-        lo, hi = a.GetRange() if a is not None else (-1.0, -1.0)
-        p0 = o.GetPoint(0) if o.GetNumberOfPoints() else (0.0, 0.0, 0.0)
-        print("block %s %s %d %d %.17g %.17g %.17g %.17g %.17g" % (reader, name,
-              o.GetNumberOfPoints(), o.GetNumberOfCells(), lo, hi, p0[0], p0[1], p0[2]))
+def leaf(o, name):
+    a = o.GetPointData().GetArray("radius")
+    lo, hi = a.GetRange() if a is not None else (-1.0, -1.0)
+    p0 = o.GetPoint(0) if o.GetNumberOfPoints() else (0.0, 0.0, 0.0)
+    print("block %s %s %d %d %.17g %.17g %.17g %.17g %.17g" % (reader, name,
+          o.GetNumberOfPoints(), o.GetNumberOfCells(), lo, hi, p0[0], p0[1], p0[2]))
 for reader, r in (("xdmf3", Xdmf3ReaderT(FileName=[sys.argv[1]])),
                   ("xdmf2", XDMFReader(FileNames=[sys.argv[1]]))):
     r.UpdatePipeline()
-    walk(sm.Fetch(r), "?")
+    walk(sm.Fetch(r), "?", leaf)
 '''
 
 

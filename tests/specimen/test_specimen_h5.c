@@ -369,33 +369,30 @@ static void copy_file(const char *from, const char *to)
     fclose(g);
 }
 
-/* Sets element `index` (a flat index) of a float64 dataset. */
-static void set_f64(hid_t fid, const char *path, hsize_t index, double v)
+/* Sets element `index` (a flat index) of a dataset to *v of memory type mtype. */
+static void set_elem(hid_t fid, const char *path, hsize_t index, hid_t mtype, const void *v)
 {
     hid_t d = H5Dopen2(fid, path, H5P_DEFAULT), sp = H5Dget_space(d);
     hssize_t n = H5Sget_simple_extent_npoints(sp);
+    size_t es = H5Tget_size(mtype);
     ck_assert((hsize_t)n > index);
-    double *buf = malloc((size_t)n * sizeof *buf);
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-    buf[index] = v;
-    ck_assert(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0);
+    char *buf = malloc((size_t)n * es);
+    H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+    memcpy(buf + index * es, v, es);
+    ck_assert(H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0);
     free(buf);
     H5Sclose(sp);
     H5Dclose(d);
 }
 
+static void set_f64(hid_t fid, const char *path, hsize_t index, double v)
+{
+    set_elem(fid, path, index, H5T_NATIVE_DOUBLE, &v);
+}
+
 static void set_i64(hid_t fid, const char *path, hsize_t index, int64_t v)
 {
-    hid_t d = H5Dopen2(fid, path, H5P_DEFAULT), sp = H5Dget_space(d);
-    hssize_t n = H5Sget_simple_extent_npoints(sp);
-    ck_assert((hsize_t)n > index);
-    int64_t *buf = malloc((size_t)n * sizeof *buf);
-    H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-    buf[index] = v;
-    ck_assert(H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0);
-    free(buf);
-    H5Sclose(sp);
-    H5Dclose(d);
+    set_elem(fid, path, index, H5T_NATIVE_INT64, &v);
 }
 
 static void set_i32_attr(hid_t loc, const char *name, int32_t v)
