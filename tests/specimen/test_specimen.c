@@ -713,6 +713,15 @@ static void tmp_path(char *buf, size_t n, const char *name)
     snprintf(buf, n, "%s/adem_spec_%ld_%s", dir && *dir ? dir : "/tmp", (long)getpid(), name);
 }
 
+/* Removes a saved specimen: path (*.h5) and the XDMF that adem_specimen_save writes beside it. */
+static void remove_saved(const char *path)
+{
+    char x[600];
+    snprintf(x, sizeof x, "%.*s.xdmf", (int)(strlen(path) - 3), path);
+    remove(path);
+    remove(x);
+}
+
 START_TEST(test_hdf5_round_trip)
 {
     ck_assert_ptr_nonnull(g_box);
@@ -758,7 +767,7 @@ START_TEST(test_hdf5_round_trip)
     ADEM_OK_OR_FAIL(adem_specimen_load(&s, path));
     ck_assert(specimen_hash(s) == specimen_hash(g_box));
     adem_specimen_destroy(s);
-    remove(path);
+    remove_saved(path);
 }
 END_TEST
 
@@ -822,7 +831,7 @@ START_TEST(test_hdf5_bad_files)
     H5Fclose(fid);
     ADEM_ASSERT_FAILS(adem_specimen_load(&s, path), ADEM_ERR_FORMAT, "/pebbles/radius");
     ck_assert_ptr_null(s);
-    remove(path);
+    remove_saved(path);
     remove(bad);
 }
 END_TEST
@@ -1311,7 +1320,7 @@ START_TEST(test_plane_determinism_and_file)
     ADEM_OK_OR_FAIL(adem_specimen_save(p1, path));
     adem_specimen *q = NULL;
     ADEM_OK_OR_FAIL(adem_specimen_load(&q, path));
-    remove(path);
+    remove_saved(path);
     ck_assert_uint_eq(specimen_hash(q), h1);
     ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&b, q));
     ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "plane statistics change through the file");

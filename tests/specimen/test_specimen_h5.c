@@ -350,6 +350,9 @@ START_TEST(test_previous_schema_loads)
     assert_same(g_box, t);
     adem_specimen_destroy(t);
     remove(path);
+    char xdmf[520];
+    snprintf(xdmf, sizeof xdmf, "%.*s.xdmf", (int)(strlen(path) - 3), path);
+    remove(xdmf);
 }
 END_TEST
 
