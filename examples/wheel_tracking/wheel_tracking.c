@@ -85,6 +85,7 @@ static void usage(FILE *f)
         "                           wheel and the mould) at the start and every N passes\n"
         "                           (default 0: none; a resumed run starts a new series)\n"
         "  --quiet                  no progress lines\n"
+        "  --no-plot                no PNG plots\n"
         "  -h, --help               this text\n",
         DEFAULT_PASSES);
 }
@@ -337,7 +338,7 @@ int main(int argc, char **argv)
     double ckpt_every = 300.0;
     double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
     long long passes = 0, snap_every = 0;
-    int every = 4, quiet = 0;
+    int every = 4, quiet = 0, plots = 1;
     enum {
         O_SPEC = 256,
         O_SPECF,
@@ -357,7 +358,8 @@ int main(int argc, char **argv)
         O_QUIET,
         O_RESUME,
         O_CKPT,
-        O_SNAP
+        O_SNAP,
+        O_NOPLOT
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -378,6 +380,7 @@ int main(int argc, char **argv)
                                          {"resume", required_argument, 0, O_RESUME},
                                          {"checkpoint-every", required_argument, 0, O_CKPT},
                                          {"snapshot-every", required_argument, 0, O_SNAP},
+                                         {"no-plot", no_argument, 0, O_NOPLOT},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -477,6 +480,9 @@ int main(int argc, char **argv)
             break;
         case O_QUIET:
             quiet = 1;
+            break;
+        case O_NOPLOT:
+            plots = 0;
             break;
         default:
             usage(stderr);
@@ -745,7 +751,9 @@ int main(int argc, char **argv)
            out_dir);
 
     char cmd[8192];
-    if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
+    if (!plots) {
+        /* (asked) */
+    } else if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
         printf("plots skipped: /usr/bin/python3 with matplotlib is not available\n");
     } else {
         snprintf(cmd, sizeof cmd,
