@@ -8,7 +8,7 @@ test_sources = []
 check_suites = []
 fs = import('fs')
 foreach area : ['core', 'world', 'contact', 'integrate', 'fixture', 'material', 'specimen',
-             'analysis', 'io', 'stress']
+             'analysis', 'io', 'harden', 'stress']
   if fs.exists(area / 'meson.build') and fs.exists(area / ('test_' + area + '.c'))
     subdir(area)
   endif

@@ -202,6 +202,16 @@ typedef int (*adem_creep_output_fn)(const adem_world *world, double time, size_t
  *  ADEM_DEF_VERSION) is refused with ADEM_ERR_UNINIT. */
 #define ADEM_CREEP_TEST_DEF_VERSION 0x43540002u
 
+/** Most output times of a creep test (adem_creep_test_def.n_output): more is
+ *  ADEM_ERR_INVALID, refused before anything is allocated. */
+#define ADEM_CREEP_TEST_MAX_OUTPUT 1000000
+
+/** Most balls a creep test's cylinder may hold: the count is estimated from the lattice's
+ *  packing density, 0.7405 (diameter/2)^2 height / (4/3 ball_radius^3), before the lattice
+ *  is built, and a cylinder over this limit is ADEM_ERR_INVALID at once (the default
+ *  specimen holds about 2e5 balls; a 1e7-ball creep test would run for days). */
+#define ADEM_CREEP_TEST_MAX_BALLS 10000000
+
 /**
  * Definition of a virtual creep test; fill with adem_creep_test_def_init().
  *
@@ -268,8 +278,8 @@ typedef struct adem_creep_test_def {
     const double *output_times; /**< physical output times, s (finite, 0 < t <= duration,
                                      increasing), or NULL for `n_output` times log-spaced from
                                      duration/1000 to duration; default NULL */
-    size_t n_output;       /**< number of output times (>= 2 with output_times NULL);
-                                default 40 */
+    size_t n_output;       /**< number of output times (>= 2 with output_times NULL, at
+                                most ADEM_CREEP_TEST_MAX_OUTPUT); default 40 */
     double error_from;     /**< the error statistics and the fit of the correction use the
                                 output times t >= error_from, physical s (>= 0, before the
                                 last output time); it leaves out the loading transient, which

@@ -334,7 +334,10 @@ typedef enum adem_stress_unit {
  * lines are comments; text after a '#' on a data line is a comment too. The first
  * non-comment line may be a header: it is one only if none of its fields is a number. Every
  * other line must have numbers (strtod syntax, finite) in the used columns; time strictly
- * increasing. Anything else is ADEM_ERR_FORMAT with the file name and line number.
+ * increasing; the strain and stress must stay finite when converted to SI units (a stress in
+ * MPa of 1e305 does not). A UTF-8 byte order mark at the start of the file is skipped; a NUL
+ * byte anywhere is an error. Anything else is ADEM_ERR_FORMAT with the file name and line
+ * number.
  */
 typedef struct adem_creep_csv_def {
     uint32_t version;           /**< set by adem_creep_csv_def_init() */

@@ -81,8 +81,17 @@ ADEM_API int32_t adem_world_material_count(const adem_world *world);
 typedef enum adem_body_kind { ADEM_BODY_BALL = 0, ADEM_BODY_CLUMP = 1 } adem_body_kind;
 
 /**
+ * Most spheres (balls and pebbles) a world holds. Adding more is ADEM_ERR_INVALID, refused
+ * before any caller array is read (so a wrong count such as SIZE_MAX is an error, not a read
+ * past the arrays).
+ */
+#define ADEM_WORLD_MAX_SPHERES 2147483647
+
+/**
  * Adds a ball of `radius` (m) at `pos` (m) with the material's density; `*out_id` (may be
- * NULL) gets the body id.
+ * NULL) gets the body id. ADEM_ERR_INVALID for a radius that is not finite and > 0, or whose
+ * mass or moment of inertia is not a finite normal number (1e300 m, 1e-300 m), or a position
+ * that is not finite; ADEM_ERR_RANGE for an undefined material.
  */
 ADEM_API adem_status adem_world_add_ball(adem_world *world, int32_t material,
                                          const double pos[3], double radius, int64_t *out_id);
@@ -90,7 +99,8 @@ ADEM_API adem_status adem_world_add_ball(adem_world *world, int32_t material,
 /**
  * Adds `n` balls at once: `pos` holds 3n doubles, `radius` n doubles. The ids are
  * consecutive; `*out_first_id` (may be NULL) gets the first. All-or-nothing: on failure no
- * ball is added and the message names the first bad index.
+ * ball is added and the message names the first bad index. Checks as adem_world_add_ball,
+ * and n = 0 or more than ADEM_WORLD_MAX_SPHERES in all is ADEM_ERR_INVALID.
  */
 ADEM_API adem_status adem_world_add_balls(adem_world *world, int32_t material, size_t n,
                                           const double *pos, const double *radius,

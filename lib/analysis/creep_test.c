@@ -112,6 +112,15 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
                          "%s: the cylinder %g x %g m is too small for balls of "
                          "radius %g m (diameter and height must be >= 4 r)",
                          fn, def->diameter, def->height, r);
+    /* the lattice's ball count, estimated before it is built: a cylinder 1e6 m high or balls
+     * of 1e-6 m would otherwise loop for minutes before running out of memory */
+    double balls = 0.7405 * 0.75 * (0.5 * def->diameter) * (0.5 * def->diameter) *
+                   (def->height / r) / (r * r);
+    if (!(balls <= ADEM_CREEP_TEST_MAX_BALLS))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: the cylinder %g x %g m holds about %.3g balls of radius %g m, "
+                         "more than ADEM_CREEP_TEST_MAX_BALLS = %d",
+                         fn, def->diameter, def->height, balls, r, ADEM_CREEP_TEST_MAX_BALLS);
     if (!(isfinite(def->nu) && def->nu > -1.0 && def->nu < 0.5))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->nu = %g must be in (-1, 0.5)", fn, def->nu);
     if (!micro_is_zero(&def->micro)) {
@@ -141,6 +150,10 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
     if (!adem_nonneg(def->bond_gap) || def->bond_gap > 0.1 * r)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->bond_gap = %g m must be in [0, 0.1 r = %g]",
                          fn, def->bond_gap, 0.1 * r);
+    if (def->n_output > ADEM_CREEP_TEST_MAX_OUTPUT)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->n_output = %zu is more than ADEM_CREEP_TEST_MAX_OUTPUT = %d",
+                         fn, def->n_output, ADEM_CREEP_TEST_MAX_OUTPUT);
     if (def->output_times) {
         if (def->n_output < 1)
             return adem_fail(ADEM_ERR_INVALID, "%s: def->n_output = %zu must be >= 1", fn,
@@ -546,8 +559,8 @@ adem_status adem_creep_test_run(adem_creep_result *out, const adem_creep_test_de
     adem_status st = check_def(def, __func__);
     if (st) return st;
     run_spec spec = {.stage = ADEM_CREEP_STAGE_CREEP, .run = 0};
-    if ((st = initial_micro(def, &spec.micro))) return st;
-    return creep_run(def, &spec, out, progress, user);
+    if ((st = initial_micro(def, &spec.micro))) return adem_fail_in(st, __func__);
+    return adem_fail_in(creep_run(def, &spec, out, progress, user), __func__);
 }
 
 /* Scales the eight contact parameters by the element factors f = (Maxwell spring, Maxwell
@@ -615,7 +628,7 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
     adem_status st = check_def(def, __func__);
     if (st) return st;
     adem_burgers_micro m0;
-    if ((st = initial_micro(def, &m0))) return st;
+    if ((st = initial_micro(def, &m0))) return adem_fail_in(st, __func__);
     out->micro_initial = m0;
     int run = 0;
     run_spec spec = {.micro = m0, .stage = ADEM_CREEP_STAGE_CREEP, .run = run++};
@@ -665,5 +678,5 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
     return ADEM_OK;
 fail:
     adem_creep_calibration_free(out);
-    return st;
+    return adem_fail_in(st, __func__);
 }

@@ -59,6 +59,21 @@ void *adem_realloc(void *p, size_t n, size_t size);
 /* Grows *p (element size `size`) to hold at least `need` elements; capacity in *cap. */
 adem_status adem_grow(void **p, size_t *cap, size_t need, size_t size);
 
+/* Sizes that come from the caller (counts, widths, element sizes) are multiplied here and
+ * nowhere by hand: *out = a * b, or ADEM_ERR_INVALID with the message "fn: what = a x b
+ * overflows size_t" (what names the quantity, e.g. "def->n_output x sizeof(double)") and
+ * *out = 0 when the product does not fit. */
+adem_status adem_size_mul(size_t *out, size_t a, size_t b, const char *fn, const char *what);
+
+/* malloc of n elements of `size` bytes (at least one byte), the product checked as by
+ * adem_size_mul; NULL with the message set (ADEM_ERR_INVALID on overflow, ADEM_ERR_NOMEM
+ * naming fn and what when malloc fails; *st gets the status when st is not NULL). */
+void *adem_alloc_array(size_t n, size_t size, const char *fn, const char *what, adem_status *st);
+
+/* A public function that passes on the failure `st` of a call it made (a public function of
+ * another module, a file reader): makes the message start with "fn: " unless it already does, so that the caller reads the function it called; returns st. */
+adem_status adem_fail_in(adem_status st, const char *fn);
+
 /* Common validation, each failing with a message that names the function and the value. */
 #define ADEM_CHECK_NULL(ptr)                                                          \
     do {                                                                              \

@@ -78,3 +78,45 @@ adem_status adem_grow(void **p, size_t *cap, size_t need, size_t size)
     *cap = c;
     return ADEM_OK;
 }
+
+adem_status adem_size_mul(size_t *out, size_t a, size_t b, const char *fn, const char *what)
+{
+    if (b != 0 && a > SIZE_MAX / b) {
+        *out = 0;
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s = %zu x %zu overflows size_t", fn, what, a, b);
+    }
+    *out = a * b;
+    return ADEM_OK;
+}
+
+void *adem_alloc_array(size_t n, size_t size, const char *fn, const char *what, adem_status *st)
+{
+    size_t bytes;
+    adem_status s = adem_size_mul(&bytes, n, size, fn, what);
+    void *p = NULL;
+    if (!s) {
+        p = malloc(bytes ? bytes : 1);
+        if (!p)
+            s = adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %s (%zu x %zu bytes)", fn, what,
+                          n, size);
+    }
+    if (st) *st = s;
+    return p;
+}
+
+adem_status adem_fail_in(adem_status st, const char *fn)
+{
+    size_t n = strlen(fn);
+    if (st == ADEM_OK || (strncmp(errmsg, fn, n) == 0 && errmsg[n] == ':')) return st;
+    char tmp[ADEM_ERRMSG_LEN];
+    memcpy(tmp, errmsg, sizeof tmp);
+    const char *old = tmp[0] ? tmp : adem_status_str(st);
+    size_t m = n + 2 < sizeof errmsg ? n + 2 : sizeof errmsg - 1;
+    snprintf(errmsg, m + 1, "%s: ", fn);
+    size_t k = strlen(errmsg);
+    size_t rest = strlen(old);
+    if (rest > sizeof errmsg - 1 - k) rest = sizeof errmsg - 1 - k;
+    memcpy(errmsg + k, old, rest);
+    errmsg[k + rest] = '\0';
+    return st;
+}

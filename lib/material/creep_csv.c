@@ -29,7 +29,10 @@ void adem_creep_csv_def_init(adem_creep_csv_def *def)
 
 static adem_status check_csv_def(const char *fn, const adem_creep_csv_def *def)
 {
-    ADEM_CHECK_DEF(def);
+    if (def->version != ADEM_DEF_VERSION)
+        return adem_fail(ADEM_ERR_UNINIT,
+                         "%s: 'def' was not initialised by adem_creep_csv_def_init (version "
+                         "field 0x%x)", fn, (unsigned)def->version);
     const char d = def->delimiter;
     if (d != 0 && d != ',' && d != ';' && d != ' ' && d != '\t')
         return adem_fail(ADEM_ERR_INVALID,
@@ -155,6 +158,18 @@ static adem_status read_file(const char *fn, adem_creep_data *out, const char *p
     ssize_t len;
     while ((len = getline(&line, &line_cap, f)) != -1) {
         ++lineno;
+        /* a UTF-8 byte order mark (spreadsheets write one) is not data */
+        if (lineno == 1 && len >= 3 && memcmp(line, "\xEF\xBB\xBF", 3) == 0) {
+            memmove(line, line + 3, (size_t)len - 2);
+            len -= 3;
+        }
+        /* a NUL byte would cut the line short unseen */
+        size_t nul = strlen(line);
+        if (nul < (size_t)len) {
+            st = adem_fail(ADEM_ERR_FORMAT, "%s: %s:%zu: a NUL byte at column %zu", fn, path,
+                           lineno, nul + 1);
+            goto done;
+        }
         if ((size_t)len + 1 > work_cap) {
             char *w = realloc(work, (size_t)len + 1);
             if (!w) {
@@ -211,14 +226,24 @@ static adem_status read_file(const char *fn, adem_creep_data *out, const char *p
             adem_grow((void **)&out->strain, &cap_e, out->n + 1, sizeof *out->strain) ||
             (want_stress &&
              adem_grow((void **)&out->stress, &cap_s, out->n + 1, sizeof *out->stress))) {
-            st = ADEM_ERR_NOMEM;
+            st = adem_fail_in(ADEM_ERR_NOMEM, fn);
+            goto done;
+        }
+        const double strain = def->strain_kind == ADEM_CREEP_DEFORMATION_MM
+                                  ? v[1] * 1e-3 / def->height
+                                  : v[1];
+        const double stress = v[2] * stress_scale;
+        if (!isfinite(strain) || !isfinite(stress)) {
+            st = adem_fail(ADEM_ERR_FORMAT,
+                           "%s: %s:%zu: the %s %g overflows in SI units (%g), got '%s'", fn,
+                           path, lineno, isfinite(strain) ? "stress" : "deformation",
+                           isfinite(strain) ? v[2] : v[1], isfinite(strain) ? stress : strain,
+                           shown);
             goto done;
         }
         out->t[out->n] = v[0];
-        out->strain[out->n] = def->strain_kind == ADEM_CREEP_DEFORMATION_MM
-                                  ? v[1] * 1e-3 / def->height
-                                  : v[1];
-        if (want_stress) out->stress[out->n] = v[2] * stress_scale;
+        out->strain[out->n] = strain;
+        if (want_stress) out->stress[out->n] = stress;
         out->n++;
         prev_lineno = lineno;
     }

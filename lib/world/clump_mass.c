@@ -106,7 +106,8 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
         free(iv);
     }
     if (!(V > 0))
-        return adem_fail(ADEM_ERR_INVALID, "clump mass properties: zero volume (resolution %d)", res);
+        return adem_fail(ADEM_ERR_INVALID, "the union of the pebbles has no volume on a grid of %d "
+                         "columns (resolution)", res);
     for (int k = 0; k < 3; ++k) cen[k] = S[k] / V;
     /* central second moments */
     double cxx = M[0] - V * cen[0] * cen[0], cyy = M[1] - V * cen[1] * cen[1],

@@ -248,27 +248,69 @@ static void push_sphere(adem_store *s, const double *x, double r, int32_t mat, i
     s->inv_mb[i] = 1.0 / mass;
 }
 
-adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
-                                 const double *radius, int64_t *out_first_id)
+/* A sphere of radius r (m) of material mat (`what`[k], no index for k = SIZE_MAX) must have a mass and a moment of inertia that are
+ * normal numbers (not 0, subnormal or infinite): 1e-300 m gives a mass of 0 kg, 1e300 m an
+ * infinite one, and either breaks the inverse masses of the step. */
+static adem_status check_sphere(const adem_world *w, int32_t mat, double r, const char *fn,
+                                const char *what, size_t k)
 {
-    ADEM_CHECK_NULL(w);
-    adem_status st = check_mat(w, material, __func__);
+    double m = ball_mass(w, mat, r), inertia = 0.4 * m * r * r;
+    if (isnormal(m) && isnormal(inertia)) return ADEM_OK;
+    char idx[32] = "";
+    if (k != SIZE_MAX) snprintf(idx, sizeof idx, "[%zu]", k);
+    return adem_fail(ADEM_ERR_INVALID,
+                     "%s: %s%s = %g m gives a mass of %g kg and a moment of inertia of %g kg "
+                     "m^2 (density %g kg/m^3), which must be finite and > 0 (not subnormal): "
+                     "the radius is out of range",
+                     fn, what, idx, r, m, inertia, w->mats[mat].density);
+}
+
+/* Room for n more spheres and bodies (ADEM_WORLD_MAX_SPHERES), checked before any caller
+ * array is read. */
+static adem_status check_room(const adem_world *w, size_t n, const char *fn, const char *what)
+{
+    const size_t max = (size_t)ADEM_WORLD_MAX_SPHERES;
+    if (n > max || w->s.ns > max - n)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: %s = %zu spheres would take the world (%zu spheres) past its "
+                         "limit of ADEM_WORLD_MAX_SPHERES = %zu",
+                         fn, what, n, w->s.ns, max);
+    return ADEM_OK;
+}
+
+static adem_status add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
+                             const double *radius, int64_t *out_first_id, const char *fn)
+{
+    if (!w) return adem_fail(ADEM_ERR_NULL, "%s: argument 'world' is NULL", fn);
+    adem_status st = check_mat(w, material, fn);
     if (st) return st;
-    if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 balls", __func__);
-    ADEM_CHECK_NULL(pos);
-    ADEM_CHECK_NULL(radius);
+    const int one = strcmp(fn, "adem_world_add_ball") == 0;
+    if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 balls", fn);
+    if ((st = check_room(w, n, fn, "n"))) return st;
+    if (!pos) return adem_fail(ADEM_ERR_NULL, "%s: argument 'pos' is NULL", fn);
+    if (!radius) return adem_fail(ADEM_ERR_NULL, "%s: argument 'radius' is NULL", fn);
     for (size_t k = 0; k < n; ++k) {
-        if (!adem_pos(radius[k]))
+        if (!adem_pos(radius[k])) {
+            if (one)
+                return adem_fail(ADEM_ERR_INVALID, "%s: radius = %g m must be finite and > 0",
+                                 fn, radius[k]);
             return adem_fail(ADEM_ERR_INVALID, "%s: radius[%zu] = %g m must be finite and > 0",
-                             __func__, k, radius[k]);
+                             fn, k, radius[k]);
+        }
+        if ((st = check_sphere(w, material, radius[k], fn, "radius", one ? SIZE_MAX : k)))
+            return st;
         for (int d = 0; d < 3; ++d)
-            if (!isfinite(pos[3 * k + d]))
-                return adem_fail(ADEM_ERR_INVALID, "%s: pos[%zu][%d] = %g m must be finite",
-                                 __func__, k, d, pos[3 * k + d]);
+            if (!isfinite(pos[3 * k + d])) {
+                if (one)
+                    return adem_fail(ADEM_ERR_INVALID, "%s: pos[%d] = %g m must be finite", fn,
+                                     d, pos[d]);
+                return adem_fail(ADEM_ERR_INVALID, "%s: pos[%zu][%d] = %g m must be finite", fn,
+                                 k, d, pos[3 * k + d]);
+            }
     }
     adem_store *s = &w->s;
     if ((st = store_reserve_spheres(s, s->ns + n)) || (st = store_reserve_bodies(s, s->nb + n)))
-        return st;
+        return adem_fail_in(st, fn);
     if (out_first_id) *out_first_id = (int64_t)s->nb;
     for (size_t k = 0; k < n; ++k) {
         double r = radius[k];
@@ -288,15 +330,16 @@ adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, cons
     return ADEM_OK;
 }
 
+adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
+                                 const double *radius, int64_t *out_first_id)
+{
+    return add_balls(w, material, n, pos, radius, out_first_id, __func__);
+}
+
 adem_status adem_world_add_ball(adem_world *w, int32_t material, const double pos[3],
                                 double radius, int64_t *out_id)
 {
-    ADEM_CHECK_NULL(w);
-    ADEM_CHECK_NULL(pos);
-    if (!adem_pos(radius))
-        return adem_fail(ADEM_ERR_INVALID, "%s: radius = %g m must be finite and > 0", __func__,
-                         radius);
-    return adem_world_add_balls(w, material, 1, pos, &radius, out_id);
+    return add_balls(w, material, 1, pos, &radius, out_id, __func__);
 }
 
 void adem_clump_def_init(adem_clump_def *def)
@@ -376,23 +419,37 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
         return adem_fail(ADEM_ERR_INVALID, "%s: def->resolution = %d must be in [8, 4096]",
                          __func__, def->resolution);
     size_t n = def->n_pebbles;
+    if ((st = check_room(w, n, __func__, "def->n_pebbles"))) return st;
     for (size_t k = 0; k < n; ++k) {
         if (!adem_pos(def->pebble_radius[k]))
             return adem_fail(ADEM_ERR_INVALID,
-                             "%s: pebble_radius[%zu] = %g m must be finite and > 0", __func__,
-                             k, def->pebble_radius[k]);
+                             "%s: def->pebble_radius[%zu] = %g m must be finite and > 0",
+                             __func__, k, def->pebble_radius[k]);
+        if ((st = check_sphere(w, def->material, def->pebble_radius[k], __func__,
+                               "def->pebble_radius", k)))
+            return st;
         for (int d = 0; d < 3; ++d)
             if (!isfinite(def->pebble_pos[3 * k + d]))
-                return adem_fail(ADEM_ERR_INVALID, "%s: pebble_pos[%zu][%d] = %g m must be finite",
-                                 __func__, k, d, def->pebble_pos[3 * k + d]);
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: def->pebble_pos[%zu][%d] = %g m must be finite", __func__,
+                                 k, d, def->pebble_pos[3 * k + d]);
     }
     double vol, cen[3], J[9];
     if ((st = clump_mass_props(n, def->pebble_pos, def->pebble_radius, def->resolution, &vol,
                                cen, J)))
-        return st;
+        return adem_fail_in(st, __func__);
     double rho = w->mats[def->material].density;
     double mass = rho * vol, ev[3], V[9];
     for (int k = 0; k < 9; ++k) J[k] *= rho;
+    int finite = isnormal(vol) && isnormal(mass);
+    for (int k = 0; k < 9; ++k) finite = finite && isfinite(J[k]);
+    for (int k = 0; k < 3; ++k) finite = finite && isfinite(cen[k]);
+    if (!finite)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: the %zu pebbles give a volume of %g m^3, a mass of %g kg and a "
+                         "centre (%g, %g, %g) m that are not finite (the pebbles lie too far "
+                         "apart or are too large or small)",
+                         __func__, n, vol, mass, cen[0], cen[1], cen[2]);
     sym_eig3(J, ev, V);
     for (int k = 0; k < 3; ++k)
         if (!(ev[k] > 0.0)) ev[k] = 1e-300;

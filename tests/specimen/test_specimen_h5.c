@@ -540,6 +540,36 @@ static void e_cut_axis(hid_t f)
     set_i32_attr(g, "cut_axis", 5);
     H5Gclose(g);
 }
+static void e_cut_axis_7(hid_t f)
+{
+    /* issue 15: a cut axis of 7 indexed the 3-vectors of adem_specimen_bounds out of bounds */
+    hid_t g = H5Gopen2(f, "section", H5P_DEFAULT);
+    set_i32_attr(g, "cut_axis", 7);
+    H5Gclose(g);
+}
+static void e_dims_2p61(hid_t f)
+{
+    /* issue 15: 2^61 rows x 8 bytes wrap to 0 in size_t */
+    replace_ds(f, "/pebbles/radius", H5T_IEEE_F64LE, (hsize_t)1 << 61, 0, NULL);
+}
+static void set_f64_attr(hid_t loc, const char *name, double v)
+{
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    ck_assert(a >= 0 && H5Awrite(a, H5T_NATIVE_DOUBLE, &v) >= 0);
+    H5Aclose(a);
+}
+/* issue 15: a mastic radius of 0 or NaN made adem_spc_max_overlap loop forever */
+static void e_mastic_radius(hid_t f, double r)
+{
+    hid_t g = H5Gopen2(f, "def", H5P_DEFAULT);
+    set_f64_attr(g, "mastic_radius", r);
+    H5Gclose(g);
+    g = H5Gopen2(f, "mastic", H5P_DEFAULT);
+    set_f64_attr(g, "radius", r);
+    H5Gclose(g);
+}
+static void e_mastic_radius_zero(hid_t f) { e_mastic_radius(f, 0.0); }
+static void e_mastic_radius_nan(hid_t f) { e_mastic_radius(f, NAN); }
 static void e_cut_normal(hid_t f)
 {
     double n[3] = {0, 0, NAN};
@@ -612,6 +642,10 @@ static const hostile_case cases[] = {
     {"inverted box", 0, e_box_inverted, ADEM_ERR_FORMAT, "along axis 0"},
     {"damaged chunk", 0, NULL, ADEM_ERR_FORMAT, "/pebbles/position cannot be read"},
     {"bad cut axis", 1, e_cut_axis, ADEM_ERR_FORMAT, "cut_axis 5"},
+    {"cut axis 7", 1, e_cut_axis_7, ADEM_ERR_FORMAT, "cut_axis 7"},
+    {"2^61 rows", 0, e_dims_2p61, ADEM_ERR_FORMAT, "more than the limit"},
+    {"zero mastic radius", 0, e_mastic_radius_zero, ADEM_ERR_FORMAT, "mastic_radius"},
+    {"NaN mastic radius", 0, e_mastic_radius_nan, ADEM_ERR_FORMAT, "mastic_radius"},
     {"NaN normal", 1, e_cut_normal, ADEM_ERR_FORMAT, "/section point"},
     {"one-vertex polygon", 2, e_plane_polygon, ADEM_ERR_FORMAT, "polygon_offset"},
 };

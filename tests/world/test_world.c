@@ -123,7 +123,7 @@ START_TEST(test_ball_bad)
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, -0.001, &id), ADEM_ERR_INVALID, "-0.001");
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, NAN, &id), ADEM_ERR_INVALID, "nan");
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, INFINITY, &id), ADEM_ERR_INVALID, "inf");
-    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, pnan, 0.01, &id), ADEM_ERR_INVALID, "pos[0][1]");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, pnan, 0.01, &id), ADEM_ERR_INVALID, "adem_world_add_ball: pos[1]");
     ck_assert_int_eq(id, -9);
     ck_assert_int_eq(adem_world_body_count(w), 3); /* nothing was added */
     /* add_balls: all or nothing, message names the first bad index */
