@@ -92,6 +92,13 @@ ADEM_API const char *adem_version(void);
 /** Run-time version number, major * 10000 + minor * 100 + patch. */
 ADEM_API int adem_version_number(void);
 
+/**
+ * Largest magnitude of a coordinate and largest length (m) that the library accepts: body
+ * positions, radii, domain corners, wall points and sizes beyond it are ADEM_ERR_INVALID, so
+ * that squared distances and the neighbour grid stay finite.
+ */
+#define ADEM_MAX_LENGTH 1e12
+
 /** Magic stored in the `version` field of definition structs by their `_def_init`. */
 #define ADEM_DEF_VERSION 0x41440001u
 

@@ -26,6 +26,7 @@ typedef struct adem_contact_model adem_contact_model;
 
 /** Contact laws. */
 typedef enum adem_contact_law {
+    ADEM_LAW_NONE = -1,  /**< no model: what adem_contact_model_law(NULL) returns */
     ADEM_LAW_LINEAR = 0, /**< linear spring-dashpot with Coulomb friction */
     ADEM_LAW_BURGERS = 1 /**< Burger's viscoelastic (Kelvin + Maxwell in series) */
 } adem_contact_law;
@@ -77,7 +78,7 @@ ADEM_API adem_status adem_contact_model_linear_create(adem_contact_model **out,
 /** Destroys a model. NULL is a no-op. */
 ADEM_API void adem_contact_model_destroy(adem_contact_model *model);
 
-/** The law of a model. */
+/** The law of a model; ADEM_LAW_NONE for NULL (with the last error set). */
 ADEM_API adem_contact_law adem_contact_model_law(const adem_contact_model *model);
 
 /**

@@ -17,6 +17,11 @@
  * does not tilt; a cylinder spinning about its axis is a wheel, and looks the same at every
  * angle: with w = v / R it rolls on the spheres without slip). The torque reaction takes the
  * lever c - p of the force.
+ *
+ * Every create checks its definition before anything is added: points within
+ * +-ADEM_MAX_LENGTH, lengths and half extents finite and at most ADEM_MAX_LENGTH, normals and
+ * axes of finite nonzero length, velocities finite, a defined material (ADEM_ERR_RANGE);
+ * adem_fixture_translate refuses a move that takes a wall beyond ADEM_MAX_LENGTH.
  */
 #ifndef ASPHALTDEM_FIXTURE_H
 #define ASPHALTDEM_FIXTURE_H

@@ -102,7 +102,8 @@ typedef int (*adem_step_fn)(adem_world *world, int64_t step, double time, void *
  * ADEM_ERR_UNSTABLE and a message naming the step, the body, what diverged, dt and the
  * critical step estimate. The world keeps the state of that step (the
  * step counter includes it) for inspection, and refuses to run on (ADEM_ERR_STATE) until
- * its state is set again with adem_world_set_state.
+ * its state is set again with adem_world_set_state. ADEM_ERR_INVALID for nsteps < 0 or more
+ * steps than the world's step counter (int64) can count.
  */
 ADEM_API adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nsteps,
                                                adem_step_fn fn, void *user);
@@ -114,11 +115,14 @@ ADEM_API adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nste
  * shortened: run_until(t1) then run_until(t2) makes the same steps, and the same state bit for
  * bit, as run_until(t2) alone. A caller that needs the state at an exact time takes the state
  * of the step at or below it (or chooses dt so that the time is a multiple of it).
+ * ADEM_ERR_INVALID for a t_end that is not finite, before the world's time, or (with a known
+ * dt) more than 1e18 steps away.
  */
 ADEM_API adem_status adem_integrator_run_until(adem_integrator *it, double t_end,
                                                adem_step_fn fn, void *user);
 
-/** Current time step, s (the estimate if automatic, after the first step or estimate). */
+/** Current time step, s (the estimate if automatic, after the first step or estimate); 0 for
+ *  NULL (the last error names the argument). */
 ADEM_API double adem_integrator_dt(const adem_integrator *it);
 
 /** Sets a fixed time step (s); 0 returns to automatic. */

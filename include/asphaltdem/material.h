@@ -49,7 +49,8 @@ typedef struct adem_burgers_params {
  * @param sigma0      applied stress, Pa (finite, any sign)
  * @param t           n times since the load step, s (finite and >= 0, any order)
  * @param n           number of times (> 0)
- * @return ADEM_OK, ADEM_ERR_NULL or ADEM_ERR_INVALID (the message names the bad value)
+ * @return ADEM_OK, ADEM_ERR_NULL or ADEM_ERR_INVALID (the message names the bad value; also a
+ *         strain that overflows)
  */
 ADEM_API adem_status adem_burgers_creep_analytic(double *out_strain,
                                                  const adem_burgers_params *params,
@@ -125,8 +126,10 @@ typedef struct adem_cyclic_load_def {
     double sigma_rest;      /**< stress between pulses, Pa (default 0; finite) */
     double t_pulse;         /**< pulse duration, s (default 0.1; > 0) */
     double t_rest;          /**< rest between pulses, s (default 0.9; >= 0) */
-    size_t n_cycles;        /**< number of pulses, starting at t = 0 (default 1; > 0) */
-    size_t n_segments;      /**< linear pieces per haversine pulse (default 16; >= 2) */
+    size_t n_cycles;        /**< number of pulses, starting at t = 0 (default 1; 1 .. 1e8,
+                                 and at most 1e8 knots in all: n_cycles x (n_segments + 1)
+                                 for haversine pulses, 4 n_cycles for square ones) */
+    size_t n_segments;      /**< linear pieces per haversine pulse (default 16; 2 .. 1e5) */
     double t_edge;          /**< square pulse rise and fall time, s (default 0 = jumps;
                                  0 <= t_edge <= t_pulse / 2) */
 } adem_cyclic_load_def;
@@ -148,7 +151,7 @@ ADEM_API adem_status adem_stress_history_cyclic(adem_stress_history **out,
 /** Frees a history. NULL is a no-op. */
 ADEM_API void adem_stress_history_destroy(adem_stress_history *history);
 
-/** Number of knots of a history (0 for NULL). */
+/** Number of knots of a history (0 for NULL, with the last error naming the argument). */
 ADEM_API size_t adem_stress_history_count(const adem_stress_history *history);
 
 /**

@@ -256,7 +256,8 @@ ADEM_API void adem_specimen_destroy(adem_specimen *spec);
  *  resolved to the mould's actual size. */
 ADEM_API adem_status adem_specimen_get_def(const adem_specimen *spec, adem_specimen_def *out);
 
-/** 1 if the specimen is loose (ADEM_PACKING_LOOSE, not yet compacted), 0 otherwise. */
+/** 1 if the specimen is loose (ADEM_PACKING_LOOSE, not yet compacted), 0 otherwise (and for
+ *  NULL, with the last error set). */
 ADEM_API int adem_specimen_is_loose(const adem_specimen *spec);
 
 /**
@@ -336,15 +337,15 @@ ADEM_API adem_status adem_specimen_stats_get(const adem_specimen *spec, adem_spe
 
 /* ---------------------------------------------------------------- geometry accessors */
 
-/** Number of aggregates. */
+/** Number of aggregates (0 for NULL, with the last error set). */
 ADEM_API int64_t adem_specimen_aggregate_count(const adem_specimen *spec);
-/** Number of pebbles of all aggregates. */
+/** Number of pebbles of all aggregates (0 for NULL, with the last error set). */
 ADEM_API int64_t adem_specimen_pebble_count(const adem_specimen *spec);
-/** Number of mastic balls. */
+/** Number of mastic balls (0 for NULL, with the last error set). */
 ADEM_API int64_t adem_specimen_mastic_count(const adem_specimen *spec);
-/** Number of bonds. */
+/** Number of bonds (0 for NULL, with the last error set). */
 ADEM_API int64_t adem_specimen_bond_count(const adem_specimen *spec);
-/** Radius of the mastic balls, m. */
+/** Radius of the mastic balls, m (0 for NULL, with the last error set). */
 ADEM_API double adem_specimen_mastic_radius(const adem_specimen *spec);
 
 /** One aggregate. */
@@ -499,7 +500,9 @@ ADEM_API adem_status adem_specimen_compact(adem_specimen *spec, const adem_compa
  * - mastic balls with centres inside the slab are kept;
  * - bonds whose two spheres are kept are kept.
  * The cut axis (adem_specimen_section_info) is recorded for the periodic or frictionless
- * boundaries that a later model puts on the cut faces.
+ * boundaries that a later model puts on the cut faces. ADEM_ERR_INVALID for a point that is
+ * not finite or beyond ADEM_MAX_LENGTH, a normal of zero or non-finite length, a negative or
+ * non-finite thickness, or a slab that misses the mould's box.
  */
 ADEM_API adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
                                            const double point[3], const double normal[3],

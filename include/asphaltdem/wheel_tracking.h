@@ -151,8 +151,9 @@ typedef struct adem_wheel_state {
 ADEM_API adem_status adem_fixture_wheel_state_get(adem_wheel_state *out,
                                                   const adem_fixture *wheel);
 
-/** Sets the fields of the wheel's state marked "set" (finite values; passes_done and
- *  crossings >= 0); moves the cylinder to `position` at once. */
+/** Sets the fields of the wheel's state marked "set" (finite values, the crossing values may
+ *  be NaN; clock, passes_done, crossings and contacts >= 0; position within
+ *  +-ADEM_MAX_LENGTH); moves the cylinder to `position` at once. */
 ADEM_API adem_status adem_fixture_wheel_state_set(adem_fixture *wheel,
                                                   const adem_wheel_state *state);
 
@@ -183,7 +184,8 @@ ADEM_API adem_status adem_fixture_wheel_cylinder_get(adem_fixture **out,
 /**
  * Position of the wheel along its travel at time `clock` after its first step, relative to
  * the travel's centre, m, and the pass it is in (0 before pass 1, then 1, 2, ...): the drive law
- * of `def`, for planning and tests.
+ * of `def`, for planning and tests. ADEM_ERR_INVALID for a clock that is negative, not finite
+ * or more than 1e18 passes.
  */
 ADEM_API adem_status adem_wheel_drive_eval(double *out_u, int64_t *out_pass,
                                            const adem_wheel_def *def, double clock);
@@ -404,7 +406,8 @@ ADEM_API adem_status adem_wheel_tracking_passes_get(adem_wheel_tracking_pass *ou
 /**
  * Dynamic stability DS = (t60 - t45) N / (d60 - d45), passes/mm, from the rut depths d45 and
  * d60 (m) at lab minutes 45 and 60 and N passes a minute: 15 N / ((d60 - d45) in mm).
- * ADEM_ERR_ILL_POSED (with `*out` = INFINITY) when d60 <= d45.
+ * ADEM_ERR_ILL_POSED (with `*out` = INFINITY) when d60 <= d45, or when d60 - d45 is so small
+ * that DS overflows.
  */
 ADEM_API adem_status adem_wheel_tracking_ds_compute(double *out, double d45, double d60,
                                                     double passes_per_minute);

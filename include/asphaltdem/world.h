@@ -23,16 +23,21 @@ extern "C" {
 /** Opaque world handle. */
 typedef struct adem_world adem_world;
 
+/** Most OpenMP threads a world may be given (adem_world_def.threads, adem_world_set_threads). */
+#define ADEM_WORLD_MAX_THREADS 1024
+
 /** Definition of a world; fill with adem_world_def_init(). */
 typedef struct adem_world_def {
     uint32_t version;    /**< set by adem_world_def_init(); do not touch */
     double gravity[3];   /**< m/s^2; default (0, 0, -9.81) */
-    double lo[3];        /**< domain lower corner, m; default (0, 0, 0) */
+    double lo[3];        /**< domain lower corner, m (within +-ADEM_MAX_LENGTH); default
+                              (0, 0, 0) */
     double hi[3];        /**< domain upper corner, m; default (1, 1, 1). Non-periodic axes:
                               bodies may leave the domain (neighbour search gets slower, and
                               nothing is lost); periodic axes wrap at lo/hi */
     int periodic[3];     /**< 1 = periodic along that axis; default 0 0 0 */
-    int threads;         /**< OpenMP threads for this world; 0 = OpenMP's default; default 0.
+    int threads;         /**< OpenMP threads for this world, 0 .. ADEM_WORLD_MAX_THREADS;
+                              0 = OpenMP's default; default 0.
                               Results are bit-identical for any count. In a run without a
                               step callback or user fixture the threads wait for each other
                               by spinning (yielding the core after ~20 us), between the
@@ -72,7 +77,7 @@ ADEM_API void adem_material_def_init(adem_material_def *def);
 ADEM_API adem_status adem_world_add_material(adem_world *world, const adem_material_def *def,
                                              int32_t *out_id);
 
-/** Number of materials. */
+/** Number of materials (0 for NULL, with the last error naming the argument). */
 ADEM_API int32_t adem_world_material_count(const adem_world *world);
 
 /* ---------------------------------------------------------------- bodies */
@@ -143,10 +148,10 @@ typedef struct adem_mass_props {
 ADEM_API adem_status adem_world_body_mass_props(const adem_world *world, int64_t id,
                                                 adem_mass_props *out);
 
-/** Number of bodies (balls + clumps). */
+/** Number of bodies (balls + clumps); 0 for NULL (the last error names the argument). */
 ADEM_API int64_t adem_world_body_count(const adem_world *world);
 
-/** Number of spheres (balls + all pebbles). */
+/** Number of spheres (balls + all pebbles); 0 for NULL (the last error names the argument). */
 ADEM_API int64_t adem_world_sphere_count(const adem_world *world);
 
 /** Kind, material and number of spheres of body `id` (each output may be NULL). */
@@ -170,7 +175,8 @@ typedef enum adem_state_field {
     ADEM_STATE_DISPLACEMENT = 8 /**< displacement of the centre since creation, m (3; read only) */
 } adem_state_field;
 
-/** Number of doubles per body of a state field (3, 4 or 1). */
+/** Number of doubles per body of a state field (3, 4 or 1); 0 for an unknown field (the last
+ *  error names it). */
 ADEM_API int adem_state_width(adem_state_field field);
 
 /**
@@ -197,7 +203,8 @@ ADEM_API adem_status adem_world_spheres_get(double *pos, double *radius, double 
 /**
  * Sets position, velocity, angular velocity or orientation of bodies [first, first + count)
  * from `in` (count x width doubles). Moving bodies triggers a neighbour-list rebuild; contact
- * history is kept where the pair still exists.
+ * history is kept where the pair still exists. All values are checked before any body changes:
+ * finite, positions within +-ADEM_MAX_LENGTH, quaternions of finite nonzero length.
  */
 ADEM_API adem_status adem_world_set_state(adem_world *world, adem_state_field field,
                                           int64_t first, int64_t count, const double *in);
@@ -268,7 +275,8 @@ ADEM_API adem_status adem_world_reset_timings(adem_world *world);
 
 /**
  * 64-bit FNV-1a hash of the exact bits of positions, velocities, angular velocities and
- * orientations of all bodies in id order: equal hashes mean bit-identical states.
+ * orientations of all bodies in id order: equal hashes mean bit-identical states. NULL gives
+ * the hash of no bodies (the FNV offset basis) and sets the last error.
  */
 ADEM_API uint64_t adem_world_state_hash(const adem_world *world);
 

@@ -783,6 +783,10 @@ adem_status adem_wheel_tracking_ds_compute(double *out, double d45, double d60,
                          __func__, d60, d45);
     }
     *out = 15.0 * passes_per_minute / ((d60 - d45) * 1e3);
+    if (!isfinite(*out))
+        return adem_fail(ADEM_ERR_ILL_POSED,
+                         "%s: d60 - d45 = %g m is too small for a finite DS (%g passes/mm)",
+                         __func__, d60 - d45, *out);
     return ADEM_OK;
 }
 
@@ -834,7 +838,7 @@ adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_tracking *wt, 
     ADEM_CHECK_NULL(path);
     adem_wheel_state s;
     adem_status st = adem_fixture_wheel_state_get(&s, wt->wheel);
-    if (st) return st;
+    if (st) return adem_fail_in(st, __func__);
     double wv[WHEEL_FIELDS] = {
         s.position[0],    s.position[1],         s.position[2],       s.clock,
         s.servo_integral, (double)s.passes_done, (double)s.crossings, s.crossing_height,
@@ -849,7 +853,7 @@ adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_tracking *wt, 
                            {"wheel_tracking_passes", rv, wt->nres * PASS_FIELDS}};
     st = adem_io_checkpoint_write(path, wt->world, wt->it, ex, 3);
     free(rv);
-    return st;
+    return adem_fail_in(st, __func__);
 }
 
 static adem_status extra_exact(double *out, size_t n, const char *path, const char *name)
@@ -877,7 +881,7 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     double tv[4], wv[WHEEL_FIELDS];
     adem_status st = extra_exact(tv, 4, path, "wheel_tracking_state");
     if (!st) st = extra_exact(wv, WHEEL_FIELDS, path, "wheel_state");
-    if (st) return st;
+    if (st) return adem_fail_in(st, __func__);
     for (int k = 0; k < WHEEL_FIELDS; ++k)
         if (!isfinite(wv[k]) && !(k >= 7 && k <= 9))
             return adem_fail(ADEM_ERR_FORMAT, "%s: %s: wheel_state[%d] = %g is not finite",
@@ -893,7 +897,7 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     }
     if ((st = extra_exact(rv, np * PASS_FIELDS, path, "wheel_tracking_passes"))) {
         free(rv), free(res);
-        return st;
+        return adem_fail_in(st, __func__);
     }
     for (size_t k = 0; k < np; ++k) {
         pass_unpack(rv + PASS_FIELDS * k, &res[k]);
@@ -907,7 +911,7 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     free(rv);
     if ((st = adem_io_checkpoint_restore(wt->world, wt->it, path))) {
         free(res);
-        return st;
+        return adem_fail_in(st, __func__);
     }
     adem_wheel_state s;
     memset(&s, 0, sizeof s);
@@ -919,7 +923,7 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     s.contacts = (int64_t)wv[10];
     if ((st = adem_fixture_wheel_state_set(wt->wheel, &s))) {
         free(res);
-        return st;
+        return adem_fail_in(st, __func__);
     }
     free(wt->res);
     wt->res = res, wt->nres = wt->capres = np;

@@ -499,9 +499,10 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             }
         }
         if (ns == 0) lo[k] = 0, hi[k] = 1;
-        double len = hi[k] - lo[k];
-        nc[k] = len > cut ? (int)(len / cut) : 1;
-        if (nc[k] > 1000000) nc[k] = 1000000;
+        /* (the ratio in double: a far-flung sphere would overflow an int, and a negative
+         * count would never shrink in the loop below) */
+        double q = (hi[k] - lo[k]) / cut;
+        nc[k] = q >= 1000000.0 ? 1000000 : q > 1.0 ? (int)q : 1;
     }
     size_t maxcells = 8 * ns + 64;
     while ((size_t)nc[0] * nc[1] * nc[2] > maxcells) {

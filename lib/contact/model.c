@@ -58,6 +58,9 @@ adem_status adem_contact_model_linear_create(adem_contact_model **out,
     ADEM_CHECK_NONNEG(def->friction, "(-)");
     p.kn = def->kn, p.ks = def->ks, p.emod = def->emod, p.kratio = def->kratio;
     p.mu = def->friction;
+    if (def->clip_attraction != 0 && def->clip_attraction != 1)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->clip_attraction = %d must be 0 or 1",
+                         __func__, def->clip_attraction);
     p.clip = def->clip_attraction != 0;
     if (def->damping_mode == ADEM_DAMPING_RATIO) {
         ADEM_CHECK_NONNEG(def->damping, "(ratio)");
@@ -86,7 +89,8 @@ void adem_contact_model_destroy(adem_contact_model *model)
 
 adem_contact_law adem_contact_model_law(const adem_contact_model *model)
 {
-    return model ? model->ops->law : ADEM_LAW_LINEAR;
+    ADEM_NULL_RETURN(model, ADEM_LAW_NONE);
+    return model->ops->law;
 }
 
 adem_status contact_model_clone(const adem_contact_model *m, adem_contact_model **out)

@@ -70,6 +70,67 @@ adem_status adem_size_mul(size_t *out, size_t a, size_t b, const char *fn, const
  * naming fn and what when malloc fails; *st gets the status when st is not NULL). */
 void *adem_alloc_array(size_t n, size_t size, const char *fn, const char *what, adem_status *st);
 
+/* A point (m): finite and within +-ADEM_MAX_LENGTH. */
+#define ADEM_CHECK_COORD3(v)                                                               \
+    do {                                                                                   \
+        for (int k_ = 0; k_ < 3; ++k_)                                                     \
+            if (!(isfinite((v)[k_]) && fabs((v)[k_]) <= ADEM_MAX_LENGTH))                  \
+                return adem_fail(ADEM_ERR_INVALID,                                         \
+                                 "%s: %s[%d] = %g m must be finite and within +-%g m "     \
+                                 "(ADEM_MAX_LENGTH)",                                      \
+                                 __func__, #v, k_, (double)(v)[k_], ADEM_MAX_LENGTH);      \
+    } while (0)
+
+/* A length (m): finite, > 0 (or >= 0 with ADEM_CHECK_EXTENT) and <= ADEM_MAX_LENGTH. */
+#define ADEM_CHECK_LENGTH(x)                                                               \
+    do {                                                                                   \
+        if (!(adem_pos(x) && (x) <= ADEM_MAX_LENGTH))                                      \
+            return adem_fail(ADEM_ERR_INVALID,                                             \
+                             "%s: %s = %g m must be finite, > 0 and <= %g m (ADEM_MAX_LENGTH)", \
+                             __func__, #x, (double)(x), ADEM_MAX_LENGTH);                  \
+    } while (0)
+#define ADEM_CHECK_EXTENT(x)                                                               \
+    do {                                                                                   \
+        if (!(adem_nonneg(x) && (x) <= ADEM_MAX_LENGTH))                                   \
+            return adem_fail(ADEM_ERR_INVALID,                                             \
+                             "%s: %s = %g m must be finite, >= 0 and <= %g m (ADEM_MAX_LENGTH)", \
+                             __func__, #x, (double)(x), ADEM_MAX_LENGTH);                  \
+    } while (0)
+
+/* A direction (normalised by the callee): finite with a length that neither overflows nor
+ * underflows when squared. */
+#define ADEM_CHECK_DIR3(v)                                                                 \
+    do {                                                                                   \
+        double n_ = sqrt((v)[0] * (v)[0] + (v)[1] * (v)[1] + (v)[2] * (v)[2]);             \
+        if (!(isfinite(n_) && n_ > 1e-150))                                                \
+            return adem_fail(ADEM_ERR_INVALID,                                             \
+                             "%s: %s = (%g, %g, %g) must be a direction of finite, nonzero " \
+                             "length (|%s| = %g)",                                         \
+                             __func__, #v, (double)(v)[0], (double)(v)[1], (double)(v)[2], \
+                             #v, n_);                                                      \
+    } while (0)
+
+/* For the functions that return a value instead of a status: a NULL `ptr` records the message
+ * "fn: argument 'ptr' is NULL" for adem_last_error() and returns `value`. */
+#define ADEM_NULL_RETURN(ptr, value)                                                       \
+    do {                                                                                   \
+        if (!(ptr)) {                                                                      \
+            adem_fail(ADEM_ERR_NULL, "%s: argument '%s' is NULL", __func__, #ptr);         \
+            return value;                                                                  \
+        }                                                                                  \
+    } while (0)
+
+/* An array argument of n elements of `width` values of `elem` bytes each (n given by the
+ * caller): ADEM_ERR_INVALID when n x width x elem overflows size_t, checked before the array
+ * is read or written (no such array can exist, and a loop to n would run past it). */
+#define ADEM_CHECK_ARRAY(n, width, elem)                                                   \
+    do {                                                                                   \
+        size_t b_;                                                                         \
+        adem_status s_ = adem_size_mul(&b_, (size_t)(n), (size_t)(width) * (elem),         \
+                                       __func__, #n " x " #width " x " #elem);             \
+        if (s_) return s_;                                                                 \
+    } while (0)
+
 /* A public function that passes on the failure `st` of a call it made (a public function of
  * another module, a file reader): makes the message start with "fn: " unless it already does, so that the caller reads the function it called; returns st. */
 adem_status adem_fail_in(adem_status st, const char *fn);

@@ -107,13 +107,17 @@ adem_status adem_integrator_critical_dt(adem_integrator *it, double *out)
     if (p.dt == 0.0) p.dt = 1e-300;
     if (!world_forces_valid(it->world)) {
         adem_status st = world_setup_forces_p(it->world, &p);
-        if (st) return st;
+        if (st) return adem_fail_in(st, __func__);
     }
     *out = world_critical_dt(it->world);
     return ADEM_OK;
 }
 
-double adem_integrator_dt(const adem_integrator *it) { return it ? it->dt : 0.0; }
+double adem_integrator_dt(const adem_integrator *it)
+{
+    ADEM_NULL_RETURN(it, 0.0);
+    return it->dt;
+}
 
 adem_status adem_integrator_set_dt(adem_integrator *it, double dt)
 {
@@ -132,7 +136,8 @@ adem_status adem_integrator_mass_scaling_get(double *out_added_fraction, double 
     ADEM_CHECK_NULL(out_added_fraction);
     ADEM_CHECK_NULL(out_max_factor);
     ADEM_CHECK_NULL(it);
-    return world_mass_scaling(it->world, out_added_fraction, out_max_factor);
+    return adem_fail_in(world_mass_scaling(it->world, out_added_fraction, out_max_factor),
+                        __func__);
 }
 
 /* Whether a whole step of dt from time t ends at or before t_end (a step ending within 1e-9 dt
@@ -207,7 +212,12 @@ adem_status adem_integrator_run_steps(adem_integrator *it, int64_t nsteps, adem_
     if (nsteps < 0)
         return adem_fail(ADEM_ERR_INVALID, "%s: nsteps = %lld must be >= 0", __func__,
                          (long long)nsteps);
-    return run(it, nsteps, 0.0, fn, user);
+    if (nsteps > INT64_MAX - world_steps(it->world))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: nsteps = %lld would take the world's step counter (%lld) past "
+                         "INT64_MAX",
+                         __func__, (long long)nsteps, (long long)world_steps(it->world));
+    return adem_fail_in(run(it, nsteps, 0.0, fn, user), __func__);
 }
 
 adem_status adem_integrator_run_until(adem_integrator *it, double t_end, adem_step_fn fn,
@@ -220,7 +230,13 @@ adem_status adem_integrator_run_until(adem_integrator *it, double t_end, adem_st
     if (t_end < world_time(it->world) - 1e-9 * it->dt)
         return adem_fail(ADEM_ERR_INVALID, "%s: t_end = %g s is before the world's time %g s",
                          __func__, t_end, world_time(it->world));
-    return run(it, -1, t_end, fn, user);
+    /* (a known step: the steps to t_end must fit the world's step counter) */
+    if (it->dt > 0.0 && (t_end - world_time(it->world)) / it->dt > 1e18)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: t_end = %g s is more than 1e18 steps of dt = %g s after the "
+                         "world's time %g s",
+                         __func__, t_end, it->dt, world_time(it->world));
+    return adem_fail_in(run(it, -1, t_end, fn, user), __func__);
 }
 
 /* ------------------------------------------------------------------ checkpoints */

@@ -33,6 +33,9 @@ static adem_status check_extras(const adem_io_extra *extra, size_t n_extra, cons
     if (n_extra && !extra)
         return adem_fail(ADEM_ERR_NULL, "%s: argument 'extra' is NULL with n_extra = %zu", fn,
                          n_extra);
+    size_t bytes;
+    adem_status st = adem_size_mul(&bytes, n_extra, sizeof *extra, fn, "n_extra x sizeof(adem_io_extra)");
+    if (st) return st;
     for (size_t k = 0; k < n_extra; ++k) {
         const char *nm = extra[k].name;
         if (!nm || !*nm || strlen(nm) > 63 || strchr(nm, '/') || !strcmp(nm, ".") ||
@@ -42,6 +45,9 @@ static adem_status check_extras(const adem_io_extra *extra, size_t n_extra, cons
         if (extra[k].n && !extra[k].data)
             return adem_fail(ADEM_ERR_NULL, "%s: extra[%zu].data ('%s') is NULL with n = %zu",
                              fn, k, nm, extra[k].n);
+        if ((st = adem_size_mul(&bytes, extra[k].n, sizeof(double), fn,
+                                "extra[k].n x sizeof(double)")))
+            return st;
         for (size_t q = 0; q < k; ++q)
             if (!strcmp(extra[q].name, nm))
                 return adem_fail(ADEM_ERR_INVALID, "%s: extra[%zu].name '%s' repeats "
@@ -65,7 +71,7 @@ adem_status adem_io_checkpoint_write(const char *path, const adem_world *world,
     ck_set set = {0};
     if ((st = world_ckpt_save(world, &set)) || (st = integrator_ckpt_save(it, &set))) {
         ck_free(&set);
-        return st;
+        return adem_fail_in(st, __func__);
     }
     io_atomic a;
     if ((st = io_atomic_begin(&a, path, __func__))) {

@@ -480,6 +480,9 @@ adem_status adem_snapshot_fixture_add(adem_snapshot *s, const adem_fixture *fixt
     ADEM_CHECK_NULL(s);
     ADEM_CHECK_NULL(fixture);
     ADEM_CHECK_NULL(name);
+    if (adem_fixture_user_info(fixture, NULL, NULL) == ADEM_OK)
+        return adem_fail(ADEM_ERR_INVALID, "%s: '%s' is a user fixture, which has no surface",
+                         __func__, name);
     size_t n = strlen(name);
     int ok = n >= 1 && n <= 63 && strcmp(name, ".") && strcmp(name, "..");
     for (size_t k = 0; k < n && ok; ++k) {
@@ -512,7 +515,11 @@ adem_status adem_snapshot_fixture_add(adem_snapshot *s, const adem_fixture *fixt
     return ADEM_OK;
 }
 
-int64_t adem_snapshot_step_count(const adem_snapshot *s) { return s ? s->nsteps : 0; }
+int64_t adem_snapshot_step_count(const adem_snapshot *s)
+{
+    ADEM_NULL_RETURN(s, 0);
+    return s->nsteps;
+}
 
 adem_status adem_snapshot_write(adem_snapshot *s, const adem_world *world, double time)
 {

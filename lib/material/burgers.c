@@ -29,14 +29,21 @@ adem_status adem_burgers_creep_analytic(double *out_strain, const adem_burgers_p
         return adem_fail(ADEM_ERR_INVALID, "%s: sigma0 = %g Pa must be finite", __func__,
                          sigma0);
     if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 times, need at least 1", __func__);
+    ADEM_CHECK_ARRAY(n, 1, sizeof(double));
     for (size_t i = 0; i < n; ++i)
         if (!adem_nonneg(t[i]))
             return adem_fail(ADEM_ERR_INVALID, "%s: t[%zu] = %g s must be finite and >= 0",
                              __func__, i, t[i]);
     const adem_burgers_params p = *params;
-    for (size_t i = 0; i < n; ++i)
+    for (size_t i = 0; i < n; ++i) {
         out_strain[i] = sigma0 * (1.0 / p.E1 + t[i] / p.eta1 -
                                   expm1(-p.E2 * t[i] / p.eta2) / p.E2);
+        if (!isfinite(out_strain[i]))
+            return adem_fail(ADEM_ERR_INVALID,
+                             "%s: the strain at t[%zu] = %g s overflows (sigma0 = %g Pa, E1 = "
+                             "%g Pa, eta1 = %g Pa s, E2 = %g Pa)",
+                             __func__, i, t[i], sigma0, p.E1, p.eta1, p.E2);
+    }
     return ADEM_OK;
 }
 
@@ -61,6 +68,14 @@ adem_status adem_burgers_micro_from_macro(adem_burgers_micro *out,
     out->C_ms = out->C_mn * g;
     out->K_ks = out->K_kn * g;
     out->C_ks = out->C_kn * g;
+    if (!(isfinite(out->K_mn) && isfinite(out->C_mn) && isfinite(out->K_kn) &&
+          isfinite(out->C_kn))) {
+        memset(out, 0, sizeof *out);
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: L = %g m times the macro parameters (E1 %g, eta1 %g, E2 %g, eta2 "
+                         "%g) overflows",
+                         __func__, L, macro->E1, macro->eta1, macro->E2, macro->eta2);
+    }
     return ADEM_OK;
 }
 

@@ -306,6 +306,7 @@ adem_status adem_burgers_fit(adem_burgers_fit_result *out, const adem_stress_his
     ADEM_CHECK_NULL(history);
     ADEM_CHECK_NULL(t);
     ADEM_CHECK_NULL(strain);
+    ADEM_CHECK_ARRAY(n, 16, sizeof(double)); /* (the work block: 16 doubles per point) */
     adem_burgers_fit_def dflt;
     if (!def) {
         adem_burgers_fit_def_init(&dflt);

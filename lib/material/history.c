@@ -40,6 +40,9 @@ static adem_status history_validate(const char *fn, const double *t, const doubl
                                     size_t n)
 {
     if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 knots, need at least 1", fn);
+    size_t bytes;
+    adem_status st = adem_size_mul(&bytes, n, sizeof(double), fn, "n x sizeof(double)");
+    if (st) return st;
     for (size_t k = 0; k < n; ++k) {
         if (!isfinite(t[k]))
             return adem_fail(ADEM_ERR_INVALID, "%s: t[%zu] = %g s must be finite", fn, k, t[k]);
@@ -171,8 +174,17 @@ adem_status adem_stress_history_cyclic(adem_stress_history **out,
                          def->t_edge, 0.5 * def->t_pulse);
 
     size_t per = def->shape == ADEM_PULSE_HAVERSINE ? def->n_segments + 1 : 4;
+    if ((double)def->n_cycles * (double)per > 1e8)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->n_cycles = %zu pulses of %zu knots make more than 1e8 knots",
+                         __func__, def->n_cycles, per);
+    if (!isfinite((double)def->n_cycles * (def->t_pulse + def->t_rest)))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->n_cycles = %zu pulses of t_pulse + t_rest = %g s end at a "
+                         "time that overflows",
+                         __func__, def->n_cycles, def->t_pulse + def->t_rest);
     adem_stress_history *h = history_alloc(def->n_cycles * per + 1);
-    if (!h) return ADEM_ERR_NOMEM;
+    if (!h) return adem_fail_in(ADEM_ERR_NOMEM, __func__);
     h->n = 0;
     const double period = def->t_pulse + def->t_rest;
     const double amp = def->sigma_peak - def->sigma_rest;
@@ -210,7 +222,8 @@ void adem_stress_history_destroy(adem_stress_history *history)
 
 size_t adem_stress_history_count(const adem_stress_history *history)
 {
-    return history ? history->n : 0;
+    ADEM_NULL_RETURN(history, 0);
+    return history->n;
 }
 
 adem_status adem_stress_history_knots(double *out_t, double *out_sigma, size_t capacity,

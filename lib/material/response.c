@@ -259,6 +259,7 @@ adem_status adem_burgers_response(double *out_strain, double *out_sens,
     if (st != ADEM_OK) return st;
     ADEM_CHECK_NULL(history);
     ADEM_CHECK_NULL(t);
+    ADEM_CHECK_ARRAY(n, 4, sizeof(double)); /* (the sensitivities: 4 per time) */
     adem_burgers_solver_def dflt;
     if (!def) {
         adem_burgers_solver_def_init(&dflt);

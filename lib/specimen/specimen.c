@@ -285,7 +285,11 @@ adem_status adem_specimen_get_def(const adem_specimen *spec, adem_specimen_def *
     return ADEM_OK;
 }
 
-int adem_specimen_is_loose(const adem_specimen *spec) { return spec ? spec->loose : 0; }
+int adem_specimen_is_loose(const adem_specimen *spec)
+{
+    ADEM_NULL_RETURN(spec, 0);
+    return spec->loose;
+}
 
 static void section_offsets(const adem_specimen *s, double *c, double *half)
 {
@@ -535,13 +539,34 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
 
 /* ---------------------------------------------------------------- accessors */
 
-int64_t adem_specimen_aggregate_count(const adem_specimen *spec) { return spec ? spec->n_agg : 0; }
-int64_t adem_specimen_pebble_count(const adem_specimen *spec) { return spec ? spec->n_peb : 0; }
-int64_t adem_specimen_mastic_count(const adem_specimen *spec) { return spec ? spec->n_mastic : 0; }
-int64_t adem_specimen_bond_count(const adem_specimen *spec) { return spec ? spec->n_bond : 0; }
+int64_t adem_specimen_aggregate_count(const adem_specimen *spec)
+{
+    ADEM_NULL_RETURN(spec, 0);
+    return spec->n_agg;
+}
+
+int64_t adem_specimen_pebble_count(const adem_specimen *spec)
+{
+    ADEM_NULL_RETURN(spec, 0);
+    return spec->n_peb;
+}
+
+int64_t adem_specimen_mastic_count(const adem_specimen *spec)
+{
+    ADEM_NULL_RETURN(spec, 0);
+    return spec->n_mastic;
+}
+
+int64_t adem_specimen_bond_count(const adem_specimen *spec)
+{
+    ADEM_NULL_RETURN(spec, 0);
+    return spec->n_bond;
+}
+
 double adem_specimen_mastic_radius(const adem_specimen *spec)
 {
-    return spec ? spec->def.mastic_radius : 0.0;
+    ADEM_NULL_RETURN(spec, 0.0);
+    return spec->def.mastic_radius;
 }
 
 adem_status adem_specimen_get_aggregate(const adem_specimen *spec, int64_t index,
@@ -730,8 +755,9 @@ adem_status adem_specimen_get_world_ids(const adem_specimen *spec, int64_t first
         return adem_fail(ADEM_ERR_STATE, "%s: the specimen was never added to a world", __func__);
     int64_t nb = spec->n_agg + spec->n_mastic;
     if (first < 0 || count < 0 || first > nb || count > nb - first)
-        return adem_fail(ADEM_ERR_RANGE, "%s: bodies [%lld, %lld) outside [0, %lld)", __func__,
-                         (long long)first, (long long)(first + count), (long long)nb);
+        return adem_fail(ADEM_ERR_RANGE,
+                         "%s: first = %lld, count = %lld: bodies outside [0, %lld)", __func__,
+                         (long long)first, (long long)count, (long long)nb);
     if (cap < (size_t)count)
         return adem_fail(ADEM_ERR_CAPACITY, "%s: cap %zu < count %lld", __func__, cap,
                          (long long)count);
@@ -768,9 +794,25 @@ adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
     ADEM_CHECK_NULL(src);
     ADEM_CHECK_NULL(point);
     ADEM_CHECK_NULL(normal);
-    ADEM_CHECK_FINITE3(point, "m");
+    ADEM_CHECK_COORD3(point);
     ADEM_CHECK_FINITE3(normal, "");
-    ADEM_CHECK_NONNEG(thickness, "m");
+    ADEM_CHECK_DIR3(normal);
+    ADEM_CHECK_EXTENT(thickness);
+    {
+        /* the slab must cut the mould's box */
+        double nl0 = sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+        double c0 = 0, lo = 0, hi = 0, h0 = 0.5 * (thickness > 0 ? thickness
+                                                                 : 2.0 * src->def.mastic_radius);
+        for (int k = 0; k < 3; ++k) {
+            double nk = normal[k] / nl0, a = nk * src->lo[k], b = nk * src->hi[k];
+            c0 += nk * point[k], lo += fmin(a, b), hi += fmax(a, b);
+        }
+        if (c0 + h0 < lo || c0 - h0 > hi)
+            return adem_fail(ADEM_ERR_INVALID,
+                             "%s: the slab at %g m +- %g m along the normal misses the mould, "
+                             "which spans [%g, %g] m along it",
+                             __func__, c0, h0, lo, hi);
+    }
     if (src->loose)
         return adem_fail(ADEM_ERR_STATE, "%s: the specimen is loose; compact it first", __func__);
     if (src->is_section)

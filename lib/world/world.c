@@ -23,8 +23,8 @@ adem_status adem_world_create(adem_world **out, const adem_world_def *def)
     ADEM_CHECK_NULL(def);
     ADEM_CHECK_DEF(def);
     ADEM_CHECK_FINITE3(def->gravity, "m/s^2");
-    ADEM_CHECK_FINITE3(def->lo, "m");
-    ADEM_CHECK_FINITE3(def->hi, "m");
+    ADEM_CHECK_COORD3(def->lo);
+    ADEM_CHECK_COORD3(def->hi);
     for (int d = 0; d < 3; ++d) {
         if (!(def->hi[d] > def->lo[d]))
             return adem_fail(ADEM_ERR_INVALID, "%s: def->hi[%d] = %g m must be > def->lo[%d] = %g m",
@@ -33,10 +33,10 @@ adem_status adem_world_create(adem_world **out, const adem_world_def *def)
             return adem_fail(ADEM_ERR_INVALID, "%s: def->periodic[%d] = %d must be 0 or 1",
                              __func__, d, def->periodic[d]);
     }
-    if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", __func__,
-                         def->threads);
-    ADEM_CHECK_NONNEG(def->skin, "m");
+    if (def->threads < 0 || def->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", __func__,
+                         def->threads, ADEM_WORLD_MAX_THREADS);
+    ADEM_CHECK_EXTENT(def->skin);
     adem_world *w = adem_calloc(1, sizeof *w);
     if (!w) return ADEM_ERR_NOMEM;
     w->def = *def;
@@ -79,8 +79,9 @@ void adem_world_destroy(adem_world *w)
 adem_status adem_world_set_threads(adem_world *w, int threads)
 {
     ADEM_CHECK_NULL(w);
-    if (threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: threads = %d must be >= 0", __func__, threads);
+    if (threads < 0 || threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: threads = %d must be in 0..%d", __func__, threads,
+                         ADEM_WORLD_MAX_THREADS);
     w->def.threads = threads;
     return ADEM_OK;
 }
@@ -174,7 +175,11 @@ adem_status adem_world_add_material(adem_world *w, const adem_material_def *def,
     return ADEM_OK;
 }
 
-int32_t adem_world_material_count(const adem_world *w) { return w ? w->nmat : 0; }
+int32_t adem_world_material_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return w->nmat;
+}
 
 adem_status adem_world_set_contact_model(adem_world *w, int32_t a, int32_t b,
                                          const adem_contact_model *model)
@@ -255,9 +260,12 @@ static adem_status check_sphere(const adem_world *w, int32_t mat, double r, cons
                                 const char *what, size_t k)
 {
     double m = ball_mass(w, mat, r), inertia = 0.4 * m * r * r;
-    if (isnormal(m) && isnormal(inertia)) return ADEM_OK;
     char idx[32] = "";
     if (k != SIZE_MAX) snprintf(idx, sizeof idx, "[%zu]", k);
+    if (!(r <= ADEM_MAX_LENGTH))
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s%s = %g m is more than %g m (ADEM_MAX_LENGTH)",
+                         fn, what, idx, r, ADEM_MAX_LENGTH);
+    if (isnormal(m) && isnormal(inertia)) return ADEM_OK;
     return adem_fail(ADEM_ERR_INVALID,
                      "%s: %s%s = %g m gives a mass of %g kg and a moment of inertia of %g kg "
                      "m^2 (density %g kg/m^3), which must be finite and > 0 (not subnormal): "
@@ -300,12 +308,16 @@ static adem_status add_balls(adem_world *w, int32_t material, size_t n, const do
         if ((st = check_sphere(w, material, radius[k], fn, "radius", one ? SIZE_MAX : k)))
             return st;
         for (int d = 0; d < 3; ++d)
-            if (!isfinite(pos[3 * k + d])) {
+            if (!(isfinite(pos[3 * k + d]) && fabs(pos[3 * k + d]) <= ADEM_MAX_LENGTH)) {
                 if (one)
-                    return adem_fail(ADEM_ERR_INVALID, "%s: pos[%d] = %g m must be finite", fn,
-                                     d, pos[d]);
-                return adem_fail(ADEM_ERR_INVALID, "%s: pos[%zu][%d] = %g m must be finite", fn,
-                                 k, d, pos[3 * k + d]);
+                    return adem_fail(ADEM_ERR_INVALID,
+                                     "%s: pos[%d] = %g m must be finite and within +-%g m "
+                                     "(ADEM_MAX_LENGTH)",
+                                     fn, d, pos[d], ADEM_MAX_LENGTH);
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: pos[%zu][%d] = %g m must be finite and within +-%g m "
+                                 "(ADEM_MAX_LENGTH)",
+                                 fn, k, d, pos[3 * k + d], ADEM_MAX_LENGTH);
             }
     }
     adem_store *s = &w->s;
@@ -429,10 +441,12 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
                                "def->pebble_radius", k)))
             return st;
         for (int d = 0; d < 3; ++d)
-            if (!isfinite(def->pebble_pos[3 * k + d]))
+            if (!(isfinite(def->pebble_pos[3 * k + d]) &&
+                  fabs(def->pebble_pos[3 * k + d]) <= ADEM_MAX_LENGTH))
                 return adem_fail(ADEM_ERR_INVALID,
-                                 "%s: def->pebble_pos[%zu][%d] = %g m must be finite", __func__,
-                                 k, d, def->pebble_pos[3 * k + d]);
+                                 "%s: def->pebble_pos[%zu][%d] = %g m must be finite and within "
+                                 "+-%g m (ADEM_MAX_LENGTH)",
+                                 __func__, k, d, def->pebble_pos[3 * k + d], ADEM_MAX_LENGTH);
     }
     double vol, cen[3], J[9];
     if ((st = clump_mass_props(n, def->pebble_pos, def->pebble_radius, def->resolution, &vol,
@@ -496,8 +510,17 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
     return ADEM_OK;
 }
 
-int64_t adem_world_body_count(const adem_world *w) { return w ? (int64_t)w->s.nb : 0; }
-int64_t adem_world_sphere_count(const adem_world *w) { return w ? (int64_t)w->s.ns : 0; }
+int64_t adem_world_body_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return (int64_t)w->s.nb;
+}
+
+int64_t adem_world_sphere_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return (int64_t)w->s.ns;
+}
 
 static adem_status check_id(const adem_world *w, int64_t id, const char *fn)
 {
@@ -560,6 +583,7 @@ int adem_state_width(adem_state_field f)
     case ADEM_STATE_TORQUE:
     case ADEM_STATE_DISPLACEMENT: return 3;
     }
+    adem_fail(ADEM_ERR_INVALID, "%s: field = %d is not an adem_state_field", __func__, (int)f);
     return 0;
 }
 
@@ -644,19 +668,31 @@ adem_status adem_world_set_state(adem_world *w, adem_state_field field, int64_t 
     if (field != ADEM_STATE_POSITION && field != ADEM_STATE_VELOCITY &&
         field != ADEM_STATE_ANGVEL && field != ADEM_STATE_ORIENTATION)
         return adem_fail(ADEM_ERR_INVALID, "%s: state field %d is read-only", __func__, (int)field);
-    for (size_t k = 0; k < (size_t)count * width; ++k)
+    /* everything is checked before the first body changes */
+    for (size_t k = 0; k < (size_t)count * width; ++k) {
         if (!isfinite(in[k]))
             return adem_fail(ADEM_ERR_INVALID, "%s: in[%zu] = %g is not finite (body %lld)",
                              __func__, k, in[k], (long long)(first + (int64_t)(k / width)));
+        if (field == ADEM_STATE_POSITION && !(fabs(in[k]) <= ADEM_MAX_LENGTH))
+            return adem_fail(ADEM_ERR_INVALID,
+                             "%s: in[%zu] = %g m is beyond +-%g m (ADEM_MAX_LENGTH; body %lld)",
+                             __func__, k, in[k], ADEM_MAX_LENGTH,
+                             (long long)(first + (int64_t)(k / width)));
+    }
+    if (field == ADEM_STATE_ORIENTATION)
+        for (int64_t q = 0; q < count; ++q) {
+            const double *v = in + (size_t)q * width;
+            double nq = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+            if (!(isfinite(nq) && nq > 1e-150))
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: the quaternion of body %lld has length %g (it must be "
+                                 "finite and nonzero)",
+                                 __func__, (long long)(first + q), nq);
+        }
     adem_store *s = &w->s;
     for (int64_t q = 0; q < count; ++q) {
         const double *v = in + (size_t)q * width;
         size_t b = (size_t)(first + q), k = s->bidx[b];
-        if (field == ADEM_STATE_ORIENTATION) {
-            double nq = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-            if (!(nq > 0.0))
-                return adem_fail(ADEM_ERR_INVALID, "%s: zero quaternion for body %zu", __func__, b);
-        }
         if (s->bkind[b] == ADEM_BODY_CLUMP) {
             switch (field) {
             case ADEM_STATE_POSITION: for (int d = 0; d < 3; ++d) s->cx[3 * k + d] = v[d]; break;
@@ -801,7 +837,7 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 uint64_t adem_world_state_hash(const adem_world *w)
 {
     uint64_t h = 0xCBF29CE484222325ull;
-    if (!w) return h;
+    ADEM_NULL_RETURN(w, h);
     const adem_store *s = &w->s;
     for (size_t b = 0; b < s->nb; ++b) {
         size_t k = s->bidx[b];

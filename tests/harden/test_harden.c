@@ -181,7 +181,9 @@ START_TEST(test_add_ball_mass_range)
     for (int k = 0; k < 4; ++k) {
         ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, bad[k], NULL), ADEM_ERR_INVALID,
                           "radius = ");
-        ck_assert(adem_test_contains(adem_last_error(), "gives a mass"));
+        /* too large a radius passes ADEM_MAX_LENGTH first, too small a one gives no mass */
+        ck_assert(adem_test_contains(adem_last_error(),
+                                     bad[k] > 1 ? "ADEM_MAX_LENGTH" : "gives a mass"));
         assert_names("adem_world_add_ball");
         ADEM_ASSERT_FAILS(adem_world_add_balls(w, 0, 1, p, &bad[k], NULL), ADEM_ERR_INVALID,
                           "radius[0]");
@@ -197,12 +199,19 @@ START_TEST(test_add_ball_mass_range)
     ck_assert_int_eq(adem_world_body_count(w), 0);
     /* the extremes of a normal mass still go in */
     ADEM_OK_OR_FAIL(adem_world_add_ball(w, 0, p, 1e-60, NULL));
-    ADEM_OK_OR_FAIL(adem_world_add_ball(w, 0, p, 1e60, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, 0, p, 1e11, NULL));
+    /* a radius or position beyond ADEM_MAX_LENGTH (1e12 m) is refused */
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, 2e12, NULL), ADEM_ERR_INVALID,
+                      "ADEM_MAX_LENGTH");
+    const double far[3] = {0.5, -2e12, 0.5};
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, far, 1e-3, NULL), ADEM_ERR_INVALID,
+                      "pos[1] = -2e+12 m must be finite and within");
     adem_world_destroy(w);
 }
 END_TEST
 
-/* A clump of radius 1e200 said "zero volume" (and a single pebble passed with a NaN centre). */
+/* A clump of radius 1e200 said "zero volume" (and a single pebble passed with a NaN centre);
+ * a pebble whose mass underflows is refused like a ball's. */
 START_TEST(test_add_clump_huge_radius)
 {
     adem_world *w = world_with_material();
@@ -214,14 +223,20 @@ START_TEST(test_add_clump_huge_radius)
     for (size_t n = 1; n <= 2; ++n) {
         cd.n_pebbles = n;
         ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, NULL), ADEM_ERR_INVALID,
-                          "def->pebble_radius[0] = 1e+200 m gives a mass");
+                          "def->pebble_radius[0] = 1e+200 m is more than");
         assert_names("adem_world_add_clump");
         ck_assert(!adem_test_contains(adem_last_error(), "zero volume"));
     }
-    /* pebbles so far apart that the union's moments overflow */
+    const double tiny[2] = {1e-120, 1e-120};
+    cd.pebble_radius = tiny, cd.n_pebbles = 1;
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, NULL), ADEM_ERR_INVALID,
+                      "def->pebble_radius[0] = 1e-120 m gives a mass");
+    cd.pebble_radius = rad;
+    /* pebbles so far apart that the union's moments would overflow lie beyond the coordinate
+     * limit */
     const double far[6] = {-1e200, 0, 0, 1e200, 0, 0}, r2[2] = {1, 1};
     cd.pebble_pos = far, cd.pebble_radius = r2, cd.n_pebbles = 2;
-    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, NULL), ADEM_ERR_INVALID, "not finite");
+    ADEM_ASSERT_FAILS(adem_world_add_clump(w, &cd, NULL), ADEM_ERR_INVALID, "ADEM_MAX_LENGTH");
     assert_names("adem_world_add_clump");
     ck_assert_int_eq(adem_world_body_count(w), 0);
     adem_world_destroy(w);
@@ -243,7 +258,7 @@ START_TEST(test_servo_messages)
                       "def->half_extent[1] = -1");
     assert_names("adem_fixture_servo_create");
     sd.half_extent[1] = 0.0, sd.material = 4;
-    ADEM_ASSERT_FAILS(adem_fixture_servo_create(&f, w, &sd), ADEM_ERR_RANGE, "def->material = 4");
+    ADEM_ASSERT_FAILS(adem_fixture_servo_create(&f, w, &sd), ADEM_ERR_RANGE, "material 4");
     assert_names("adem_fixture_servo_create");
     ck_assert(!adem_test_contains(adem_last_error(), "plane_create"));
     ck_assert(f == NULL);

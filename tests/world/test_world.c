@@ -271,7 +271,7 @@ START_TEST(test_state_bad)
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 2, 5, v), ADEM_ERR_RANGE,
                       "first = 2, count = 5");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_ORIENTATION, 2, 1, q0),
-                      ADEM_ERR_INVALID, "zero quaternion");
+                      ADEM_ERR_INVALID, "quaternion of body 2 has length 0");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, (adem_state_field)-4, 0, 1, v), ADEM_ERR_INVALID,
                       "field -4");
     /* the rejected NaN left the velocities untouched (validated before any write) */
