@@ -23,6 +23,15 @@ if not hdf5_dep.found()
   hdf5_dep = dependency('hdf5', language : 'c')
 endif
 
+if get_option('fuzz')
+  # libFuzzer targets of the readers (tests/fuzz): the library is instrumented for coverage
+  # here, the targets link libFuzzer's main
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs CC=clang (libFuzzer)')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 inc = include_directories('include', 'lib')
 pub_inc = include_directories('include')
 
@@ -48,4 +57,7 @@ if get_option('examples')
 endif
 if get_option('tests')
   subdir('tests')
+endif
+if get_option('fuzz')
+  subdir('tests/fuzz')
 endif

@@ -298,7 +298,7 @@ adem_status adem_io_checkpoint_restore(adem_world *world, adem_integrator *it, c
     if (!st) st = world_ckpt_load(world, &set);
     if (!st) integrator_ckpt_apply(it, &set);
     ck_free(&set);
-    return st;
+    return adem_fail_in(st, __func__);
 }
 
 adem_status adem_io_checkpoint_extra_get(double *out, size_t cap, size_t *count,

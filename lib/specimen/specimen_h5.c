@@ -748,6 +748,14 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
         if (!r->st && axis >= 0 && !(fabs(fabs(nv[axis]) - 1.0) <= 1e-12))
             fail(r, ADEM_ERR_FORMAT, "/section normal (%g, %g, %g) is not along the cut axis %d",
                  nv[0], nv[1], nv[2], axis);
+        /* (the slab's box is the mould's cut down to it: it must meet the mould) */
+        if (!r->st && axis >= 0 &&
+            !(p[axis] - 0.5 * s->sec_thickness <= s->hi[axis] &&
+              p[axis] + 0.5 * s->sec_thickness >= s->lo[axis]))
+            fail(r, ADEM_ERR_FORMAT,
+                 "/section point %g m +- thickness / 2 = %g m along the cut axis %d misses the "
+                 "box [%g, %g] m",
+                 p[axis], 0.5 * s->sec_thickness, axis, s->lo[axis], s->hi[axis]);
         if (plane && !r->st && (s->plane.axis < 0 || s->plane.axis > 2 || s->plane.axis != axis))
             fail(r, ADEM_ERR_FORMAT, "/section axis %d is not the cut axis %d", s->plane.axis,
                  axis);
@@ -814,9 +822,43 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
                  (long long)P->n_poly_v);
             return;
         }
-        P->on = 1;
         P->iu = P->axis == 0 ? 1 : 0;
         P->iv = P->axis == 2 ? 1 : 2;
+        /* the section's rectangle lies in the mould's box, and its raster (pixels of a
+         * twentieth of the mastic radius, adem_plane_section_stats) stays within an int */
+        const int ax[2] = {P->iu, P->iv};
+        const double px = s->def.mastic_radius / 20.0;
+        for (int k = 0; k < 2 && !r->st; ++k) {
+            double lo = P->rect_lo[k], hi = P->rect_hi[k];
+            double tol = s->def.mastic_radius + 1e-9 * (s->hi[ax[k]] - s->lo[ax[k]]);
+            if (!(isfinite(lo) && isfinite(hi) && lo < hi && lo >= s->lo[ax[k]] - tol &&
+                  hi <= s->hi[ax[k]] + tol && (hi - lo) / px <= 1e6))
+                fail(r, ADEM_ERR_FORMAT,
+                     "/section rect [%g, %g] m along axis %d is not increasing inside the box "
+                     "[%g, %g] m (or its raster is over 1e6 pixels)",
+                     lo, hi, ax[k], s->lo[ax[k]], s->hi[ax[k]]);
+        }
+        const int64_t cnt[] = {P->chips_removed, P->lattice_sites, P->relocated,
+                               P->gap_filled,    P->relaxed,       P->deleted,
+                               P->stray_deleted, P->attach_added,  P->attach_moved,
+                               P->dropped};
+        int fine = !r->st && isfinite(P->position) && adem_nonneg(P->min_chip_area) &&
+                 adem_nonneg(P->air_target_pct) && P->air_target_pct < 100.0 &&
+                 P->pebble_max >= 1 && P->pebble_max <= 1000 && P->rows >= 0 &&
+                 adem_nonneg(P->row_spacing_ratio) && adem_nonneg(P->area_before) &&
+                 adem_nonneg(P->base_void_area);
+        for (size_t k = 0; k < sizeof cnt / sizeof cnt[0]; ++k) fine = fine && cnt[k] >= 0;
+        if (!r->st && !fine) {
+            fail(r, ADEM_ERR_FORMAT,
+                 "/section: a plane-section attribute is out of range (position %g m, "
+                 "air_target_pct %g, min_chip_area %g m^2, pebble_max %d, rows %d, or a "
+                 "negative count or area)",
+                 P->position, P->air_target_pct, P->min_chip_area, (int)P->pebble_max,
+                 (int)P->rows);
+            return;
+        }
+        if (r->st) return;
+        P->on = 1;
     }
 }
 

@@ -570,6 +570,25 @@ static void e_mastic_radius(hid_t f, double r)
 }
 static void e_mastic_radius_zero(hid_t f) { e_mastic_radius(f, 0.0); }
 static void e_mastic_radius_nan(hid_t f) { e_mastic_radius(f, NAN); }
+/* found by tests/fuzz: a slab point outside the mould gave a bounding box with lo > hi */
+static void e_cut_point_outside(hid_t f)
+{
+    double pt[3] = {0.01, 0.01, 5.0};
+    hid_t g = H5Gopen2(f, "section", H5P_DEFAULT), a = H5Aopen(g, "point", H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, pt);
+    H5Aclose(a);
+    H5Gclose(g);
+}
+/* found by tests/fuzz: a section rectangle of 1e9 m made the statistics' raster overflow an
+ * int (UBSan) and ask for 1e24 pixels */
+static void e_plane_rect_huge(hid_t f)
+{
+    double hi[2] = {1e9, 1e9};
+    hid_t g = H5Gopen2(f, "section", H5P_DEFAULT), a = H5Aopen(g, "rect_hi", H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, hi);
+    H5Aclose(a);
+    H5Gclose(g);
+}
 static void e_cut_normal(hid_t f)
 {
     double n[3] = {0, 0, NAN};
@@ -648,6 +667,8 @@ static const hostile_case cases[] = {
     {"NaN mastic radius", 0, e_mastic_radius_nan, ADEM_ERR_FORMAT, "mastic_radius"},
     {"NaN normal", 1, e_cut_normal, ADEM_ERR_FORMAT, "/section point"},
     {"one-vertex polygon", 2, e_plane_polygon, ADEM_ERR_FORMAT, "polygon_offset"},
+    {"slab outside the mould", 1, e_cut_point_outside, ADEM_ERR_FORMAT, "misses the box"},
+    {"huge section rectangle", 2, e_plane_rect_huge, ADEM_ERR_FORMAT, "/section rect"},
 };
 #define N_CASES ((int)(sizeof cases / sizeof cases[0]))
 
