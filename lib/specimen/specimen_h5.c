@@ -620,6 +620,31 @@ static void check_values(reader *r, const char *name, const double *v, int64_t r
              (long long)(i / width), v[i], positive ? " and > 0" : "");
 }
 
+/* The first row of the points v[0..3 rows) outside the box [lo - e, hi + e] with e = hi - lo
+ * (far beyond anything a specimen holds: the grids and rasters built on the box then stay
+ * within an int), or -1. */
+static int64_t first_far(const double *v, int64_t rows, const double *lo, const double *hi)
+{
+    for (int64_t i = 0; i < rows; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double e = hi[k] - lo[k];
+            if (!(v[3 * i + k] >= lo[k] - e && v[3 * i + k] <= hi[k] + e)) return i;
+        }
+    return -1;
+}
+
+static void check_near(reader *r, const adem_specimen *s, const char *name, const double *v,
+                       int64_t rows)
+{
+    int64_t i = r->st ? -1 : first_far(v, rows, s->lo, s->hi);
+    if (i >= 0)
+        fail(r, ADEM_ERR_FORMAT,
+             "%s row %lld (%g, %g, %g) m lies far outside the box [%g, %g] x [%g, %g] x "
+             "[%g, %g] m",
+             name, (long long)i, v[3 * i], v[3 * i + 1], v[3 * i + 2], s->lo[0], s->hi[0],
+             s->lo[1], s->hi[1], s->lo[2], s->hi[2]);
+}
+
 static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total, const char *name)
 {
     if (r->st) return -1;
@@ -776,6 +801,15 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     check_values(r, "/pebbles/position", s->peb_pos, np, 3, 0);
     check_values(r, "/pebbles/radius", s->peb_rad, np, 1, 1);
     check_values(r, "/mastic/position", s->mastic_pos, s->n_mastic, 3, 0);
+    check_near(r, s, "/aggregates/centroid", s->agg_centroid, na);
+    check_near(r, s, "/aggregates/vertices", s->vert, s->n_vert);
+    check_near(r, s, "/pebbles/position", s->peb_pos, np);
+    check_near(r, s, "/mastic/position", s->mastic_pos, s->n_mastic);
+    for (int k = 0; k < 3 && !r->st; ++k)
+        if (!((s->hi[k] - s->lo[k]) / s->def.mastic_radius <= 1e6))
+            fail(r, ADEM_ERR_FORMAT,
+                 "the box is %g m along axis %d, more than 1e6 mastic radii of %g m", s->hi[k] - s->lo[k],
+                 k, s->def.mastic_radius);
     check_offsets(r, s->peb_off, na, np, "pebble_offset");
     check_offsets(r, s->vert_off, na, s->n_vert, "vertex_offset");
     check_offsets(r, s->face_off, na, s->n_face, "face_offset");
@@ -807,6 +841,7 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     if (plane) {
         adem_spc_plane *P = &s->plane;
         check_values(r, "/section/polygon_vertices", P->poly_v, P->n_poly_v, 3, 0);
+        check_near(r, s, "/section/polygon_vertices", P->poly_v, P->n_poly_v);
         check_values(r, "/section/polygon_area", P->poly_area, na, 1, 0);
         check_values(r, "/section/union_area", P->union_area, na, 1, 0);
         check_values(r, "/section/union_volume", P->union_volume, na, 1, 0);
@@ -825,17 +860,18 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
         P->iu = P->axis == 0 ? 1 : 0;
         P->iv = P->axis == 2 ? 1 : 2;
         /* the section's rectangle lies in the mould's box, and its raster (pixels of a
-         * twentieth of the mastic radius, adem_plane_section_stats) stays within an int */
+         * twentieth of the mastic radius, adem_plane_section_stats) within 32768 pixels a
+         * side: a 1 GB raster at most (the default slab's is 6000 x 1000) */
         const int ax[2] = {P->iu, P->iv};
         const double px = s->def.mastic_radius / 20.0;
         for (int k = 0; k < 2 && !r->st; ++k) {
             double lo = P->rect_lo[k], hi = P->rect_hi[k];
             double tol = s->def.mastic_radius + 1e-9 * (s->hi[ax[k]] - s->lo[ax[k]]);
             if (!(isfinite(lo) && isfinite(hi) && lo < hi && lo >= s->lo[ax[k]] - tol &&
-                  hi <= s->hi[ax[k]] + tol && (hi - lo) / px <= 1e6))
+                  hi <= s->hi[ax[k]] + tol && (hi - lo) / px <= 32768.0))
                 fail(r, ADEM_ERR_FORMAT,
                      "/section rect [%g, %g] m along axis %d is not increasing inside the box "
-                     "[%g, %g] m (or its raster is over 1e6 pixels)",
+                     "[%g, %g] m (or its raster is over 32768 pixels)",
                      lo, hi, ax[k], s->lo[ax[k]], s->hi[ax[k]]);
         }
         const int64_t cnt[] = {P->chips_removed, P->lattice_sites, P->relocated,

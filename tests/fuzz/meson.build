@@ -13,11 +13,12 @@ make_seeds = executable('adem-fuzz-make-seeds', 'make_seeds.c',
 fuzz_run = files('run.sh')
 fuzz_sh = find_program('sh')
 # name, source, structure-aware, seed folder, -max_len, executions in the suite
-foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '200000'],
-             ['specimen', 'fuzz_specimen.c', '0', 'specimen', '200000', '2000'],
-             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '2000'],
-             ['checkpoint', 'fuzz_checkpoint.c', '0', 'checkpoint', '200000', '2000'],
-             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '2000']]
+# (the suite's budget: about a minute in all on 2 cores, tests/fuzz/README.md)
+foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000'],
+             ['specimen', 'fuzz_specimen.c', '0', 'specimen', '200000', '1000'],
+             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '1000'],
+             ['checkpoint', 'fuzz_checkpoint.c', '0', 'checkpoint', '300000', '1000'],
+             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000']]
   exe = executable('adem-fuzz-' + t[0], t[1],
     c_args : ['-DFUZZ_STRUCTURE=' + t[2]],
     include_directories : pub_inc,

@@ -9,7 +9,9 @@ fuzzer=$1 make_seeds=$2 root=$3 sub=$4 corpus=$5 max_len=$6 runs=$7
 shift 7
 [ -d "$root/$sub" ] || "$make_seeds" "$root"
 mkdir -p "$corpus"
-ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+# (allocator_may_return_null: an allocation larger than memory returns NULL, as malloc does
+# without ASan, instead of stopping the run: libhdf5 asks for terabytes on some damaged files)
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$(cd "$(dirname "$0")" && pwd)/lsan.supp:print_suppressions=1}
 # the inputs are written to files: a RAM folder when there is one

@@ -589,6 +589,9 @@ static void e_plane_rect_huge(hid_t f)
     H5Aclose(a);
     H5Gclose(g);
 }
+/* found by tests/fuzz: a polygon vertex 1e9 m away overflowed the raster's int indices */
+static void e_plane_polygon_far(hid_t f) { set_f64(f, "/section/polygon_vertices", 4, 1e9); }
+static void e_pebble_far(hid_t f) { set_f64(f, "/pebbles/position", 3, -1e6); }
 static void e_cut_normal(hid_t f)
 {
     double n[3] = {0, 0, NAN};
@@ -669,6 +672,8 @@ static const hostile_case cases[] = {
     {"one-vertex polygon", 2, e_plane_polygon, ADEM_ERR_FORMAT, "polygon_offset"},
     {"slab outside the mould", 1, e_cut_point_outside, ADEM_ERR_FORMAT, "misses the box"},
     {"huge section rectangle", 2, e_plane_rect_huge, ADEM_ERR_FORMAT, "/section rect"},
+    {"far polygon vertex", 2, e_plane_polygon_far, ADEM_ERR_FORMAT, "lies far outside the box"},
+    {"far pebble", 0, e_pebble_far, ADEM_ERR_FORMAT, "/pebbles/position row 1"},
 };
 #define N_CASES ((int)(sizeof cases / sizeof cases[0]))
 
