@@ -23,6 +23,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "testutil.h"
@@ -589,17 +590,21 @@ START_TEST(test_bad_input_table)
     memset(&total, 0, sizeof total);
     int bad = 0;
     printf("\nbad input per module (issue 15; cases: %s)\n", "tests/harden/badinput_probes.h");
-    printf("%-15s %5s %6s %6s %6s %6s %8s %6s\n", "module", "fns", "inputs", "crash", "hang",
-           "silent", "unnamed", "clear");
+    printf("%-15s %5s %6s %6s %6s %6s %8s %6s %7s\n", "module", "fns", "inputs", "crash", "hang",
+           "silent", "unnamed", "clear", "wall s");
     for (int r0 = 0; r0 < N_ROWS;) {
         int r1 = r0;
         while (r1 < N_ROWS && strcmp(rows[r1].module, rows[r0].module) == 0) ++r1;
         tally t;
         memset(&t, 0, sizeof t);
         t.fns = r1 - r0;
+        struct timespec t0, t1;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
         bad += run_module(dir, r0, r1, &t, log);
-        printf("%-15s %5d %6d %6d %6d %6d %8d %6d\n", rows[r0].module, t.fns, t.inputs,
-               t.out[O_CRASH], t.out[O_HANG], t.out[O_SILENT], t.out[O_UNNAMED], t.out[O_CLEAR]);
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        printf("%-15s %5d %6d %6d %6d %6d %8d %6d %7.2f\n", rows[r0].module, t.fns, t.inputs,
+               t.out[O_CRASH], t.out[O_HANG], t.out[O_SILENT], t.out[O_UNNAMED], t.out[O_CLEAR],
+               (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
         total.fns += t.fns, total.inputs += t.inputs;
         for (int o = 0; o < O_NOUT; ++o) total.out[o] += t.out[o];
         for (int c = 0; c < K_NCLASS; ++c) total.cls[c] += t.cls[c];
