@@ -562,6 +562,20 @@ END_TEST
 
 /* ---- the rubber's tuning (lib/analysis/rubber.c) ------------------------------------------ */
 
+/* A one-thread world without gravity over the box lo..hi. */
+static adem_world *gravity_free_world(const double lo[3], const double hi[3])
+{
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    wdf.gravity[2] = 0.0;
+    for (int k = 0; k < 3; ++k)
+        wdf.lo[k] = lo[k], wdf.hi[k] = hi[k];
+    wdf.threads = 1;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    return w;
+}
+
 /* A flat row of equal spheres (radius r, spacing s, centres on z = 0) under a wheel of radius
  * R: in the limit s -> 0 the sum of overlaps at a sinking e is the integral
  * (1/s) int_{-a}^{a} [(R + r) - sqrt(x^2 + c^2)] dx = (a (R + r) - c^2 asinh(a / c)) / s, with
@@ -616,14 +630,8 @@ START_TEST(test_rubber_fit_dem)
                          .x_from = xw, .x_to = xw, .samples = 1, .radius = R, .load = F};
     rubber_fit fit;
     ADEM_OK_OR_FAIL(rubber_fit_compute(&fit, &rs, 0.022));
-    adem_world_def wdf;
-    adem_world_def_init(&wdf);
-    wdf.gravity[2] = 0.0;
-    wdf.lo[0] = -0.12, wdf.lo[1] = -0.02, wdf.lo[2] = -0.01;
-    wdf.hi[0] = 0.12, wdf.hi[1] = 0.02, wdf.hi[2] = 0.25;
-    wdf.threads = 1;
-    adem_world *w;
-    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    const double box_lo[3] = {-0.12, -0.02, -0.01}, box_hi[3] = {0.12, 0.02, 0.25};
+    adem_world *w = gravity_free_world(box_lo, box_hi);
     adem_material_def md;
     adem_material_def_init(&md);
     int32_t ball, rubber;
@@ -712,14 +720,8 @@ START_TEST(test_hex_lattice_modulus)
     const double r = 5e-4, dd = 2.0 * r, kn = 1e5, b = 0.4, ks = b * kn;
     const int NX = 24, NZ = 21;
     const double E2 = 2.0 * sqrt(3.0) * kn * (1.0 + b) / (3.0 + b), nu2 = (1.0 - b) / (3.0 + b);
-    adem_world_def wdf;
-    adem_world_def_init(&wdf);
-    wdf.gravity[2] = 0.0;
-    wdf.lo[0] = -0.01, wdf.lo[1] = -0.005, wdf.lo[2] = -0.01;
-    wdf.hi[0] = 0.04, wdf.hi[1] = 0.005, wdf.hi[2] = 0.04;
-    wdf.threads = 1;
-    adem_world *w;
-    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    const double lo[3] = {-0.01, -0.005, -0.01}, hi[3] = {0.04, 0.005, 0.04};
+    adem_world *w = gravity_free_world(lo, hi);
     adem_material_def md;
     adem_material_def_init(&md);
     int32_t mat;
