@@ -66,6 +66,10 @@ bench_wheel = executable('adem-bench-wheel', 'bench_wheel.c', include_directorie
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-wheel', bench_wheel, timeout : 3600, suite : 'bench')
 benchmark('bench-wheel-quick', bench_wheel, args : ['--quick'], timeout : 1200, suite : 'bench')
+# the rubber's tuning: patch and pressure by the fit, on the frozen and the compliant section
+bench_rubber = executable('adem-bench-rubber', 'bench_rubber.c', include_directories : pub_inc,
+  link_with : adem_lib.get_shared_lib(), dependencies : [m_dep])
+benchmark('bench-rubber', bench_rubber, timeout : 1200, suite : 'bench')
 
 # Output and restart: snapshot write time and size per 1e5 spheres by deflate level, checkpoint
 # write/restore time and size for 1e4 and 1e5 balls against a step; --specimen adds the default
