@@ -18,11 +18,22 @@ typedef struct bp_bucket {
 #define BP_CHUNK 256
 
 /* rebuild scratch buffers (adem_broadphase.sc) */
-enum { SC_FILL, SC_TI, SC_TJ, SC_TG, SC_TST, SC_CELLFILL, SC_MATCHED, SC_N };
+enum {
+    SC_FILL, SC_TI, SC_TJ, SC_TG, SC_TST, SC_CELLFILL, SC_MATCHED,
+    SC_FCELL, SC_FSTART, SC_FITEM, SC_FOFF, SC_FREC, /* the fine search */
+    SC_N
+};
 
 typedef struct bp_flag {
     _Alignas(64) _Atomic uint64_t done; /* one cache line per thread */
 } bp_flag;
+
+/* The pairs of one thread of the fine search: lower index a; key << 32 | upper index b */
+typedef struct fine_pairs {
+    size_t n, cap;
+    uint32_t *a;
+    uint64_t *rec;
+} fine_pairs;
 
 typedef struct tl_pairs {
     size_t n, cap;
@@ -63,10 +74,14 @@ struct adem_broadphase {
     int32_t *img; /* 3 per sphere: periodic image of the sphere's position */
     tl_pairs *tl;
     int ntl;
+    fine_pairs *fp; /* per thread of the fine search */
+    int nfp;
     pairmap hist;
     int periodic_any;
     double plen[3];
     int64_t broken_gone; /* broken bonds that have left the list */
+    int search_mode;     /* bp_search_mode */
+    int search_used;     /* the search of the last rebuild: BP_SEARCH_GRID or _FINE */
     /* sparse gather: skip the pairs apart while fewer than a quarter of the pairs act (a
      * loose scene); a dense step re-checks every 64 steps. Skipping adds nothing that is not
      * zero, and the switch depends only on global counts, so results do not depend on the
@@ -142,6 +157,8 @@ void bp_destroy(adem_broadphase *bp)
         free(bp->tl[t].i), free(bp->tl[t].j), free(bp->tl[t].bk), free(bp->tl[t].tag);
     }
     free(bp->tl);
+    for (int t = 0; t < bp->nfp; ++t) free(bp->fp[t].a), free(bp->fp[t].rec);
+    free(bp->fp);
     pairmap_free(&bp->hist);
     free(bp);
 }
@@ -381,6 +398,380 @@ static void fill_gather(adem_broadphase *bp, adem_store *s, size_t ns, size_t po
     s->near = bp->near;
 }
 
+/* What both pair searches read: the spheres (sorted by cell of the grid below), the model
+ * buckets, the grid (cells >= 2 r_max + skin, `nc` per axis over [lo, hi]) and each
+ * sphere's cell in it. */
+typedef struct search_ctx {
+    adem_broadphase *bp;
+    const adem_store *s;
+    const bp_config *cfg;
+    const int32_t *bk_of; /* bucket of the material pair (m1 nm + m2), -1: none */
+    int nm;
+    int nc[3];
+    double lo[3], hi[3];
+    const size_t *cell_of, *cstart;
+} search_ctx;
+
+/* The pair search on the grid itself: each sphere i visits the 27 cells around its own and
+ * lists the pairs (i, j > i) closer than r_i + r_j + skin, by cell of the stencil (z, y, x
+ * offsets -1, 0, 1 in that order) and by j. Thread t lists the pairs of its static chunk of
+ * spheres in bp->tl[t]. Nonzero: out of memory. */
+static int coarse_search(const search_ctx *sc, int threads)
+{
+    adem_broadphase *bp = sc->bp;
+    const adem_store *s = sc->s;
+    const bp_config *cfg = sc->cfg;
+    const int32_t *bk_of = sc->bk_of;
+    const int nm = sc->nm;
+    const int *nc = sc->nc;
+    const size_t *cell_of = sc->cell_of, *cstart = sc->cstart;
+    const size_t ns = s->ns;
+    const double skin = cfg->skin;
+    int oom = 0;
+#pragma omp parallel num_threads(threads) reduction(| : oom)
+    {
+        int tid = adem_omp_thread();
+        tl_pairs *tl = &bp->tl[tid];
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < ns; ++i) {
+            size_t c = cell_of[i];
+            int cx = (int)(c % nc[0]), cy = (int)((c / nc[0]) % nc[1]),
+                cz = (int)(c / ((size_t)nc[0] * nc[1]));
+            const double *xi = s->x + 3 * i;
+            double ri = s->r[i];
+            int32_t mi = s->mat[i], gi = s->clump[i];
+            for (int oz = -1; oz <= 1; ++oz) {
+                int qz = cz + oz, sz = 0;
+                if (qz < 0 || qz >= nc[2]) {
+                    if (!cfg->periodic[2]) continue;
+                    sz = qz < 0 ? -1 : 1;
+                    qz -= sz * nc[2];
+                }
+                for (int oy = -1; oy <= 1; ++oy) {
+                    int qy = cy + oy, sy = 0;
+                    if (qy < 0 || qy >= nc[1]) {
+                        if (!cfg->periodic[1]) continue;
+                        sy = qy < 0 ? -1 : 1;
+                        qy -= sy * nc[1];
+                    }
+                    for (int ox = -1; ox <= 1; ++ox) {
+                        int qx = cx + ox, sx = 0;
+                        if (qx < 0 || qx >= nc[0]) {
+                            if (!cfg->periodic[0]) continue;
+                            sx = qx < 0 ? -1 : 1;
+                            qx -= sx * nc[0];
+                        }
+                        /* with one or two cells on a periodic axis, the same cell is met with
+                         * different image shifts: each (cell, shift) is a distinct image */
+                        size_t q = ((size_t)qz * nc[1] + qy) * nc[0] + qx;
+                        int tg[3] = {sx, sy, sz};
+                        /* each pair once, from its lower index: j > i (a sphere never
+                         * touches its own image) */
+                        for (size_t j = cstart[q] > i ? cstart[q] : i + 1; j < cstart[q + 1];
+                             ++j) {
+                            if (gi >= 0 && s->clump[j] == gi) continue;
+                            int32_t b = bk_of[mi * nm + s->mat[j]];
+                            if (b < 0) continue;
+                            double d[3], d2 = 0.0;
+                            int T[3];
+                            for (int k = 0; k < 3; ++k) {
+                                T[k] = 0;
+                                d[k] = s->x[3 * j + k] - xi[k];
+                                if (cfg->periodic[k]) {
+                                    T[k] = tg[k] - bp->img[3 * j + k] + bp->img[3 * i + k];
+                                    d[k] += T[k] * bp->plen[k];
+                                }
+                                d2 += d[k] * d[k];
+                            }
+                            double rc = ri + s->r[j] + skin;
+                            if (d2 >= rc * rc) continue;
+                            size_t a1 = i, a2 = j;
+                            if (s->sid[j] < s->sid[i]) {
+                                a1 = j, a2 = i;
+                                T[0] = -T[0], T[1] = -T[1], T[2] = -T[2];
+                            }
+                            if (tl_push(tl, (uint32_t)a1, (uint32_t)a2, b,
+                                        tag_pack(T[0], T[1], T[2])))
+                                oom = 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return oom;
+}
+
+/* The cell of the fine search (fine_search), or 0 where the grid's own search is the one to
+ * use. The grid's cells are sized by the largest sphere: among spheres of very different
+ * sizes (aggregate pebbles of several millimetres and 1 mm mastic balls) a small sphere meets
+ * hundreds of others in its 27 cells, nearly all too far. The fine cell is sized by the
+ * median sphere (2 r_med + skin, r_med from a sample of at most 1024 spheres in store
+ * order); it is used where the grid's cells are at least twice as wide. */
+static double fine_cell(const adem_broadphase *bp, const adem_store *s, double skin, double cut)
+{
+    if (bp->search_mode == BP_SEARCH_GRID || s->ns < 2) return 0.0;
+    enum { NSAMPLE = 1024 };
+    double r[NSAMPLE];
+    size_t step = s->ns / NSAMPLE + 1, n = 0;
+    for (size_t i = 0; i < s->ns && n < NSAMPLE; i += step) r[n++] = s->r[i];
+    for (size_t i = 1; i < n; ++i) /* (insertion sort: a few hundred thousand steps at most) */
+        for (size_t k = i; k > 0 && r[k - 1] > r[k]; --k) {
+            double t = r[k];
+            r[k] = r[k - 1], r[k - 1] = t;
+        }
+    double h = 2.0 * r[n / 2] + skin;
+    if (bp->search_mode == BP_SEARCH_FINE) return h;
+    return cut >= 2.0 * h ? h : 0.0;
+}
+
+static inline int floor_div(int q, int n) { return q >= 0 ? q / n : -((n - 1 - q) / n); }
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The pair search on a finer grid (cells of about hf), with the result of coarse_search to
+ * the bit: the same pairs, tags and order. Each pair is found from its larger sphere (of
+ * equal radii, the lower index), which visits the fine cells within 2 r + skin of its centre
+ * (any partner is no larger); so a small sphere looks at 27 small cells and only the few
+ * large ones look farther. Each pair then gets the key of coarse_search's order, (lower
+ * index a, stencil cell of the grid seen from a, upper index b): the distance test is
+ * written as coarse_search writes it from a (the same doubles), a pair whose grid cells are
+ * not neighbours (which coarse_search cannot see) is left out, and the pairs are sorted by
+ * key: counted per a in a first pass, placed in a second, sorted within each a. */
+static int fine_search(const search_ctx *sc, double hf, int threads)
+{
+    adem_broadphase *bp = sc->bp;
+    const adem_store *s = sc->s;
+    const bp_config *cfg = sc->cfg;
+    const size_t ns = s->ns;
+    const int32_t *bk_of = sc->bk_of;
+    const int nm = sc->nm;
+    const int *nc = sc->nc;
+    const size_t *cell_of = sc->cell_of;
+    const int32_t *img = bp->img;
+    const double skin = cfg->skin;
+    int nf[3];
+    double hk[3];
+    for (int k = 0; k < 3; ++k) {
+        double len = sc->hi[k] - sc->lo[k];
+        nf[k] = len > hf ? (int)(len / hf) : 1;
+        if (nf[k] > 1000000) nf[k] = 1000000;
+    }
+    while ((size_t)nf[0] * nf[1] * nf[2] > 4 * ns + 64)
+        for (int k = 0; k < 3; ++k)
+            if (nf[k] > 1) nf[k] = (nf[k] * 4) / 5 > 0 ? (nf[k] * 4) / 5 : 1;
+    for (int k = 0; k < 3; ++k) hk[k] = (sc->hi[k] - sc->lo[k]) / nf[k];
+    const size_t ncf = (size_t)nf[0] * nf[1] * nf[2];
+    size_t *fcell = scratch(bp, SC_FCELL, (ns + 1) * sizeof *fcell);
+    size_t *fstart = scratch(bp, SC_FSTART, (ncf + 2) * sizeof *fstart);
+    uint32_t *fitem = scratch(bp, SC_FITEM, (ns + 1) * sizeof *fitem);
+    size_t *off = scratch(bp, SC_FOFF, (ns + 2) * sizeof *off);
+    if (!fcell || !fstart || !fitem || !off) return 1;
+    for (size_t i = 0; i < ns; ++i) {
+        size_t q[3];
+        for (int k = 0; k < 3; ++k) {
+            double xk = s->x[3 * i + k];
+            if (cfg->periodic[k]) xk -= floor((xk - sc->lo[k]) / bp->plen[k]) * bp->plen[k];
+            long c = (long)floor((xk - sc->lo[k]) / hk[k]);
+            q[k] = (size_t)(c < 0 ? 0 : c >= nf[k] ? nf[k] - 1 : c);
+        }
+        fcell[i] = (q[2] * nf[1] + q[1]) * nf[0] + q[0];
+    }
+    memset(fstart, 0, (ncf + 2) * sizeof *fstart);
+    for (size_t i = 0; i < ns; ++i) fstart[fcell[i] + 2]++;
+    for (size_t c = 0; c < ncf; ++c) fstart[c + 2] += fstart[c + 1];
+    for (size_t i = 0; i < ns; ++i) fitem[fstart[fcell[i] + 1]++] = (uint32_t)i;
+    /* (now fstart[c] is the start of cell c: spheres in increasing index within a cell) */
+    /* the pairs as each thread finds them: (a, key << 32 | b) */
+    if (bp->nfp < threads) {
+        fine_pairs *t = realloc(bp->fp, threads * sizeof *t);
+        if (!t) return 1;
+        memset(t + bp->nfp, 0, (threads - bp->nfp) * sizeof *t);
+        bp->fp = t, bp->nfp = threads;
+    }
+    int oom = 0;
+#pragma omp parallel num_threads(threads) reduction(| : oom)
+    {
+        fine_pairs *fp = &bp->fp[adem_omp_thread()];
+        fp->n = 0;
+#pragma omp for schedule(dynamic, 256)
+        for (size_t u = 0; u < ns; ++u) {
+            const double ru = s->r[u], R = 2.0 * ru + skin;
+            const int32_t gu = s->clump[u];
+            const double *xu = s->x + 3 * u;
+            int cu[3], lo[3], hi[3];
+            size_t fc = fcell[u];
+            cu[0] = (int)(fc % nf[0]), cu[1] = (int)((fc / nf[0]) % nf[1]);
+            cu[2] = (int)(fc / ((size_t)nf[0] * nf[1]));
+            for (int k = 0; k < 3; ++k) {
+                int n = (int)ceil(R / hk[k]);
+                lo[k] = cu[k] - n, hi[k] = cu[k] + n;
+                if (!cfg->periodic[k]) {
+                    if (lo[k] < 0) lo[k] = 0;
+                    if (hi[k] > nf[k] - 1) hi[k] = nf[k] - 1;
+                }
+            }
+            for (int fz = lo[2]; fz <= hi[2]; ++fz) {
+                int sf[3], q[3];
+                sf[2] = floor_div(fz, nf[2]), q[2] = fz - sf[2] * nf[2];
+                for (int fy = lo[1]; fy <= hi[1]; ++fy) {
+                    sf[1] = floor_div(fy, nf[1]), q[1] = fy - sf[1] * nf[1];
+                    for (int fx = lo[0]; fx <= hi[0]; ++fx) {
+                        sf[0] = floor_div(fx, nf[0]), q[0] = fx - sf[0] * nf[0];
+                        size_t cell = ((size_t)q[2] * nf[1] + q[1]) * nf[0] + q[0];
+                        for (size_t e = fstart[cell]; e < fstart[cell + 1]; ++e) {
+                            size_t v = fitem[e];
+                            double rv = s->r[v];
+                            if (rv > ru || (rv == ru && v <= u)) continue;
+                            if (gu >= 0 && s->clump[v] == gu) continue;
+                            /* a cheap first test, from u (the exact one follows) */
+                            double g2 = 0.0;
+                            for (int k = 0; k < 3; ++k) {
+                                double d = s->x[3 * v + k] - xu[k];
+                                if (cfg->periodic[k])
+                                    d += (sf[k] - img[3 * v + k] + img[3 * u + k]) * bp->plen[k];
+                                g2 += d * d;
+                            }
+                            double rg = 1.000001 * (ru + rv + skin);
+                            if (g2 >= rg * rg) continue;
+                            size_t a = u < v ? u : v, b = u < v ? v : u;
+                            if (bk_of[s->mat[a] * nm + s->mat[b]] < 0) continue;
+                            /* as coarse_search tests the pair from a */
+                            double d2 = 0.0;
+                            int T[3];
+                            for (int k = 0; k < 3; ++k) {
+                                T[k] = 0;
+                                double d = s->x[3 * b + k] - s->x[3 * a + k];
+                                if (cfg->periodic[k]) {
+                                    int t = sf[k] - img[3 * v + k] + img[3 * u + k];
+                                    T[k] = a == u ? t : -t;
+                                    d += T[k] * bp->plen[k];
+                                }
+                                d2 += d * d;
+                            }
+                            double rc = s->r[a] + s->r[b] + skin;
+                            if (d2 >= rc * rc) continue;
+                            /* the grid's stencil cell of b's image seen from a */
+                            size_t ca = cell_of[a], cb = cell_of[b];
+                            int key = 0, near = 1;
+                            for (int k = 2; k >= 0; --k) {
+                                size_t div = k == 0 ? 1 : k == 1 ? (size_t)nc[0]
+                                                                 : (size_t)nc[0] * nc[1];
+                                int ia = (int)((ca / div) % nc[k]), ib = (int)((cb / div) % nc[k]);
+                                int tg = cfg->periodic[k]
+                                             ? T[k] + img[3 * b + k] - img[3 * a + k]
+                                             : 0;
+                                int o = ib + tg * nc[k] - ia;
+                                near &= o >= -1 && o <= 1;
+                                key = 3 * key + o + 1;
+                            }
+                            if (!near) continue;
+                            if (fp->n == fp->cap) {
+                                size_t c = fp->cap ? 2 * fp->cap : 4096;
+                                uint32_t *na = realloc(fp->a, c * sizeof *na);
+                                if (na) fp->a = na;
+                                uint64_t *nr = realloc(fp->rec, c * sizeof *nr);
+                                if (nr) fp->rec = nr;
+                                if (!na || !nr) {
+                                    oom = 1;
+                                    continue;
+                                }
+                                fp->cap = c;
+                            }
+                            fp->a[fp->n] = (uint32_t)a;
+                            fp->rec[fp->n++] = ((uint64_t)key << 32) | (uint64_t)b;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (oom) return 1;
+    /* counting sort by a */
+    memset(off, 0, (ns + 2) * sizeof *off);
+    for (int t = 0; t < threads; ++t)
+        for (size_t k = 0; k < bp->fp[t].n; ++k) off[bp->fp[t].a[k] + 1]++;
+    for (size_t a = 0; a < ns; ++a) off[a + 1] += off[a];
+    uint64_t *rec = scratch(bp, SC_FREC, (off[ns] + 1) * sizeof *rec);
+    if (!rec) return 1;
+    for (int t = 0; t < threads; ++t)
+        for (size_t k = 0; k < bp->fp[t].n; ++k) rec[off[bp->fp[t].a[k]]++] = bp->fp[t].rec[k];
+    /* now the pairs of a are rec[a ? off[a - 1] : 0 .. off[a]) */
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 256)
+    for (size_t a = 0; a < ns; ++a) {
+        size_t g0 = a ? off[a - 1] : 0, n = off[a] - g0;
+        uint64_t *g = rec + g0;
+        if (n > 32) {
+            qsort(g, n, sizeof *g, cmp_u64);
+        } else {
+            for (size_t i = 1; i < n; ++i)
+                for (size_t k = i; k > 0 && g[k - 1] > g[k]; --k) {
+                    uint64_t t = g[k];
+                    g[k] = g[k - 1], g[k - 1] = t;
+                }
+        }
+    }
+#pragma omp parallel num_threads(threads) reduction(| : oom)
+    {
+        tl_pairs *tl = &bp->tl[adem_omp_thread()];
+#pragma omp for schedule(static)
+        for (size_t a = 0; a < ns; ++a) {
+            size_t ca = cell_of[a];
+            int ia[3] = {(int)(ca % nc[0]), (int)((ca / nc[0]) % nc[1]),
+                         (int)(ca / ((size_t)nc[0] * nc[1]))};
+            for (size_t e = a ? off[a - 1] : 0; e < off[a]; ++e) {
+                size_t b = (size_t)(rec[e] & 0xffffffffu), cb = cell_of[b];
+                int key = (int)(rec[e] >> 32);
+                int o[3] = {key % 3 - 1, (key / 3) % 3 - 1, key / 9 - 1};
+                int ib[3] = {(int)(cb % nc[0]), (int)((cb / nc[0]) % nc[1]),
+                             (int)(cb / ((size_t)nc[0] * nc[1]))};
+                int T[3];
+                for (int k = 0; k < 3; ++k)
+                    T[k] = cfg->periodic[k] ? (ia[k] + o[k] - ib[k]) / nc[k] - img[3 * b + k] +
+                                                  img[3 * a + k]
+                                            : 0;
+                int32_t bk = bk_of[s->mat[a] * nm + s->mat[b]];
+                size_t a1 = a, a2 = b;
+                if (s->sid[b] < s->sid[a]) {
+                    a1 = b, a2 = a;
+                    T[0] = -T[0], T[1] = -T[1], T[2] = -T[2];
+                }
+                if (tl_push(tl, (uint32_t)a1, (uint32_t)a2, bk, tag_pack(T[0], T[1], T[2])))
+                    oom = 1;
+            }
+        }
+    }
+    return oom;
+}
+
+void bp_set_search(adem_broadphase *bp, bp_search_mode mode)
+{
+    bp->search_mode = mode;
+    bp->valid = 0;
+}
+
+bp_search_mode bp_search_used(const adem_broadphase *bp)
+{
+    return (bp_search_mode)bp->search_used;
+}
+
+uint64_t bp_list_hash(const adem_broadphase *bp, const adem_store *s)
+{
+    uint64_t h = 0xCBF29CE484222325ull;
+    for (int b = 0; b < bp->nbk; ++b)
+        for (size_t k = 0; k < bp->bk[b].n; ++k) {
+            size_t c = bp->bk[b].off + k;
+            uint64_t v[4] = {(uint64_t)b, (uint64_t)s->sid[bp->pi[c]],
+                             (uint64_t)s->sid[bp->pj[c]], (uint64_t)bp->tag[c]};
+            for (int q = 0; q < 4; ++q) h = (h ^ v[q]) * 0x100000001B3ull;
+        }
+    return h;
+}
+
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double bound2, int *rebuilt, double *exact2)
 {
@@ -592,83 +983,12 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         bp->ntl = threads;
     }
     for (int t = 0; t < bp->ntl; ++t) bp->tl[t].n = 0;
-    int oom = 0;
-    int used_threads = 1;
-    const double skin = cfg->skin;
-#pragma omp parallel num_threads(threads) reduction(| : oom)
-    {
-        int tid = adem_omp_thread();
-#pragma omp single
-        used_threads = adem_omp_nthreads();
-        tl_pairs *tl = &bp->tl[tid];
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < ns; ++i) {
-            size_t c = cell_of[i];
-            int cx = (int)(c % nc[0]), cy = (int)((c / nc[0]) % nc[1]),
-                cz = (int)(c / ((size_t)nc[0] * nc[1]));
-            const double *xi = s->x + 3 * i;
-            double ri = s->r[i];
-            int32_t mi = s->mat[i], gi = s->clump[i];
-            for (int oz = -1; oz <= 1; ++oz) {
-                int qz = cz + oz, sz = 0;
-                if (qz < 0 || qz >= nc[2]) {
-                    if (!cfg->periodic[2]) continue;
-                    sz = qz < 0 ? -1 : 1;
-                    qz -= sz * nc[2];
-                }
-                for (int oy = -1; oy <= 1; ++oy) {
-                    int qy = cy + oy, sy = 0;
-                    if (qy < 0 || qy >= nc[1]) {
-                        if (!cfg->periodic[1]) continue;
-                        sy = qy < 0 ? -1 : 1;
-                        qy -= sy * nc[1];
-                    }
-                    for (int ox = -1; ox <= 1; ++ox) {
-                        int qx = cx + ox, sx = 0;
-                        if (qx < 0 || qx >= nc[0]) {
-                            if (!cfg->periodic[0]) continue;
-                            sx = qx < 0 ? -1 : 1;
-                            qx -= sx * nc[0];
-                        }
-                        /* with one or two cells on a periodic axis, the same cell is met with
-                         * different image shifts: each (cell, shift) is a distinct image */
-                        size_t q = ((size_t)qz * nc[1] + qy) * nc[0] + qx;
-                        int tg[3] = {sx, sy, sz};
-                        /* each pair once, from its lower index: j > i (a sphere never
-                         * touches its own image) */
-                        for (size_t j = cstart[q] > i ? cstart[q] : i + 1; j < cstart[q + 1];
-                             ++j) {
-                            if (gi >= 0 && s->clump[j] == gi) continue;
-                            int32_t b = bk_of[mi * nm + s->mat[j]];
-                            if (b < 0) continue;
-                            double d[3], d2 = 0.0;
-                            int T[3];
-                            for (int k = 0; k < 3; ++k) {
-                                T[k] = 0;
-                                d[k] = s->x[3 * j + k] - xi[k];
-                                if (cfg->periodic[k]) {
-                                    T[k] = tg[k] - bp->img[3 * j + k] + bp->img[3 * i + k];
-                                    d[k] += T[k] * bp->plen[k];
-                                }
-                                d2 += d[k] * d[k];
-                            }
-                            double rc = ri + s->r[j] + skin;
-                            if (d2 >= rc * rc) continue;
-                            size_t a1 = i, a2 = j;
-                            if (s->sid[j] < s->sid[i]) {
-                                a1 = j, a2 = i;
-                                T[0] = -T[0], T[1] = -T[1], T[2] = -T[2];
-                            }
-                            if (tl_push(tl, (uint32_t)a1, (uint32_t)a2, b,
-                                        tag_pack(T[0], T[1], T[2])))
-                                oom = 1;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    (void)used_threads;
+    search_ctx sctx = {.bp = bp, .s = s, .cfg = cfg, .bk_of = bk_of, .nm = nm,
+                       .nc = {nc[0], nc[1], nc[2]}, .lo = {lo[0], lo[1], lo[2]},
+                       .hi = {hi[0], hi[1], hi[2]}, .cell_of = cell_of, .cstart = cstart};
+    double hf = fine_cell(bp, s, cfg->skin, cut);
+    int oom = hf > 0.0 ? fine_search(&sctx, hf, threads) : coarse_search(&sctx, threads);
+    bp->search_used = hf > 0.0 ? BP_SEARCH_FINE : BP_SEARCH_GRID;
     if (oom) {
         st = adem_fail(ADEM_ERR_NOMEM, "out of memory building the neighbour list");
         goto fail;

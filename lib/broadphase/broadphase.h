@@ -1,8 +1,11 @@
 /* Neighbour search and the sphere-sphere contact list.
  *
  * A uniform cell grid (cell >= 2 r_max + skin) finds every pair closer than r1 + r2 + skin;
- * the list is rebuilt only when some sphere has moved more than half the skin since the last
- * build (walls add their own travel). At each rebuild the spheres are reordered by cell (a
+ * where the sizes differ much (pebbles of several millimetres among 1 mm balls: a small sphere
+ * would meet hundreds of others in its 27 cells) a finer grid finds the same pairs, each from
+ * its larger sphere, and sorts them into the grid search's order (bp_search_mode). The list
+ * is rebuilt only when some sphere has moved more than half the skin since the last build
+ * (walls add their own travel). At each rebuild the spheres are reordered by cell (a
  * cache-friendly order; body ids do not change), the pairs are sorted into one bucket per
  * contact model, and each pair's history is carried over from the previous list by its key
  * (the two stable sphere ids and the periodic image). Within a bucket the pairs are sorted by
@@ -85,6 +88,26 @@ void bp_forces_end(adem_broadphase *bp, adem_store *s, size_t nact);
 
 /* Makes room for a team of `threads` threads in bp_forces_team (before the team). */
 adem_status bp_reserve_threads(adem_broadphase *bp, int threads);
+
+/* Which pair search a rebuild uses. Both give the same list to the bit (the same pairs,
+ * tags and order); AUTO takes the fine one where the grid's cells (sized by the largest
+ * sphere) are at least twice the width that the median sphere needs. The others are for the
+ * tests that compare the two. */
+typedef enum bp_search_mode {
+    BP_SEARCH_AUTO = 0,
+    BP_SEARCH_GRID = 1, /* each sphere against the 27 cells of the grid around it */
+    BP_SEARCH_FINE = 2  /* a finer grid, each pair from its larger sphere */
+} bp_search_mode;
+
+/* Sets the search of the following rebuilds (and invalidates the list). */
+void bp_set_search(adem_broadphase *bp, bp_search_mode mode);
+
+/* The search of the last rebuild (GRID or FINE; AUTO before the first). */
+bp_search_mode bp_search_used(const adem_broadphase *bp);
+
+/* A hash of the list: bucket, the two stable sphere ids and the tag of every pair, in list
+ * order (for the tests that compare the two searches). */
+uint64_t bp_list_hash(const adem_broadphase *bp, const adem_store *s);
 
 /* Counters. */
 int64_t bp_rebuilds(const adem_broadphase *bp);
