@@ -90,6 +90,13 @@ ADEM_API adem_status adem_world_set_contact_model(adem_world *world, int32_t mat
                                                   const adem_contact_model *model);
 
 
+/**
+ * The law of the model assigned to materials (`mat_a`, `mat_b`) in `*out`. Fails with
+ * ADEM_ERR_RANGE (a material that is not the world's) or ADEM_ERR_STATE (no model assigned).
+ */
+ADEM_API adem_status adem_world_contact_law_get(adem_contact_law *out, const adem_world *world,
+                                                int32_t mat_a, int32_t mat_b);
+
 /* ---------------------------------------------------------------- Burger's law */
 
 /** Which Burger's contacts carry tension. */
@@ -165,6 +172,22 @@ ADEM_API adem_status adem_contact_model_burgers_create(adem_contact_model **out,
  */
 ADEM_API adem_status adem_world_bond_contacts(adem_world *world, int32_t mat_a, int32_t mat_b,
                                               double gap, int64_t *out_count);
+
+/**
+ * Bonds the sphere pairs listed in `sphere_ids` (2 `n_pairs` stable sphere ids: pair q is
+ * sphere_ids[2q], sphere_ids[2q + 1], the ids numbered as adem_world_spheres_get() numbers
+ * them: 0, 1, ... in order of creation). Each pair becomes a bond at its present distance
+ * (the nearest periodic image), unloaded, as in adem_world_bond_contacts(), however far
+ * apart its spheres are: no neighbour skin limits it (a pair farther apart than the skin
+ * joins the contact list as a bond). A pair already bonded, or whose bond broke, is left as
+ * it is; a pair listed twice is bonded once. `*out_count` (may be NULL) gets the number of
+ * new bonds. All pairs are checked before any is bonded: ADEM_ERR_NULL, ADEM_ERR_RANGE (an
+ * id that is no sphere; the message gives its index and value), ADEM_ERR_INVALID (a sphere
+ * with itself, two pebbles of one clump, or materials whose model is missing or has no
+ * bonds: the message names the pair and the materials), ADEM_ERR_NOMEM.
+ */
+ADEM_API adem_status adem_world_bonds_add(int64_t *out_count, adem_world *world,
+                                          const int64_t *sphere_ids, size_t n_pairs);
 
 /** Numbers of intact bonds and of bonds broken since the world was made. */
 ADEM_API adem_status adem_world_bond_counts(const adem_world *world, int64_t *out_intact,

@@ -415,18 +415,54 @@ ADEM_API adem_status adem_specimen_get_bonds(const adem_specimen *spec, int64_t 
                                              int32_t *pebble, int32_t *type, size_t cap,
                                              size_t *count);
 
+/** How the mastic hangs together through the specimen's bonds (adem_specimen_get_bonds). */
+typedef struct adem_specimen_connectivity {
+    int64_t mastic_balls; /**< mastic balls */
+    int64_t aggregates;   /**< aggregates */
+    /** clusters of mastic balls joined by mastic-mastic bonds (a ball without any such bond
+     *  is a cluster of its own) */
+    int64_t clusters;
+    int64_t isolated_balls;          /**< balls without a mastic-mastic bond */
+    int64_t largest_cluster;         /**< balls in the largest cluster */
+    double largest_cluster_fraction; /**< that, as a fraction of the mastic balls */
+    /** aggregates with a mastic-aggregate bond to a ball of the largest cluster */
+    int64_t aggregates_joined;
+    int64_t aggregates_unbonded; /**< aggregates without any mastic-aggregate bond */
+    /** the largest cluster of the whole bond graph (mastic-mastic and mastic-aggregate bonds,
+     *  so that balls may be joined through an aggregate): its balls, fraction of the mastic
+     *  balls (the plane section stats' cluster_mastic_fraction) */
+    double joint_cluster_fraction;
+    int64_t joint_cluster_aggregates; /**< aggregates in that cluster */
+} adem_specimen_connectivity;
+
+/**
+ * Computes the connectivity of the mastic of `spec` through its bonds (union-find over the
+ * bonds; O(bodies + bonds)). Ties between clusters of one size go to the one holding the
+ * lowest body index.
+ */
+ADEM_API adem_status adem_specimen_connectivity_get(adem_specimen_connectivity *out,
+                                                    const adem_specimen *spec);
+
 /* ---------------------------------------------------------------- world */
 
 /**
- * Adds the specimen to `world`: one clump per aggregate (its pebbles, material
+ * Adds the specimen to `world` and bonds it: one clump per aggregate (its pebbles, material
  * `aggregate_material`, adem_clump_def.resolution = the def's clump_resolution), in body-index
- * order, then all mastic balls in one adem_world_add_balls() call with `mastic_material`.
+ * order, then all mastic balls in one adem_world_add_balls() call with `mastic_material`;
+ * then every bond of the specimen (adem_specimen_get_bonds: each mastic-mastic and
+ * mastic-pebble pair whose surfaces were at most bond_gap_ratio x mastic_radius apart, or
+ * overlapping, when the specimen was made) becomes a Burger's bond in the world, unloaded
+ * at its distance (adem_world_bonds_add; no neighbour skin limits it). The world must have
+ * a Burger's model for (mastic_material, mastic_material) and, if any aggregate is bonded,
+ * for (mastic_material, aggregate_material) before the call (adem_world_set_contact_model);
+ * adem_world_bond_counts() then gives the bonds (adem_specimen_bond_count() of them).
  * `*out_first_id` (may be NULL) gets the world id of body 0; the ids are consecutive, and the
  * specimen records them (adem_specimen_get_world_ids). Give the materials the densities
  * adem_specimen_stats reports (aggregate_clump_density, mastic_ball_density) for the mix's
- * true masses. Fails with ADEM_ERR_RANGE for an unknown material, ADEM_ERR_STATE if the
- * world's ids are not consecutive. The world has no removal, so a failure part-way (out of
- * memory) leaves the bodies added so far in the world; the message says how many.
+ * true masses. Fails with ADEM_ERR_RANGE for an unknown material, ADEM_ERR_STATE if a model
+ * the bonds need is missing or not a Burger's one (nothing added then) or if the world's ids
+ * are not consecutive. The world has no removal, so a failure part-way (out of memory)
+ * leaves the bodies added so far in the world; the message says how many.
  */
 ADEM_API adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
                                                 int32_t aggregate_material, int32_t mastic_material,

@@ -448,8 +448,10 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
         wd.lo[k] = lo[k] - 0.01, wd.hi[k] = hi[k] + 0.01;
     wd.hi[2] = hi[2] + 0.02;
     wd.threads = d->threads;
+    /* (adem_specimen_add_to_world bonds at any distance; the skin is kept at 1.2 x the bond
+     * reach, the value it had when the bonding needed it, so that runs stay comparable) */
     double gap = sdef.bond_gap_ratio * rm;
-    wd.skin = 1.2 * gap > 0.2 * rm ? 1.2 * gap : 0.2 * rm; /* the bonding reaches the gap */
+    wd.skin = 1.2 * gap > 0.2 * rm ? 1.2 * gap : 0.2 * rm;
     TRY(adem_world_create(&wt->world, &wd));
     adem_world *w = wt->world;
     adem_material_def md;
@@ -502,14 +504,11 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     I->wheel_stiffness = kw, I->surface_spacing = spacing;
     TRY(linear_model(w, wt->mat_wheel, wt->mat_agg, kw, kw * 2.0 / 7.0, d->wheel_friction));
     TRY(linear_model(w, wt->mat_wheel, wt->mat_mastic, kw, kw * 2.0 / 7.0, d->wheel_friction));
-    /* ---- bodies and bonds */
+    /* ---- bodies and their bonds */
     TRY(adem_specimen_add_to_world(wt->spec, w, wt->mat_agg, wt->mat_mastic, &wt->first_id));
     wt->n_agg = adem_specimen_aggregate_count(sp);
     wt->n_mastic = adem_specimen_mastic_count(sp);
-    int64_t nb1 = 0, nb2 = 0;
-    TRY(adem_world_bond_contacts(w, wt->mat_mastic, wt->mat_mastic, gap, &nb1));
-    TRY(adem_world_bond_contacts(w, wt->mat_mastic, wt->mat_agg, gap, &nb2));
-    I->bonds = nb1 + nb2;
+    TRY(adem_world_bond_counts(w, &I->bonds, NULL));
     I->bodies = adem_world_body_count(w);
     I->spheres = adem_world_sphere_count(w);
     I->aggregates = wt->n_agg, I->mastic_balls = wt->n_mastic;

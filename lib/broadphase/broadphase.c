@@ -82,6 +82,12 @@ struct adem_broadphase {
     int64_t broken_gone; /* broken bonds that have left the list */
     int search_mode;     /* bp_search_mode */
     int search_used;     /* the search of the last rebuild: BP_SEARCH_GRID or _FINE */
+    /* bonds asked for (bp_bond_pairs) that the list does not hold yet: the next rebuild adds
+     * them (stable ids, lower first, and image tag of each) */
+    int64_t *pend_sid, *pend_tag;
+    size_t npend;
+    int64_t pend_added; /* bonds that the last rebuild with some waiting made */
+    pairmap pend_map;
     /* sparse gather: skip the pairs apart while fewer than a quarter of the pairs act (a
      * loose scene); a dense step re-checks every 64 steps. Skipping adds nothing that is not
      * zero, and the switch depends only on global counts, so results do not depend on the
@@ -159,6 +165,8 @@ void bp_destroy(adem_broadphase *bp)
     free(bp->tl);
     for (int t = 0; t < bp->nfp; ++t) free(bp->fp[t].a), free(bp->fp[t].rec);
     free(bp->fp);
+    free(bp->pend_sid), free(bp->pend_tag);
+    pairmap_free(&bp->pend_map);
     pairmap_free(&bp->hist);
     free(bp);
 }
@@ -608,7 +616,9 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
             cu[0] = (int)(fc % nf[0]), cu[1] = (int)((fc / nf[0]) % nf[1]);
             cu[2] = (int)(fc / ((size_t)nf[0] * nf[1]));
             for (int k = 0; k < 3; ++k) {
-                int n = (int)ceil(R / hk[k]);
+                /* (an axis of one cell: all its spheres in it; the extent may be 0, the
+                 * spheres of a plane section) */
+                int n = nf[k] == 1 && !cfg->periodic[k] ? 0 : (int)ceil(R / hk[k]);
                 lo[k] = cu[k] - n, hi[k] = cu[k] + n;
                 if (!cfg->periodic[k]) {
                     if (lo[k] < 0) lo[k] = 0;
@@ -771,6 +781,127 @@ uint64_t bp_list_hash(const adem_broadphase *bp, const adem_store *s)
         }
     return h;
 }
+
+/* The gap |x2 - x1 + image| - r1 - r2 of spheres i1, i2 with image tag `tag`. */
+static double pair_gap(const adem_broadphase *bp, const adem_store *s, const bp_config *cfg,
+                       size_t i1, size_t i2, int64_t tag)
+{
+    int T[3];
+    tag_unpack(tag, &T[0], &T[1], &T[2]);
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        double d = s->x[3 * i2 + k] - s->x[3 * i1 + k];
+        if (cfg->periodic[k]) d += T[k] * bp->plen[k];
+        d2 += d * d;
+    }
+    return sqrt(d2) - s->r[i1] - s->r[i2];
+}
+
+/* The new bonds (bp_bond_pairs) of bucket B in a rebuild: the pairs the search found
+ * ([off, off + nfound)) that wait to be bonded are bonded where they are; the others were
+ * listed at [pend0, pend1): they move down to `kept` as bonds at their present distance.
+ * Returns the end of the bucket's pairs. */
+static size_t new_bonds(adem_broadphase *bp, const adem_store *s, const bp_config *cfg,
+                        bp_bucket *B, size_t nfound, size_t pend0, size_t pend1, size_t kept,
+                        uint8_t *found, int64_t *added)
+{
+    if (!bp->npend) return kept;
+    const law_ops *ops = B->model->ops;
+    const size_t ss = ops->state_size;
+    for (size_t k = 0; k < nfound; ++k) {
+        size_t c = B->off + k;
+        pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+        size_t q = pairmap_get(&bp->pend_map, key);
+        if (q == SIZE_MAX) continue;
+        found[q] = 1;
+        double *st = B->state + ss * k;
+        if (!ops->bond || ops->bond_state(st) != 0) continue;
+        ops->bond(B->model->params, st, -pair_gap(bp, s, cfg, bp->pi[c], bp->pj[c], bp->tag[c]));
+        ++*added;
+    }
+    for (size_t c = pend0; c < pend1; ++c) {
+        pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+        size_t q = pairmap_get(&bp->pend_map, key);
+        if (q == SIZE_MAX || found[q] || !ops->bond) continue;
+        found[q] = 1; /* (a pair asked for twice is bonded once) */
+        bp->pi[kept] = bp->pi[c], bp->pj[kept] = bp->pj[c], bp->tag[kept] = bp->tag[c];
+        double *st = B->state + ss * (kept - B->off);
+        memset(st, 0, ss * sizeof(double));
+        ops->bond(B->model->params, st, -pair_gap(bp, s, cfg, bp->pi[c], bp->pj[c], bp->tag[c]));
+        ++*added;
+        ++kept;
+    }
+    return kept;
+}
+
+adem_status bp_bond_pairs(adem_broadphase *bp, const adem_store *s, const int64_t *sid_pairs,
+                          const int64_t *tags, size_t n, int64_t *bonded, size_t *waiting)
+{
+    *bonded = 0, *waiting = 0;
+    pairmap m = {0};
+    adem_status st = pairmap_reset(&m, bp->np);
+    size_t *wait = malloc((n + 1) * sizeof *wait);
+    if (st || !wait) {
+        pairmap_free(&m);
+        free(wait);
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", n);
+    }
+    for (int b = 0; b < bp->nbk; ++b)
+        for (size_t k = 0; k < bp->bk[b].n; ++k) {
+            size_t c = bp->bk[b].off + k;
+            pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
+            pairmap_put(&m, key, ((size_t)b << 40) | k);
+        }
+    size_t nw = 0;
+    int64_t nb = 0;
+    for (size_t q = 0; q < n; ++q) {
+        pair_key key = {sid_pairs[2 * q], sid_pairs[2 * q + 1], tags[q]};
+        size_t v = pairmap_get(&m, key);
+        if (v == SIZE_MAX) {
+            wait[nw++] = q;
+            continue;
+        }
+        bp_bucket *B = &bp->bk[v >> 40];
+        size_t k = v & (((size_t)1 << 40) - 1), c = B->off + k;
+        const law_ops *ops = B->model->ops;
+        double *sv = B->state + ops->state_size * k;
+        if (!ops->bond || ops->bond_state(sv) != 0) continue;
+        double d2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+            double x = s->x[3 * bp->pj[c] + d] - s->x[3 * bp->pi[c] + d] +
+                       (bp->periodic_any ? bp->shift[3 * c + d] : 0.0);
+            d2 += x * x;
+        }
+        double g = sqrt(d2) - s->r[bp->pi[c]] - s->r[bp->pj[c]]; /* (as bp_bond has it) */
+        ops->bond(B->model->params, sv, -g);
+        ++nb;
+    }
+    pairmap_free(&m);
+    if (nw) {
+        int64_t *ps = realloc(bp->pend_sid, 2 * nw * sizeof *ps);
+        if (ps) bp->pend_sid = ps;
+        int64_t *pt = realloc(bp->pend_tag, nw * sizeof *pt);
+        if (pt) bp->pend_tag = pt;
+        if (!ps || !pt) {
+            free(wait);
+            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", nw);
+        }
+        for (size_t k = 0; k < nw; ++k) {
+            size_t q = wait[k];
+            bp->pend_sid[2 * k] = sid_pairs[2 * q], bp->pend_sid[2 * k + 1] = sid_pairs[2 * q + 1];
+            bp->pend_tag[k] = tags[q];
+        }
+        bp->npend = nw, bp->pend_added = 0;
+        bp->valid = 0;
+    }
+    free(wait);
+    *bonded = nb, *waiting = nw;
+    return ADEM_OK;
+}
+
+int64_t bp_bonds_added(const adem_broadphase *bp) { return bp->pend_added; }
+
+int64_t bp_tag_pack(const int T[3]) { return tag_pack(T[0], T[1], T[2]); }
 
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double bound2, int *rebuilt, double *exact2)
@@ -995,13 +1126,29 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     }
 
     /* 6. merge per bucket in thread order (= sphere order), carry history */
-    size_t total = npers;
+    size_t total = npers + bp->npend;
     for (int t = 0; t < bp->ntl; ++t) total += bp->tl[t].n;
     st = grow_pairs(bp, total, bp->periodic_any);
     if (st) goto fail;
-    if (npers) {
+    /* the bonds waiting (bp_bond_pairs): by key, and which of them the search found */
+    uint8_t *pend_found = NULL;
+    if (bp->npend) {
+        pend_found = calloc(bp->npend, 1);
+        if (!pend_found || pairmap_reset(&bp->pend_map, bp->npend)) {
+            free(pend_found);
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu new bonds", bp->npend);
+            goto fail;
+        }
+        for (size_t q = 0; q < bp->npend; ++q) {
+            pair_key key = {bp->pend_sid[2 * q], bp->pend_sid[2 * q + 1], bp->pend_tag[q]};
+            pairmap_put(&bp->pend_map, key, q);
+        }
+    }
+    int64_t pend_added = 0;
+    if (npers || bp->npend) {
         sid_to_idx = malloc(((size_t)s->next_sid + 1) * sizeof *sid_to_idx);
         if (!sid_to_idx) {
+            free(pend_found);
             st = adem_fail(ADEM_ERR_NOMEM, "out of memory for the bond list");
             goto fail;
         }
@@ -1047,11 +1194,26 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             bp->pi[pos] = (uint32_t)i1, bp->pj[pos] = (uint32_t)i2, bp->tag[pos] = bp->tag[c];
             ++pos;
         }
+        /* the new bonds of this bucket, after them */
+        size_t pend0 = pos;
+        for (size_t q = 0; q < bp->npend; ++q) {
+            int64_t i1 = sid_to_idx[bp->pend_sid[2 * q]], i2 = sid_to_idx[bp->pend_sid[2 * q + 1]];
+            if (i1 < 0 || i2 < 0 || bk_of[s->mat[i1] * nm + s->mat[i2]] != b) continue;
+            bp->pi[pos] = (uint32_t)i1, bp->pj[pos] = (uint32_t)i2, bp->tag[pos] = bp->pend_tag[q];
+            ++pos;
+        }
+        size_t pend1 = pos;
         nbk[b].n = pos - nbk[b].off;
         nbk[b].state = bp->spool[pool] + soff;
         soff += nbk[b].n * ss;
         memset(nbk[b].state, 0, nbk[b].n * ss * sizeof(double));
-        if (ss == 0 || nhist == 0) continue;
+        if (ss == 0) continue;
+        if (nhist == 0) {
+            pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, pend0, pend_found,
+                            &pend_added);
+            nbk[b].n = pos - nbk[b].off;
+            continue;
+        }
         /* the pairs the search found: each matches a distinct old pair (the keys are
          * unique), in any order */
         const bp_bucket *obk = bp->bk;
@@ -1072,7 +1234,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         }
         /* the intact bonds re-added: kept unless the search found them */
         size_t kept = pers0;
-        for (size_t k = nfound; k < nbk[b].n; ++k) {
+        for (size_t k = nfound; k < pend0 - nbk[b].off; ++k) {
             size_t c = nbk[b].off + k;
             pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
             size_t v = pairmap_get(&bp->hist, key);
@@ -1094,9 +1256,13 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             ++kept;
         }
         /* re-added bonds that the search had found are dropped (they were duplicates) */
-        pos = kept;
+        pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, kept, pend_found,
+                        &pend_added);
         nbk[b].n = pos - nbk[b].off;
     }
+    free(pend_found);
+    if (bp->npend) bp->pend_added = pend_added;
+    bp->npend = 0;
     bp->np = pos;
     if ((st = sort_by_owner(bp, nbk, nb, ns))) goto fail;
     if (bp->periodic_any)

@@ -102,6 +102,18 @@ typedef enum bp_search_mode {
 /* Sets the search of the following rebuilds (and invalidates the list). */
 void bp_set_search(adem_broadphase *bp, bp_search_mode mode);
 
+/* Bonds the sphere pairs given by stable ids (sid_pairs[2q] < sid_pairs[2q + 1]) and image
+ * tags (bp_tag_pack; 0 images without periodicity) at their present distance, pairs already
+ * bonded (or broken) left alone. The list must be valid. Pairs in the list are bonded at
+ * once (*bonded counts them); the others (farther apart than the skin) wait for the next
+ * rebuild, which lists them as bonds (*waiting counts them; the list is invalidated;
+ * bp_bonds_added then tells how many that rebuild made). */
+adem_status bp_bond_pairs(adem_broadphase *bp, const adem_store *s, const int64_t *sid_pairs,
+                          const int64_t *tags, size_t n, int64_t *bonded, size_t *waiting);
+int64_t bp_bonds_added(const adem_broadphase *bp);
+/* The tag of the periodic image (T0, T1, T2) (periods added to side 2's position). */
+int64_t bp_tag_pack(const int T[3]);
+
 /* The search of the last rebuild (GRID or FINE; AUTO before the first). */
 bp_search_mode bp_search_used(const adem_broadphase *bp);
 

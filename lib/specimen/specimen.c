@@ -664,7 +664,10 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
                          "%s: mastic_material %d is not a material of the "
                          "world (it has %d)",
                          __func__, mastic_material, nmat);
+    adem_status bst = adem_spc_check_bond_models(spec, world, aggregate_material, mastic_material);
+    if (bst) return bst;
     int64_t first = adem_world_body_count(world), expect = first;
+    const int64_t first_sphere = adem_world_sphere_count(world);
     for (int64_t a = 0; a < spec->n_agg; ++a) {
         adem_clump_def cd;
         adem_clump_def_init(&cd);
@@ -718,7 +721,8 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
     spec->in_world = 1;
     spec->world_first = first;
     if (out_first_id) *out_first_id = first;
-    return ADEM_OK;
+    int64_t nb = 0;
+    return adem_spc_bond_world(spec, world, first_sphere, &nb);
 }
 
 adem_status adem_specimen_get_world_ids(const adem_specimen *spec, int64_t first, int64_t count,

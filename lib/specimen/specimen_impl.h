@@ -124,6 +124,14 @@ adem_status adem_spc_fill_mastic(adem_specimen *s);
 /* Largest overlap of two pebbles of different aggregates, m. */
 adem_status adem_spc_max_overlap(const adem_specimen *s, double *out);
 
+/* bonds.c: whether `w` has the Burger's models the specimen's bonds need (ADEM_ERR_STATE
+ * naming the pair otherwise); the bonds made in `w`, the specimen's spheres numbered from
+ * first_sphere (its pebbles aggregate by aggregate, then its balls). */
+adem_status adem_spc_check_bond_models(const adem_specimen *s, const adem_world *w,
+                                       int32_t aggregate_material, int32_t mastic_material);
+adem_status adem_spc_bond_world(const adem_specimen *s, adem_world *w, int64_t first_sphere,
+                                int64_t *out_count);
+
 /* plane.c */
 /* Cross-section of the convex polyhedron (nv vertices v, nf triangles f) with the plane
  * x[axis] = c: its vertices in the in-plane axes (u, v) = the other two axes in increasing

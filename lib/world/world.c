@@ -834,6 +834,97 @@ adem_status adem_world_bond_contacts(adem_world *w, int32_t ma, int32_t mb, doub
     return st;
 }
 
+adem_status adem_world_contact_law_get(adem_contact_law *out, const adem_world *w, int32_t ma,
+                                       int32_t mb)
+{
+    ADEM_CHECK_NULL(out);
+    ADEM_CHECK_NULL(w);
+    if (ma < 0 || ma >= w->nmat || mb < 0 || mb >= w->nmat)
+        return adem_fail(ADEM_ERR_RANGE, "%s: material pair (%d, %d) not defined (%d materials)",
+                         __func__, (int)ma, (int)mb, (int)w->nmat);
+    const adem_contact_model *m = w->table[ma * w->capmat + mb];
+    if (!m)
+        return adem_fail(ADEM_ERR_STATE, "%s: no contact model assigned to materials (%d, %d)",
+                         __func__, (int)ma, (int)mb);
+    *out = m->ops->law;
+    return ADEM_OK;
+}
+
+adem_status adem_world_bonds_add(int64_t *out_count, adem_world *w, const int64_t *sphere_ids,
+                                 size_t n_pairs)
+{
+    if (out_count) *out_count = 0;
+    ADEM_CHECK_NULL(w);
+    if (n_pairs == 0) return ADEM_OK;
+    ADEM_CHECK_NULL(sphere_ids);
+    const adem_store *s = &w->s;
+    int64_t *idx = malloc((s->ns + 1) * sizeof *idx), *sid = malloc(2 * n_pairs * sizeof *sid);
+    int64_t *tag = malloc(n_pairs * sizeof *tag);
+    adem_status st = ADEM_OK;
+    if (!idx || !sid || !tag) {
+        st = adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu pairs", __func__, n_pairs);
+        goto done;
+    }
+    for (size_t i = 0; i < s->ns; ++i) idx[s->sid[i]] = (int64_t)i;
+    /* check every pair before bonding any */
+    for (size_t q = 0; q < n_pairs; ++q) {
+        int64_t a = sphere_ids[2 * q], b = sphere_ids[2 * q + 1];
+        for (int e = 0; e < 2; ++e) {
+            int64_t id = e ? b : a;
+            if (id < 0 || id >= (int64_t)s->ns) {
+                st = adem_fail(ADEM_ERR_RANGE,
+                               "%s: sphere_ids[%zu] = %lld is not a sphere id (the world has "
+                               "%zu spheres)",
+                               __func__, 2 * q + e, (long long)id, s->ns);
+                goto done;
+            }
+        }
+        size_t i = (size_t)idx[a], j = (size_t)idx[b];
+        if (a == b || (s->clump[i] >= 0 && s->clump[i] == s->clump[j])) {
+            st = adem_fail(ADEM_ERR_INVALID,
+                           "%s: pair %zu (spheres %lld, %lld) %s", __func__, q, (long long)a,
+                           (long long)b, a == b ? "is one sphere" : "are pebbles of one clump");
+            goto done;
+        }
+        const adem_contact_model *m = w->table[s->mat[i] * w->capmat + s->mat[j]];
+        if (!m || !m->ops->bond) {
+            st = adem_fail(ADEM_ERR_INVALID,
+                           "%s: pair %zu (spheres %lld, %lld): materials (%d, %d) %s%s%s", __func__,
+                           q, (long long)a, (long long)b, (int)s->mat[i], (int)s->mat[j],
+                           m ? "use the " : "have no contact model",
+                           m ? m->ops->name : "", m ? " law, which has no bonds (use a Burger's "
+                                                      "model)" : "");
+            goto done;
+        }
+        /* the lower stable id first; the nearest periodic image */
+        int64_t lo = a < b ? a : b, hi = a < b ? b : a;
+        size_t il = (size_t)idx[lo], ih = (size_t)idx[hi];
+        int T[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
+            if (w->def.periodic[k]) {
+                double L = w->def.hi[k] - w->def.lo[k];
+                T[k] = -(int)nearbyint((s->x[3 * ih + k] - s->x[3 * il + k]) / L);
+            }
+        sid[2 * q] = lo, sid[2 * q + 1] = hi, tag[q] = bp_tag_pack(T);
+    }
+    /* the list at the present positions; the pairs it holds are bonded at once, the others
+     * (apart by more than the skin) by one more rebuild */
+    step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 1e-300, .safety = 1.0};
+    if ((st = world_setup_forces_p(w, &p))) goto done;
+    int64_t now = 0;
+    size_t waiting = 0;
+    if ((st = bp_bond_pairs(w->bp, s, sid, tag, n_pairs, &now, &waiting))) goto done;
+    if (waiting) {
+        if ((st = world_setup_forces_p(w, &p))) goto done;
+        now += bp_bonds_added(w->bp);
+    }
+    w->forces_valid = 0;
+    if (out_count) *out_count = now;
+done:
+    free(idx), free(sid), free(tag);
+    return st;
+}
+
 adem_status adem_world_bond_counts(const adem_world *w, int64_t *out_intact, int64_t *out_broken)
 {
     ADEM_CHECK_NULL(w);

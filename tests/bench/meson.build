@@ -43,6 +43,12 @@ bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_direct
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-specimen', bench_specimen, args : ['0'], timeout : 600, suite : 'bench')
 
+# Bonding the default slab and its plane section: before (bond_contacts on the grid search)
+# and after (adem_specimen_add_to_world), bond counts and sets, the mastic's connectivity.
+bench_bonds = executable('bench-bonds', 'bench_bonds.c', include_directories : [pub_inc, inc],
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-bonds', bench_bonds, args : ['1'], timeout : 1800, suite : 'bench')
+
 # Virtual creep test: run time against error for dt and the time scaling lambda (~8 min).
 bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : pub_inc,
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])

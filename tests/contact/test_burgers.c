@@ -1113,30 +1113,28 @@ START_TEST(test_engine_bond_breaks)
 }
 END_TEST
 
-/* 2c. a bond outlives the Verlet skin: made at a gap of half a skin (it starts unloaded
- * there), the spheres are pulled apart at v (kinematically: a fixed ball keeps its velocity)
- * to 3 skins; the bond force follows the ramp response at every step, across the rebuilds. */
-START_TEST(test_engine_bond_beyond_skin)
+/* Pulls bonded sphere id2 away from id1 along +x at v (kinematically: a fixed ball keeps its
+ * velocity) for 1 s: the bond force follows the ramp response at every step, across the
+ * rebuilds, until the gap exceeds min_gap. The spheres start at rest and unloaded. */
+static void pull_apart(adem_world *w, int64_t id1, int64_t id2, const adem_burgers_def *def,
+                       double gap0, double skin, double min_gap, const char *what)
 {
-    const double R = 1e-3, skin = 2e-4, v = 5e-4, dt = 1e-3, tend = 1.0;
-    adem_burgers_def def;
-    law_def(&def, ADEM_KELVIN_TRAPEZOIDAL);
-    int64_t id1, id2;
-    adem_world *w = pair_world(&def, R, 0.5 * skin, skin, &id1, &id2);
+    const double v = 5e-4, dt = 1e-3, tend = 1.0;
+    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, id1, 1));
     ADEM_OK_OR_FAIL(adem_world_set_fixed(w, id2, 1));
     {
         /* at rest, a bond made at a gap carries nothing */
         adem_integrator *it0 = mk_integrator(w, dt);
         ADEM_OK_OR_FAIL(adem_integrator_run_steps(it0, 2, NULL, NULL));
-        ck_assert_msg(get_x(w, id1, ADEM_STATE_FORCE) == 0.0,
-                      "a bond made at a gap of 0.1 mm starts loaded: %g N",
-                      get_x(w, id1, ADEM_STATE_FORCE));
+        ck_assert_msg(get_x(w, id1, ADEM_STATE_FORCE) == 0.0, "%s: a bond made at a gap starts "
+                      "loaded: %g N", what, get_x(w, id1, ADEM_STATE_FORCE));
         adem_integrator_destroy(it0);
     }
+    const double x2 = get_x(w, id2, ADEM_STATE_POSITION);
     const double vel[3] = {v, 0, 0};
     ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, id2, 1, vel));
     adem_integrator *it = mk_integrator(w, dt);
-    bg_ref p = ref_normal(&def);
+    bg_ref p = ref_normal(def);
     adem_world_stats ws;
     ADEM_OK_OR_FAIL(adem_world_get_stats(w, &ws));
     int64_t rebuilds0 = ws.rebuilds, nreb = 0;
@@ -1145,6 +1143,7 @@ START_TEST(test_engine_bond_beyond_skin)
     for (int64_t k = 1; k <= n; ++k) {
         ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
         ADEM_OK_OR_FAIL(adem_world_get_stats(w, &ws));
+        /* (the pull is along +x from id1 to id2: the bond pulls id1 towards +x) */
         double f = get_x(w, id1, ADEM_STATE_FORCE), want = relax_rh(&p, v, INFINITY, k * dt);
         double e = fabs(f - want) / want;
         if (e > worst) worst = e;
@@ -1163,24 +1162,130 @@ START_TEST(test_engine_bond_beyond_skin)
         }
         f_prev = f, df_prev = df;
     }
-    double gap = get_x(w, id2, ADEM_STATE_POSITION) - get_x(w, id1, ADEM_STATE_POSITION) - 2 * R;
+    double gap = gap0 + get_x(w, id2, ADEM_STATE_POSITION) - x2;
     int64_t a, b;
     ADEM_OK_OR_FAIL(adem_world_bond_counts(w, &a, &b));
-    REPORT("bond beyond skin: gap %.3g skins, %lld rebuilds, force err %.3e (at rebuilds %.3e), "
-           "relative change of the increment across rebuilds %.3e, pairs %lld\n",
-           gap / skin, (long long)nreb, worst, worst_reb, jump, (long long)ws.neighbour_pairs);
-    ck_assert_msg(gap > 2.9 * skin, "the test did not go beyond the skin (gap %g)", gap);
-    ck_assert_msg(nreb >= 3, "only %lld rebuilds", (long long)nreb);
+    REPORT("%s: gap %.3g skins, %lld rebuilds, force err %.3e (at rebuilds %.3e), relative "
+           "change of the increment across rebuilds %.3e, pairs %lld\n",
+           what, gap / skin, (long long)nreb, worst, worst_reb, jump,
+           (long long)ws.neighbour_pairs);
+    ck_assert_msg(gap > min_gap, "%s: the test did not go far enough (gap %g)", what, gap);
+    ck_assert_msg(nreb >= 3, "%s: only %lld rebuilds", what, (long long)nreb);
     ck_assert_int_eq(ws.neighbour_pairs, 1);
     ck_assert_int_eq(a, 1);
     ck_assert_int_eq(b, 0);
     /* dt / tau = 1e-3: trapezoidal error ~1e-7; the force keeps to the closed form at every
      * step, so nothing was lost or reset at a rebuild */
-    ck_assert_msg(worst < 1e-5, "bond force error %g", worst);
+    ck_assert_msg(worst < 1e-5, "%s: bond force error %g", what, worst);
     /* the force increment changes by O(dt/tau) = 1e-3 from step to step; 1e-2 across a
      * rebuild would be a jump */
-    ck_assert_msg(jump < 1e-2, "force increment jumps by %g across a rebuild", jump);
+    ck_assert_msg(jump < 1e-2, "%s: force increment jumps by %g across a rebuild", what, jump);
     adem_integrator_destroy(it);
+}
+
+/* 2c. a bond outlives the Verlet skin: made at a gap of half a skin (it starts unloaded
+ * there), the spheres are pulled apart to 3 skins. */
+START_TEST(test_engine_bond_beyond_skin)
+{
+    const double R = 1e-3, skin = 2e-4;
+    adem_burgers_def def;
+    law_def(&def, ADEM_KELVIN_TRAPEZOIDAL);
+    int64_t id1, id2;
+    adem_world *w = pair_world(&def, R, 0.5 * skin, skin, &id1, &id2);
+    pull_apart(w, id1, id2, &def, 0.5 * skin, skin, 2.9 * skin, "bond beyond skin");
+    adem_world_destroy(w);
+}
+END_TEST
+
+/* 2c'. adem_world_bonds_add bonds a pair already farther apart than the skin (3 skins: no
+ * neighbour list holds it) at its distance, unloaded; pulled apart, it carries the ramp
+ * response like any bond. And across a periodic boundary: the nearest image is bonded. */
+START_TEST(test_engine_bonds_add_far)
+{
+    const double R = 1e-3, skin = 2e-4, gap0 = 3 * skin;
+    adem_burgers_def def;
+    law_def(&def, ADEM_KELVIN_TRAPEZOIDAL);
+    for (int periodic = 0; periodic <= 1; ++periodic) {
+        adem_world_def wd;
+        adem_world_def_init(&wd);
+        wd.gravity[0] = wd.gravity[1] = wd.gravity[2] = 0.0;
+        wd.skin = skin, wd.threads = 1;
+        wd.periodic[0] = periodic;
+        adem_world *w = NULL;
+        ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+        int32_t m = mk_material(w, 2650.0);
+        set_model(w, m, m, &def);
+        /* periodic: id2 sits at the low end of x, id1 near the high end (domain 0 .. 1 m) */
+        const double p1[3] = {periodic ? 1.0 - R - 0.5 * gap0 : 0.5, 0.5, 0.5};
+        const double p2[3] = {periodic ? R + 0.5 * gap0 : 0.5 + 2 * R + gap0, 0.5, 0.5};
+        int64_t id1, id2;
+        ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p1, R, &id1));
+        ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p2, R, &id2));
+        const int64_t pair[2] = {1, 0}; /* sphere ids, either order */
+        int64_t nb = -1;
+        ADEM_OK_OR_FAIL(adem_world_bonds_add(&nb, w, pair, 1));
+        ck_assert_int_eq(nb, 1);
+        ADEM_OK_OR_FAIL(adem_world_bonds_add(&nb, w, pair, 1)); /* bonded already */
+        ck_assert_int_eq(nb, 0);
+        int64_t a = -1, b = -1;
+        ADEM_OK_OR_FAIL(adem_world_bond_counts(w, &a, &b));
+        ck_assert_int_eq(a, 1);
+        pull_apart(w, id1, id2, &def, gap0, skin, 5.4 * skin,
+                   periodic ? "bonds_add across a periodic boundary" : "bonds_add beyond skin");
+        adem_world_destroy(w);
+    }
+}
+END_TEST
+
+START_TEST(test_bad_bonds_add_input)
+{
+    adem_world *w = mk_world(2e-4);
+    int32_t m = mk_material(w, 2650.0), lin = mk_material(w, 2650.0);
+    int32_t none = mk_material(w, 2650.0);
+    adem_burgers_def def;
+    adem_burgers_def_init(&def);
+    set_model(w, m, m, &def);
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    adem_contact_model *lm = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm, &ld));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, m, lin, lm));
+    adem_contact_model_destroy(lm);
+    const double p[4][3] = {{0.5, 0.5, 0.5}, {0.503, 0.5, 0.5}, {0.2, 0.2, 0.2}, {0.3, 0.3, 0.3}};
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p[0], 1e-3, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p[1], 1e-3, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, lin, p[2], 1e-3, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(w, none, p[3], 1e-3, NULL));
+    const double pp[6] = {0.1, 0.1, 0.1, 0.1015, 0.1, 0.1}, pr[2] = {1e-3, 1e-3};
+    adem_clump_def cd;
+    adem_clump_def_init(&cd);
+    cd.material = m, cd.n_pebbles = 2, cd.pebble_pos = pp, cd.pebble_radius = pr;
+    ADEM_OK_OR_FAIL(adem_world_add_clump(w, &cd, NULL)); /* spheres 4 and 5 */
+    int64_t cnt = 99;
+    const int64_t good[4] = {0, 1, 1, 4}, bad_id[4] = {0, 1, 2, 6}, self[2] = {1, 1};
+    const int64_t lin_pair[2] = {0, 2}, none_pair[2] = {3, 0}, clump[2] = {5, 4};
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, bad_id, 2), ADEM_ERR_RANGE,
+                      "sphere_ids[3] = 6");
+    ck_assert_int_eq(cnt, 0);
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, self, 1), ADEM_ERR_INVALID, "one sphere");
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, clump, 1), ADEM_ERR_INVALID, "one clump");
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, lin_pair, 1), ADEM_ERR_INVALID,
+                      "materials (0, 1) use the linear law");
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, none_pair, 1), ADEM_ERR_INVALID,
+                      "materials (2, 0) have no contact model");
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, NULL, good, 2), ADEM_ERR_NULL, "w");
+    ADEM_ASSERT_FAILS(adem_world_bonds_add(&cnt, w, NULL, 2), ADEM_ERR_NULL, "sphere_ids");
+    int64_t a = -1, b = -1;
+    ADEM_OK_OR_FAIL(adem_world_bond_counts(w, &a, &b));
+    ck_assert_msg(a == 0 && b == 0, "failed calls bonded something: %lld %lld", (long long)a,
+                  (long long)b);
+    ADEM_OK_OR_FAIL(adem_world_bonds_add(&cnt, w, NULL, 0));
+    ck_assert_int_eq(cnt, 0);
+    /* the good pairs: one within the skin (1 um gap), one 0.4 m apart (ball 1, a pebble) */
+    ADEM_OK_OR_FAIL(adem_world_bonds_add(&cnt, w, good, 2));
+    ck_assert_int_eq(cnt, 2);
+    ADEM_OK_OR_FAIL(adem_world_bond_counts(w, &a, &b));
+    ck_assert_int_eq(a, 2);
     adem_world_destroy(w);
 }
 END_TEST
@@ -1354,6 +1459,8 @@ Suite *burgers_suite(void)
         {"engine_bond_creep", test_engine_bond_creep},
         {"engine_bond_breaks", test_engine_bond_breaks},
         {"engine_bond_beyond_skin", test_engine_bond_beyond_skin},
+        {"engine_bonds_add_far", test_engine_bonds_add_far},
+        {"bad_bonds_add_input", test_bad_bonds_add_input},
         {"engine_tension_all_gap", test_engine_tension_all_gap},
         {"bad_model_input", test_bad_model_input},
         {"bad_bond_input", test_bad_bond_input},

@@ -321,6 +321,29 @@ def test_burgers_bonds_hold_and_break():
             assert v1 > 0.99e-3
     with pytest.raises(adem.Error, match="gap"):
         w.bond_contacts(m, m, 1.0)  # beyond the neighbour skin
+
+
+def test_bonds_add_beyond_the_skin():
+    # two balls 1 mm apart (five times the automatic skin of 0.2 mm): bonds_add bonds them
+    # unloaded; pulled apart, the bond (a spring of 1e3 N/m) turns the motion round
+    w = ball_world(gravity=(0, 0, 0), lo=(-0.01,) * 3, hi=(0.01,) * 3)
+    m = w.add_material(2650)
+    w.set_contact_model(m, m, adem.BurgersModel(K_mn=1e3, C_mn=math.inf, K_kn=math.inf,
+                                                C_kn=0.0))
+    R, gap = 1e-3, 1e-3
+    w.add_balls(m, [(-R - gap / 2, 0, 0), (R + gap / 2, 0, 0)], R)
+    assert w.bonds_add([(0, 1)]) == 1
+    assert w.bonds_add(np.array([[1, 0]])) == 0  # bonded already
+    assert w.bond_counts() == (1, 0)
+    it = adem.Integrator(w, dt=1e-6)
+    it.run_steps(2)
+    assert np.all(w.get("velocity") == 0)  # unloaded at its distance
+    w.set("velocity", [(-1e-3, 0, 0), (1e-3, 0, 0)])
+    it.run_steps(200)
+    assert w.get("velocity")[1, 0] < 0
+    with pytest.raises(adem.Error) as e:
+        w.bonds_add([(0, 5)])
+    assert e.value.name == "ADEM_ERR_RANGE" and "sphere_ids[1] = 5" in e.value.message
     if adem.has_material:
         mic = adem.material.micro_from_macro((50e6, 5e9, 12e6, 180e6), 2e-3, 0.35)
         bm = adem.BurgersModel.from_micro(mic, friction=0.2)

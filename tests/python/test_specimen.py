@@ -158,8 +158,21 @@ def test_add_to_world(spec):
             spec.add_to_world(w, 7, mm)
         assert e.value.name == "ADEM_ERR_RANGE" and "aggregate_material 7" in e.value.message
         assert w.body_count == 0
+        # the bonds need Burger's models: refused without them, nothing added
+        with pytest.raises(asphaltdem.Error) as e:
+            spec.add_to_world(w, ma, mm)
+        assert e.value.name == "ADEM_ERR_STATE" and "Burger's model" in e.value.message
+        assert w.body_count == 0
+        w.set_contact_model(mm, mm, asphaltdem.BurgersModel())
+        w.set_contact_model(mm, ma, asphaltdem.BurgersModel())
+        assert w.contact_law(ma, mm) == "burgers"
         first = spec.add_to_world(w, ma, mm)
         assert first == 0
+        # every bond of the specimen, once
+        assert w.bond_counts() == (spec.counts["bonds"], 0)
+        conn = spec.connectivity()
+        assert conn["mastic_balls"] == c["mastic"] and conn["aggregates"] == c["aggregates"]
+        assert 0 < conn["largest_cluster_fraction"] <= conn["joint_cluster_fraction"] <= 1
         assert w.body_count == c["aggregates"] + c["mastic"]
         assert w.sphere_count == c["pebbles"] + c["mastic"]
         ids = spec.world_ids()

@@ -934,6 +934,18 @@ END_TEST
 
 /* ---------------------------------------------------------------- world and compaction */
 
+/* The Burger's models that adem_specimen_add_to_world needs for the specimen's bonds. */
+static void bond_models(adem_world *w, int32_t ma, int32_t mm)
+{
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    adem_contact_model *m = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_burgers_create(&m, &bd));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mm, mm, m));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mm, ma, m));
+    adem_contact_model_destroy(m);
+}
+
 START_TEST(test_add_to_world)
 {
     adem_specimen_def d;
@@ -958,6 +970,7 @@ START_TEST(test_add_to_world)
     ADEM_ASSERT_FAILS(adem_specimen_add_to_world(s, w, 7, mm, NULL), ADEM_ERR_RANGE,
                       "aggregate_material 7");
     ck_assert_int_eq(adem_world_body_count(w), 0);
+    bond_models(w, ma, mm);
     int64_t first = -1;
     ADEM_OK_OR_FAIL(adem_specimen_add_to_world(s, w, ma, mm, &first));
     ck_assert_int_eq(first, 0);
@@ -1282,6 +1295,7 @@ START_TEST(test_plane_section)
     ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ma));
     md.density = ps.mastic_ball_density;
     ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mm));
+    bond_models(w, ma, mm);
     ADEM_OK_OR_FAIL(adem_specimen_add_to_world(p, w, ma, mm, NULL));
     ck_assert_int_eq(adem_world_body_count(w), na + (int64_t)nm);
     ck_assert_int_eq(adem_world_sphere_count(w), (int64_t)(np + nm));

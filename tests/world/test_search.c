@@ -3,8 +3,9 @@
  * and the fine one (a grid sized by the median sphere, each pair from its larger sphere),
  * which the rebuild takes where the sizes differ much (aggregate pebbles among mastic
  * balls). Scenes of small balls among large balls and clumps, three materials with one pair
- * of them left without a model, in a box and periodic on every axis (one axis one grid cell
- * long, one two cells: the same cell is met with several image shifts); each list after
+ * of them left without a model, in a box, in a box with every centre in one plane (a plane
+ * section: the spheres' extent along z is 0) and periodic on every axis (one axis one grid
+ * cell long, one two cells: the same cell is met with several image shifts); each list after
  * every rebuild of 300 colliding steps is hashed (the pairs, their images and their order),
  * and the final state. Exact equality is the requirement: the fine search only changes how
  * the pairs are found. */
@@ -38,9 +39,12 @@ static int on_step(adem_world *w, int64_t step, double time, void *user)
 }
 
 /* Large balls (r 3-4 mm), 3-pebble clumps (pebbles 1-3 mm) and small balls (r 0.75-0.9 mm)
- * on a 1.75 mm lattice where the large ones leave room, random velocities. */
+ * on a 1.75 mm lattice where the large ones leave room, random velocities. periodic 2: a
+ * box, every centre at z = 12 mm, no gravity and velocities in the plane (so it stays flat). */
 static adem_world *build(int periodic, int threads)
 {
+    const int flat = periodic == 2;
+    periodic = periodic == 1;
     adem_world_def wd;
     adem_world_def_init(&wd);
     const double L = 0.00175;
@@ -50,6 +54,7 @@ static adem_world *build(int periodic, int threads)
     for (int d = 0; d < 3; ++d) wd.lo[d] = 0.0, wd.hi[d] = len[d], wd.periodic[d] = periodic;
     wd.threads = threads;
     wd.skin = 2e-4;
+    if (flat) wd.gravity[2] = 0.0;
     adem_world *w = NULL;
     ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
     w->rebuild_min = 0;
@@ -68,6 +73,7 @@ static adem_world *build(int periodic, int threads)
     for (int t = 0; t < 400 && nbig < 12; ++t) {
         double c[3], r = 0.003 + 0.001 * sc_rand(&seed);
         for (int k = 0; k < 3; ++k) c[k] = len[k] * sc_rand(&seed);
+        if (flat) c[2] = 0.5 * len[2];
         if (!periodic) {
             int inside = 1;
             for (int k = 0; k < 3; ++k) inside &= c[k] > r && c[k] < len[k] - r;
@@ -99,15 +105,17 @@ static adem_world *build(int periodic, int threads)
         }
         double v[3];
         for (int k = 0; k < 3; ++k) v[k] = 0.5 * (sc_rand(&seed) - 0.5);
+        if (flat) v[2] = 0.0;
         sc_set3(w, ADEM_STATE_VELOCITY, id, v);
         ++nbig;
     }
     int n[3];
     for (int k = 0; k < 3; ++k) n[k] = (int)(len[k] / L);
+    if (flat) n[2] = 1;
     for (int iz = 0; iz < n[2]; ++iz)
         for (int iy = 0; iy < n[1]; ++iy)
             for (int ix = 0; ix < n[0]; ++ix) {
-                double c[3] = {(ix + 0.5) * L, (iy + 0.5) * L, (iz + 0.5) * L};
+                double c[3] = {(ix + 0.5) * L, (iy + 0.5) * L, flat ? 0.5 * len[2] : (iz + 0.5) * L};
                 double r = 0.00075 + 0.00015 * sc_rand(&seed);
                 int free_site = 1;
                 for (int q = 0; q < nbig && free_site; ++q) {
@@ -125,6 +133,7 @@ static adem_world *build(int periodic, int threads)
                 ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, c, r, &id));
                 double v[3];
                 for (int k = 0; k < 3; ++k) v[k] = 1.0 * (sc_rand(&seed) - 0.5);
+                if (flat) v[2] = 0.0;
                 sc_set3(w, ADEM_STATE_VELOCITY, id, v);
             }
     return w;
@@ -153,6 +162,7 @@ static void same(const run_figures *a, const run_figures *b, const char *what)
     ck_assert_int_eq(a->contacts, b->contacts);
 }
 
+/* periodic: 0 a box, 1 periodic, 2 a box with every centre in one plane */
 static void compare(int periodic, const char *what)
 {
     run_figures g = run(periodic, 1, BP_SEARCH_GRID);
@@ -164,8 +174,9 @@ static void compare(int periodic, const char *what)
             (unsigned long long)g.lists);
     /* the scene collides and rebuilds (or equal hashes would prove little) */
     ck_assert_msg(g.rebuilds >= 3, "%s: only %lld rebuilds", what, (long long)g.rebuilds);
-    ck_assert_msg(g.contacts > 10000, "%s: only %lld contact-steps", what,
-                  (long long)g.contacts);
+    /* (the flat scene is one layer of ~400 spheres) */
+    ck_assert_msg(g.contacts > (periodic == 2 ? 1000 : 10000), "%s: only %lld contact-steps",
+                  what, (long long)g.contacts);
     ck_assert_int_eq(g.used, BP_SEARCH_GRID);
     ck_assert_int_eq(f1.used, BP_SEARCH_FINE);
     /* r_max 4 mm against a median of 0.8 mm: AUTO takes the fine search */
@@ -181,6 +192,9 @@ END_TEST
 START_TEST(test_fine_search_same_list_periodic) { compare(1, "periodic"); }
 END_TEST
 
+START_TEST(test_fine_search_same_list_flat) { compare(2, "flat"); }
+END_TEST
+
 Suite *search_suite(void)
 {
     Suite *s = suite_create("search");
@@ -188,6 +202,7 @@ Suite *search_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_fine_search_same_list_box);
     tcase_add_test(tc, test_fine_search_same_list_periodic);
+    tcase_add_test(tc, test_fine_search_same_list_flat);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -249,6 +249,8 @@ _PROTOS = {
     "adem_contact_model_burgers_create": (_i, [c_void_pp, _ptr(S.BurgersDef)]),
     "adem_world_bond_contacts": (_i, [_vp, _i32, _i32, _d, c_int64_p]),
     "adem_world_bond_counts": (_i, [_vp, c_int64_p, c_int64_p]),
+    "adem_world_bonds_add": (_i, [c_int64_p, _vp, c_int64_p, _sz]),
+    "adem_world_contact_law_get": (_i, [ctypes.POINTER(ctypes.c_int), _vp, _i32, _i32]),
     # fixture.h
     "adem_plane_def_init": (None, [_ptr(S.PlaneDef)]),
     "adem_fixture_plane_create": (_i, [c_void_pp, _vp, _ptr(S.PlaneDef)]),

@@ -124,6 +124,14 @@ class PlaneSectionStats(S._Struct):
                 ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d)]
 
 
+class SpecimenConnectivity(S._Struct):
+    _fields_ = [("mastic_balls", _i64), ("aggregates", _i64), ("clusters", _i64),
+                ("isolated_balls", _i64), ("largest_cluster", _i64),
+                ("largest_cluster_fraction", _d), ("aggregates_joined", _i64),
+                ("aggregates_unbonded", _i64), ("joint_cluster_fraction", _d),
+                ("joint_cluster_aggregates", _i64)]
+
+
 class CompactDef(S._Struct):
     _fields_ = [("version", _u32), ("gravity", _d), ("kn", _d), ("ks_ratio", _d),
                 ("friction", _d), ("wall_friction", _d), ("local_damping", _d),
@@ -135,7 +143,8 @@ class CompactDef(S._Struct):
 C_NAMES = {SpecimenDef: "adem_specimen_def", SpecimenStats: "adem_specimen_stats",
            AggregateInfo: "adem_aggregate_info", SectionInfo: "adem_section_info",
            CompactDef: "adem_compact_def", PlaneSectionDef: "adem_plane_section_def",
-           PlaneSectionStats: "adem_plane_section_stats"}
+           PlaneSectionStats: "adem_plane_section_stats",
+           SpecimenConnectivity: "adem_specimen_connectivity"}
 
 # ---------------------------------------------------------------- prototypes
 
@@ -161,6 +170,7 @@ _PROTOS = {
     "adem_specimen_get_bonds": (_i, [_vp, _c_int64_p, _c_int32_p, _c_int32_p, _sz,
                                      _c_size_t_p]),
     "adem_specimen_add_to_world": (_i, [_vp, _vp, _i32, _i32, _c_int64_p]),
+    "adem_specimen_connectivity_get": (_i, [_ptr(SpecimenConnectivity), _vp]),
     "adem_specimen_get_world_ids": (_i, [_vp, _i64, _i64, _c_int64_p, _sz]),
     "adem_compact_def_init": (None, [_ptr(CompactDef)]),
     "adem_specimen_compact": (_i, [_vp, _ptr(CompactDef)]),
@@ -406,9 +416,17 @@ class Specimen(Handle):
 
     # ------------------------------------------------------------ world
 
+    def connectivity(self):
+        """adem_specimen_connectivity (the mastic's clusters through the bonds) as a dict."""
+        c = SpecimenConnectivity()
+        call(lib.adem_specimen_connectivity_get, ctypes.byref(c), self._require())
+        return c.as_dict()
+
     def add_to_world(self, world, aggregate_material, mastic_material):
-        """Adds one clump per aggregate then all mastic balls to `world`; returns the world
-        id of body 0 (ids are consecutive, world id = first + body index)."""
+        """Adds one clump per aggregate then all mastic balls to `world` and makes the
+        specimen's bonds (the world needs a BurgersModel for (mastic, mastic) and (mastic,
+        aggregate) first); returns the world id of body 0 (ids are consecutive, world id =
+        first + body index)."""
         out = ctypes.c_int64()
         call(lib.adem_specimen_add_to_world, self._require(), world._require(),
              int(aggregate_material), int(mastic_material), ctypes.byref(out))
@@ -474,5 +492,5 @@ class Specimen(Handle):
 
 
 __all__ = ["AggregateInfo", "CompactDef", "PlaneSectionDef", "PlaneSectionStats", "SectionInfo",
-           "Specimen", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
+           "Specimen", "SpecimenConnectivity", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
            "default_plane_section_def"]

@@ -362,6 +362,23 @@ class World(Handle):
              float(gap), ctypes.byref(out))
         return out.value
 
+    def bonds_add(self, sphere_ids):
+        """Bonds the sphere pairs of `sphere_ids` ((n, 2) stable sphere ids, as spheres()
+        numbers them) at their present distance, however far apart (their model must be a
+        BurgersModel); returns the number of new bonds."""
+        ids = np.ascontiguousarray(sphere_ids, dtype=np.int64).reshape(-1, 2)
+        out = ctypes.c_int64()
+        call(lib.adem_world_bonds_add, ctypes.byref(out), self._require(),
+             ids.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), ids.shape[0])
+        return out.value
+
+    def contact_law(self, mat_a, mat_b):
+        """'linear' or 'burgers': the law of the model assigned to the material pair."""
+        law = ctypes.c_int()
+        call(lib.adem_world_contact_law_get, ctypes.byref(law), self._require(), int(mat_a),
+             int(mat_b))
+        return {0: "linear", 1: "burgers"}[law.value]
+
     def bond_counts(self):
         """(intact, broken) numbers of bonds."""
         a, b = ctypes.c_int64(), ctypes.c_int64()
