@@ -120,6 +120,15 @@ ADEM_API void adem_clump_def_init(adem_clump_def *def);
 ADEM_API adem_status adem_world_add_clump(adem_world *world, const adem_clump_def *def,
                                           int64_t *out_id);
 
+/**
+ * Adds `n` clumps at once, as n calls of adem_world_add_clump() would (the same bodies to the
+ * bit, ids consecutive from `*out_first_id`, which may be NULL), with the mass properties of
+ * the clumps computed on the world's threads. All-or-nothing: every def is checked first
+ * (the message names the first bad one, defs[k]) and on failure nothing is added.
+ */
+ADEM_API adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *world,
+                                           const adem_clump_def *defs, size_t n);
+
 /** Mass properties of a body. */
 typedef struct adem_mass_props {
     double mass;        /**< kg */

@@ -20,9 +20,17 @@ typedef struct bp_bucket {
 /* rebuild scratch buffers (adem_broadphase.sc) */
 enum {
     SC_FILL, SC_TI, SC_TJ, SC_TG, SC_TST, SC_CELLFILL, SC_MATCHED,
-    SC_FCELL, SC_FSTART, SC_FITEM, SC_FOFF, SC_FREC, /* the fine search */
+    SC_FCELL, SC_FSTART, SC_FITEM, SC_FOFF, SC_FREC, SC_FPACK, SC_FCLUMP, /* the fine search */
     SC_N
 };
+
+/* The bonds waiting in a rebuild (bp_queue_bonds), by their lower stable id: pair q of
+ * those of id a is ord[start[a] .. start[a + 1]); which of them are made; for each pair
+ * listed after the search's in a bucket, its q. */
+typedef struct pend_index {
+    size_t *start, *ord, *q_of;
+    uint8_t *found;
+} pend_index;
 
 typedef struct bp_flag {
     _Alignas(64) _Atomic uint64_t done; /* one cache line per thread */
@@ -87,7 +95,7 @@ struct adem_broadphase {
     int64_t *pend_sid, *pend_tag;
     size_t npend;
     int64_t pend_added; /* bonds that the last rebuild with some waiting made */
-    pairmap pend_map;
+    pend_index pend;    /* their index during a rebuild */
     /* sparse gather: skip the pairs apart while fewer than a quarter of the pairs act (a
      * loose scene); a dense step re-checks every 64 steps. Skipping adds nothing that is not
      * zero, and the switch depends only on global counts, so results do not depend on the
@@ -134,6 +142,12 @@ static inline void tag_unpack(int64_t t, int *a, int *b, int *c)
     *c = (int)((t >> 22) & 2047) - TAG_BIAS;
 }
 
+static void pend_index_free(pend_index *x)
+{
+    free(x->start), free(x->ord), free(x->q_of), free(x->found);
+    memset(x, 0, sizeof *x);
+}
+
 adem_status bp_create(adem_broadphase **out)
 {
     *out = adem_calloc(1, sizeof **out);
@@ -166,7 +180,7 @@ void bp_destroy(adem_broadphase *bp)
     for (int t = 0; t < bp->nfp; ++t) free(bp->fp[t].a), free(bp->fp[t].rec);
     free(bp->fp);
     free(bp->pend_sid), free(bp->pend_tag);
-    pairmap_free(&bp->pend_map);
+    pend_index_free(&bp->pend);
     pairmap_free(&bp->hist);
     free(bp);
 }
@@ -535,6 +549,12 @@ static double fine_cell(const adem_broadphase *bp, const adem_store *s, double s
 
 static inline int floor_div(int q, int n) { return q >= 0 ? q / n : -((n - 1 - q) / n); }
 
+/* Distance from x to the interval [c, c + h] (0 inside). */
+static inline double box_gap(double x, double c, double h)
+{
+    return x < c ? c - x : x > c + h ? x - c - h : 0.0;
+}
+
 static int cmp_u64(const void *a, const void *b)
 {
     uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -578,7 +598,9 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
     size_t *fstart = scratch(bp, SC_FSTART, (ncf + 2) * sizeof *fstart);
     uint32_t *fitem = scratch(bp, SC_FITEM, (ns + 1) * sizeof *fitem);
     size_t *off = scratch(bp, SC_FOFF, (ns + 2) * sizeof *off);
-    if (!fcell || !fstart || !fitem || !off) return 1;
+    double *fpk = scratch(bp, SC_FPACK, (4 * ns + 4) * sizeof *fpk);
+    int32_t *fgc = scratch(bp, SC_FCLUMP, (ns + 1) * sizeof *fgc);
+    if (!fcell || !fstart || !fitem || !off || !fpk || !fgc) return 1;
     for (size_t i = 0; i < ns; ++i) {
         size_t q[3];
         for (int k = 0; k < 3; ++k) {
@@ -593,7 +615,15 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
     for (size_t i = 0; i < ns; ++i) fstart[fcell[i] + 2]++;
     for (size_t c = 0; c < ncf; ++c) fstart[c + 2] += fstart[c + 1];
     for (size_t i = 0; i < ns; ++i) fitem[fstart[fcell[i] + 1]++] = (uint32_t)i;
-    /* (now fstart[c] is the start of cell c: spheres in increasing index within a cell) */
+    /* (now fstart[c] is the start of cell c: spheres in increasing index within a cell);
+     * what the candidate tests read, in that order: centre and radius, clump */
+    for (size_t e = 0; e < ns; ++e) {
+        size_t i = fitem[e];
+        fpk[4 * e] = s->x[3 * i], fpk[4 * e + 1] = s->x[3 * i + 1];
+        fpk[4 * e + 2] = s->x[3 * i + 2], fpk[4 * e + 3] = s->r[i];
+        fgc[e] = s->clump[i];
+    }
+    const int periodic_any = cfg->periodic[0] || cfg->periodic[1] || cfg->periodic[2];
     /* the pairs as each thread finds them: (a, key << 32 | b) */
     if (bp->nfp < threads) {
         fine_pairs *t = realloc(bp->fp, threads * sizeof *t);
@@ -606,8 +636,10 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
     {
         fine_pairs *fp = &bp->fp[adem_omp_thread()];
         fp->n = 0;
+        /* (u in the order of the fine cells: neighbours share the cells they visit) */
 #pragma omp for schedule(dynamic, 256)
-        for (size_t u = 0; u < ns; ++u) {
+        for (size_t eu = 0; eu < ns; ++eu) {
+            const size_t u = fitem[eu];
             const double ru = s->r[u], R = 2.0 * ru + skin;
             const int32_t gu = s->clump[u];
             const double *xu = s->x + 3 * u;
@@ -615,6 +647,15 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
             size_t fc = fcell[u];
             cu[0] = (int)(fc % nf[0]), cu[1] = (int)((fc / nf[0]) % nf[1]);
             cu[2] = (int)(fc / ((size_t)nf[0] * nf[1]));
+            /* u's centre in the frame of the cells (periodic axes: wrapped as for its cell),
+             * so that cells farther than the reach (with a margin for rounding) are skipped */
+            double xw[3];
+            const double Rc = 1.000001 * R + 1e-12;
+            for (int k = 0; k < 3; ++k) {
+                xw[k] = xu[k];
+                if (cfg->periodic[k])
+                    xw[k] -= floor((xw[k] - sc->lo[k]) / bp->plen[k]) * bp->plen[k];
+            }
             for (int k = 0; k < 3; ++k) {
                 /* (an axis of one cell: all its spheres in it; the extent may be 0, the
                  * spheres of a plane section) */
@@ -628,21 +669,28 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
             for (int fz = lo[2]; fz <= hi[2]; ++fz) {
                 int sf[3], q[3];
                 sf[2] = floor_div(fz, nf[2]), q[2] = fz - sf[2] * nf[2];
+                double gz = box_gap(xw[2], sc->lo[2] + fz * hk[2], hk[2]);
+                if (gz > Rc) continue;
                 for (int fy = lo[1]; fy <= hi[1]; ++fy) {
                     sf[1] = floor_div(fy, nf[1]), q[1] = fy - sf[1] * nf[1];
+                    double gy = box_gap(xw[1], sc->lo[1] + fy * hk[1], hk[1]);
+                    if (gz * gz + gy * gy > Rc * Rc) continue;
                     for (int fx = lo[0]; fx <= hi[0]; ++fx) {
                         sf[0] = floor_div(fx, nf[0]), q[0] = fx - sf[0] * nf[0];
+                        double gx = box_gap(xw[0], sc->lo[0] + fx * hk[0], hk[0]);
+                        if (gz * gz + gy * gy + gx * gx > Rc * Rc) continue;
                         size_t cell = ((size_t)q[2] * nf[1] + q[1]) * nf[0] + q[0];
                         for (size_t e = fstart[cell]; e < fstart[cell + 1]; ++e) {
+                            const double *pv = fpk + 4 * e;
+                            const double rv = pv[3];
                             size_t v = fitem[e];
-                            double rv = s->r[v];
                             if (rv > ru || (rv == ru && v <= u)) continue;
-                            if (gu >= 0 && s->clump[v] == gu) continue;
+                            if (gu >= 0 && fgc[e] == gu) continue;
                             /* a cheap first test, from u (the exact one follows) */
                             double g2 = 0.0;
                             for (int k = 0; k < 3; ++k) {
-                                double d = s->x[3 * v + k] - xu[k];
-                                if (cfg->periodic[k])
+                                double d = pv[k] - xu[k];
+                                if (periodic_any && cfg->periodic[k])
                                     d += (sf[k] - img[3 * v + k] + img[3 * u + k]) * bp->plen[k];
                                 g2 += d * d;
                             }
@@ -797,21 +845,49 @@ static double pair_gap(const adem_broadphase *bp, const adem_store *s, const bp_
     return sqrt(d2) - s->r[i1] - s->r[i2];
 }
 
-/* The new bonds (bp_bond_pairs) of bucket B in a rebuild: the pairs the search found
+static adem_status pend_index_make(pend_index *x, const adem_broadphase *bp, int64_t nsid)
+{
+    const size_t n = bp->npend;
+    x->start = calloc((size_t)nsid + 2, sizeof *x->start);
+    x->ord = malloc((n + 1) * sizeof *x->ord);
+    x->q_of = malloc((n + 1) * sizeof *x->q_of);
+    x->found = calloc(n + 1, 1);
+    if (!x->start || !x->ord || !x->q_of || !x->found) {
+        pend_index_free(x);
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu new bonds", n);
+    }
+    for (size_t q = 0; q < n; ++q) x->start[bp->pend_sid[2 * q] + 2]++;
+    for (int64_t a = 0; a < nsid; ++a) x->start[a + 2] += x->start[a + 1];
+    for (size_t q = 0; q < n; ++q) x->ord[x->start[bp->pend_sid[2 * q] + 1]++] = q;
+    return ADEM_OK;
+}
+
+/* The waiting pair (a, b, tag), or SIZE_MAX. */
+static size_t pend_find(const pend_index *x, const adem_broadphase *bp, int64_t a, int64_t b,
+                        int64_t tag)
+{
+    for (size_t e = x->start[a]; e < x->start[a + 1]; ++e) {
+        size_t q = x->ord[e];
+        if (bp->pend_sid[2 * q + 1] == b && bp->pend_tag[q] == tag) return q;
+    }
+    return SIZE_MAX;
+}
+
+/* The new bonds (bp_queue_bonds) of bucket B in a rebuild: the pairs the search found
  * ([off, off + nfound)) that wait to be bonded are bonded where they are; the others were
- * listed at [pend0, pend1): they move down to `kept` as bonds at their present distance.
- * Returns the end of the bucket's pairs. */
+ * listed at [pend0, pend1) (pair c is the waiting pair x->q_of[c - pend0]): they move down
+ * to `kept` as bonds at their present distance. Returns the end of the bucket's pairs. */
 static size_t new_bonds(adem_broadphase *bp, const adem_store *s, const bp_config *cfg,
                         bp_bucket *B, size_t nfound, size_t pend0, size_t pend1, size_t kept,
-                        uint8_t *found, int64_t *added)
+                        pend_index *x, int64_t *added)
 {
     if (!bp->npend) return kept;
     const law_ops *ops = B->model->ops;
     const size_t ss = ops->state_size;
+    uint8_t *found = x->found;
     for (size_t k = 0; k < nfound; ++k) {
         size_t c = B->off + k;
-        pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
-        size_t q = pairmap_get(&bp->pend_map, key);
+        size_t q = pend_find(x, bp, s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]);
         if (q == SIZE_MAX) continue;
         found[q] = 1;
         double *st = B->state + ss * k;
@@ -820,9 +896,8 @@ static size_t new_bonds(adem_broadphase *bp, const adem_store *s, const bp_confi
         ++*added;
     }
     for (size_t c = pend0; c < pend1; ++c) {
-        pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
-        size_t q = pairmap_get(&bp->pend_map, key);
-        if (q == SIZE_MAX || found[q] || !ops->bond) continue;
+        size_t q = x->q_of[c - pend0];
+        if (found[q] || !ops->bond) continue;
         found[q] = 1; /* (a pair asked for twice is bonded once) */
         bp->pi[kept] = bp->pi[c], bp->pj[kept] = bp->pj[c], bp->tag[kept] = bp->tag[c];
         double *st = B->state + ss * (kept - B->off);
@@ -834,35 +909,41 @@ static size_t new_bonds(adem_broadphase *bp, const adem_store *s, const bp_confi
     return kept;
 }
 
+/* First pair of bucket B whose owner is at or after sphere i (B->off + B->n if none). */
+static size_t pair_at(const adem_broadphase *bp, const bp_bucket *B, size_t i);
+
 adem_status bp_bond_pairs(adem_broadphase *bp, const adem_store *s, const int64_t *sid_pairs,
                           const int64_t *tags, size_t n, int64_t *bonded, size_t *waiting)
 {
     *bonded = 0, *waiting = 0;
-    pairmap m = {0};
-    adem_status st = pairmap_reset(&m, bp->np);
+    int64_t *idx = malloc(((size_t)s->next_sid + 1) * sizeof *idx);
     size_t *wait = malloc((n + 1) * sizeof *wait);
-    if (st || !wait) {
-        pairmap_free(&m);
-        free(wait);
+    if (!idx || !wait) {
+        free(idx), free(wait);
         return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", n);
     }
-    for (int b = 0; b < bp->nbk; ++b)
-        for (size_t k = 0; k < bp->bk[b].n; ++k) {
-            size_t c = bp->bk[b].off + k;
-            pair_key key = {s->sid[bp->pi[c]], s->sid[bp->pj[c]], bp->tag[c]};
-            pairmap_put(&m, key, ((size_t)b << 40) | k);
-        }
+    for (int64_t q = 0; q < s->next_sid; ++q) idx[q] = -1;
+    for (size_t i = 0; i < s->ns; ++i) idx[s->sid[i]] = (int64_t)i;
     size_t nw = 0;
     int64_t nb = 0;
     for (size_t q = 0; q < n; ++q) {
-        pair_key key = {sid_pairs[2 * q], sid_pairs[2 * q + 1], tags[q]};
-        size_t v = pairmap_get(&m, key);
-        if (v == SIZE_MAX) {
+        /* the pair in the list: among its owner's pairs (the lists are sorted by owner) */
+        int64_t i = idx[sid_pairs[2 * q]], j = idx[sid_pairs[2 * q + 1]];
+        bp_bucket *B = NULL;
+        size_t c = 0;
+        for (int b = 0; b < bp->nbk && !B && i >= 0 && j >= 0; ++b) {
+            const bp_bucket *C = &bp->bk[b];
+            for (size_t e = pair_at(bp, C, (size_t)i); e < C->off + C->n && bp->pi[e] == i; ++e)
+                if (bp->pj[e] == j && bp->tag[e] == tags[q]) {
+                    B = &bp->bk[b], c = e;
+                    break;
+                }
+        }
+        if (!B) {
             wait[nw++] = q;
             continue;
         }
-        bp_bucket *B = &bp->bk[v >> 40];
-        size_t k = v & (((size_t)1 << 40) - 1), c = B->off + k;
+        size_t k = c - B->off;
         const law_ops *ops = B->model->ops;
         double *sv = B->state + ops->state_size * k;
         if (!ops->bond || ops->bond_state(sv) != 0) continue;
@@ -876,28 +957,45 @@ adem_status bp_bond_pairs(adem_broadphase *bp, const adem_store *s, const int64_
         ops->bond(B->model->params, sv, -g);
         ++nb;
     }
-    pairmap_free(&m);
+    free(idx);
+    adem_status st = ADEM_OK;
     if (nw) {
-        int64_t *ps = realloc(bp->pend_sid, 2 * nw * sizeof *ps);
-        if (ps) bp->pend_sid = ps;
-        int64_t *pt = realloc(bp->pend_tag, nw * sizeof *pt);
-        if (pt) bp->pend_tag = pt;
-        if (!ps || !pt) {
-            free(wait);
-            return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", nw);
+        /* (the pairs waiting, in a list of their own: wait[] indexes the caller's) */
+        int64_t *ws = malloc(2 * nw * sizeof *ws), *wt = malloc(nw * sizeof *wt);
+        if (!ws || !wt) {
+            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", nw);
+        } else {
+            for (size_t k = 0; k < nw; ++k) {
+                ws[2 * k] = sid_pairs[2 * wait[k]], ws[2 * k + 1] = sid_pairs[2 * wait[k] + 1];
+                wt[k] = tags[wait[k]];
+            }
+            st = bp_queue_bonds(bp, ws, wt, nw);
         }
-        for (size_t k = 0; k < nw; ++k) {
-            size_t q = wait[k];
-            bp->pend_sid[2 * k] = sid_pairs[2 * q], bp->pend_sid[2 * k + 1] = sid_pairs[2 * q + 1];
-            bp->pend_tag[k] = tags[q];
-        }
-        bp->npend = nw, bp->pend_added = 0;
-        bp->valid = 0;
+        free(ws), free(wt);
     }
     free(wait);
+    if (st) return st;
     *bonded = nb, *waiting = nw;
     return ADEM_OK;
 }
+
+adem_status bp_queue_bonds(adem_broadphase *bp, const int64_t *sid_pairs, const int64_t *tags,
+                           size_t n)
+{
+    if (!n) return ADEM_OK;
+    int64_t *ps = realloc(bp->pend_sid, 2 * n * sizeof *ps);
+    if (ps) bp->pend_sid = ps;
+    int64_t *pt = realloc(bp->pend_tag, n * sizeof *pt);
+    if (pt) bp->pend_tag = pt;
+    if (!ps || !pt) return adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu bonds", n);
+    memcpy(bp->pend_sid, sid_pairs, 2 * n * sizeof *ps);
+    memcpy(bp->pend_tag, tags, n * sizeof *pt);
+    bp->npend = n, bp->pend_added = 0;
+    bp->valid = 0;
+    return ADEM_OK;
+}
+
+int bp_valid(const adem_broadphase *bp) { return bp->valid; }
 
 int64_t bp_bonds_added(const adem_broadphase *bp) { return bp->pend_added; }
 
@@ -1130,25 +1228,13 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     for (int t = 0; t < bp->ntl; ++t) total += bp->tl[t].n;
     st = grow_pairs(bp, total, bp->periodic_any);
     if (st) goto fail;
-    /* the bonds waiting (bp_bond_pairs): by key, and which of them the search found */
-    uint8_t *pend_found = NULL;
-    if (bp->npend) {
-        pend_found = calloc(bp->npend, 1);
-        if (!pend_found || pairmap_reset(&bp->pend_map, bp->npend)) {
-            free(pend_found);
-            st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu new bonds", bp->npend);
-            goto fail;
-        }
-        for (size_t q = 0; q < bp->npend; ++q) {
-            pair_key key = {bp->pend_sid[2 * q], bp->pend_sid[2 * q + 1], bp->pend_tag[q]};
-            pairmap_put(&bp->pend_map, key, q);
-        }
-    }
+    /* the bonds waiting (bp_queue_bonds): by lower id, and which of them are made */
+    pend_index *pend = &bp->pend;
+    if (bp->npend && (st = pend_index_make(pend, bp, s->next_sid))) goto fail;
     int64_t pend_added = 0;
     if (npers || bp->npend) {
         sid_to_idx = malloc(((size_t)s->next_sid + 1) * sizeof *sid_to_idx);
         if (!sid_to_idx) {
-            free(pend_found);
             st = adem_fail(ADEM_ERR_NOMEM, "out of memory for the bond list");
             goto fail;
         }
@@ -1200,6 +1286,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             int64_t i1 = sid_to_idx[bp->pend_sid[2 * q]], i2 = sid_to_idx[bp->pend_sid[2 * q + 1]];
             if (i1 < 0 || i2 < 0 || bk_of[s->mat[i1] * nm + s->mat[i2]] != b) continue;
             bp->pi[pos] = (uint32_t)i1, bp->pj[pos] = (uint32_t)i2, bp->tag[pos] = bp->pend_tag[q];
+            pend->q_of[pos - pend0] = q;
             ++pos;
         }
         size_t pend1 = pos;
@@ -1209,7 +1296,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
         memset(nbk[b].state, 0, nbk[b].n * ss * sizeof(double));
         if (ss == 0) continue;
         if (nhist == 0) {
-            pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, pend0, pend_found,
+            pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, pend0, pend,
                             &pend_added);
             nbk[b].n = pos - nbk[b].off;
             continue;
@@ -1256,11 +1343,11 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
             ++kept;
         }
         /* re-added bonds that the search had found are dropped (they were duplicates) */
-        pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, kept, pend_found,
+        pos = new_bonds(bp, s, cfg, &nbk[b], nfound, pend0, pend1, kept, pend,
                         &pend_added);
         nbk[b].n = pos - nbk[b].off;
     }
-    free(pend_found);
+    pend_index_free(pend);
     if (bp->npend) bp->pend_added = pend_added;
     bp->npend = 0;
     bp->np = pos;
@@ -1323,6 +1410,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
     *rebuilt = 1;
     return ADEM_OK;
 fail:
+    pend_index_free(&bp->pend);
     if (nbk) free_buckets(nbk, nb);
     free(bk_of), free(pers), free(pers_sid), free(sid_to_idx);
     return st;

@@ -111,6 +111,12 @@ void bp_set_search(adem_broadphase *bp, bp_search_mode mode);
 adem_status bp_bond_pairs(adem_broadphase *bp, const adem_store *s, const int64_t *sid_pairs,
                           const int64_t *tags, size_t n, int64_t *bonded, size_t *waiting);
 int64_t bp_bonds_added(const adem_broadphase *bp);
+/* Queues the pairs (as bp_bond_pairs takes them) for the next rebuild, which bonds them:
+ * those its search finds where they are, the others added to the list (invalidates it). */
+adem_status bp_queue_bonds(adem_broadphase *bp, const int64_t *sid_pairs, const int64_t *tags,
+                           size_t n);
+/* 1 if the list is valid (built, and no body, model or state change since). */
+int bp_valid(const adem_broadphase *bp);
 /* The tag of the periodic image (T0, T1, T2) (periods added to side 2's position). */
 int64_t bp_tag_pack(const int T[3]);
 

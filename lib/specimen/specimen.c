@@ -668,30 +668,32 @@ adem_status adem_specimen_add_to_world(adem_specimen *spec, adem_world *world,
     if (bst) return bst;
     int64_t first = adem_world_body_count(world), expect = first;
     const int64_t first_sphere = adem_world_sphere_count(world);
-    for (int64_t a = 0; a < spec->n_agg; ++a) {
-        adem_clump_def cd;
-        adem_clump_def_init(&cd);
-        cd.material = aggregate_material;
-        cd.n_pebbles = (size_t)(spec->peb_off[a + 1] - spec->peb_off[a]);
-        cd.pebble_pos = spec->peb_pos + 3 * spec->peb_off[a];
-        cd.pebble_radius = spec->peb_rad + spec->peb_off[a];
-        cd.resolution = spec->def.clump_resolution;
+    if (spec->n_agg > 0) {
+        adem_clump_def *cd = malloc((size_t)spec->n_agg * sizeof *cd);
+        if (!cd) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
+        for (int64_t a = 0; a < spec->n_agg; ++a) {
+            adem_clump_def_init(&cd[a]);
+            cd[a].material = aggregate_material;
+            cd[a].n_pebbles = (size_t)(spec->peb_off[a + 1] - spec->peb_off[a]);
+            cd[a].pebble_pos = spec->peb_pos + 3 * spec->peb_off[a];
+            cd[a].pebble_radius = spec->peb_rad + spec->peb_off[a];
+            cd[a].resolution = spec->def.clump_resolution;
+        }
         int64_t id = -1;
-        adem_status st = adem_world_add_clump(world, &cd, &id);
+        adem_status st = adem_world_add_clumps(&id, world, cd, (size_t)spec->n_agg);
+        free(cd);
         if (st) {
             char msg[512];
             snprintf(msg, sizeof msg, "%s", adem_last_error());
-            return adem_fail(st,
-                             "%s: adding aggregate %lld failed after %lld bodies were "
-                             "added: %s",
-                             __func__, (long long)a, (long long)a, msg);
+            return adem_fail(st, "%s: adding the aggregates failed (nothing was added): %s",
+                             __func__, msg);
         }
         if (id != expect)
             return adem_fail(ADEM_ERR_STATE,
-                             "%s: the world gave id %lld to aggregate %lld, "
-                             "expected %lld (ids not consecutive)",
-                             __func__, (long long)id, (long long)a, (long long)expect);
-        ++expect;
+                             "%s: the world gave id %lld to aggregate 0, expected %lld (ids not "
+                             "consecutive)",
+                             __func__, (long long)id, (long long)expect);
+        expect += spec->n_agg;
     }
     if (spec->n_mastic > 0) {
         double *rad = malloc((size_t)spec->n_mastic * sizeof *rad);

@@ -34,6 +34,10 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
                 break;
             }
         }
+    /* the column integration's work space */
+    size_t *cstart = NULL, *col = NULL;
+    int *range = NULL;
+    interval *iv = NULL;
     /* raw moments: V, first moments S[3], second moments M[6] (xx yy zz xy xz yz) */
     double V = 0, S[3] = {0, 0, 0}, M[6] = {0, 0, 0, 0, 0, 0};
     if (!overlap) {
@@ -62,15 +66,40 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
             if (hi[k] - lo[k] > ext) ext = hi[k] - lo[k];
         double h = ext / res;
         int nx = (int)ceil((hi[0] - lo[0]) / h), ny = (int)ceil((hi[1] - lo[1]) / h);
-        interval *iv = adem_calloc(n, sizeof *iv);
-        if (!iv) return ADEM_ERR_NOMEM;
+        /* the pebbles that may cross each column (a range of columns per pebble, one
+         * column wider than its disk), in pebble order */
+        size_t ncol = (size_t)nx * ny;
+        cstart = adem_calloc(ncol + 2, sizeof *cstart);
+        range = adem_calloc(4 * n + 1, sizeof *range);
+        iv = adem_calloc(n, sizeof *iv);
+        if (!cstart || !range || !iv) goto nomem;
+        for (size_t i = 0; i < n; ++i) {
+            int *g = range + 4 * i;
+            for (int k = 0; k < 2; ++k) {
+                int c0 = (int)floor((x[3 * i + k] - r[i] - lo[k]) / h - 0.5) - 1;
+                int c1 = (int)ceil((x[3 * i + k] + r[i] - lo[k]) / h - 0.5) + 1;
+                int nk = k ? ny : nx;
+                g[2 * k] = c0 < 0 ? 0 : c0, g[2 * k + 1] = c1 > nk - 1 ? nk - 1 : c1;
+            }
+            for (int ix = g[0]; ix <= g[1]; ++ix)
+                for (int iy = g[2]; iy <= g[3]; ++iy) ++cstart[(size_t)ix * ny + iy + 2];
+        }
+        for (size_t c = 0; c < ncol; ++c) cstart[c + 2] += cstart[c + 1];
+        col = adem_calloc(cstart[ncol + 1] + 1, sizeof *col);
+        if (!col) goto nomem;
+        for (size_t i = 0; i < n; ++i) {
+            const int *g = range + 4 * i;
+            for (int ix = g[0]; ix <= g[1]; ++ix)
+                for (int iy = g[2]; iy <= g[3]; ++iy) col[cstart[(size_t)ix * ny + iy + 1]++] = i;
+        }
         double A = h * h;
         for (int ix = 0; ix < nx; ++ix) {
             double px = lo[0] + (ix + 0.5) * h;
             for (int iy = 0; iy < ny; ++iy) {
                 double py = lo[1] + (iy + 0.5) * h;
-                size_t m = 0;
-                for (size_t i = 0; i < n; ++i) {
+                size_t m = 0, c = (size_t)ix * ny + iy;
+                for (size_t e = cstart[c]; e < cstart[c + 1]; ++e) {
+                    size_t i = col[e];
                     double dx = px - x[3 * i], dy = py - x[3 * i + 1];
                     double s2 = r[i] * r[i] - dx * dx - dy * dy;
                     if (s2 <= 0) continue;
@@ -79,7 +108,17 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
                     ++m;
                 }
                 if (!m) continue;
-                qsort(iv, m, sizeof *iv, cmp_interval);
+                /* (the union, and so every sum below, does not depend on how intervals
+                 * that start at the same point are ordered) */
+                if (m > 24) {
+                    qsort(iv, m, sizeof *iv, cmp_interval);
+                } else {
+                    for (size_t k = 1; k < m; ++k)
+                        for (size_t q = k; q > 0 && iv[q - 1].a > iv[q].a; --q) {
+                            interval t = iv[q];
+                            iv[q] = iv[q - 1], iv[q - 1] = t;
+                        }
+                }
                 double L0 = 0, L1 = 0, L2 = 0, a = iv[0].a, b = iv[0].b;
                 for (size_t k = 1; k <= m; ++k) {
                     if (k < m && iv[k].a <= b) {
@@ -103,7 +142,7 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
                 M[5] += A * py * L1;
             }
         }
-        free(iv);
+        free(iv), free(col), free(range), free(cstart);
     }
     if (!(V > 0))
         return adem_fail(ADEM_ERR_INVALID, "clump mass properties: zero volume (resolution %d)", res);
@@ -119,4 +158,7 @@ adem_status clump_mass_props(size_t n, const double *x, const double *r, int res
     J[5] = J[7] = -cyz;
     *volume = V;
     return ADEM_OK;
+nomem:
+    free(iv), free(col), free(range), free(cstart);
+    return ADEM_ERR_NOMEM;
 }

@@ -357,45 +357,59 @@ static void sym_eig3(const double *A, double *ev, double *V)
         for (int k = 0; k < 3; ++k) V[3 * k + 2] = -V[3 * k + 2];
 }
 
-adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64_t *out_id)
+/* The checks of adem_world_add_clump and adem_world_add_clumps (fn) on one def; `which`: the
+ * def's index in the array (-1: a single def) for the messages. */
+static adem_status check_clump(const adem_world *w, const adem_clump_def *def, const char *fn,
+                               long long which)
 {
-    ADEM_CHECK_NULL(w);
-    ADEM_CHECK_NULL(def);
-    ADEM_CHECK_DEF(def);
-    adem_status st = check_mat(w, def->material, __func__);
+    char name[48];
+    if (which < 0) snprintf(name, sizeof name, "def");
+    else snprintf(name, sizeof name, "defs[%lld]", which);
+    if (def->version != ADEM_DEF_VERSION)
+        return adem_fail(ADEM_ERR_UNINIT, "%s: '%s' was not initialised by its _def_init "
+                         "(version field 0x%x)", fn, name, (unsigned)def->version);
+    adem_status st = check_mat(w, def->material, fn);
     if (st) return st;
     if (def->n_pebbles == 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->n_pebbles = 0 (a clump needs >= 1)", __func__);
-    ADEM_CHECK_NULL(def->pebble_pos);
-    ADEM_CHECK_NULL(def->pebble_radius);
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s->n_pebbles = 0 (a clump needs >= 1)", fn,
+                         name);
+    if (!def->pebble_pos || !def->pebble_radius)
+        return adem_fail(ADEM_ERR_NULL, "%s: argument '%s->%s' is NULL", fn, name,
+                         def->pebble_pos ? "pebble_radius" : "pebble_pos");
     if (def->resolution < 8 || def->resolution > 4096)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->resolution = %d must be in [8, 4096]",
-                         __func__, def->resolution);
-    size_t n = def->n_pebbles;
-    for (size_t k = 0; k < n; ++k) {
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s->resolution = %d must be in [8, 4096]", fn,
+                         name, def->resolution);
+    for (size_t k = 0; k < def->n_pebbles; ++k) {
         if (!adem_pos(def->pebble_radius[k]))
             return adem_fail(ADEM_ERR_INVALID,
-                             "%s: pebble_radius[%zu] = %g m must be finite and > 0", __func__,
-                             k, def->pebble_radius[k]);
+                             "%s: %s->pebble_radius[%zu] = %g m must be finite and > 0", fn,
+                             name, k, def->pebble_radius[k]);
         for (int d = 0; d < 3; ++d)
             if (!isfinite(def->pebble_pos[3 * k + d]))
-                return adem_fail(ADEM_ERR_INVALID, "%s: pebble_pos[%zu][%d] = %g m must be finite",
-                                 __func__, k, d, def->pebble_pos[3 * k + d]);
+                return adem_fail(ADEM_ERR_INVALID, "%s: %s->pebble_pos[%zu][%d] = %g m must be "
+                                 "finite", fn, name, k, d, def->pebble_pos[3 * k + d]);
     }
+    return ADEM_OK;
+}
+
+/* The mass properties of one clump: the union's volume, centre and inertia J about it. */
+typedef struct clump_props {
     double vol, cen[3], J[9];
-    if ((st = clump_mass_props(n, def->pebble_pos, def->pebble_radius, def->resolution, &vol,
-                               cen, J)))
-        return st;
+} clump_props;
+
+/* Appends the clump of `def` with its mass properties (the store has room). */
+static void insert_clump(adem_world *w, const adem_clump_def *def, const clump_props *cp,
+                         int64_t *out_id)
+{
+    const size_t n = def->n_pebbles;
+    double vol = cp->vol, cen[3] = {cp->cen[0], cp->cen[1], cp->cen[2]}, J[9];
     double rho = w->mats[def->material].density;
     double mass = rho * vol, ev[3], V[9];
-    for (int k = 0; k < 9; ++k) J[k] *= rho;
+    for (int k = 0; k < 9; ++k) J[k] = cp->J[k] * rho;
     sym_eig3(J, ev, V);
     for (int k = 0; k < 3; ++k)
         if (!(ev[k] > 0.0)) ev[k] = 1e-300;
     adem_store *s = &w->s;
-    if ((st = store_reserve_spheres(s, s->ns + n)) || (st = store_reserve_bodies(s, s->nb + 1)) ||
-        (st = store_reserve_clumps(s, s->nc + 1, s->npeb + n)))
-        return st;
     size_t c = s->nc++;
     size_t b = s->nb++;
     s->bkind[b] = ADEM_BODY_CLUMP;
@@ -431,6 +445,70 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
     s->crad[c] = crad;
     store_clump_update_pebbles(s, c); /* positions from the rigid state (rounding only) */
     if (out_id) *out_id = (int64_t)b;
+}
+
+adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64_t *out_id)
+{
+    ADEM_CHECK_NULL(w);
+    ADEM_CHECK_NULL(def);
+    adem_status st = check_clump(w, def, __func__, -1);
+    if (st) return st;
+    clump_props cp;
+    if ((st = clump_mass_props(def->n_pebbles, def->pebble_pos, def->pebble_radius,
+                               def->resolution, &cp.vol, cp.cen, cp.J)))
+        return st;
+    adem_store *s = &w->s;
+    if ((st = store_reserve_spheres(s, s->ns + def->n_pebbles)) ||
+        (st = store_reserve_bodies(s, s->nb + 1)) ||
+        (st = store_reserve_clumps(s, s->nc + 1, s->npeb + def->n_pebbles)))
+        return st;
+    insert_clump(w, def, &cp, out_id);
+    world_invalidate(w);
+    return ADEM_OK;
+}
+
+adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *w,
+                                  const adem_clump_def *defs, size_t n)
+{
+    ADEM_CHECK_NULL(w);
+    if (n == 0) {
+        if (out_first_id) *out_first_id = (int64_t)w->s.nb;
+        return ADEM_OK;
+    }
+    ADEM_CHECK_NULL(defs);
+    adem_status st = ADEM_OK;
+    size_t npeb = 0;
+    for (size_t k = 0; k < n; ++k) {
+        if ((st = check_clump(w, defs + k, __func__, (long long)k))) return st;
+        npeb += defs[k].n_pebbles;
+    }
+    clump_props *cp = malloc(n * sizeof *cp);
+    if (!cp) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu clumps", __func__, n);
+    /* the mass properties, each clump's alone: on the world's threads */
+    int bad = 0;
+#pragma omp parallel for num_threads(world_threads(w)) schedule(dynamic, 16) reduction(| : bad)
+    for (size_t k = 0; k < n; ++k)
+        bad |= clump_mass_props(defs[k].n_pebbles, defs[k].pebble_pos, defs[k].pebble_radius,
+                                defs[k].resolution, &cp[k].vol, cp[k].cen, cp[k].J) != ADEM_OK;
+    if (bad) {
+        /* (again on this thread, in order: the first failure, with its message) */
+        for (size_t k = 0; k < n && !st; ++k) {
+            clump_props one;
+            st = clump_mass_props(defs[k].n_pebbles, defs[k].pebble_pos, defs[k].pebble_radius,
+                                  defs[k].resolution, &one.vol, one.cen, one.J);
+        }
+        free(cp);
+        return st ? st : adem_fail(ADEM_ERR_STATE, "%s: clump mass properties failed", __func__);
+    }
+    adem_store *s = &w->s;
+    if ((st = store_reserve_spheres(s, s->ns + npeb)) || (st = store_reserve_bodies(s, s->nb + n)) ||
+        (st = store_reserve_clumps(s, s->nc + n, s->npeb + npeb))) {
+        free(cp);
+        return st;
+    }
+    if (out_first_id) *out_first_id = (int64_t)s->nb;
+    for (size_t k = 0; k < n; ++k) insert_clump(w, defs + k, cp + k, NULL);
+    free(cp);
     world_invalidate(w);
     return ADEM_OK;
 }
@@ -907,16 +985,23 @@ adem_status adem_world_bonds_add(int64_t *out_count, adem_world *w, const int64_
             }
         sid[2 * q] = lo, sid[2 * q + 1] = hi, tag[q] = bp_tag_pack(T);
     }
-    /* the list at the present positions; the pairs it holds are bonded at once, the others
-     * (apart by more than the skin) by one more rebuild */
+    /* a list to be built anyway (bodies added since the last): its build makes the bonds;
+     * else the pairs it holds are bonded at once, the others (apart by more than the skin)
+     * by one more build */
     step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 1e-300, .safety = 1.0};
-    if ((st = world_setup_forces_p(w, &p))) goto done;
     int64_t now = 0;
-    size_t waiting = 0;
-    if ((st = bp_bond_pairs(w->bp, s, sid, tag, n_pairs, &now, &waiting))) goto done;
-    if (waiting) {
+    if (!bp_valid(w->bp)) {
+        if ((st = bp_queue_bonds(w->bp, sid, tag, n_pairs))) goto done;
         if ((st = world_setup_forces_p(w, &p))) goto done;
-        now += bp_bonds_added(w->bp);
+        now = bp_bonds_added(w->bp);
+    } else {
+        if ((st = world_setup_forces_p(w, &p))) goto done;
+        size_t waiting = 0;
+        if ((st = bp_bond_pairs(w->bp, s, sid, tag, n_pairs, &now, &waiting))) goto done;
+        if (waiting) {
+            if ((st = world_setup_forces_p(w, &p))) goto done;
+            now += bp_bonds_added(w->bp);
+        }
     }
     w->forces_valid = 0;
     if (out_count) *out_count = now;

@@ -27,6 +27,15 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of the process (all threads), s: on a shared host the wall clock of a one-thread
+ * run includes the time the other processes took the core */
+static double cpu(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 #define CK(call)                                                                                   \
     do {                                                                                           \
         adem_status st_ = (call);                                                                  \
@@ -117,7 +126,7 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
     CK(adem_specimen_get_def(s, &d));
     const double r = adem_specimen_mastic_radius(s), gap = d.bond_gap_ratio * r;
     int32_t ma, mm;
-    double t_old = -1.0, t_old_bodies = -1.0;
+    double t_old = -1.0, t_old_bodies = -1.0, c_old = -1.0;
     int64_t n_old = -1;
     body_pair *A = NULL;
     size_t nA = 0;
@@ -147,19 +156,19 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
         }
         for (int64_t i = 0; i < nm; ++i) mr[i] = r;
         CK(adem_world_add_balls(w, mm, (size_t)nm, mp, mr, NULL));
-        double t1 = now();
+        double t1 = now(), c1 = cpu();
         int64_t n1 = 0, n2 = 0;
         CK(adem_world_bond_contacts(w, mm, mm, gap, &n1));
         CK(adem_world_bond_contacts(w, mm, ma, gap, &n2));
-        t_old = now() - t1, t_old_bodies = t1 - t0, n_old = n1 + n2;
+        t_old = now() - t1, t_old_bodies = t1 - t0, n_old = n1 + n2, c_old = cpu() - c1;
         A = bonds_of(w, &nA);
         free(pp), free(pr), free(mp), free(mr), free(off);
         adem_world_destroy(w);
     }
     adem_world *w = world_for(s, threads, 0.0, &ma, &mm);
-    double t0 = now();
+    double t0 = now(), c0 = cpu();
     CK(adem_specimen_add_to_world(s, w, ma, mm, NULL));
-    double t_new = now() - t0;
+    double t_new = now() - t0, c_new = cpu() - c0;
     int64_t n_new = 0;
     CK(adem_world_bond_counts(w, &n_new, NULL));
     size_t nB = 0;
@@ -175,12 +184,12 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
         }
     adem_specimen_connectivity c;
     CK(adem_specimen_connectivity_get(&c, s));
-    printf("%-8s spheres %8lld  before: bodies %6.2f s, bond_contacts x2 %7.2f s, %8lld bonds | "
-           "after: add_to_world %6.2f s, %8lld bonds (specimen %lld) | only before %zu, only "
-           "after %zu | mm cluster %.1f %% of %lld balls, %lld of %lld aggregates joined to it "
-           "(%lld without a bond); whole bond graph %.1f %%\n",
+    printf("%-8s spheres %8lld  before: bodies %6.2f s, bond_contacts x2 %7.2f s (cpu %7.2f s), "
+           "%8lld bonds | after: add_to_world %6.2f s (cpu %6.2f s), %8lld bonds (specimen "
+           "%lld) | only before %zu, only after %zu | mm cluster %.1f %% of %lld balls, %lld of "
+           "%lld aggregates joined to it (%lld without a bond); whole bond graph %.1f %%\n",
            name, (long long)(adem_specimen_pebble_count(s) + adem_specimen_mastic_count(s)),
-           t_old_bodies, t_old, (long long)n_old, t_new, (long long)n_new,
+           t_old_bodies, t_old, c_old, (long long)n_old, t_new, c_new, (long long)n_new,
            (long long)adem_specimen_bond_count(s), only_old, only_new,
            100 * c.largest_cluster_fraction, (long long)c.mastic_balls,
            (long long)c.aggregates_joined, (long long)c.aggregates,

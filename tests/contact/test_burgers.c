@@ -1199,13 +1199,16 @@ END_TEST
 
 /* 2c'. adem_world_bonds_add bonds a pair already farther apart than the skin (3 skins: no
  * neighbour list holds it) at its distance, unloaded; pulled apart, it carries the ramp
- * response like any bond. And across a periodic boundary: the nearest image is bonded. */
+ * response like any bond. And across a periodic boundary: the nearest image is bonded. Both
+ * on a fresh world (the list's first build makes the bond) and on a world whose list is
+ * built (the bond joins it at one more build). */
 START_TEST(test_engine_bonds_add_far)
 {
     const double R = 1e-3, skin = 2e-4, gap0 = 3 * skin;
     adem_burgers_def def;
     law_def(&def, ADEM_KELVIN_TRAPEZOIDAL);
-    for (int periodic = 0; periodic <= 1; ++periodic) {
+    for (int run = 0; run < 4; ++run) {
+        const int periodic = run % 2, built = run / 2;
         adem_world_def wd;
         adem_world_def_init(&wd);
         wd.gravity[0] = wd.gravity[1] = wd.gravity[2] = 0.0;
@@ -1221,6 +1224,11 @@ START_TEST(test_engine_bonds_add_far)
         int64_t id1, id2;
         ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p1, R, &id1));
         ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p2, R, &id2));
+        if (built) {
+            adem_integrator *it = mk_integrator(w, 1e-3);
+            ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 1, NULL, NULL));
+            adem_integrator_destroy(it);
+        }
         const int64_t pair[2] = {1, 0}; /* sphere ids, either order */
         int64_t nb = -1;
         ADEM_OK_OR_FAIL(adem_world_bonds_add(&nb, w, pair, 1));
@@ -1230,8 +1238,10 @@ START_TEST(test_engine_bonds_add_far)
         int64_t a = -1, b = -1;
         ADEM_OK_OR_FAIL(adem_world_bond_counts(w, &a, &b));
         ck_assert_int_eq(a, 1);
-        pull_apart(w, id1, id2, &def, gap0, skin, 5.4 * skin,
-                   periodic ? "bonds_add across a periodic boundary" : "bonds_add beyond skin");
+        char what[96];
+        snprintf(what, sizeof what, "bonds_add %s, %s", periodic ? "across a period" : "beyond "
+                 "the skin", built ? "list built" : "fresh world");
+        pull_apart(w, id1, id2, &def, gap0, skin, 5.4 * skin, what);
         adem_world_destroy(w);
     }
 }

@@ -194,6 +194,64 @@ START_TEST(test_clump_bad)
 }
 END_TEST
 
+/* adem_world_add_clumps: the bodies of n adem_world_add_clump calls to the bit (mass
+ * properties from the threads), all-or-nothing on a bad def. */
+START_TEST(test_add_clumps)
+{
+    enum { N = 60, P = 5 };
+    double pp[N][3 * P], pr[N][P];
+    adem_clump_def cd[N];
+    uint64_t seed = 99;
+    for (int k = 0; k < N; ++k) {
+        adem_clump_def_init(&cd[k]);
+        int np = 1 + k % P;
+        for (int q = 0; q < np; ++q) {
+            for (int d = 0; d < 3; ++d)
+                pp[k][3 * q + d] = 0.1 + 0.012 * (k % 7) * (d == 0) + 0.012 * (k / 7) * (d == 1) +
+                                   0.004 * sc_rand(&seed);
+            pr[k][q] = 0.002 + 0.002 * sc_rand(&seed);
+        }
+        cd[k].n_pebbles = (size_t)np, cd[k].pebble_pos = pp[k], cd[k].pebble_radius = pr[k];
+        cd[k].resolution = 24 + k % 3 * 8;
+    }
+    adem_world *a = sc_world(G0, LO, HI), *b = sc_world(G0, LO, HI);
+    ADEM_OK_OR_FAIL(adem_world_set_threads(b, 2));
+    int32_t ma = sc_material(a, 2650.0), mb = sc_material(b, 2650.0);
+    ck_assert_int_eq(ma, mb);
+    ADEM_OK_OR_FAIL(adem_world_add_ball(a, ma, pp[0], 0.001, NULL));
+    ADEM_OK_OR_FAIL(adem_world_add_ball(b, mb, pp[0], 0.001, NULL));
+    for (int k = 0; k < N; ++k) ADEM_OK_OR_FAIL(adem_world_add_clump(a, &cd[k], NULL));
+    int64_t first = -1;
+    ADEM_OK_OR_FAIL(adem_world_add_clumps(&first, b, cd, N));
+    ck_assert_int_eq(first, 1);
+    ck_assert_int_eq(adem_world_body_count(b), N + 1);
+    ck_assert_int_eq(adem_world_sphere_count(a), adem_world_sphere_count(b));
+    for (int k = 1; k <= N; ++k) {
+        adem_mass_props x, y;
+        ADEM_OK_OR_FAIL(adem_world_body_mass_props(a, k, &x));
+        ADEM_OK_OR_FAIL(adem_world_body_mass_props(b, k, &y));
+        ck_assert_msg(memcmp(&x, &y, sizeof x) == 0, "clump %d: mass %.17g != %.17g", k, x.mass,
+                      y.mass);
+    }
+    ck_assert_uint_eq(adem_world_state_hash(a), adem_world_state_hash(b));
+    /* a bad def: nothing added, the message names it */
+    const double bad_r[P] = {0.002, -0.001, 0.002, 0.002, 0.002};
+    cd[3].pebble_radius = bad_r;
+    ADEM_ASSERT_FAILS(adem_world_add_clumps(&first, b, cd, N), ADEM_ERR_INVALID,
+                      "defs[3]->pebble_radius[1] = -0.001");
+    cd[3].pebble_radius = pr[3];
+    cd[5].version = 0;
+    ADEM_ASSERT_FAILS(adem_world_add_clumps(NULL, b, cd, N), ADEM_ERR_UNINIT, "'defs[5]'");
+    ADEM_ASSERT_FAILS(adem_world_add_clumps(NULL, b, NULL, N), ADEM_ERR_NULL, "defs");
+    ADEM_ASSERT_FAILS(adem_world_add_clumps(NULL, NULL, cd, N), ADEM_ERR_NULL, "w");
+    ck_assert_int_eq(adem_world_body_count(b), N + 1);
+    ADEM_OK_OR_FAIL(adem_world_add_clumps(&first, b, NULL, 0));
+    ck_assert_int_eq(first, N + 1);
+    adem_world_destroy(a);
+    adem_world_destroy(b);
+}
+END_TEST
+
 START_TEST(test_body_queries_bad)
 {
     adem_world *w = small_world();
@@ -458,6 +516,7 @@ Suite *world_suite(void)
         {"material_bad", test_material_bad},
         {"ball_bad", test_ball_bad},
         {"clump_bad", test_clump_bad},
+        {"add_clumps", test_add_clumps},
         {"body_queries_bad", test_body_queries_bad},
         {"state_bad", test_state_bad},
         {"state_roundtrip", test_state_roundtrip},
