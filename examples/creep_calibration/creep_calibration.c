@@ -1,7 +1,8 @@
 /* Creep calibration of the asphalt mastic, end to end:
  *   1. read a uniaxial creep test (CSV: time s, strain, stress MPa);
  *   2. fit the macro Burger's model to it (Levenberg-Marquardt, CVODES sensitivities) under
- *      the measured stress history, with standard errors;
+ *      the load the data give (the ramp and hold read from the stress records, from rest at
+ *      t = 0), with standard errors;
  *   3. convert to contact parameters (Liu, Dai & You 2009);
  *   4. run the virtual creep test of a DEM mastic cylinder with those parameters, correct
  *      them on the DEM specimen itself, and compare DEM and macro strain before and after;
@@ -200,9 +201,14 @@ int main(int argc, char **argv)
     printf("creep data: %s, %zu points, %g .. %g s, strain up to %.4g\n", csv, data.n, data.t[0],
            data.t[data.n - 1], data.strain[data.n - 1]);
 
-    /* 2. the macro Burger's model under the measured stress history */
+    /* 2. the macro Burger's model under the load the data give, from rest at t = 0: the
+     *    ramp read from the stress records (not the first record at the hold stress) */
+    double sigma0 = 0.0, t_ramp = 0.0;
+    CHECK(adem_creep_data_ramp_get(&t_ramp, &sigma0, &data));
+    printf("load read from the data: %g MPa after a ramp of %.6g s from rest at t = 0\n",
+           sigma0 / 1e6, t_ramp);
     adem_stress_history *hist;
-    CHECK(adem_stress_history_create(&hist, data.t, data.stress, data.n));
+    CHECK(adem_stress_history_ramp_hold(&hist, sigma0, t_ramp));
     adem_burgers_fit_result fr;
     CHECK(adem_burgers_fit(&fr, hist, data.t, data.strain, data.n, NULL));
     double *fit = malloc(data.n * sizeof *fit);
@@ -213,12 +219,6 @@ int main(int argc, char **argv)
            fr.iterations, fr.rms, 100.0 * fr.rms_weighted, fr.r2, fr.params.E1, fr.std_error.E1,
            fr.params.eta1, fr.std_error.eta1, fr.params.E2, fr.std_error.E2, fr.params.eta2,
            fr.std_error.eta2);
-    double sigma0 = 0.0;
-    for (size_t i = 0; i < data.n; ++i)
-        if (data.stress[i] > sigma0) sigma0 = data.stress[i];
-    double t_ramp = 0.0; /* first time at the hold stress */
-    for (size_t i = 0; i < data.n && data.stress[i] < sigma0 * (1.0 - 1e-9); ++i)
-        t_ramp = data.t[i + 1];
 
     /* 3. contact parameters */
     const double r = 1e-3, nu = 0.35;
@@ -286,8 +286,14 @@ int main(int argc, char **argv)
     }
     fprintf(fo,
             "# creep data and the fitted Burger's model (E1 %.6g Pa, eta1 %.6g Pa s, E2 %.6g Pa,"
-            " eta2 %.6g Pa s)\ntime_s,strain_data,strain_fit\n",
-            fr.params.E1, fr.params.eta1, fr.params.E2, fr.params.eta2);
+            " eta2 %.6g Pa s)\n"
+            "# fit: name value standard_error (Pa, Pa s); RMS of model - data; ramp s; hold Pa\n"
+            "#= E1 %.10g %.6g\n#= eta1 %.10g %.6g\n#= E2 %.10g %.6g\n#= eta2 %.10g %.6g\n"
+            "#= rms %.6g 0\n#= r2 %.12g 0\n#= ramp_s %.10g 0\n#= hold_Pa %.10g 0\n"
+            "time_s,strain_data,strain_fit\n",
+            fr.params.E1, fr.params.eta1, fr.params.E2, fr.params.eta2, fr.params.E1,
+            fr.std_error.E1, fr.params.eta1, fr.std_error.eta1, fr.params.E2, fr.std_error.E2,
+            fr.params.eta2, fr.std_error.eta2, fr.rms, fr.r2, t_ramp, sigma0);
     for (size_t i = 0; i < data.n; ++i)
         fprintf(fo, "%.6g,%.8e,%.8e\n", data.t[i], data.strain[i], fit[i]);
     fclose(fo);

@@ -402,6 +402,41 @@ ADEM_API adem_status adem_creep_data_read_into(size_t *out_n, double *t, double 
 /** Frees the arrays of data and zeroes it. NULL is a no-op. */
 ADEM_API void adem_creep_data_free(adem_creep_data *data);
 
+/**
+ * The stress history of creep data (it needs the stress column) from rest at t = 0: a knot
+ * (0, 0) and then the records, joined linearly (so a first record at t > 0 is reached by a
+ * linear rise from 0, one at t = 0 with a stress by a jump). The response then starts from
+ * rest at t = 0, as the test did, not at the first record. Where the test is a ramp and
+ * hold, adem_creep_data_ramp_get() and adem_stress_history_ramp_hold() give the load
+ * without the records' corner error (the ramp's end lies between two records).
+ *
+ * @param out   receives the new history; NULL on failure
+ * @param data  creep data with stresses
+ * @return ADEM_OK, ADEM_ERR_NULL, ADEM_ERR_INVALID (no records, no stress column, a record
+ *         before t = 0, or what adem_stress_history_create() refuses) or ADEM_ERR_NOMEM
+ */
+ADEM_API adem_status adem_creep_data_history_create(adem_stress_history **out,
+                                                    const adem_creep_data *data);
+
+/**
+ * The ramp and hold of creep data (it needs the stress column), for a test loaded from rest
+ * at t = 0 by a linear ramp to a hold stress: the hold stress is the median stress of the
+ * records at t >= t_last / 2; the ramp is the line from (0, 0) fitted by least squares to
+ * the records whose stress is above 0 and below 98 % of the hold (the records near the
+ * corner are left out), and ends where it reaches the hold. For an exact linear ramp that is
+ * its end to the rounding of the records, wherever the records fall; with no record on the
+ * ramp, the time of the first record at the hold (where a linear rise from rest through the
+ * records ends).
+ *
+ * @param out_ramp_time  receives the ramp time, s
+ * @param out_stress     receives the hold stress, Pa (signed as the data)
+ * @param data           creep data with stresses
+ * @return ADEM_OK, ADEM_ERR_NULL, ADEM_ERR_INVALID (as adem_creep_data_history_create()),
+ *         ADEM_ERR_ILL_POSED (a zero hold stress, or no record at 98 % of it) or ADEM_ERR_NOMEM
+ */
+ADEM_API adem_status adem_creep_data_ramp_get(double *out_ramp_time, double *out_stress,
+                                              const adem_creep_data *data);
+
 /* ---------------------------------------------------------------------------------------- */
 /* Macro -> micro conversion (Liu, Dai & You 2009)                                          */
 /* ---------------------------------------------------------------------------------------- */

@@ -296,3 +296,97 @@ void adem_creep_data_free(adem_creep_data *data)
     free(data->stress);
     memset(data, 0, sizeof *data);
 }
+
+/* ---- the load of a creep test, from rest at t = 0 --------------------------------------- */
+
+static adem_status check_loaded(const char *fn, const adem_creep_data *d)
+{
+    ADEM_CHECK_NULL(d);
+    if (d->n == 0 || !d->t || !d->strain)
+        return adem_fail(ADEM_ERR_INVALID, "%s: data holds no records (n = %zu)", fn, d->n);
+    if (!d->stress)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: data has no stress column (set adem_creep_csv_def.stress_column "
+                         "when reading it)", fn);
+    if (!(d->t[0] >= 0.0))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: data.t[0] = %g s: the load starts from rest at t = 0, so no "
+                         "record may come before it", fn, d->t[0]);
+    return ADEM_OK;
+}
+
+adem_status adem_creep_data_history_create(adem_stress_history **out, const adem_creep_data *data)
+{
+    ADEM_CHECK_NULL(out);
+    *out = NULL;
+    adem_status st = check_loaded(__func__, data);
+    if (st) return st;
+    /* a knot (0, 0) before the records: from rest at t = 0, linear to the first record (a
+     * jump at t = 0 if the first record is at t = 0 with a stress) */
+    const size_t n = data->n;
+    int lead = data->t[0] > 0.0 || data->stress[0] != 0.0;
+    double *t = malloc((n + 1) * sizeof *t), *s = malloc((n + 1) * sizeof *s);
+    if (!t || !s) {
+        free(t), free(s);
+        return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu knots", __func__, n + 1);
+    }
+    t[0] = 0.0, s[0] = 0.0;
+    memcpy(t + lead, data->t, n * sizeof *t);
+    memcpy(s + lead, data->stress, n * sizeof *s);
+    st = adem_stress_history_create(out, t, s, n + (size_t)lead);
+    free(t), free(s);
+    return st;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+adem_status adem_creep_data_ramp_get(double *out_ramp_time, double *out_stress,
+                                     const adem_creep_data *data)
+{
+    ADEM_CHECK_NULL(out_ramp_time);
+    ADEM_CHECK_NULL(out_stress);
+    *out_ramp_time = *out_stress = 0.0;
+    adem_status st = check_loaded(__func__, data);
+    if (st) return st;
+    const size_t n = data->n;
+    const double *t = data->t, *s = data->stress;
+    /* the hold: the median stress of the records in the later half of the test */
+    const double t_half = 0.5 * t[n - 1];
+    size_t nh = 0;
+    double *hold = malloc(n * sizeof *hold);
+    if (!hold) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
+    for (size_t i = 0; i < n; ++i)
+        if (t[i] >= t_half) hold[nh++] = s[i];
+    qsort(hold, nh, sizeof *hold, cmp_double);
+    const double s0 = nh % 2 ? hold[nh / 2] : 0.5 * (hold[nh / 2 - 1] + hold[nh / 2]);
+    free(hold);
+    if (!(s0 != 0.0))
+        return adem_fail(ADEM_ERR_ILL_POSED,
+                         "%s: the hold stress (median over t >= %g s) is 0: no creep load in "
+                         "the data", __func__, t_half);
+    /* the ramp: a line from rest at t = 0 through the records between 0 and 98 % of the
+     * hold (least squares through the origin: exact for an exact linear ramp, averaging
+     * for a noisy one; the records near the corner of the ramp are left out) */
+    double stt = 0.0, sts = 0.0;
+    size_t nr = 0, first_hold = n;
+    for (size_t i = 0; i < n; ++i) {
+        double r = s[i] / s0; /* (the sign of the load does not matter) */
+        if (r >= 0.98) {
+            if (first_hold == n) first_hold = i;
+            break;
+        }
+        if (t[i] > 0.0 && r > 0.0) stt += t[i] * t[i], sts += t[i] * r, ++nr;
+    }
+    if (first_hold == n)
+        return adem_fail(ADEM_ERR_ILL_POSED,
+                         "%s: no record reaches 98 %% of the hold stress %g Pa", __func__, s0);
+    /* no record on the ramp: the records ramp linearly from rest to the first at the hold
+     * (adem_creep_data_history_create's history), which is then where the ramp ends */
+    *out_ramp_time = nr ? stt / sts : t[first_hold];
+    *out_stress = s0;
+    return ADEM_OK;
+}

@@ -497,6 +497,126 @@ static void write_tmp(char path[64], const char *content)
     fclose(f);
 }
 
+/* Largest relative parameter error of a fit against TRUTH. */
+static double param_err(const adem_burgers_fit_result *r)
+{
+    const double g[4] = {r->params.E1, r->params.eta1, r->params.E2, r->params.eta2};
+    const double w[4] = {TRUTH.E1, TRUTH.eta1, TRUTH.E2, TRUTH.eta2};
+    double m = 0.0;
+    for (int j = 0; j < 4; ++j) m = fmax(m, fabs(g[j] / w[j] - 1.0));
+    return m;
+}
+
+/* A creep test as a laboratory logger records it: the load ramps from rest at t = 0 to
+ * SIGMA0 over 1 s, the first record comes at t = 0.1 s (on the ramp), then log-spaced to
+ * 1800 s on a 1 ms clock, so that no record falls on the end of the ramp (1.012 s is the
+ * first at the hold). Noise-free strains from the closed form, written with 17 digits. The
+ * calibration from rest: the ramp read from the records (adem_creep_data_ramp_get) is the
+ * true one, and the fit under it returns the true parameters; a history that starts at the
+ * first record, as the calibration did before, is biased. */
+START_TEST(test_creep_calibration_from_rest)
+{
+    enum { N = 200 };
+    const double tr = 1.0;
+    char p[64];
+    write_tmp(p, "");
+    FILE *f = fopen(p, "w");
+    fprintf(f, "time_s,strain,stress_MPa\n");
+    double t[N], eps[N];
+    for (int i = 0; i < N; ++i) {
+        t[i] = round(1000.0 * 0.1 * pow(1800.0 / 0.1, (double)i / (N - 1))) / 1000.0;
+        eps[i] = ref_ramp_hold(&TRUTH, SIGMA0, tr, t[i]);
+        fprintf(f, "%.17g,%.17g,%.17g\n", t[i], eps[i], SIGMA0 * fmin(t[i] / tr, 1.0) / 1e6);
+    }
+    fclose(f);
+    adem_creep_csv_def cdef;
+    adem_creep_csv_def_init(&cdef);
+    cdef.stress_column = 2;
+    cdef.stress_unit = ADEM_STRESS_MPA;
+    adem_creep_data d;
+    ADEM_OK_OR_FAIL(adem_creep_data_read(&d, p, &cdef));
+    unlink(p);
+    ck_assert_uint_eq(d.n, N);
+    ck_assert_msg(d.t[0] == 0.1 && d.stress[0] > 0.0, "the first record is on the ramp");
+    /* the ramp as the data give it: a line through rest and the ramp's records; the records
+     * are the exact ramp to the rounding of 17 digits and of MPa -> Pa, so 1e-12 */
+    double ramp = 0.0, s0 = 0.0;
+    ADEM_OK_OR_FAIL(adem_creep_data_ramp_get(&ramp, &s0, &d));
+    ADEM_ASSERT_REL(ramp, tr, 1e-12, "the ramp read from the records");
+    ADEM_ASSERT_REL(s0, SIGMA0, 1e-15, "the hold stress");
+    /* the fit under that ramp, from rest: the data are the model's exact strains, so the
+     * parameters come back to the solver's accuracy (CVODES rtol 1e-10 on the strain, the
+     * fit's xtol 1e-9, a well-conditioned problem: condition 6): 1e-8 (5e-11 measured) */
+    adem_stress_history *h = NULL;
+    ADEM_OK_OR_FAIL(adem_stress_history_ramp_hold(&h, s0, ramp));
+    adem_burgers_fit_result r;
+    ADEM_OK_OR_FAIL(adem_burgers_fit(&r, h, d.t, d.strain, d.n, NULL));
+    report_fit("from rest, ramp read from the records", &r);
+    const double e_ramp = param_err(&r);
+    ck_assert_msg(e_ramp < 1e-8, "from rest under the read ramp: parameter error %.3e", e_ramp);
+    adem_stress_history_destroy(h);
+    /* the records' own history from rest: right but for the corner of the ramp between the
+     * records at 0.996 and 1.012 s (linear between them, not the true corner) */
+    ADEM_OK_OR_FAIL(adem_creep_data_history_create(&h, &d));
+    double s_at;
+    ADEM_OK_OR_FAIL(adem_stress_history_eval(&s_at, h, 0.05));
+    ADEM_ASSERT_REL(s_at, 0.05 * SIGMA0 / tr, 1e-12, "from rest: linear from (0, 0)");
+    ADEM_OK_OR_FAIL(adem_burgers_fit(&r, h, d.t, d.strain, d.n, NULL));
+    report_fit("from rest, the records' history", &r);
+    const double e_rec = param_err(&r);
+    ck_assert_msg(e_rec < 2e-4, "from rest under the records: parameter error %.3e", e_rec);
+    adem_stress_history_destroy(h);
+    /* as before: the history starts at the first record (the load jumps to its stress at
+     * 0.1 s and the ramp's first 0.1 s is lost) */
+    ADEM_OK_OR_FAIL(adem_stress_history_create(&h, d.t, d.stress, d.n));
+    ADEM_OK_OR_FAIL(adem_burgers_fit(&r, h, d.t, d.strain, d.n, NULL));
+    report_fit("from the first record (the old calibration)", &r);
+    const double e_first = param_err(&r);
+    fprintf(stderr, "material: calibration from rest: parameter error %.2e (ramp read), %.2e "
+                    "(records from rest), %.2e (from the first record)\n",
+            e_ramp, e_rec, e_first);
+    ck_assert_msg(e_first > 1e-3, "the first-record history should be biased: %.3e", e_first);
+    adem_stress_history_destroy(h);
+    /* the first record at the hold time of the old ramp reading: 1.012 s */
+    size_t k = 0;
+    while (d.stress[k] < SIGMA0) ++k;
+    ck_assert_msg(d.t[k] > 1.01, "the first record at the hold is at %g s", d.t[k]);
+    adem_creep_data_free(&d);
+
+    /* the shipped file: a 0.5 s ramp, stresses written to 6 significant digits (1e-5) */
+    const char *root = getenv("ADEM_SOURCE_ROOT");
+    if (root && *root) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/examples/data/mastic_creep_60C.csv", root);
+        ADEM_OK_OR_FAIL(adem_creep_data_read(&d, path, &cdef));
+        ADEM_OK_OR_FAIL(adem_creep_data_ramp_get(&ramp, &s0, &d));
+        ADEM_ASSERT_REL(ramp, T_RAMP, 1e-5, "the shipped file's ramp");
+        ADEM_ASSERT_REL(s0, SIGMA0, 1e-12, "the shipped file's hold");
+        adem_creep_data_free(&d);
+    }
+    /* no record on the ramp: it ends at the first record at the hold; bad input */
+    write_tmp(p, "0,0,0\n0.2,1e-3,0.07\n10,2e-3,0.07\n20,3e-3,0.07\n");
+    ADEM_OK_OR_FAIL(adem_creep_data_read(&d, p, &cdef));
+    ADEM_OK_OR_FAIL(adem_creep_data_ramp_get(&ramp, &s0, &d));
+    ADEM_ASSERT_REL(ramp, 0.2, 0, "no record on the ramp");
+    ADEM_ASSERT_FAILS(adem_creep_data_ramp_get(NULL, &s0, &d), ADEM_ERR_NULL, "out_ramp_time");
+    ADEM_ASSERT_FAILS(adem_creep_data_history_create(NULL, &d), ADEM_ERR_NULL, "out");
+    d.t[0] = -1.0;
+    ADEM_ASSERT_FAILS(adem_creep_data_history_create(&h, &d), ADEM_ERR_INVALID, "t[0] = -1");
+    d.t[0] = 0.0;
+    double *keep = d.stress;
+    d.stress = NULL;
+    ADEM_ASSERT_FAILS(adem_creep_data_ramp_get(&ramp, &s0, &d), ADEM_ERR_INVALID,
+                      "no stress column");
+    d.stress = keep;
+    for (size_t i = 0; i < d.n; ++i) d.stress[i] = 0.0;
+    ADEM_ASSERT_FAILS(adem_creep_data_ramp_get(&ramp, &s0, &d), ADEM_ERR_ILL_POSED,
+                      "hold stress");
+    adem_creep_data_free(&d);
+    unlink(p);
+}
+END_TEST
+
 START_TEST(test_csv_good)
 {
     char p[64];
@@ -917,6 +1037,7 @@ Suite *material_suite(void)
         {"csv_good", test_csv_good},
         {"csv_deformation", test_csv_deformation},
         {"csv_bad", test_csv_bad},
+        {"creep_calibration_from_rest", test_creep_calibration_from_rest},
         {"micro", test_micro},
         {"bad_input", test_bad_input},
     };

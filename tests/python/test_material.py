@@ -76,7 +76,12 @@ def test_read_csv_and_fit_recovers_the_parameters(tmp_path):
     assert d["t"].shape == d["strain"].shape == d["stress"].shape == (200,)
     assert d["stress"].max() == pytest.approx(0.07e6, rel=1e-12)
     assert M.read_creep_csv(CSV)["stress"] is None
-    h = M.StressHistory.ramp_hold(0.07e6, 0.5)
+    # the load as the data give it: a 0.5 s ramp from rest (stresses to 6 digits)
+    ramp, hold = M.creep_ramp(d["t"], d["stress"])
+    assert ramp == pytest.approx(0.5, rel=1e-5) and hold == pytest.approx(0.07e6, rel=1e-12)
+    rec = M.StressHistory.from_creep_data(d["t"], d["stress"])
+    assert rec(0.25) == pytest.approx(0.035e6, rel=1e-5)
+    h = M.StressHistory.ramp_hold(hold, ramp)
     r = M.fit(h, d["t"], d["strain"])
     assert r["converged"] and r["n"] == 200 and r["r2"] > 0.999
     # the file was generated from P with 1 % noise: each parameter within 4 standard errors

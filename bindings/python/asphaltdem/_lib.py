@@ -304,6 +304,8 @@ _MATERIAL_PROTOS = {
     "adem_creep_data_read_into": (_i, [c_size_t_p, c_double_p, c_double_p, c_double_p, _sz,
                                        ctypes.c_char_p, _ptr(S.CreepCsvDef)]),
     "adem_creep_data_free": (None, [_ptr(S.CreepData)]),
+    "adem_creep_data_history_create": (_i, [c_void_pp, _ptr(S.CreepData)]),
+    "adem_creep_data_ramp_get": (_i, [c_double_p, c_double_p, _ptr(S.CreepData)]),
     "adem_burgers_micro_from_macro": (_i, [_ptr(S.BurgersMicro), _ptr(S.BurgersParams), _d,
                                            _d]),
     "adem_burgers_micro_mastic_aggregate": (_i, [_ptr(S.BurgersMicro), _ptr(S.BurgersMicro),

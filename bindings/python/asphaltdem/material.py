@@ -93,6 +93,13 @@ class StressHistory(Handle):
         return self
 
     @classmethod
+    def from_creep_data(cls, t, stress):
+        """The history of creep records from rest at t = 0 (adem_creep_data_history_create):
+        a knot (0, 0), then the records (t s, stress Pa) joined linearly."""
+        d, keep = _creep_data(t, stress)
+        return cls._wrap(lib.adem_creep_data_history_create, ctypes.byref(d))
+
+    @classmethod
     def ramp_hold(cls, sigma0, t_ramp=0.0):
         """Ramp from 0 to sigma0 (Pa) over t_ramp (s), then held (t_ramp = 0: a step)."""
         return cls._wrap(lib.adem_stress_history_ramp_hold, float(sigma0), float(t_ramp))
@@ -274,6 +281,27 @@ def read_creep_csv(path, *, delimiter=None, time_column=None, strain_column=None
         return {"t": take(data.t), "strain": take(data.strain), "stress": take(data.stress)}
     finally:
         lib.adem_creep_data_free(ctypes.byref(data))
+
+
+def _creep_data(t, stress):
+    """An adem_creep_data over numpy copies of t and stress (kept alive by the caller through
+    the second value returned)."""
+    tt = _times(t)
+    ss = input_array(stress, (tt.shape[0],), "stress")
+    zero = np.zeros(tt.shape[0])
+    d = S.CreepData()
+    d.n, d.t, d.strain, d.stress = tt.shape[0], dptr(tt), dptr(zero), dptr(ss)
+    return d, (tt, ss, zero)
+
+
+def creep_ramp(t, stress):
+    """(ramp time s, hold stress Pa) of a creep test loaded from rest at t = 0 by a linear
+    ramp, read from its records (adem_creep_data_ramp_get): e.g. creep_ramp(d["t"],
+    d["stress"]) for d = read_creep_csv(..., stress_column=2)."""
+    d, keep = _creep_data(t, stress)
+    ramp, hold = ctypes.c_double(), ctypes.c_double()
+    call(lib.adem_creep_data_ramp_get, ctypes.byref(ramp), ctypes.byref(hold), ctypes.byref(d))
+    return ramp.value, hold.value
 
 
 def micro_from_macro(macro, L, nu):
