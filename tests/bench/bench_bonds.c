@@ -9,7 +9,8 @@
  *    bonds (adem_world_bonds_add), on the default search and the automatic skin;
  *  - the two bond sets compared as body pairs, and the mastic's connectivity
  *    (adem_specimen_connectivity_get).
- * Times are wall-clock seconds on `threads` world threads.
+ * Times are wall-clock seconds on `threads` world threads, and the process's CPU seconds (on
+ * a shared host the wall clock of a one-thread run includes what other processes took).
  *
  *   bench-bonds [threads] [--load slab.h5] [--no-before]     threads 0 = OpenMP's default */
 #include <asphaltdem/asphaltdem.h>
@@ -165,6 +166,37 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
         free(pp), free(pr), free(mp), free(mr), free(off);
         adem_world_destroy(w);
     }
+    /* the bodies alone as add_to_world adds them (adem_world_add_clumps, add_balls): the
+     * part of add_to_world that is not bonding */
+    double c_bodies = 0.0;
+    {
+        adem_world *w = world_for(s, threads, 0.0, &ma, &mm);
+        size_t np = 0, nmb = 0;
+        CK(adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np));
+        int64_t na = adem_specimen_aggregate_count(s), nm = adem_specimen_mastic_count(s);
+        double *pp = malloc((3 * np + 1) * sizeof *pp), *pr = malloc((np + 1) * sizeof *pr);
+        double *mp = malloc((3 * (size_t)nm + 1) * sizeof *mp);
+        double *mr = malloc(((size_t)nm + 1) * sizeof *mr);
+        int64_t *off = malloc(((size_t)na + 1) * sizeof *off);
+        adem_clump_def *cd = malloc(((size_t)na + 1) * sizeof *cd);
+        if (!pp || !pr || !mp || !mr || !off || !cd) exit(1);
+        CK(adem_specimen_get_pebbles(s, pp, pr, NULL, np, &np));
+        CK(adem_specimen_get_pebble_offsets(s, off, (size_t)na + 1));
+        CK(adem_specimen_get_mastic(s, mp, (size_t)nm, &nmb));
+        for (int64_t a = 0; a < na; ++a) {
+            adem_clump_def_init(&cd[a]);
+            cd[a].material = ma, cd[a].n_pebbles = (size_t)(off[a + 1] - off[a]);
+            cd[a].pebble_pos = pp + 3 * off[a], cd[a].pebble_radius = pr + off[a];
+            cd[a].resolution = d.clump_resolution;
+        }
+        for (int64_t i = 0; i < nm; ++i) mr[i] = r;
+        double c0 = cpu();
+        CK(adem_world_add_clumps(NULL, w, cd, (size_t)na));
+        CK(adem_world_add_balls(w, mm, (size_t)nm, mp, mr, NULL));
+        c_bodies = cpu() - c0;
+        free(pp), free(pr), free(mp), free(mr), free(off), free(cd);
+        adem_world_destroy(w);
+    }
     adem_world *w = world_for(s, threads, 0.0, &ma, &mm);
     double t0 = now(), c0 = cpu();
     CK(adem_specimen_add_to_world(s, w, ma, mm, NULL));
@@ -185,11 +217,13 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
     adem_specimen_connectivity c;
     CK(adem_specimen_connectivity_get(&c, s));
     printf("%-8s spheres %8lld  before: bodies %6.2f s, bond_contacts x2 %7.2f s (cpu %7.2f s), "
-           "%8lld bonds | after: add_to_world %6.2f s (cpu %6.2f s), %8lld bonds (specimen "
-           "%lld) | only before %zu, only after %zu | mm cluster %.1f %% of %lld balls, %lld of "
-           "%lld aggregates joined to it (%lld without a bond); whole bond graph %.1f %%\n",
+           "%8lld bonds | after: add_to_world %6.2f s (cpu %6.2f s: bodies %.2f, bonds %.2f), "
+           "%8lld bonds (specimen %lld) | only before %zu, only after %zu | mm cluster %.1f %% of "
+           "%lld balls, %lld of %lld aggregates joined to it (%lld without a bond); whole bond "
+           "graph %.1f %%\n",
            name, (long long)(adem_specimen_pebble_count(s) + adem_specimen_mastic_count(s)),
-           t_old_bodies, t_old, c_old, (long long)n_old, t_new, c_new, (long long)n_new,
+           t_old_bodies, t_old, c_old, (long long)n_old, t_new, c_new, c_bodies,
+           c_new - c_bodies, (long long)n_new,
            (long long)adem_specimen_bond_count(s), only_old, only_new,
            100 * c.largest_cluster_fraction, (long long)c.mastic_balls,
            (long long)c.aggregates_joined, (long long)c.aggregates,
