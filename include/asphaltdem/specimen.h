@@ -19,9 +19,15 @@
  * @endcode
  *
  * Definitions used throughout (stated once here):
- * - **Sieve size of an aggregate**: its intermediate extent I, where L >= I >= S are the
- *   extents of the polyhedron along its three generating axes. An aggregate of sieve size d
- *   passes every sieve larger than d and is retained on every sieve <= d.
+ * - **Sieve size of an aggregate**: the side of the smallest square aperture its polyhedron
+ *   passes through in some orientation (the test that defines a sieve). For a convex body
+ *   that is min over orthonormal pairs (e1, e2) of max(w(e1), w(e2)), w the body's width
+ *   function (passage along e1 x e2): a sphere of diameter d has d, a cube of side a has a, a
+ *   box a >= b >= c has min(b, (b + c) / sqrt 2). Computed by adem_specimen_aperture_compute
+ *   (see there for its accuracy). An aggregate of sieve size d passes every sieve larger than
+ *   d and is retained on every sieve <= d; generation scales each aggregate so that its sieve
+ *   size is the size drawn for it in its sieve class, and the passing figures of the stats
+ *   are by this size and by mass (volume; area x thickness in a plane section).
  * - **Shape indices** come from the principal extents (extents of the polyhedron along the
  *   principal axes of its inertia, sorted L >= I >= S): elongation = I / L, flatness = S / I
  *   (both in (0, 1], 1 = equant). **Angularity index** = A / A_e, the surface area of the
@@ -31,10 +37,15 @@
  * - **Volume fractions** are of the mould volume. The aggregate fraction counts the true
  *   polyhedra; the pebble fraction counts the pebble unions (what the world's clumps are made
  *   of: the same with ADEM_PEBBLE_VOLUME_MATCHED, smaller by the volume error with
- *   ADEM_PEBBLE_INSCRIBED). Each mastic lattice site kept by the gap rule stands
- *   for an equal share of the volume not taken by the polyhedra; the air voids are the shares
- *   of the deleted sites, the mastic the shares of the kept ones. So aggregate + mastic + air
- *   voids = 1 exactly, and the air void content is hit to within one share.
+ *   ADEM_PEBBLE_INSCRIBED). **True air voids**: the volume outside the polyhedra that no
+ *   kept mastic ball accounts for, a kept ball accounting for its Voronoi cell among all
+ *   mastic sites (kept and deleted; relocated and gap-fill balls are sites) truncated at
+ *   sqrt(2) r from its centre (a complete lattice has none; deleted sites and gaps no ball
+ *   reaches are voids); generation deletes sites until they meet air_voids_pct, and the stats
+ *   measure them (air_voids_true_pct, Monte Carlo with its standard error). The older count
+ *   is kept beside it: each site stands for an equal share of the volume not taken by the
+ *   polyhedra, the air voids the shares of the deleted sites, the mastic those of the kept
+ *   ones (aggregate + mastic + air voids = 1 exactly, air_voids_pct, mastic_fraction).
  * - **Pebble-union volume error** of an aggregate: 1 - V(union of its pebbles) / V(polyhedron);
  *   **shape error**: V(polyhedron XOR union) / V(polyhedron), the part of the aggregate the
  *   pebbles miss plus the part they add. Both are measured on a stratified random sample (one
@@ -199,8 +210,11 @@ typedef struct adem_specimen_def {
                                      every pebble is at most this times mastic_radius, i.e. its
                                      centre is at least r + r_pebble - ratio r from every pebble
                                      centre (and not inside any polyhedron), [0, 1); default
-                                     0.5 (the pores of a 50 % coarse skeleton are about one
-                                     2 mm ball wide: see mastic_fill_ratio in the stats) */
+                                     0.8: the mastic reaches into the narrow gaps and wedges
+                                     between aggregates (the pores of a 50 % coarse skeleton are
+                                     about one 2 mm ball wide), which the true air voids count
+                                     as voids where no ball reaches (0.5, the former default,
+                                     leaves 8 % of the AC13 slab unreached) */
     int mastic_relocate;         /**< 1: a lattice ball that fails the gap rule gets a second
                                       chance: it is pushed out of the pebbles (by at most one
                                       radius) and kept if it then passes the gap rule and stays
@@ -218,6 +232,16 @@ typedef struct adem_specimen_def {
                                it; default 0 */
     int clump_resolution; /**< adem_clump_def.resolution used by
                                adem_specimen_add_to_world; default 32 */
+    /* ---- fields added at the end */
+    double mastic_fill_spacing; /**< gap fill after the lattice (and relocation): candidate
+                                     centres on a grid of r / 2 are kept where they pass the gap
+                                     rule and lie at least this times mastic_radius from every
+                                     ball, so that the mastic accounts for the gaps the lattice
+                                     misses; 0 = no gap fill, else in [1, 2]; default 1.5 (with
+                                     overlap 0.8 the space no ball reaches falls to about 2-3 %
+                                     of the AC13 slab and of a 50 mm box: the 4 % air voids are
+                                     then met by the true measure, at about 2.8 times the balls
+                                     of the former lattice with overlap 0.5) */
 } adem_specimen_def;
 
 /** Fills `def` with the defaults listed in adem_specimen_def (the AC13 slab). */
@@ -231,15 +255,23 @@ ADEM_API void adem_specimen_def_init(adem_specimen_def *def);
  *    mass fraction retained on coarse_limit (AC13 defaults: coarse 0.5045, mastic 0.4555,
  *    air 0.04);
  * 2. aggregates per sieve class, largest class first, drawn until each class's mass is as
- *    close to its target as one particle allows; each a random convex polyhedron whose
- *    generating-axis extents are (d/e, d, d f) with e, f the drawn elongation and flatness;
+ *    close to its target as one particle allows; each a random convex polyhedron with
+ *    generating-axis extents in the ratios (1/e, 1, f) (e, f the drawn elongation and
+ *    flatness), scaled so that its sieve size (square aperture) is the drawn size d (the
+ *    intermediate extent is then about 1.15-1.25 d);
  * 3. a greedy inscribed-sphere pebble cover of each polyhedron;
  * 4. random placement without overlap in the mould, largest first: random orientation, a
  *    position drawn among the voxels with room for the aggregate's largest pebble (a
  *    clearance field updated as aggregates land), then a short push-out relaxation;
- *    pebble-pebble and pebble-mould tests on a spatial hash grid;
- * 5. unless ADEM_PACKING_LOOSE or fill_mastic = 0: mastic lattice, gap rule, air voids by
- *    random deletion, bonds.
+ *    pebble-pebble and pebble-mould tests on a spatial hash grid; once the pebbles are
+ *    clear, the polyhedra: no vertex of one more than 0.05 mm inside another (their corners
+ *    reach past the pebbles; max_polyhedron_penetration in the stats), pushed apart by the
+ *    relaxation otherwise (a compaction, adem_specimen_compact, moves the clumps by their
+ *    pebbles only and may let corners in again);
+ * 5. unless ADEM_PACKING_LOOSE or fill_mastic = 0: mastic lattice, gap rule, relocation, gap
+ *    fill (mastic_fill_spacing), air voids by random deletion of sites until the true air
+ *    voids (estimated on a sample of 8 points a site) are as close to air_voids_pct as one
+ *    more deletion allows, or none where more than that is unreached; bonds.
  *
  * Fails with ADEM_ERR_NULL, ADEM_ERR_UNINIT (def never initialised), ADEM_ERR_INVALID (bad
  * gradation, NaN, impossible packing fraction, mastic ball larger than the smallest aggregate,
@@ -288,15 +320,21 @@ typedef struct adem_specimen_stats {
     double mastic_fraction_target;    /**< 1 - target aggregate fraction - target air voids */
     double mastic_fraction;           /**< kept mastic shares (see the file comment) */
     double air_voids_target_pct;      /**< % of the specimen volume */
-    double air_voids_pct;             /**< achieved, % of the specimen volume */
-    double mastic_solid_fraction;     /**< volume of the mastic balls themselves */
+    /** achieved by the count of deleted shares (see the file comment), % of the specimen
+     *  volume; the true measure is air_voids_true_pct */
+    double air_voids_pct;
+    double mastic_solid_fraction; /**< volume of the mastic balls themselves */
     /** how much of the space the polyhedra leave the mastic sites fill, counting each site as
-     *  its lattice cell (4 sqrt(2) r^3): 1 = a complete lattice; well below 1 when the pores
-     *  of the aggregate skeleton are not much wider than a mastic ball */
+     *  its lattice cell (4 sqrt(2) r^3): 1 = a complete lattice; below 1 when the pores of the
+     *  aggregate skeleton are not much wider than a mastic ball, above it with the gap fill's
+     *  balls closer than the lattice's */
     double mastic_fill_ratio;
     double mastic_density; /**< mastic (no air), kg/m^3, given or from the mix */
-    /** density to give the mastic balls' material so that their mass equals the mastic
-     *  continuum's (the balls fill only part of their shares), kg/m^3 */
+    /** density to give the mastic balls' material, kg/m^3: the mastic density x the mean
+     *  cell volume a kept ball accounts for (mastic_true_fraction x volume / balls) / the ball
+     *  volume, so that the balls weigh what the mastic they stand for does and nothing more
+     *  (a complete FCC lattice: 4 sqrt(2) r^3 / (4/3 pi r^3) = 1.35); without the true
+     *  volumetrics (a specimen read from a file) the lattice cell 4 sqrt(2) r^3 */
     double mastic_ball_density;
     /** density to give the aggregates' material so that the clumps (pebble unions) weigh
      *  what the polyhedra would, kg/m^3 */
@@ -326,6 +364,33 @@ typedef struct adem_specimen_stats {
     /** largest distance by which a pebble or mastic ball pokes out of the mould, m */
     double max_mould_excess;
     int64_t compaction_steps; /**< engine steps of the last compaction (0 = none) */
+    /* ---- true volumetrics and sampling errors (fields added at the end) */
+    /** true air voids, % of the specimen volume: the volume outside the polyhedra that no kept
+     *  mastic ball accounts for, a kept ball accounting for its Voronoi cell among all lattice
+     *  sites (kept and deleted; relocated balls are sites) truncated at sqrt(2) r from its
+     *  centre (a complete lattice has none; deleted sites and gaps no ball reaches are voids).
+     *  Monte Carlo on a stratified sample (one point in each of about 1e6 cells, reproducible);
+     *  NaN for a loose specimen, one without mastic, or one read from a file (its deleted sites
+     *  are not in the file) */
+    double air_voids_true_pct;
+    /** standard error of air_voids_true_pct, sqrt(p (1 - p) / N) (an upper bound for the
+     *  stratified sample), percentage points */
+    double air_voids_true_se_pct;
+    /** the part of the true air voids farther than sqrt(2) r from every site, % of the
+     *  specimen volume: what no deletion order can change (the floor of air_voids_true_pct) */
+    double air_voids_unreached_pct;
+    /** volume accounted for by the kept balls, fraction (1 - aggregates - true air voids, the
+     *  aggregates as the sample sees them) */
+    double mastic_true_fraction;
+    int64_t volume_samples; /**< points of that sample */
+    /** deepest vertex of a polyhedron inside another polyhedron (its distance to the nearest
+     *  face), m: the interpenetration of the aggregates */
+    double max_polyhedron_penetration;
+    /** sampling standard error of coarse_passing_pct, percentage points: the spread of the
+     *  mass passing of a specimen of these stones drawn from the target gradation,
+     *  sqrt(P (1 - P) sum m_i^2) / sum m_i (m_i the stones' masses, P the target passing of
+     *  the coarse part): a small specimen of few large stones cannot be closer than this */
+    double coarse_passing_se_pct[ADEM_SPECIMEN_MAX_SIEVES];
 } adem_specimen_stats;
 
 /**
@@ -566,8 +631,8 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    pair of disks of different aggregates that overlaps then gives up its overlap in
  *    proportion to the radii (no two aggregates overlap in the result), a disk shrunk below
  *    5 % of its aggregate's largest inscribed radius is removed, and an aggregate left without
- *    one counts as a chip. An aggregate with a non-empty cross-section is one clump; its polygon is kept
- *    (adem_specimen_get_section_polygon), its polyhedron too. Cross-sections smaller than
+ *    one counts as a chip. An aggregate with a non-empty cross-section is one clump; its polygon is
+ * kept (adem_specimen_get_section_polygon), its polyhedron too. Cross-sections smaller than
  *    min_chip_area are dropped.
  * 2. Mastic: balls on a triangular lattice in the plane, spacing 2 r (coordination 6), rows
  *    from the bottom of the mould section (lowest row touching v = lo) to its top (top row
@@ -580,22 +645,24 @@ ADEM_API void adem_plane_section_def_init(adem_plane_section_def *def);
  *    ball fits; then relaxation sweeps: each ball in turn takes the step of r / 4 that covers
  *    the most void area (item 3), if it keeps every bond and the tests above, and the gap
  *    fill runs again, until nothing moves (at most 6 sweeps).
- * 3. Air voids, by true area: a pixel (raster of r / 20) outside the polygons is mastic if a
- *    kept ball's centre lies within sqrt(2) r of it (so a complete lattice has no voids), else
- *    void. Sites are deleted at random (seed) until the void area is as close to
- *    air_voids_pct of the section area as one deletion allows; a deletion that would leave
- *    an aggregate without a bonded ball or a ball without any bond is skipped. Area that no
- *    ball reaches (gaps narrower than the gap rule lets a ball into, holes between balls too
- *    small for one more) is void from the start (air_voids_unfillable_pct: in the AC13
- *    slab's section about 8 % with 1 mm balls, 3.5 % with 0.5 mm ones); a target below it
- *    cannot be met and every ball is then kept.
+ * 3. Air voids, by true area (after the connectivity of item 4): a pixel (raster of r / 20)
+ *    outside the polygons belongs to its nearest site (every ball made: lattice, relocated,
+ *    gap fill, attached) within sqrt(2) r, and is mastic if that site is a kept ball, else
+ *    void (the Voronoi rule of the 3-D true air voids; a complete lattice has no voids).
+ *    Sites are deleted at random (seed) until the void area is as close to air_voids_pct of
+ *    the section area as one deletion allows; a deletion that would leave an aggregate
+ *    without a bonded ball, a ball without any bond, or its bonded neighbours unjoined within
+ *    6 r of it is skipped. Area that no ball reaches (gaps narrower than the gap rule lets a
+ *    ball into, holes between balls too small for one more) is void from the start
+ *    (air_voids_unreached_pct: in the AC13 slab's section about 3 % with 1 mm balls and the
+ *    default gap rule 0.8, 7-8 % with the former 0.5); a target below it cannot be met and
+ *    every ball is then kept.
  * 4. Bonds as in the 3-D specimen (gap <= bond_gap_ratio r). Connectivity is then enforced:
  *    an aggregate outside the largest bonded cluster gets a new ball touching it and bonded
  *    to the cluster (or the nearest cluster ball is moved to touch it); one that no ball can
  *    reach (a sliver wedged between other aggregates: a few in a thousand) is dropped, its
  *    area becoming mastic or void; balls outside the cluster in groups without an aggregate
- *    are deleted and count as voids; the deletion is re-balanced. What was done is in
- *    adem_plane_section_stats.
+ *    are deleted and count as voids. What was done is in adem_plane_section_stats.
  * The result is a section (adem_specimen_section_info: is_section 1, cut_axis = normal_axis,
  * thickness t) and a specimen like any other (add_to_world, stats_get, save and load).
  * Fails with ADEM_ERR_NULL, ADEM_ERR_UNINIT, ADEM_ERR_INVALID (bad field: the message names
@@ -631,7 +698,9 @@ typedef struct adem_plane_section_stats {
     double disk_fraction;        /**< union of the disks, fraction of the section area */
     double mastic_area_fraction; /**< area outside the polygons accounted for by kept balls */
     double air_voids_target_pct; /**< % of the section area */
-    double air_voids_pct;        /**< area outside the polygons not accounted for, % */
+    /** area outside the polygons that no kept ball centre is within sqrt(2) r of, % (the
+     *  former rule; the true measure, the Voronoi rule, is air_voids_true_pct: never less) */
+    double air_voids_pct;
     /** |air voids on the raster of r / 20 - on the raster of r / 40|, percentage points: the
      *  error of the pixel count */
     double air_voids_raster_error_pct;
@@ -669,8 +738,9 @@ typedef struct adem_plane_section_stats {
     double bottom_gap;
     double max_mould_excess; /**< largest distance a sphere pokes out of the section, m */
     double mastic_density;   /**< mastic (no air), kg/m^3 */
-    /** mastic density x (mean cell area x t) / ball volume, kg/m^3: the balls then weigh what
-     *  the mastic area they stand for does in a sample of thickness t */
+    /** mastic density x (mean cell area x t) / ball volume, kg/m^3, the cells those of the
+     *  true measure (mastic_true_area_fraction x area / balls): the balls then weigh what the
+     *  mastic area they stand for does in a sample of thickness t, and nothing more */
     double mastic_ball_density;
     /** aggregate density x sum(polygon area x t) / sum(union volume of the disks as spheres),
      *  kg/m^3: one material for all clumps */
@@ -681,6 +751,33 @@ typedef struct adem_plane_section_stats {
     double lightest_aggregate_mass;
     double lightest_aggregate_area; /**< polygon area of that aggregate, m^2 */
     double mastic_ball_mass;        /**< one ball with mastic_ball_density, kg */
+    /* ---- true volumetrics and the gradation (fields added at the end) */
+    /** true air voids, % of the section area: the area outside the polygons that no kept ball
+     *  accounts for, a kept ball accounting for its Voronoi cell among all sites (kept and
+     *  deleted, stray-deleted ones included) truncated at sqrt(2) r; raster of r / 20; NaN for
+     *  a section read from a file (its deleted sites are not in the file) */
+    double air_voids_true_pct;
+    /** |the same on a raster of r / 40 - on r / 20|, percentage points */
+    double air_voids_true_raster_error_pct;
+    /** the part of it farther than sqrt(2) r from every site, % of the section area */
+    double air_voids_unreached_pct;
+    /** area accounted for by the kept balls, fraction of the section area */
+    double mastic_true_area_fraction;
+    int32_t n_sieves;                                    /**< as in the source def */
+    double sieve_size[ADEM_SPECIMEN_MAX_SIEVES];         /**< m */
+    double passing_target_pct[ADEM_SPECIMEN_MAX_SIEVES]; /**< the def's gradation, % */
+    /** whole mix passing, % by mass: the coarse stones of the section by their sieve size
+     *  (the square aperture of the 3-D stone) and mass (polygon area x t), the fines the
+     *  mastic's share of the true mastic area (Table 2's composition by the mix design),
+     *  below coarse_limit split as the def's curve */
+    double passing_pct[ADEM_SPECIMEN_MAX_SIEVES];
+    double coarse_passing_target_pct[ADEM_SPECIMEN_MAX_SIEVES]; /**< coarse part only, % */
+    double coarse_passing_pct[ADEM_SPECIMEN_MAX_SIEVES];        /**< coarse part, by mass, % */
+    /** sampling standard error of coarse_passing_pct, percentage points: a thin cut holds
+     *  few large stones; sqrt(P (1 - P) sum A_i^2) / sum A_i over its stones (areas A_i, P the
+     *  target passing of the coarse part), the spread of the area passing of a cut of these
+     *  stones drawn from the target gradation */
+    double coarse_passing_se_pct[ADEM_SPECIMEN_MAX_SIEVES];
 } adem_plane_section_stats;
 
 /**
@@ -700,6 +797,31 @@ ADEM_API adem_status adem_specimen_plane_section_stats_get(adem_plane_section_st
 ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec, int64_t index,
                                                        double *vertices, size_t cap,
                                                        int32_t *n_vertices);
+
+/* ---------------------------------------------------------------- sieve size (experimental)
+ * Experimental: the search's settings and so its last digits may change in a minor release. */
+
+/**
+ * Sieve size of a convex body: `*out` gets the side of the smallest square aperture that the
+ * convex hull of `points` (3 doubles each, m, `n_points` of them) passes through in some
+ * orientation, m; `passage` (may be NULL) the unit direction of passage (normal to the
+ * square). The inner problem, the smallest square about the body's projection along a
+ * direction, is solved exactly (the widths along the square's sides are piecewise
+ * sinusoids between the projection's edge normals: the larger of the two is smallest at a
+ * breakpoint or where they cross). The passage direction is searched globally (the three
+ * axes of the points' frame and 64 directions on the half sphere) and then locally (a
+ * pattern search from the 3 best, to 1e-4 rad). The result is the aperture of an actual
+ * orientation, so it is never below the true one. Accuracy on 300 default aggregates against
+ * a far finer search (20000 directions, 12 local searches to 1e-9 rad): mean excess 8e-5,
+ * 98 % within 1e-3, the largest 0.5 %; the same bodies turned into other frames stop in
+ * another local minimum now and then (about 1 % of them by more than 1e-3, the worst seen
+ * 1.7 %). Boxes whose optimum lies along an axis of the points' frame are exact to round-off,
+ * turned arbitrarily within 1e-4. Cost: about 0.2-0.5 ms for a 20-vertex aggregate. Fails with
+ * ADEM_ERR_NULL, ADEM_ERR_INVALID (n_points outside [1, 1e6], a coordinate not finite: the message
+ * names it), ADEM_ERR_NOMEM; `*out` is NaN on failure.
+ */
+ADEM_API adem_status adem_specimen_aperture_compute(double *out, double passage[3],
+                                                    const double *points, size_t n_points);
 
 /* ---------------------------------------------------------------- files */
 

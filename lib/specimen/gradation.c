@@ -1,5 +1,6 @@
 #include "specimen/specimen_impl.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "specimen/rng.h"
@@ -263,6 +264,12 @@ adem_status adem_spc_validate(const adem_specimen_def *def, adem_spc_design *ds)
                          "diameter 2 x def->mastic_radius = %g m exceeds def->coarse_limit = "
                          "%g m",
                          fn, 2.0 * def->mastic_radius, def->coarse_limit);
+    if (!isfinite(def->mastic_fill_spacing) ||
+        (def->mastic_fill_spacing != 0 &&
+         !(def->mastic_fill_spacing >= 1 && def->mastic_fill_spacing <= 2)))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->mastic_fill_spacing = %g must be 0 (no gap fill) or in [1, 2]",
+                         fn, def->mastic_fill_spacing);
     if (def->mastic_relocate != 0 && def->mastic_relocate != 1)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->mastic_relocate = %d must be 0 or 1", fn,
                          def->mastic_relocate);
@@ -311,6 +318,10 @@ static double draw_size(adem_spc_rng *rng, adem_size_dist dist, double lo, doubl
     }
 }
 
+/* Shapes are made (unit scale, with their apertures) in parallel batches ahead of the draws
+ * that use them; draw k always gets shape k, so the result does not depend on the threads. */
+#define SHAPE_BATCH 512
+
 adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design *ds,
                             adem_spc_agg **out, int64_t *n_out)
 {
@@ -319,17 +330,34 @@ adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design 
     adem_spc_rng rng;
     adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_SIZES);
     size_t cap = 0, n = 0;
-    adem_spc_agg *aggs = NULL;
-    uint64_t index = 0;
+    adem_spc_agg *aggs = NULL, *batch = calloc(SHAPE_BATCH, sizeof *batch);
+    int nb = 0, bi = 0, failed = 0;
+    uint64_t base = 0;
     adem_status st = ADEM_OK;
+    if (!batch) goto nomem;
+    const int nt = ADEM_SPC_THREADS(def);
     double v_coarse = ds->coarse_fraction * ds->mould_volume;
     for (int k = 0; k < ds->n_class; ++k) {
         double target = v_coarse * ds->class_frac[k], acc = 0;
         for (;;) {
-            adem_spc_agg a;
+            if (bi == nb) {
+#pragma omp parallel for schedule(dynamic, 8) num_threads(nt)
+                for (int j = 0; j < SHAPE_BATCH; ++j)
+                    if (adem_spc_shape_make(&batch[j], def, base + (uint64_t)j)) {
+#pragma omp atomic write
+                        failed = 1;
+                    }
+                nb = SHAPE_BATCH, bi = 0, base += SHAPE_BATCH;
+                if (failed) {
+                    st =
+                        adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (shapes)");
+                    goto fail;
+                }
+            }
+            adem_spc_agg a = batch[bi];
+            memset(&batch[bi++], 0, sizeof a);
             double size = draw_size(&rng, def->size_distribution, ds->class_lo[k], ds->class_hi[k]);
-            st = adem_spc_shape_make(&a, def, size, index++);
-            if (st) goto fail;
+            adem_spc_shape_scale(&a, size);
             /* Keep the particle if that brings the class closer to its target. */
             int keep = acc + a.volume <= target || (acc + a.volume - target) < (target - acc);
             if (!keep) {
@@ -345,12 +373,19 @@ adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design 
             if (acc >= target) break;
         }
     }
+    for (int j = 0; j < SHAPE_BATCH; ++j)
+        adem_spc_agg_free(&batch[j]);
+    free(batch);
     *out = aggs;
     *n_out = (int64_t)n;
     return ADEM_OK;
 nomem:
     st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory with %zu aggregates", n);
 fail:
+    if (batch)
+        for (int j = 0; j < SHAPE_BATCH; ++j)
+            adem_spc_agg_free(&batch[j]);
+    free(batch);
     for (size_t i = 0; i < n; ++i)
         adem_spc_agg_free(&aggs[i]);
     free(aggs);

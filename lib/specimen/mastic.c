@@ -125,6 +125,10 @@ static int inside_polyhedron(const adem_specimen *s, int64_t a, const double *x)
     return 1;
 }
 
+static adem_status sample_sites(const adem_specimen *s, const double *sites, int64_t n_sites,
+                                int64_t n_samples, uint64_t seed, int64_t *count, int64_t *N_out,
+                                int64_t *n_agg_out, int64_t *n_unr_out);
+
 /* Lattice layer k: site coordinates along x and y, z. FCC uses the cubic lattice of spacing
  * sqrt(2) r with i + j + k even; HCP stacks triangular layers ABAB. */
 typedef struct lattice {
@@ -177,6 +181,9 @@ static int layer_sites(const lattice *L, int k, double **out, size_t *cap)
 
 void adem_spc_free_mastic(adem_specimen *s)
 {
+    free(s->void_pos);
+    s->void_pos = NULL;
+    s->n_void_sites = 0;
     free(s->mastic_pos);
     free(s->bond_body);
     free(s->bond_peb);
@@ -189,67 +196,125 @@ void adem_spc_free_mastic(adem_specimen *s)
     s->share_volume = 0;
 }
 
-/* Second chance for lattice sites the gap rule rejected: push the ball out of the pebbles it
- * overlaps (at most 8 moves, at most one radius in all), keep it if it then passes the gap
- * rule, lies outside every polyhedron and inside the mould, and is at least 1.9 r from every
- * ball kept so far. Serial, in site order, so the result is deterministic. */
+/* The balls kept so far on a grid of cells 2 r wide (linked lists), for the spacing test. */
+typedef struct ball_grid {
+    csr_grid g; /* geometry only */
+    int64_t *head, *next;
+    size_t cap;
+} ball_grid;
+
+static int ball_grid_add(ball_grid *b, const double *sites, int64_t i)
+{
+    if ((size_t)i >= b->cap) {
+        size_t cap = b->cap;
+        if (adem_grow((void **)&b->next, &cap, (size_t)i + 1, sizeof *b->next)) return -1;
+        b->cap = cap;
+    }
+    size_t c = cell_of(&b->g, sites + 3 * i);
+    b->next[i] = b->head[c];
+    b->head[c] = i;
+    return 0;
+}
+
+/* Is every ball of b at least d from x? */
+static int ball_grid_clear(const ball_grid *b, const double *sites, const double *x, double d)
+{
+    int cc[3];
+    for (int j = 0; j < 3; ++j) {
+        int a = (int)floor((x[j] - b->g.lo[j]) / b->g.h);
+        cc[j] = a < 0 ? 0 : a >= b->g.n[j] ? b->g.n[j] - 1 : a;
+    }
+    for (int z = cc[2] - 1; z <= cc[2] + 1; ++z)
+        for (int y = cc[1] - 1; y <= cc[1] + 1; ++y)
+            for (int xx = cc[0] - 1; xx <= cc[0] + 1; ++xx) {
+                if (z < 0 || y < 0 || xx < 0 || z >= b->g.n[2] || y >= b->g.n[1] || xx >= b->g.n[0])
+                    continue;
+                size_t cell = ((size_t)z * b->g.n[1] + y) * b->g.n[0] + xx;
+                for (int64_t e = b->head[cell]; e >= 0; e = b->next[e]) {
+                    const double *w = sites + 3 * e;
+                    double ex = x[0] - w[0], ey = x[1] - w[1], ez = x[2] - w[2];
+                    if (ex * ex + ey * ey + ez * ez < d * d) return 0;
+                }
+            }
+    return 1;
+}
+
+/* Gap rule at x: the push out of the pebbles a ball there overlaps by more than tol (summed
+ * over them), and their number (0: it passes). */
+static int gap_push(const adem_specimen *s, const csr_grid *gp, const double *x, double tol,
+                    double push[3])
+{
+    const double r = s->def.mastic_radius;
+    int np = 0;
+    push[0] = push[1] = push[2] = 0;
+    size_t c = cell_of(gp, x);
+    for (int64_t e = gp->start[c]; e < gp->start[c + 1]; ++e) {
+        int32_t p = gp->item[e];
+        const double *y = s->peb_pos + 3 * p;
+        double dv[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};
+        double dd = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+        double lim = r + s->peb_rad[p] - tol;
+        if (dd >= lim * lim) continue;
+        double dist = sqrt(dd);
+        ++np;
+        if (dist > 0)
+            for (int j = 0; j < 3; ++j)
+                push[j] += (lim - dist) * dv[j] / dist;
+    }
+    return np;
+}
+
+static int outside_polyhedra(const adem_specimen *s, const csr_grid *ga, const double *x)
+{
+    size_t ca = cell_of(ga, x);
+    for (int64_t e = ga->start[ca]; e < ga->start[ca + 1]; ++e)
+        if (inside_polyhedron(s, ga->item[e], x)) return 0;
+    return 1;
+}
+
+/* Second chance for lattice sites the gap rule rejected (with mastic_relocate): push the ball
+ * out of the pebbles it overlaps (at most 8 moves, at most one radius in all), keep it if it
+ * then passes the gap rule, lies outside every polyhedron and inside the mould, and is at least
+ * 1.9 r from every ball kept so far. Then the gap fill (mastic_fill_spacing > 0): candidate
+ * centres on a grid of r / 2, in order, kept where they pass the same tests at least
+ * mastic_fill_spacing r from every ball. Serial, in a fixed order, so the result is
+ * deterministic. */
 static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const csr_grid *ga,
-                            double *sites, int64_t *n_sites, double **rej, const int *rej_n, int nk,
-                            double tol)
+                            double **sites_io, int64_t *n_sites, double **rej, const int *rej_n,
+                            int nk, double tol)
 {
     const double r = s->def.mastic_radius, mm = 1.9 * r;
     const int cylinder = s->design.cylinder;
     const double cx = 0.5 * (s->lo[0] + s->hi[0]), cy = 0.5 * (s->lo[1] + s->hi[1]),
                  rc = 0.5 * (s->hi[0] - s->lo[0]) - r;
-    csr_grid gm = {0};
-    double hm = 2.0 * r;
+    ball_grid bg = {0};
+    const double hm = 2.0 * r;
     for (int k = 0; k < 3; ++k) {
-        gm.lo[k] = s->lo[k];
-        gm.n[k] = (int)ceil((s->hi[k] - s->lo[k]) / hm);
-        if (gm.n[k] < 1) gm.n[k] = 1;
+        bg.g.lo[k] = s->lo[k];
+        bg.g.n[k] = (int)ceil((s->hi[k] - s->lo[k]) / hm);
+        if (bg.g.n[k] < 1) bg.g.n[k] = 1;
     }
-    gm.h = hm;
-    gm.ncell = (size_t)gm.n[0] * gm.n[1] * gm.n[2];
-    int64_t total = *n_sites;
+    bg.g.h = hm;
+    bg.g.ncell = (size_t)bg.g.n[0] * bg.g.n[1] * bg.g.n[2];
+    double *sites = *sites_io;
+    size_t cap = (size_t)*n_sites;
     for (int k = 0; k < nk; ++k)
-        total += rej_n[k];
-    int64_t *head = malloc(gm.ncell * sizeof *head),
-            *next = malloc(((size_t)total + 1) * sizeof *next);
-    if (!head || !next) {
-        free(head);
-        free(next);
-        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (mastic)");
-    }
-    for (size_t c = 0; c < gm.ncell; ++c)
-        head[c] = -1;
+        cap += (size_t)rej_n[k];
+    bg.head = malloc(bg.g.ncell * sizeof *bg.head);
+    adem_status st = ADEM_OK;
+    if (!bg.head) goto nomem;
+    for (size_t c = 0; c < bg.g.ncell; ++c)
+        bg.head[c] = -1;
     int64_t n = *n_sites;
-    for (int64_t i = 0; i < n; ++i) {
-        size_t c = cell_of(&gm, sites + 3 * i);
-        next[i] = head[c];
-        head[c] = i;
-    }
+    for (int64_t i = 0; i < n; ++i)
+        if (ball_grid_add(&bg, sites, i)) goto nomem;
     for (int k = 0; k < nk; ++k)
         for (int q = 0; q < rej_n[k]; ++q) {
             const double *x0 = rej[k] + 3 * q;
-            double x[3] = {x0[0], x0[1], x0[2]};
+            double x[3] = {x0[0], x0[1], x0[2]}, push[3];
             int clear = 0;
             for (int it = 0; it <= 8; ++it) {
-                double push[3] = {0, 0, 0};
-                int np = 0;
-                size_t c = cell_of(gp, x);
-                for (int64_t e = gp->start[c]; e < gp->start[c + 1]; ++e) {
-                    int32_t p = gp->item[e];
-                    const double *y = s->peb_pos + 3 * p;
-                    double dv[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};
-                    double dd = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
-                    double lim = r + s->peb_rad[p] - tol;
-                    if (dd >= lim * lim) continue;
-                    double dist = sqrt(dd);
-                    ++np;
-                    if (dist > 0)
-                        for (int j = 0; j < 3; ++j)
-                            push[j] += (lim - dist) * dv[j] / dist;
-                }
+                int np = gap_push(s, gp, x, tol, push);
                 if (np == 0) {
                     clear = 1;
                     break;
@@ -267,40 +332,48 @@ static adem_status relocate(const adem_specimen *s, const csr_grid *gp, const cs
             if (!clear) continue;
             double dv[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]};
             if (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2] > r * r) continue;
-            size_t ca = cell_of(ga, x);
-            int inside = 0;
-            for (int64_t e = ga->start[ca]; e < ga->start[ca + 1] && !inside; ++e)
-                inside = inside_polyhedron(s, ga->item[e], x);
-            if (inside) continue;
-            int cc[3], ok = 1;
-            for (int j = 0; j < 3; ++j) {
-                int a = (int)floor((x[j] - gm.lo[j]) / gm.h);
-                cc[j] = a < 0 ? 0 : a >= gm.n[j] ? gm.n[j] - 1 : a;
-            }
-            for (int z = cc[2] - 1; z <= cc[2] + 1 && ok; ++z)
-                for (int y = cc[1] - 1; y <= cc[1] + 1 && ok; ++y)
-                    for (int xx = cc[0] - 1; xx <= cc[0] + 1 && ok; ++xx) {
-                        if (z < 0 || y < 0 || xx < 0 || z >= gm.n[2] || y >= gm.n[1] ||
-                            xx >= gm.n[0])
-                            continue;
-                        size_t cell = ((size_t)z * gm.n[1] + y) * gm.n[0] + xx;
-                        for (int64_t e = head[cell]; e >= 0 && ok; e = next[e]) {
-                            const double *w = sites + 3 * e;
-                            double ex = x[0] - w[0], ey = x[1] - w[1], ez = x[2] - w[2];
-                            if (ex * ex + ey * ey + ez * ez < mm * mm) ok = 0;
-                        }
-                    }
-            if (!ok) continue;
+            if (!outside_polyhedra(s, ga, x) || !ball_grid_clear(&bg, sites, x, mm)) continue;
             memcpy(sites + 3 * n, x, sizeof x);
-            size_t c = cell_of(&gm, x);
-            next[n] = head[c];
-            head[c] = n;
+            if (ball_grid_add(&bg, sites, n)) goto nomem;
             ++n;
         }
-    free(head);
-    free(next);
+    const double fill_spacing = s->def.mastic_fill_spacing;
+    if (fill_spacing > 0) {
+        const double step = 0.5 * r;
+        int ng[3];
+        for (int k = 0; k < 3; ++k)
+            ng[k] = (int)floor((s->hi[k] - s->lo[k] - 2 * r) / step + 1e-9) + 1;
+        for (int z = 0; z < ng[2]; ++z)
+            for (int y = 0; y < ng[1]; ++y)
+                for (int xx = 0; xx < ng[0]; ++xx) {
+                    double x[3] = {s->lo[0] + r + xx * step, s->lo[1] + r + y * step,
+                                   s->lo[2] + r + z * step},
+                           push[3];
+                    if (cylinder && (x[0] - cx) * (x[0] - cx) + (x[1] - cy) * (x[1] - cy) > rc * rc)
+                        continue;
+                    if (!ball_grid_clear(&bg, sites, x, fill_spacing * r) ||
+                        gap_push(s, gp, x, tol, push) || !outside_polyhedra(s, ga, x))
+                        continue;
+                    if ((size_t)n >= cap) {
+                        size_t c2 = cap;
+                        if (adem_grow((void **)&sites, &c2, (size_t)n + 1, 3 * sizeof *sites))
+                            goto nomem;
+                        cap = c2;
+                    }
+                    memcpy(sites + 3 * n, x, sizeof x);
+                    if (ball_grid_add(&bg, sites, n)) goto nomem;
+                    ++n;
+                }
+    }
     *n_sites = n;
-    return ADEM_OK;
+    goto done;
+nomem:
+    st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (mastic)");
+done:
+    *sites_io = sites;
+    free(bg.head);
+    free(bg.next);
+    return st;
 }
 
 adem_status adem_spc_fill_mastic(adem_specimen *s)
@@ -411,12 +484,19 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
             o += layer_n[k];
         }
     }
-    if (d->mastic_relocate) {
-        st = relocate(s, &gp, &ga, sites, &n_sites, rej, rej_n, L.nk, tol);
+    if (d->mastic_relocate || d->mastic_fill_spacing > 0) {
+        int relocate_n[1] = {0};
+        st = relocate(s, &gp, &ga, &sites, &n_sites, d->mastic_relocate ? rej : NULL,
+                      d->mastic_relocate ? rej_n : relocate_n, d->mastic_relocate ? L.nk : 1, tol);
         if (st) goto done;
     }
 
-    /* Air voids: every site stands for an equal share of the volume the polyhedra leave. */
+    /* Air voids by the true measure: every site accounts for its Voronoi cell among all
+     * sites, truncated at sqrt(2) r, outside the polyhedra (estimated on a stratified sample
+     * of about 8 points a site); what no site reaches is void from the start; sites are
+     * deleted in random order until the voids come as close to the target as one more
+     * deletion allows. Each site also stands for an equal share of the volume the polyhedra
+     * leave (the count measure of the stats, air_voids_pct). */
     double v_agg = 0;
     for (int64_t a = 0; a < s->n_agg; ++a)
         v_agg += s->agg_volume[a];
@@ -424,36 +504,59 @@ adem_status adem_spc_fill_mastic(adem_specimen *s)
     s->mastic_sites = n_sites;
     s->share_volume = n_sites > 0 && v_free > 0 ? v_free / (double)n_sites : 0;
     int64_t n_del = 0;
-    if (s->share_volume > 0) {
-        n_del = llround(s->design.air_fraction * s->design.mould_volume / s->share_volume);
-        if (n_del > n_sites) n_del = n_sites;
-        if (n_del < 0) n_del = 0;
-    }
     {
         int64_t *idx = malloc(((size_t)n_sites + 1) * sizeof *idx);
         unsigned char *del = calloc((size_t)n_sites + 1, 1);
-        if (!idx || !del) {
+        int64_t *cellc = calloc((size_t)n_sites + 1, sizeof *cellc);
+        if (!idx || !del || !cellc) {
             free(idx);
             free(del);
+            free(cellc);
             goto nomem;
+        }
+        int64_t N = 0, n_agg = 0, n_unr = 0;
+        if (n_sites > 0) {
+            st = sample_sites(s, sites, n_sites, 8 * n_sites, d->seed ^ 0x13198a2e03707344ull,
+                              cellc, &N, &n_agg, &n_unr);
+            if (st) {
+                free(idx);
+                free(del);
+                free(cellc);
+                goto done;
+            }
         }
         for (int64_t i = 0; i < n_sites; ++i)
             idx[i] = i;
         adem_spc_rng rng;
         adem_spc_rng_seed(&rng, d->seed, ADEM_SPC_STREAM_VOIDS);
-        for (int64_t i = 0; i < n_del; ++i) {
+        const double target = s->design.air_fraction * (double)N;
+        double voids = (double)n_unr;
+        for (int64_t i = 0; i < n_sites && voids < target; ++i) {
             int64_t j = i + (int64_t)adem_spc_below(&rng, (uint64_t)(n_sites - i));
             int64_t t = idx[i];
             idx[i] = idx[j];
             idx[j] = t;
+            double next = voids + (double)cellc[idx[i]];
+            if (next - target > target - voids) break; /* one more overshoots by more */
+            voids = next;
             del[idx[i]] = 1;
+            ++n_del;
         }
-        int64_t m = 0;
+        free(cellc);
+        s->void_pos = malloc(((size_t)n_del + 1) * 3 * sizeof *s->void_pos);
+        if (!s->void_pos) {
+            free(idx);
+            free(del);
+            goto nomem;
+        }
+        int64_t m = 0, v = 0;
         for (int64_t i = 0; i < n_sites; ++i)
             if (!del[i]) {
                 memmove(sites + 3 * m, sites + 3 * i, 3 * sizeof *sites);
                 ++m;
-            }
+            } else
+                memcpy(s->void_pos + 3 * v++, sites + 3 * i, 3 * sizeof *sites);
+        s->n_void_sites = v;
         free(idx);
         free(del);
         s->mastic_deleted = n_del;
@@ -707,6 +810,217 @@ adem_status adem_spc_max_overlap(const adem_specimen *s, double *out)
             }
     free(owner);
     csr_free(&g);
+    *out = worst;
+    return ADEM_OK;
+}
+
+/* ---------------------------------------------------------------- true volumetrics */
+
+typedef struct site_ctx {
+    const double *x;
+    double R;
+} site_ctx;
+
+static void site_box(const void *vctx, int64_t i, double bmin[3], double bmax[3])
+{
+    const site_ctx *c = vctx;
+    for (int k = 0; k < 3; ++k)
+        bmin[k] = c->x[3 * i + k] - c->R, bmax[k] = c->x[3 * i + k] + c->R;
+}
+
+/* The true-volumetrics sample: one point in each cell of a grid of about n_samples cells over
+ * the region (the mould, or a section's slab), jittered by the cell's own stream (seed); each
+ * point inside a polyhedron (*n_agg), or owned by its nearest site within sqrt(2) r (count[i]
+ * += 1), or by none (*n_unr); *N the points in the region. */
+static adem_status sample_sites(const adem_specimen *s, const double *sites, int64_t n_sites,
+                                int64_t n_samples, uint64_t seed, int64_t *count, int64_t *N_out,
+                                int64_t *n_agg_out, int64_t *n_unr_out)
+{
+    const double r = s->def.mastic_radius, R = sqrt(2.0) * r;
+    double lo[3], hi[3], c_sec = 0, half = 1e300;
+    memcpy(lo, s->lo, sizeof lo);
+    memcpy(hi, s->hi, sizeof hi);
+    if (s->is_section) {
+        c_sec = s->sec_normal[0] * s->sec_point[0] + s->sec_normal[1] * s->sec_point[1] +
+                s->sec_normal[2] * s->sec_point[2];
+        half = 0.5 * s->sec_thickness;
+        if (s->cut_axis >= 0) {
+            int k = s->cut_axis;
+            lo[k] = fmax(lo[k], s->sec_point[k] - half);
+            hi[k] = fmin(hi[k], s->sec_point[k] + half);
+        }
+    }
+    const int cylinder = s->design.cylinder;
+    const double cx = 0.5 * (s->lo[0] + s->hi[0]), cy = 0.5 * (s->lo[1] + s->hi[1]),
+                 rc = 0.5 * (s->hi[0] - s->lo[0]);
+    double V = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    double h = cbrt(V / (double)n_samples);
+    int n[3];
+    for (int k = 0; k < 3; ++k) {
+        n[k] = (int)ceil((hi[k] - lo[k]) / h - 1e-9);
+        if (n[k] < 1) n[k] = 1;
+    }
+    csr_grid ga = {0}, gs = {0};
+    fill_ctx actx = {s, 0};
+    site_ctx sctx = {sites, R};
+    const double hg = 2.5 * r;
+    for (int k = 0; k < 3; ++k) {
+        ga.lo[k] = gs.lo[k] = lo[k];
+        ga.n[k] = (int)ceil((hi[k] - lo[k]) / hg);
+        if (ga.n[k] < 1) ga.n[k] = 1;
+        gs.n[k] = ga.n[k];
+    }
+    ga.h = gs.h = hg;
+    if (csr_build(&ga, s->n_agg, aggregate_box, &actx) ||
+        csr_build(&gs, n_sites, site_box, &sctx)) {
+        csr_free(&ga);
+        csr_free(&gs);
+        return adem_fail(ADEM_ERR_NOMEM, "out of memory (true air voids)");
+    }
+    int64_t N = 0, n_agg = 0, n_unr = 0;
+    const int nt = ADEM_SPC_THREADS(&s->def);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(+ : N, n_agg, n_unr)
+    for (int z = 0; z < n[2]; ++z)
+        for (int y = 0; y < n[1]; ++y)
+            for (int x = 0; x < n[0]; ++x) {
+                uint64_t key =
+                    seed +
+                    (((uint64_t)z * (uint64_t)n[1] + (uint64_t)y) * (uint64_t)n[0] + (uint64_t)x) *
+                        3u;
+                double q[3];
+                int ijk[3] = {x, y, z};
+                for (int k = 0; k < 3; ++k) {
+                    uint64_t u = adem_spc_splitmix64(&key);
+                    q[k] = lo[k] + (ijk[k] + (double)(u >> 11) * 0x1.0p-53) * h;
+                }
+                if (q[0] > hi[0] || q[1] > hi[1] || q[2] > hi[2]) continue;
+                if (cylinder && (q[0] - cx) * (q[0] - cx) + (q[1] - cy) * (q[1] - cy) > rc * rc)
+                    continue;
+                if (s->is_section && s->cut_axis < 0 &&
+                    fabs(s->sec_normal[0] * q[0] + s->sec_normal[1] * q[1] +
+                         s->sec_normal[2] * q[2] - c_sec) > half)
+                    continue;
+                ++N;
+                size_t c = cell_of(&ga, q);
+                int inside = 0;
+                for (int64_t e = ga.start[c]; e < ga.start[c + 1] && !inside; ++e)
+                    inside = inside_polyhedron(s, ga.item[e], q);
+                if (inside) {
+                    ++n_agg;
+                    continue;
+                }
+                c = cell_of(&gs, q);
+                int64_t best = -1;
+                double bd = R * R;
+                for (int64_t e = gs.start[c]; e < gs.start[c + 1]; ++e) {
+                    const double *w = sites + 3 * gs.item[e];
+                    double dx = q[0] - w[0], dy = q[1] - w[1], dz = q[2] - w[2];
+                    double dd = dx * dx + dy * dy + dz * dz;
+                    if (dd < bd || (dd == bd && best >= 0 && gs.item[e] < best))
+                        bd = dd, best = gs.item[e];
+                }
+                if (best < 0)
+                    ++n_unr;
+                else {
+#pragma omp atomic
+                    ++count[best];
+                }
+            }
+    csr_free(&ga);
+    csr_free(&gs);
+    *N_out = N, *n_agg_out = n_agg, *n_unr_out = n_unr;
+    return ADEM_OK;
+}
+
+adem_status adem_spc_true_voids(const adem_specimen *s, int64_t n_samples, adem_spc_voids *out)
+{
+    out->void_frac = out->se = out->unreached_frac = out->mastic_frac = out->agg_frac = NAN;
+    out->samples = 0;
+    if (s->loose || s->n_void_sites != s->mastic_deleted || s->mastic_sites == 0) return ADEM_OK;
+    const int64_t ns = s->n_mastic + s->n_void_sites;
+    double *sites = malloc(((size_t)ns + 1) * 3 * sizeof *sites);
+    int64_t *count = calloc((size_t)ns + 1, sizeof *count);
+    if (!sites || !count) {
+        free(sites);
+        free(count);
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_stats_get: out of memory (air voids)");
+    }
+    if (s->n_mastic > 0) memcpy(sites, s->mastic_pos, (size_t)s->n_mastic * 3 * sizeof *sites);
+    if (s->n_void_sites > 0)
+        memcpy(sites + 3 * s->n_mastic, s->void_pos, (size_t)s->n_void_sites * 3 * sizeof *sites);
+    int64_t N = 0, n_agg = 0, n_unr = 0;
+    adem_status st = sample_sites(s, sites, ns, n_samples, s->def.seed ^ 0x243f6a8885a308d3ull,
+                                  count, &N, &n_agg, &n_unr);
+    int64_t kept = 0;
+    for (int64_t i = 0; i < s->n_mastic; ++i)
+        kept += count[i];
+    free(sites);
+    free(count);
+    if (st) return st;
+    if (N == 0) return ADEM_OK;
+    const double dn = (double)N, p = (double)(N - n_agg - kept) / dn;
+    out->samples = N;
+    out->void_frac = p;
+    out->se = sqrt(p * (1 - p) / dn);
+    out->unreached_frac = (double)n_unr / dn;
+    out->agg_frac = (double)n_agg / dn;
+    out->mastic_frac = (double)kept / dn;
+    return ADEM_OK;
+}
+
+/* Depth of x inside polyhedron a: the distance to its nearest face plane (<= 0 outside). */
+static double polyhedron_depth(const adem_specimen *s, int64_t a, const double *x)
+{
+    const double *V = s->vert + 3 * s->vert_off[a];
+    double best = 1e300;
+    for (int64_t f = s->face_off[a]; f < s->face_off[a + 1]; ++f) {
+        const double *p = V + 3 * s->face[3 * f], *q = V + 3 * s->face[3 * f + 1],
+                     *r = V + 3 * s->face[3 * f + 2];
+        double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+        double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(l > 0)) continue;
+        double d = -(n[0] * (x[0] - p[0]) + n[1] * (x[1] - p[1]) + n[2] * (x[2] - p[2])) / l;
+        if (d <= 0) return d;
+        best = d < best ? d : best;
+    }
+    return best;
+}
+
+adem_status adem_spc_max_penetration(const adem_specimen *s, double *out)
+{
+    *out = 0;
+    if (s->n_agg < 2) return ADEM_OK;
+    csr_grid ga = {0};
+    fill_ctx ctx = {s, 0};
+    const double h = 2.5 * s->def.coarse_limit;
+    for (int k = 0; k < 3; ++k) {
+        ga.lo[k] = s->lo[k];
+        ga.n[k] = (int)ceil((s->hi[k] - s->lo[k]) / h);
+        if (ga.n[k] < 1) ga.n[k] = 1;
+    }
+    ga.h = h;
+    if (csr_build(&ga, s->n_agg, aggregate_box, &ctx)) {
+        csr_free(&ga);
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_stats_get: out of memory");
+    }
+    double worst = 0;
+    const int nt = ADEM_SPC_THREADS(&s->def);
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt) reduction(max : worst)
+    for (int64_t a = 0; a < s->n_agg; ++a)
+        for (int64_t v = s->vert_off[a]; v < s->vert_off[a + 1]; ++v) {
+            const double *x = s->vert + 3 * v;
+            size_t c = cell_of(&ga, x);
+            for (int64_t e = ga.start[c]; e < ga.start[c + 1]; ++e) {
+                int64_t b = ga.item[e];
+                if (b == a) continue;
+                double d = polyhedron_depth(s, b, x);
+                worst = d > worst ? d : worst;
+            }
+        }
+    csr_free(&ga);
     *out = worst;
     return ADEM_OK;
 }

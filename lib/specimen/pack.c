@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "specimen/geom.h"
 #include "specimen/rng.h"
 
 /* Uniform hash grid over the mould; a pebble is entered in every cell its bounding box
@@ -215,6 +216,84 @@ static int evaluate(place_grid *g, candidate *c, double gap, int cylinder, const
     return c->pairs;
 }
 
+/* The placed polyhedra in the world frame (vertices and face planes n . x <= d), on a coarse
+ * grid by their bounding spheres, so that a candidate's corners are kept out of them and
+ * theirs out of the candidate: no vertex of one more than ADEM_SPC_POLY_TOL inside another. */
+typedef struct poly_set {
+    double *v, *pl;       /* 3 per vertex, 4 per face */
+    int64_t *voff, *foff; /* per placed aggregate (n + 1) */
+    int64_t n;
+    place_grid g; /* their bounding spheres (centre, radius: g.pos, g.rad), cells of about the
+                     mean diameter */
+} poly_set;
+
+/* Depth of x inside the polyhedron of nf planes (> 0 inside) and the outward normal of the
+ * nearest face. */
+static double plane_depth(const double *pl, int nf, const double *x, const double **normal)
+{
+    double best = 1e300;
+    for (int f = 0; f < nf; ++f) {
+        const double *q = pl + 4 * f;
+        double d = q[3] - (q[0] * x[0] + q[1] * x[1] + q[2] * x[2]);
+        if (d <= 0) return d;
+        if (d < best) best = d, *normal = q;
+    }
+    return best;
+}
+
+/* Corners of the candidate (nv vertices cv, nf planes cpl, bounding sphere ct, cr) inside
+ * placed polyhedra and theirs inside it, deeper than tol: their number, the summed push that
+ * takes the candidate out, the deepest. */
+static int poly_overlaps(poly_set *P, const double *cv, int nv, const double *cpl, int nf,
+                         const double ct[3], double cr, double tol, double push[3], double *pen)
+{
+    int pairs = 0;
+    *pen = 0;
+    push[0] = push[1] = push[2] = 0;
+    place_grid *g = &P->g;
+    if (++g->cur == 0) {
+        memset(g->stamp, 0, g->n_peb * sizeof *g->stamp);
+        g->cur = 1;
+    }
+    int lo[3], hi[3];
+    cell_range(g, ct, cr, lo, hi);
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int xx = lo[0]; xx <= hi[0]; ++xx) {
+                size_t cell = ((size_t)z * g->n[1] + y) * g->n[0] + xx;
+                for (int32_t e = g->head[cell]; e >= 0; e = g->next[e]) {
+                    int32_t b = g->item[e];
+                    if (g->stamp[b] == g->cur) continue;
+                    g->stamp[b] = g->cur;
+                    const double *bc = g->pos + 3 * b;
+                    double dx = ct[0] - bc[0], dy = ct[1] - bc[1], dz = ct[2] - bc[2];
+                    double sr = cr + g->rad[b];
+                    if (dx * dx + dy * dy + dz * dz >= sr * sr) continue;
+                    const double *bpl = P->pl + 4 * P->foff[b];
+                    int bnf = (int)(P->foff[b + 1] - P->foff[b]);
+                    for (int i = 0; i < nv; ++i) {
+                        const double *nrm = NULL;
+                        double d = plane_depth(bpl, bnf, cv + 3 * i, &nrm);
+                        if (d <= tol) continue;
+                        ++pairs;
+                        *pen = fmax(*pen, d);
+                        for (int j = 0; j < 3; ++j)
+                            push[j] += d * nrm[j];
+                    }
+                    for (int64_t i = P->voff[b]; i < P->voff[b + 1]; ++i) {
+                        const double *nrm = NULL;
+                        double d = plane_depth(cpl, nf, P->v + 3 * i, &nrm);
+                        if (d <= tol) continue;
+                        ++pairs;
+                        *pen = fmax(*pen, d);
+                        for (int j = 0; j < 3; ++j)
+                            push[j] -= d * nrm[j];
+                    }
+                }
+            }
+    return pairs;
+}
+
 adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_def *def,
                            const adem_spc_design *ds, const double lo[3], const double hi[3],
                            int64_t *n_placed)
@@ -262,13 +341,61 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
     g.stamp = calloc(total_peb, sizeof *g.stamp);
     double *q = malloc((size_t)max_np * 3 * sizeof *q);
     double *rbig = malloc(((size_t)n + 1) * sizeof *rbig);
+    double *rbound = malloc(((size_t)n + 1) * sizeof *rbound);
+    double *rv = NULL, *cv = NULL, *rpl = NULL, *cpl = NULL;
+    poly_set P;
+    memset(&P, 0, sizeof P);
     clear_field field = {0};
-    if (!g.head || !g.pos || !g.rad || !g.owner || !g.stamp || !q || !rbig) {
+    if (!g.head || !g.pos || !g.rad || !g.owner || !g.stamp || !q || !rbig || !rbound) {
         st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
         goto done;
     }
     for (size_t c = 0; c < ncell; ++c)
         g.head[c] = -1;
+    /* the polyhedra: world-frame store, bounding spheres on their own grid */
+    size_t tot_v = 0, tot_f = 0;
+    int max_nv = 0, max_nf = 0;
+    double rb_sum = 0;
+    for (int64_t i = 0; i < n; ++i) {
+        tot_v += (size_t)aggs[i].nv, tot_f += (size_t)aggs[i].nf;
+        max_nv = aggs[i].nv > max_nv ? aggs[i].nv : max_nv;
+        max_nf = aggs[i].nf > max_nf ? aggs[i].nf : max_nf;
+        double rb = 0;
+        for (int k = 0; k < aggs[i].nv; ++k) {
+            const double *x = aggs[i].v + 3 * k;
+            rb = fmax(rb, sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+        }
+        rbound[i] = rb;
+        rb_sum += rb;
+    }
+    P.v = malloc((tot_v + 1) * 3 * sizeof *P.v);
+    P.pl = malloc((tot_f + 1) * 4 * sizeof *P.pl);
+    P.voff = calloc((size_t)n + 1, sizeof *P.voff);
+    P.foff = calloc((size_t)n + 1, sizeof *P.foff);
+    rv = malloc(((size_t)max_nv + 1) * 3 * sizeof *rv);
+    cv = malloc(((size_t)max_nv + 1) * 3 * sizeof *cv);
+    rpl = malloc(((size_t)max_nf + 1) * 4 * sizeof *rpl);
+    cpl = malloc(((size_t)max_nf + 1) * 4 * sizeof *cpl);
+    P.g.h = 2.0 * rb_sum / (double)n;
+    size_t pcell = 1;
+    for (int k = 0; k < 3; ++k) {
+        P.g.lo[k] = lo[k];
+        P.g.n[k] = (int)ceil((hi[k] - lo[k]) / P.g.h);
+        if (P.g.n[k] < 1) P.g.n[k] = 1;
+        pcell *= (size_t)P.g.n[k];
+    }
+    P.g.head = malloc(pcell * sizeof *P.g.head);
+    P.g.pos = malloc(((size_t)n + 1) * 3 * sizeof *P.g.pos);
+    P.g.rad = malloc(((size_t)n + 1) * sizeof *P.g.rad);
+    P.g.owner = malloc(((size_t)n + 1) * sizeof *P.g.owner);
+    P.g.stamp = calloc((size_t)n + 1, sizeof *P.g.stamp);
+    if (!P.v || !P.pl || !P.voff || !P.foff || !rv || !cv || !rpl || !cpl || !P.g.head ||
+        !P.g.pos || !P.g.rad || !P.g.owner || !P.g.stamp) {
+        st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (placement)");
+        goto done;
+    }
+    for (size_t c = 0; c < pcell; ++c)
+        P.g.head[c] = -1;
     /* rbig[i]: the largest pebble radius of aggregates i.. (the field's cap from then on). */
     rbig[n] = 0;
     double rmin_all = 1e300;
@@ -314,6 +441,13 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
                     bmax[j] = fmax(bmax[j], x + a->pr[k]);
                 }
             }
+            for (int k = 0; k < a->nv; ++k) {
+                const double *x = a->v + 3 * k;
+                for (int j = 0; j < 3; ++j)
+                    rv[3 * k + j] =
+                        a->R[3 * j] * x[0] + a->R[3 * j + 1] * x[1] + a->R[3 * j + 2] * x[2];
+            }
+            adem_spc_mesh_planes(rv, a->f, a->nf, rpl);
             double tlo[3], thi[3];
             int fits = 1;
             for (int j = 0; j < 3; ++j) {
@@ -336,8 +470,21 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
             int since = 0;
             for (int it = 0; it <= relax; ++it) {
                 if (evaluate(&g, &c, gap, ds->cylinder, cyl) == 0) {
-                    a->placed = 1;
-                    break;
+                    /* the pebbles are clear: now the polyhedra's corners */
+                    for (int k = 0; k < a->nv; ++k)
+                        for (int j = 0; j < 3; ++j)
+                            cv[3 * k + j] = rv[3 * k + j] + c.t[j];
+                    for (int f = 0; f < a->nf; ++f) {
+                        memcpy(cpl + 4 * f, rpl + 4 * f, 3 * sizeof *cpl);
+                        cpl[4 * f + 3] = rpl[4 * f + 3] + rpl[4 * f] * c.t[0] +
+                                         rpl[4 * f + 1] * c.t[1] + rpl[4 * f + 2] * c.t[2];
+                    }
+                    c.pairs = poly_overlaps(&P, cv, a->nv, cpl, a->nf, c.t, rbound[i],
+                                            ADEM_SPC_POLY_TOL, c.push, &c.pen);
+                    if (c.pairs == 0) {
+                        a->placed = 1;
+                        break;
+                    }
                 }
                 if (it == relax) break;
                 if (c.pen < best_pen)
@@ -358,6 +505,13 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
         window_fail += window[i % 64];
         if (!a->placed) continue;
         memcpy(a->t, c.t, sizeof c.t);
+        P.voff[P.n + 1] = P.voff[P.n] + a->nv;
+        P.foff[P.n + 1] = P.foff[P.n] + a->nf;
+        memcpy(P.v + 3 * P.voff[P.n], cv, (size_t)a->nv * 3 * sizeof *cv);
+        memcpy(P.pl + 4 * P.foff[P.n], cpl, (size_t)a->nf * 4 * sizeof *cpl);
+        st = grid_insert(&P.g, c.t, rbound[i], (int32_t)P.n);
+        if (st) goto done;
+        ++P.n;
         for (int k = 0; k < a->np; ++k) {
             double x[3] = {c.t[0] + q[3 * k], c.t[1] + q[3 * k + 1], c.t[2] + q[3 * k + 2]};
             st = grid_insert(&g, x, a->pr[k], (int32_t)i);
@@ -377,6 +531,22 @@ done:
     free(g.stamp);
     free(q);
     free(rbig);
+    free(rbound);
+    free(rv);
+    free(cv);
+    free(rpl);
+    free(cpl);
+    free(P.v);
+    free(P.pl);
+    free(P.voff);
+    free(P.foff);
+    free(P.g.head);
+    free(P.g.next);
+    free(P.g.item);
+    free(P.g.pos);
+    free(P.g.rad);
+    free(P.g.owner);
+    free(P.g.stamp);
     free(field.d);
     return st;
 }

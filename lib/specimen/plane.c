@@ -898,18 +898,90 @@ static int deletable(const plane_ctx *c, int64_t i)
     return 1;
 }
 
+typedef struct local_ud {
+    int64_t *ids;
+    int n, cap;
+} local_ud;
+
+static int collect_one(void *ud, int64_t j)
+{
+    local_ud *l = ud;
+    if (l->n < l->cap) l->ids[l->n++] = j;
+    return 0;
+}
+
+static int64_t luf_find(int64_t *uf, int64_t i)
+{
+    while (uf[i] != i)
+        i = uf[i] = uf[uf[i]];
+    return i;
+}
+
+/* Would the bond graph stay connected around ball i without it? Its bonded neighbours (balls
+ * and aggregates) must be joined to each other by bonds of the balls within 6 r of it (a
+ * sufficient, local test: a deletion it allows never cuts the cluster). */
+static int stays_connected(const plane_ctx *c, int64_t i)
+{
+    enum { CAP = 256, AGG = 64 };
+    int64_t ids[CAP], uf[CAP + AGG];
+    int32_t aggs[AGG];
+    int na = 0;
+    local_ud l = {ids, 0, CAP};
+    const double *x = c->bx + 2 * i, reach = 2 * c->r + c->bgap + 1e-15 * c->r;
+    balls_near(c, x, 6 * c->r, i, collect_one, &l);
+    if (l.n == CAP) return 0;
+    /* nodes: the balls 0 .. n-1, the aggregates they bond to n .. n + na - 1 */
+    for (int k = 0; k < CAP + AGG; ++k)
+        uf[k] = k;
+    for (int k = 0; k < l.n; ++k) {
+        const double *y = c->bx + 2 * ids[k];
+        for (int m = k + 1; m < l.n; ++m) {
+            const double *w = c->bx + 2 * ids[m];
+            double dx = y[0] - w[0], dy = y[1] - w[1];
+            if (dx * dx + dy * dy <= reach * reach) uf[luf_find(uf, m)] = luf_find(uf, k);
+        }
+        int32_t as[64];
+        int nb = ball_aggs(c, y, as, 64);
+        for (int q = 0; q < nb; ++q) {
+            int slot = -1;
+            for (int t = 0; t < na && slot < 0; ++t)
+                if (aggs[t] == as[q]) slot = t;
+            if (slot < 0) {
+                if (na == AGG) return 0;
+                aggs[na] = as[q], slot = na++;
+            }
+            uf[luf_find(uf, l.n + slot)] = luf_find(uf, k);
+        }
+    }
+    /* i's neighbours: one root for all */
+    int64_t root = -1;
+    for (int k = 0; k < l.n; ++k) {
+        const double *y = c->bx + 2 * ids[k];
+        double dx = y[0] - x[0], dy = y[1] - x[1];
+        if (dx * dx + dy * dy > reach * reach) continue;
+        int64_t rk = luf_find(uf, k);
+        if (root >= 0 && rk != root) return 0;
+        root = rk;
+    }
+    int32_t as[64];
+    int nb = ball_aggs(c, x, as, 64);
+    for (int q = 0; q < nb; ++q) {
+        int slot = -1;
+        for (int t = 0; t < na && slot < 0; ++t)
+            if (aggs[t] == as[q]) slot = t;
+        if (slot < 0) return 0; /* an aggregate only i reaches here */
+        int64_t rk = luf_find(uf, l.n + slot);
+        if (root >= 0 && rk != root) return 0;
+        root = rk;
+    }
+    return 1;
+}
+
 static void ball_kill(plane_ctx *c, int64_t i)
 {
     c->alive[i] = 0;
     raster_cover(c, c->bx + 2 * i, -1);
     agg_count(c, c->bx + 2 * i, -1);
-}
-
-static void ball_revive(plane_ctx *c, int64_t i)
-{
-    c->alive[i] = 1;
-    raster_cover(c, c->bx + 2 * i, 1);
-    agg_count(c, c->bx + 2 * i, 1);
 }
 
 typedef struct count_ud {
@@ -1433,28 +1505,15 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
         if (moved + added == 0) break;
     }
 
-    /* 5. connectivity and air voids, re-balanced until both hold */
+    /* 5. connectivity first, then air voids by the true measure */
     const double px_area = c.rh * c.rh;
     const double sec_area = (rhi[0] - rlo[0]) * (rhi[1] - rlo[1]);
     const double target_px = av / 100.0 * sec_area / px_area;
-    int64_t n_perm = c.nb, perm_pos = 0, n_stack = 0, n_del = 0, n_stray = 0, n_add = 0, n_move = 0,
-            n_dropped = 0;
+    int64_t n_perm = c.nb, n_del = 0, n_stray = 0, n_add = 0, n_move = 0, n_dropped = 0;
     const double base_void = (double)c.n_void * c.rh * c.rh;
     perm = malloc(((size_t)n_perm + 1) * sizeof *perm);
-    stack = malloc(((size_t)n_perm + 1) * sizeof *stack);
+    stack = calloc((size_t)n_perm + 1, sizeof *stack); /* the Voronoi cells, pixels */
     if (!perm || !stack) goto nomem;
-    {
-        adem_spc_rng rng;
-        adem_spc_rng_seed(&rng, seed, ADEM_SPC_STREAM_VOIDS);
-        for (int64_t i = 0; i < n_perm; ++i)
-            perm[i] = i;
-        for (int64_t i = 0; i + 1 < n_perm; ++i) {
-            int64_t j = i + (int64_t)adem_spc_below(&rng, (uint64_t)(n_perm - i));
-            int64_t tmp = perm[i];
-            perm[i] = perm[j];
-            perm[j] = tmp;
-        }
-    }
     for (int iter = 0; iter < 20; ++iter) {
         int changed = 0;
         int64_t main = components(&c);
@@ -1494,45 +1553,60 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
             }
             free(has);
         }
-        /* air voids towards the target: delete at random, or give back the last deleted */
-        for (;;) {
-            double before = (double)c.n_void;
-            if (before < target_px) {
-                int64_t i = -1;
-                while (perm_pos < n_perm && i < 0) {
-                    int64_t q = perm[perm_pos++];
-                    if (c.alive[q] && deletable(&c, q)) i = q;
-                }
-                if (i < 0) break;
-                ball_kill(&c, i);
-                stack[n_stack++] = i;
-                ++n_del;
-                if ((double)c.n_void >= target_px) {
-                    if (target_px - before < (double)c.n_void - target_px) {
-                        ball_revive(&c, i);
-                        --n_stack;
-                        --n_del;
-                        --perm_pos; /* it stays first in line */
-                    }
-                    break;
-                }
-                changed = 1;
-            } else {
-                if (n_stack == 0) break;
-                int64_t i = stack[n_stack - 1];
-                ball_revive(&c, i);
-                if ((double)c.n_void <= target_px &&
-                    before - target_px < target_px - (double)c.n_void) {
-                    ball_kill(&c, i);
-                    break;
-                }
-                --n_stack;
-                --n_del;
-                changed = 1;
-                if ((double)c.n_void <= target_px) break;
-            }
-        }
         if (!changed) break;
+    }
+    {
+        /* The sites are final: each pixel outside the polygons belongs to its nearest site
+         * (kept or not) within sqrt(2) r, or to none (void from the start); a deleted site's
+         * cell is void. Sites are deleted in random order (keeping every bond of the
+         * connectivity) until the voids come as close to the target as one more allows. */
+        int64_t *cellpx = stack;
+        double voids = 0;
+        const double R = sqrt(2.0) * r, R2 = R * R;
+        for (int y = 0; y < c.rn[1]; ++y)
+            for (int u = 0; u < c.rn[0]; ++u) {
+                if (!c.out[(size_t)y * c.rn[0] + u]) continue;
+                double q[2] = {rlo[0] + (u + 0.5) * c.rh, rlo[1] + (y + 0.5) * c.rh};
+                int cu, cv;
+                bcell(&c, q, &cu, &cv);
+                int64_t best = -1;
+                double bd = R2;
+                for (int yy = cv - 1; yy <= cv + 1; ++yy) {
+                    if (yy < 0 || yy >= c.bn[1]) continue;
+                    for (int uu = cu - 1; uu <= cu + 1; ++uu) {
+                        if (uu < 0 || uu >= c.bn[0]) continue;
+                        for (int64_t j = c.head[(int64_t)yy * c.bn[0] + uu]; j >= 0;
+                             j = c.next[j]) {
+                            double dx = q[0] - c.bx[2 * j], dy = q[1] - c.bx[2 * j + 1];
+                            double dd = dx * dx + dy * dy;
+                            if (dd < bd || (dd == bd && best >= 0 && j < best)) bd = dd, best = j;
+                        }
+                    }
+                }
+                if (best < 0 || !c.alive[best])
+                    voids += 1;
+                else
+                    ++cellpx[best];
+            }
+        adem_spc_rng rng;
+        adem_spc_rng_seed(&rng, seed, ADEM_SPC_STREAM_VOIDS);
+        for (int64_t i = 0; i < n_perm; ++i)
+            perm[i] = i;
+        for (int64_t i = 0; i + 1 < n_perm; ++i) {
+            int64_t j = i + (int64_t)adem_spc_below(&rng, (uint64_t)(n_perm - i));
+            int64_t tmp = perm[i];
+            perm[i] = perm[j];
+            perm[j] = tmp;
+        }
+        for (int64_t k = 0; k < n_perm && voids < target_px; ++k) {
+            int64_t i = perm[k];
+            if (!c.alive[i] || !deletable(&c, i) || !stays_connected(&c, i)) continue;
+            double next = voids + (double)cellpx[i];
+            if (next - target_px > target_px - voids) break; /* one more overshoots by more */
+            ball_kill(&c, i);
+            voids = next;
+            ++n_del;
+        }
     }
     {
         /* a last sweep, should the loop have run out: aggregates outside the cluster are
@@ -1645,11 +1719,16 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
             free(map);
             goto nomem;
         }
-        for (int64_t i = 0; i < c.nb; ++i)
-            if (map[i] >= 0) {
-                double *x = s->mastic_pos + 3 * map[i];
-                x[axis] = pos, x[iu] = c.bx[2 * i], x[iv] = c.bx[2 * i + 1];
-            }
+        s->void_pos = malloc(((size_t)(c.nb - nm) + 1) * 3 * sizeof(double));
+        if (!s->void_pos) {
+            free(map);
+            goto nomem;
+        }
+        for (int64_t i = 0; i < c.nb; ++i) {
+            double *x =
+                map[i] >= 0 ? s->mastic_pos + 3 * map[i] : s->void_pos + 3 * s->n_void_sites++;
+            x[axis] = pos, x[iu] = c.bx[2 * i], x[iv] = c.bx[2 * i + 1];
+        }
         /* mastic-aggregate bonds by (aggregate, pebble, ball), then mastic-mastic by (i, j) */
         size_t cap = 1024, nbond = 0;
         int64_t *bb = malloc(cap * 2 * sizeof *bb);
@@ -1791,50 +1870,74 @@ done:
 
 /* ---------------------------------------------------------------- statistics */
 
-/* Void pixels and outside pixels of the section on a raster of pixel h. */
-static int measure_voids(const adem_specimen *s, const pagg *ag, double h, double *void_area,
-                         double *out_area)
+/* The section on a raster of pixel h: outside the polygons (*out_area), of that the area no
+ * kept ball centre is within sqrt(2) r of (*void_any, today's rule), the area whose nearest
+ * site (kept ball or deleted site) within sqrt(2) r is not a kept ball (*void_true: the
+ * Voronoi rule; NaN when the deleted sites are not known) and the area no site is within
+ * sqrt(2) r of (*unreached), m^2. */
+static int measure_voids(const adem_specimen *s, const pagg *ag, double h, double *void_any,
+                         double *void_true, double *unreached, double *out_area)
 {
     const adem_spc_plane *P = &s->plane;
     int rn[2] = {(int)ceil((P->rect_hi[0] - P->rect_lo[0]) / h),
                  (int)ceil((P->rect_hi[1] - P->rect_lo[1]) / h)};
     size_t npx = (size_t)rn[0] * rn[1];
-    unsigned char *out = malloc(npx), *cov = calloc(npx, 1);
-    if (!out || !cov) {
+    const int known = s->n_void_sites == s->mastic_deleted;
+    const int64_t ns = s->n_mastic + (known ? s->n_void_sites : 0);
+    const double r = s->def.mastic_radius, R = sqrt(2.0) * r, R2 = R * R;
+    unsigned char *out = malloc(npx);
+    double *site = malloc(((size_t)ns + 1) * 2 * sizeof *site);
+    double *box = malloc(((size_t)ns + 1) * 4 * sizeof *box);
+    grid2 gs = {0};
+    int ok = out && site && box;
+    if (ok) {
+        for (int64_t i = 0; i < ns; ++i) {
+            const double *x =
+                i < s->n_mastic ? s->mastic_pos + 3 * i : s->void_pos + 3 * (i - s->n_mastic);
+            site[2 * i] = x[P->iu], site[2 * i + 1] = x[P->iv];
+            box[4 * i] = site[2 * i] - R, box[4 * i + 1] = site[2 * i + 1] - R;
+            box[4 * i + 2] = site[2 * i] + R, box[4 * i + 3] = site[2 * i + 1] + R;
+        }
+        grid2_setup(&gs, P->rect_lo, P->rect_hi, R);
+        ok = grid2_build(&gs, ns, box) == 0;
+    }
+    free(box);
+    if (!ok) {
         free(out);
-        free(cov);
+        free(site);
+        grid2_free(&gs);
         return -1;
     }
     raster_mask(out, P->rect_lo, h, rn, ag, s->n_agg);
-    const double r = s->def.mastic_radius, R = sqrt(2.0) * r, R2 = R * R;
     const double *lo = P->rect_lo;
-    for (int64_t i = 0; i < s->n_mastic; ++i) {
-        double x[2] = {s->mastic_pos[3 * i + P->iu], s->mastic_pos[3 * i + P->iv]};
-        int u0 = (int)floor((x[0] - R - lo[0]) / h), u1 = (int)ceil((x[0] + R - lo[0]) / h);
-        int v0 = (int)floor((x[1] - R - lo[1]) / h), v1 = (int)ceil((x[1] + R - lo[1]) / h);
-        u0 = u0 < 0 ? 0 : u0, v0 = v0 < 0 ? 0 : v0;
-        u1 = u1 >= rn[0] ? rn[0] - 1 : u1, v1 = v1 >= rn[1] ? rn[1] - 1 : v1;
-        for (int y = v0; y <= v1; ++y) {
-            double dy = lo[1] + (y + 0.5) * h - x[1];
-            for (int u = u0; u <= u1; ++u) {
-                double dx = lo[0] + (u + 0.5) * h - x[0];
-                if (dx * dx + dy * dy <= R2) cov[(size_t)y * rn[0] + u] = 1;
-            }
-        }
-    }
-    int64_t n_out = 0, n_void = 0;
+    int64_t n_out = 0, n_any = 0, n_true = 0, n_unr = 0;
     for (int y = 0; y < rn[1]; ++y)
         for (int u = 0; u < rn[0]; ++u) {
             size_t i = (size_t)y * rn[0] + u;
-            if (!out[i] || lo[0] + (u + 0.5) * h > P->rect_hi[0] ||
-                lo[1] + (y + 0.5) * h > P->rect_hi[1])
-                continue;
+            double q[2] = {lo[0] + (u + 0.5) * h, lo[1] + (y + 0.5) * h};
+            if (!out[i] || q[0] > P->rect_hi[0] || q[1] > P->rect_hi[1]) continue;
             ++n_out;
-            n_void += !cov[i];
+            size_t cell = grid2_cell(&gs, q);
+            double best = R2;
+            int64_t owner = -1;
+            int any = 0; /* a kept ball within sqrt(2) r */
+            for (int64_t e = gs.start[cell]; e < gs.start[cell + 1]; ++e) {
+                int32_t k = gs.item[e];
+                double dx = q[0] - site[2 * k], dy = q[1] - site[2 * k + 1];
+                double dd = dx * dx + dy * dy;
+                if (dd <= best && (dd < best || owner < 0 || k < owner)) best = dd, owner = k;
+                any |= k < s->n_mastic && dd <= R2;
+            }
+            n_any += !any;
+            n_unr += owner < 0;
+            n_true += owner < 0 || owner >= s->n_mastic;
         }
     free(out);
-    free(cov);
-    *void_area = (double)n_void * h * h;
+    free(site);
+    grid2_free(&gs);
+    *void_any = (double)n_any * h * h;
+    *void_true = known ? (double)n_true * h * h : NAN;
+    *unreached = known ? (double)n_unr * h * h : NAN;
     *out_area = (double)n_out * h * h;
     return 0;
 }
@@ -1914,19 +2017,53 @@ adem_status adem_specimen_plane_section_stats_get(adem_plane_section_stats *out,
     o->disk_area_error_max = err_max;
     o->disk_shape_error = s->n_agg > 0 ? serr / (double)s->n_agg : 0;
     o->disk_fraction = a_union / A;
-    double v1, out1, v2, out2;
-    int bad =
-        measure_voids(s, ag, 0.05 * r, &v1, &out1) || measure_voids(s, ag, 0.025 * r, &v2, &out2);
+    double v1, t1, u1, out1, v2, t2, u2, out2;
+    int bad = measure_voids(s, ag, 0.05 * r, &v1, &t1, &u1, &out1) ||
+              measure_voids(s, ag, 0.025 * r, &v2, &t2, &u2, &out2);
     free(ag);
     free(uv);
     if (bad) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory (raster)", __func__);
     o->air_voids_pct = 100.0 * v1 / A;
     o->air_voids_raster_error_pct = 100.0 * fabs(v1 - v2) / A;
     o->mastic_area_fraction = (out1 - v1) / A;
+    o->air_voids_true_pct = 100.0 * t1 / A;
+    o->air_voids_true_raster_error_pct = 100.0 * fabs(t1 - t2) / A;
+    o->air_voids_unreached_pct = 100.0 * u1 / A;
+    o->mastic_true_area_fraction = (out1 - t1) / A;
     const double vball = 4.0 / 3.0 * ADEM_SPC_PI * r * r * r;
+    const double accounted = isfinite(t1) ? out1 - t1 : out1 - v1;
     o->mastic_density = s->design.mastic_density;
     o->mastic_ball_density =
-        s->n_mastic > 0 ? o->mastic_density * (out1 - v1) / (double)s->n_mastic * t / vball : 0;
+        s->n_mastic > 0 ? o->mastic_density * accounted / (double)s->n_mastic * t / vball : 0;
+    /* gradation of the section: its stones by sieve size and polygon area */
+    {
+        const adem_specimen_def *d = &s->def;
+        const int c = s->design.coarse_index, ns = d->n_sieves;
+        const double pc = d->passing_pct[c];
+        o->n_sieves = ns;
+        double m_coarse = d->aggregate_density * a_poly * t;
+        double m_fine = accounted * t * s->design.mastic_density * s->design.fines_mass_ratio;
+        for (int i = 0; i < ns; ++i) {
+            o->sieve_size[i] = d->sieve_size[i];
+            o->passing_target_pct[i] = d->passing_pct[i];
+            if (i > c) continue;
+            o->coarse_passing_target_pct[i] = 100.0 * (d->passing_pct[i] - pc) / (100.0 - pc);
+            double pass = 0, s2 = 0, pt = o->coarse_passing_target_pct[i] / 100.0;
+            for (int64_t a = 0; a < s->n_agg; ++a) {
+                if (s->agg_size[a] < d->sieve_size[i]) pass += P->poly_area[a];
+                s2 += P->poly_area[a] * P->poly_area[a];
+            }
+            o->coarse_passing_pct[i] = a_poly > 0 ? 100.0 * pass / a_poly : 0;
+            o->coarse_passing_se_pct[i] =
+                a_poly > 0 ? 100.0 * sqrt(pt * (1 - pt) * s2) / a_poly : 0;
+            o->passing_pct[i] =
+                m_coarse + m_fine > 0
+                    ? 100.0 * (m_fine + d->aggregate_density * pass * t) / (m_coarse + m_fine)
+                    : 0;
+        }
+        for (int i = c + 1; i < ns; ++i)
+            o->passing_pct[i] = pc > 0 ? o->passing_pct[c] * d->passing_pct[i] / pc : 0;
+    }
     o->mastic_ball_mass = o->mastic_ball_density * vball;
     o->aggregate_clump_density = v_union > 0 ? s->def.aggregate_density * a_poly * t / v_union : 0;
     o->clump_factor_min = s->n_agg > 0 ? fmin_ : 0;

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "specimen/aperture.h"
 #include "specimen/geom.h"
 #include "specimen/heap.h"
 #include "specimen/rng.h"
@@ -31,9 +32,9 @@ static double truncated_normal(adem_spc_rng *rng, double mean, double sd, double
     return mean;
 }
 
-adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, double size,
-                                uint64_t index)
+adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, uint64_t index)
 {
+    const double size = 1.0; /* the unit shape; adem_spc_shape_scale gives it its size */
     memset(a, 0, sizeof *a);
     adem_spc_rng rng;
     adem_spc_rng_seed(&rng, def->seed, ADEM_SPC_STREAM_SHAPE + index);
@@ -122,9 +123,21 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, d
     a->angularity =
         area / adem_spc_ellipsoid_area(0.5 * k * ext[0], 0.5 * k * ext[1], 0.5 * k * ext[2]);
     a->volume = vol;
-    a->size = size;
     a->index = index;
+    double work[10 * 256 + 8];
+    a->size = adem_spc_aperture(a->v, nv, work, NULL);
     return ADEM_OK;
+}
+
+void adem_spc_shape_scale(adem_spc_agg *a, double size)
+{
+    const double f = size / a->size;
+    for (int i = 0; i < 3 * a->nv; ++i)
+        a->v[i] *= f;
+    for (int k = 0; k < 3; ++k)
+        a->extent[k] *= f;
+    a->volume *= f * f * f;
+    a->size = size;
 }
 
 /* k-th smallest of x[0..n) (0-based), reordering x: quickselect with a median-of-three pivot

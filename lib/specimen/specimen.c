@@ -46,12 +46,13 @@ void adem_specimen_def_init(adem_specimen_def *def)
     def->fill_mastic = 1;
     def->mastic_radius = 1e-3;
     def->lattice = ADEM_LATTICE_FCC;
-    def->mastic_overlap_ratio = 0.5;
+    def->mastic_overlap_ratio = 0.8;
     def->mastic_relocate = 1;
     def->bond_gap_ratio = 0.25;
     def->seed = 1;
     def->threads = 0;
     def->clump_resolution = 32;
+    def->mastic_fill_spacing = 1.5;
 }
 
 adem_specimen *adem_spc_alloc(void)
@@ -416,6 +417,8 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     double vc = 0, vpeb = 0, pass_vol[ADEM_SPECIMEN_MAX_SIEVES] = {0};
     double err_sum = 0, serr_sum = 0, el = 0, fl = 0, an = 0;
     int32_t pmin = 0, pmax = 0;
+    double *agg_v = malloc(((size_t)s->n_agg + 1) * sizeof *agg_v);
+    if (!agg_v) return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_stats_get: out of memory");
     for (int64_t a = 0; a < s->n_agg; ++a) {
         double va = s->agg_volume[a];
         if (s->is_section && !s->plane.on) {
@@ -424,6 +427,7 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
             va = slab_volume(vv, ff, (int)(s->face_off[a + 1] - s->face_off[a]), s->sec_normal, cs,
                              half);
         }
+        agg_v[a] = va;
         vc += va;
         vpeb += va * (1.0 - s->agg_err[a]);
         for (int i = 0; i <= c; ++i)
@@ -472,20 +476,60 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     o->mastic_solid_fraction = (double)s->n_mastic * vball / V;
     if (vc < V)
         o->mastic_fill_ratio = (double)s->mastic_sites * 4.0 * sqrt(2.0) * r * r * r / (V - vc);
-    o->mastic_ball_density = filled ? ds->mastic_density * s->share_volume / vball : 0;
+    /* True volumetrics; the balls' density from the cells they account for. */
+    adem_spc_voids tv = {0};
+    o->air_voids_true_pct = o->air_voids_true_se_pct = o->air_voids_unreached_pct = NAN;
+    o->mastic_true_fraction = NAN;
+    adem_plane_section_stats ps;
+    memset(&ps, 0, sizeof ps);
+    if (s->plane.on) {
+        /* a plane section: the true area measure (a fraction of the area is one of the
+         * volume of the sample of thickness t) */
+        adem_status st = adem_specimen_plane_section_stats_get(&ps, s);
+        if (st) {
+            free(agg_v);
+            return st;
+        }
+        o->air_voids_true_pct = ps.air_voids_true_pct;
+        o->air_voids_true_se_pct = ps.air_voids_true_raster_error_pct;
+        o->air_voids_unreached_pct = ps.air_voids_unreached_pct;
+        o->mastic_true_fraction = ps.mastic_true_area_fraction;
+    } else {
+        adem_status st = adem_spc_true_voids(s, 1000000, &tv);
+        if (st) {
+            free(agg_v);
+            return st;
+        }
+        o->air_voids_true_pct = 100.0 * tv.void_frac;
+        o->air_voids_true_se_pct = 100.0 * tv.se;
+        o->air_voids_unreached_pct = 100.0 * tv.unreached_frac;
+        o->mastic_true_fraction = tv.mastic_frac;
+        o->volume_samples = tv.samples;
+    }
+    const double cell = isfinite(o->mastic_true_fraction) && s->n_mastic > 0
+                            ? o->mastic_true_fraction * V / (double)s->n_mastic
+                            : 4.0 * sqrt(2.0) * r * r * r;
+    o->mastic_ball_density = filled ? ds->mastic_density * cell / vball : 0;
     o->aggregate_clump_density = vpeb > 0 ? d->aggregate_density * vc / vpeb : 0;
-    /* Gradation: coarse by sieve size; fines from the mastic (or the mix design if none). */
+    /* Gradation: coarse by sieve size (square aperture), by mass; fines from the mastic (its
+     * true volume where known), or from the mix design if none. */
     double m_coarse = d->aggregate_density * vc;
-    double m_fine =
-        filled ? (double)s->n_mastic * s->share_volume * ds->mastic_density * ds->fines_mass_ratio
-               : m_coarse * d->passing_pct[c] / (100.0 - d->passing_pct[c]);
+    double v_mastic = isfinite(o->mastic_true_fraction) ? o->mastic_true_fraction * V
+                                                        : (double)s->n_mastic * s->share_volume;
+    double m_fine = filled ? v_mastic * ds->mastic_density * ds->fines_mass_ratio
+                           : m_coarse * d->passing_pct[c] / (100.0 - d->passing_pct[c]);
     for (int i = 0; i <= c; ++i) {
         o->coarse_passing_pct[i] = vc > 0 ? 100.0 * pass_vol[i] / vc : 0;
+        double s2 = 0, pt = o->coarse_passing_target_pct[i] / 100.0;
+        for (int64_t a = 0; a < s->n_agg; ++a)
+            s2 += agg_v[a] * agg_v[a];
+        o->coarse_passing_se_pct[i] = vc > 0 ? 100.0 * sqrt(pt * (1 - pt) * s2) / vc : 0;
         o->passing_pct[i] =
             m_coarse + m_fine > 0
                 ? 100.0 * (m_fine + d->aggregate_density * pass_vol[i]) / (m_coarse + m_fine)
                 : 0;
     }
+    free(agg_v);
     for (int i = c + 1; i < ns; ++i)
         o->passing_pct[i] =
             d->passing_pct[c] > 0 ? o->passing_pct[c] * d->passing_pct[i] / d->passing_pct[c] : 0;
@@ -515,11 +559,8 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
     }
     o->max_mould_excess = ex;
     if (s->plane.on) {
-        /* a plane section: air voids by the true area measure, densities as the plane
+        /* a plane section: air voids by the area measures, densities as the plane
          * statistics give them */
-        adem_plane_section_stats ps;
-        adem_status st = adem_specimen_plane_section_stats_get(&ps, s);
-        if (st) return st;
         o->air_voids_target_pct = ps.air_voids_target_pct;
         o->air_voids_pct = ps.air_voids_pct;
         o->mastic_fraction = ps.mastic_area_fraction;
@@ -530,6 +571,8 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
             vc < V ? (double)s->mastic_sites * 2.0 * sqrt(3.0) * r * r * s->sec_thickness / (V - vc)
                    : 0;
     }
+    adem_status st = adem_spc_max_penetration(s, &o->max_polyhedron_penetration);
+    if (st) return st;
     return adem_spc_max_overlap(s, &o->max_aggregate_overlap);
 }
 
@@ -856,10 +899,19 @@ adem_status adem_specimen_section(adem_specimen **out, const adem_specimen *src,
     }
     s->n_mastic = nm;
     s->mastic_pos = malloc(((size_t)nm + 1) * 3 * sizeof(double));
-    if (!s->mastic_pos) goto nomem;
+    s->void_pos = malloc(((size_t)src->n_void_sites + 1) * 3 * sizeof(double));
+    if (!s->mastic_pos || !s->void_pos) goto nomem;
     for (int64_t i = 0; i < src->n_mastic; ++i)
         if (mmap[i] >= 0)
             memcpy(s->mastic_pos + 3 * mmap[i], src->mastic_pos + 3 * i, 3 * sizeof(double));
+    /* the deleted sites in the slab, for the true air voids (unknown if the source's are) */
+    for (int64_t i = 0; i < src->n_void_sites; ++i) {
+        const double *x = src->void_pos + 3 * i;
+        if (fabs(n[0] * x[0] + n[1] * x[1] + n[2] * x[2] - c) <= half)
+            memcpy(s->void_pos + 3 * s->n_void_sites++, x, 3 * sizeof(double));
+    }
+    s->mastic_deleted =
+        src->n_void_sites == src->mastic_deleted ? s->n_void_sites : src->mastic_deleted;
     /* Bonds whose two spheres survive; body indices renumbered, order kept. */
     {
         int64_t nb = 0;

@@ -34,7 +34,7 @@ typedef struct adem_spc_design {
 /* One aggregate while a specimen is being generated: shape in its local frame (centroid at
  * the origin), then its pose. */
 typedef struct adem_spc_agg {
-    double size;    /* sieve size, m */
+    double size;    /* sieve size (square aperture), m */
     uint64_t index; /* draw index (selects its random streams) */
     int nv, nf, np;
     double *v;        /* 3 nv, local */
@@ -88,6 +88,10 @@ struct adem_specimen {
     double *mastic_pos;
     int64_t mastic_sites, mastic_deleted;
     double share_volume;
+    /* Deleted sites (air voids), 3 each: with the kept balls, the sites of the true air-void
+     * measure. Known when n_void_sites == mastic_deleted (a file of schema 1 holds none). */
+    double *void_pos;
+    int64_t n_void_sites;
 
     int64_t n_bond;
     int64_t *bond_body; /* 2 per bond */
@@ -109,11 +113,15 @@ adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design 
                             adem_spc_agg **out, int64_t *n_out);
 
 /* shape.c */
-adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, double size,
-                                uint64_t index);
+/* The shape of draw `index` at unit scale (its generating-axis extents 1/e, 1, f), with its
+ * aperture in a->size; adem_spc_shape_scale then scales it to the sieve size `size`. */
+adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, uint64_t index);
+void adem_spc_shape_scale(adem_spc_agg *a, double size);
 adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def);
 void adem_spc_agg_free(adem_spc_agg *a);
 
+/* Placement keeps every vertex of a polyhedron at most this deep inside another one, m. */
+#define ADEM_SPC_POLY_TOL 5e-5
 /* pack.c: places aggs (sorted largest first) in [lo, hi] (a cylinder if ds->cylinder). */
 adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_def *def,
                            const adem_spc_design *ds, const double lo[3], const double hi[3],
@@ -121,8 +129,23 @@ adem_status adem_spc_place(adem_spc_agg *aggs, int64_t n, const adem_specimen_de
 
 /* mastic.c: fills mastic, deletes air voids, finds bonds (replacing any previous ones). */
 adem_status adem_spc_fill_mastic(adem_specimen *s);
+
+/* True volumetrics of a 3-D specimen (mastic.c): fractions of the region's volume (the mould,
+ * or a section's slab) on a stratified sample of about n_samples points. */
+typedef struct adem_spc_voids {
+    double void_frac;      /* outside the polyhedra, not accounted for by a kept ball */
+    double se;             /* its standard error, sqrt(p (1 - p) / N) */
+    double unreached_frac; /* outside the polyhedra and farther than sqrt(2) r from any site */
+    double mastic_frac;    /* accounted for by the kept balls */
+    double agg_frac;       /* inside a polyhedron */
+    int64_t samples;
+} adem_spc_voids;
+/* NaN figures when the deleted sites are not known (a specimen read from a file). */
+adem_status adem_spc_true_voids(const adem_specimen *s, int64_t n_samples, adem_spc_voids *out);
 /* Largest overlap of two pebbles of different aggregates, m. */
 adem_status adem_spc_max_overlap(const adem_specimen *s, double *out);
+/* Deepest vertex of a polyhedron inside another polyhedron (distance to its nearest face), m. */
+adem_status adem_spc_max_penetration(const adem_specimen *s, double *out);
 
 /* plane.c */
 /* Cross-section of the convex polyhedron (nv vertices v, nf triangles f) with the plane

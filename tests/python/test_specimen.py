@@ -65,7 +65,11 @@ def test_stats_against_def(spec):
     assert st["bonds"] == st["bonds_mastic_mastic"] + st["bonds_mastic_aggregate"]
     assert st["n_sieves"] == 10 and st["sieve_size"].shape == (10,)
     assert st["air_voids_target_pct"] == 4.0
-    assert abs(st["air_voids_pct"] - 4.0) <= 0.2
+    # true air voids at the target, or every site kept where more than it is unreached (the
+    # pockets at the walls of this small box); one cell is 0.03 % of it
+    assert abs(st["air_voids_true_pct"] - max(4.0, st["air_voids_unreached_pct"])) <= 0.5
+    assert 0 < st["air_voids_true_se_pct"] < 0.1
+    assert st["max_polyhedron_penetration"] <= 5e-5 + 1e-12
     assert st["mould_volume"] == pytest.approx(0.03 * 0.03 * 0.025, rel=1e-12)
     total = st["aggregate_fraction"] + st["mastic_fraction"] + st["air_voids_pct"] / 100
     assert total == pytest.approx(1.0, abs=1e-9)
@@ -201,15 +205,24 @@ def test_plane_section(spec, tmp_path):
         assert st["aggregates"] == c["aggregates"] and st["mastic_balls"] == c["mastic"]
         assert st["cluster_mastic_fraction"] >= 0.99
         assert st["cluster_aggregates"] == st["aggregates"]
-        assert st["air_voids_unfillable_pct"] < 20.0
-        assert abs(st["air_voids_pct"] - 20.0) <= 0.5  # the creation's tolerance
+        assert st["air_voids_unreached_pct"] < 20.0
+        assert abs(st["air_voids_true_pct"] - 20.0) <= 0.5  # the creation's tolerance
+        assert st["air_voids_pct"] <= st["air_voids_true_pct"] + 1e-9
         assert abs(st["top_gap"]) <= 1e-12 and abs(st["bottom_gap"]) <= 1e-12
         poly = p.section_polygon(0)
         assert poly.shape[0] >= 3 and poly.shape[1] == 3 and np.all(poly[:, 1] == mid)
         path = tmp_path / "plane.h5"
         p.save(path)
         with asphaltdem.Specimen.load(path) as q:
-            assert q.plane_section_stats() == st
+            # the file has no deleted sites: no true measure after loading, the rest the same
+            sq = q.plane_section_stats()
+            true_fields = ("air_voids_true_pct", "air_voids_true_raster_error_pct",
+                           "air_voids_unreached_pct", "mastic_true_area_fraction",
+                           "mastic_ball_density", "mastic_ball_mass", "passing_pct")
+            assert np.isnan(sq["air_voids_true_pct"])
+            for k in st:
+                if k not in true_fields:
+                    assert np.all(sq[k] == st[k]), k
     with pytest.raises(asphaltdem.Error, match="normal_axis = 5"):
         spec.plane_section(normal_axis=5)
     with pytest.raises(asphaltdem.Error, match="not a plane section"):

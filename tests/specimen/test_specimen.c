@@ -5,6 +5,7 @@
  * creep cylinder are in tests/bench/bench_specimen.c. */
 #include "testutil.h"
 
+#include "specimen/aperture.h"
 #include "specimen/geom.h"
 #include "specimen/specimen_impl.h"
 
@@ -263,6 +264,185 @@ START_TEST(test_gradation)
 }
 END_TEST
 
+/* ---------------------------------------------------------------- sieve size by aperture */
+
+/* The 8 corners of an a x b x c box centred at the origin, turned by the unit quaternion q. */
+static void box_corners(double a, double b, double c, const double q[4], double v[24])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                   2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                   2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+    for (int i = 0; i < 8; ++i) {
+        double p[3] = {(i & 1 ? 0.5 : -0.5) * a, (i & 2 ? 0.5 : -0.5) * b,
+                       (i & 4 ? 0.5 : -0.5) * c};
+        for (int j = 0; j < 3; ++j)
+            v[3 * i + j] = R[3 * j] * p[0] + R[3 * j + 1] * p[1] + R[3 * j + 2] * p[2];
+    }
+}
+
+START_TEST(test_aperture_known_shapes)
+{
+    /* Sphere of diameter d: 4000 points on it (Fibonacci). Their hull lies inside the sphere
+     * and contains the ball of radius R cos(alpha), alpha = 0.0405 rad the largest angular gap
+     * between the points (measured on 20000 random directions), so the aperture is in
+     * [d (1 - 8.2e-4), d]. */
+    const int N = 4000;
+    const double d = 0.012;
+    double *sp = malloc(3 * N * sizeof *sp);
+    for (int i = 0; i < N; ++i) {
+        double z = 1.0 - (i + 0.5) * 2.0 / N, rho = sqrt(1 - z * z),
+               phi = ADEM_SPC_PI * (3 - sqrt(5.0)) * i;
+        sp[3 * i] = 0.5 * d * rho * cos(phi), sp[3 * i + 1] = 0.5 * d * rho * sin(phi);
+        sp[3 * i + 2] = 0.5 * d * z;
+    }
+    double ap = 0, n[3];
+    ADEM_OK_OR_FAIL(adem_specimen_aperture_compute(&ap, n, sp, (size_t)N));
+    printf("aperture: sphere d = %g m: %.9g m\n", d, ap);
+    ck_assert_msg(ap <= d * (1 + 1e-12) && ap >= d * (1 - 1e-3),
+                  "sphere of diameter %g: aperture %.9g outside [d (1 - 1e-3), d] (the "
+                  "4000-point hull lies between the sphere and its ball shrunk by 8.2e-4)",
+                  d, ap);
+    ADEM_ASSERT_REL(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0, 1e-12, "unit passage");
+    free(sp);
+
+    /* Cube and boxes: min(b, (b + c) / sqrt 2) for a >= b >= c; both regimes (c/b above and
+     * below sqrt 2 - 1). Along the points' frame axes the search finds the optimum exactly;
+     * turned arbitrarily, the local search stops at steps of 1e-4 rad near a V-shaped
+     * minimum of slope about the diagonal: 2e-4 relative (measured worst 9e-5 over 300
+     * turns). */
+    static const double boxes[][3] = {{1, 1, 1},   {3, 2, 1},   {3, 2, 0.5}, {3, 2, 0.3},
+                                      {5, 1, 0.9}, {2, 2, 0.2}, {1, 1, 0.5}};
+    const double id[4] = {1, 0, 0, 0};
+    for (size_t t = 0; t < sizeof boxes / sizeof boxes[0]; ++t) {
+        double a = 4e-3 * boxes[t][0], b = 4e-3 * boxes[t][1], c = 4e-3 * boxes[t][2];
+        double want = fmin(b, (b + c) / sqrt(2.0)), v[24];
+        box_corners(a, b, c, id, v);
+        ADEM_OK_OR_FAIL(adem_specimen_aperture_compute(&ap, NULL, v, 8));
+        ADEM_ASSERT_REL(ap, want, 1e-12, "box along its axes: exact");
+        for (int r = 0; r < 8; ++r) {
+            double q[4] = {sin(1.3 * r + 1 + t), cos(0.7 * r + t), sin(2.1 * r),
+                           cos(1.9 * r + 0.3)};
+            double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            for (int k = 0; k < 4; ++k)
+                q[k] /= l;
+            box_corners(a, b, c, q, v);
+            ADEM_OK_OR_FAIL(adem_specimen_aperture_compute(&ap, NULL, v, 8));
+            ck_assert_msg(ap >= want * (1 - 1e-12) && ap <= want * (1 + 2e-4),
+                          "box %g x %g x %g turned (%d): aperture %.9g, expected %.9g (never "
+                          "below it, at most 2e-4 above: the local search's last step)",
+                          a, b, c, r, ap, want);
+        }
+    }
+
+    /* Bad input names the argument and the value. */
+    ADEM_ASSERT_FAILS(adem_specimen_aperture_compute(&ap, NULL, boxes[0], 0), ADEM_ERR_INVALID,
+                      "n_points = 0");
+    double bad[6] = {0, 0, 0, 1, NAN, 0};
+    ADEM_ASSERT_FAILS(adem_specimen_aperture_compute(&ap, NULL, bad, 2), ADEM_ERR_INVALID,
+                      "points[4]");
+    ck_assert_msg(isnan(ap), "aperture %g after a failure, expected NaN", ap);
+    ADEM_ASSERT_FAILS(adem_specimen_aperture_compute(NULL, NULL, bad, 2), ADEM_ERR_NULL, "out");
+}
+END_TEST
+
+START_TEST(test_aperture_generated)
+{
+    /* The default generator's aggregates against a search 60 times finer: 4000 directions on
+     * the half sphere, each with the exact smallest square. That grid's best is an upper
+     * bound of the true aperture; the library's global + local search must come within 5e-3
+     * of it (its measured worst against a 20000-direction search with 12 local searches is
+     * 4.9e-3, the mean 8e-5) and never below the exact square of its own direction. */
+    adem_specimen_def d;
+    adem_specimen_def_init(&d);
+    double work[10 * 256 + 8], uv[512], sum = 0, worst = 0;
+    const int n_shapes = 24, grid = 4000;
+    for (int i = 0; i < n_shapes; ++i) {
+        adem_spc_agg a;
+        ADEM_OK_OR_FAIL(adem_spc_shape_make(&a, &d, (uint64_t)(1000 + i)));
+        double n[3];
+        double ap = adem_spc_aperture(a.v, a.nv, work, n);
+        double best = 1e300;
+        for (int k = 0; k <= grid; ++k) {
+            double m[3];
+            if (k < grid) {
+                double z = 1.0 - (k + 0.5) / grid, rho = sqrt(1.0 - z * z);
+                double phi = ADEM_SPC_PI * (3.0 - sqrt(5.0)) * k;
+                m[0] = rho * cos(phi), m[1] = rho * sin(phi), m[2] = z;
+            } else
+                memcpy(m, n, sizeof m); /* last: the library's own direction */
+            double e1[3] = {fabs(m[0]) < 0.9 ? 1 : 0, fabs(m[0]) < 0.9 ? 0 : 1, 0}, e2[3];
+            double dt = e1[0] * m[0] + e1[1] * m[1] + e1[2] * m[2], l = 0;
+            for (int j = 0; j < 3; ++j)
+                e1[j] -= dt * m[j], l += e1[j] * e1[j];
+            for (int j = 0; j < 3; ++j)
+                e1[j] /= sqrt(l);
+            e2[0] = m[1] * e1[2] - m[2] * e1[1], e2[1] = m[2] * e1[0] - m[0] * e1[2];
+            e2[2] = m[0] * e1[1] - m[1] * e1[0];
+            for (int q = 0; q < a.nv; ++q) {
+                const double *x = a.v + 3 * q;
+                uv[2 * q] = e1[0] * x[0] + e1[1] * x[1] + e1[2] * x[2];
+                uv[2 * q + 1] = e2[0] * x[0] + e2[1] * x[1] + e2[2] * x[2];
+            }
+            double f = adem_spc_square2(uv, a.nv, work);
+            if (k == grid)
+                ADEM_ASSERT_REL(ap, f, 1e-12, "the result is its direction's exact square");
+            else
+                best = fmin(best, f);
+        }
+        double rel = (ap - best) / best;
+        sum += rel / n_shapes;
+        worst = fmax(worst, rel);
+        ck_assert_msg(rel <= 5e-3,
+                      "aggregate %d: aperture %.9g, a 4000-direction search finds "
+                      "%.9g (more than 5e-3 lower)",
+                      i, ap, best);
+        adem_spc_agg_free(&a);
+    }
+    printf("aperture: %d default aggregates against a 4000-direction search: mean %.2e, worst "
+           "%.2e (negative: the library lower)\n",
+           n_shapes, sum, worst);
+
+    /* Generation: every aggregate's sieve size is the aperture of its polyhedron, recomputed
+     * in the world frame, where the search's grid meets the body in another orientation and
+     * may stop in another local minimum: the two agree within the search's accuracy (mean
+     * below 1e-3; at most 3e-2, the worst seen being 1.7 % in one of ~300) and the size lies
+     * in one sieve class. */
+    adem_specimen_def g;
+    box_def(&g, 0.05, 0.05, 0.04);
+    g.fill_mastic = 0;
+    adem_specimen *s = generate_ok(&g);
+    int64_t na = adem_specimen_aggregate_count(s);
+    double mean = 0, wmax = 0;
+    for (int64_t k = 0; k < na; ++k) {
+        adem_aggregate_info in;
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, k, &in));
+        double v[3 * 256], ap;
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate_shape(s, k, v, 3 * 256, NULL, 0));
+        ADEM_OK_OR_FAIL(adem_specimen_aperture_compute(&ap, NULL, v, (size_t)in.n_vertices));
+        double rel = fabs(ap - in.sieve_size) / in.sieve_size;
+        mean += rel / (double)na;
+        wmax = fmax(wmax, rel);
+        ck_assert_msg(rel <= 3e-2,
+                      "aggregate %lld: sieve size %.9g m, aperture of its "
+                      "polyhedron %.9g m",
+                      (long long)k, in.sieve_size, ap);
+        ck_assert_msg(in.sieve_size >= g.coarse_limit && in.sieve_size < g.sieve_size[0],
+                      "aggregate %lld: sieve size %g m outside [%g, %g)", (long long)k,
+                      in.sieve_size, g.coarse_limit, g.sieve_size[0]);
+        ck_assert_msg(in.extent[1] > in.sieve_size,
+                      "aggregate %lld: intermediate extent %g m not above its aperture %g m "
+                      "(a rounded cross-section passes a square turned on it)",
+                      (long long)k, in.extent[1], in.sieve_size);
+    }
+    printf("aperture: %lld aggregates of a 50x50x40 mm box: |sieve size - aperture in the "
+           "world frame| mean %.2e, worst %.2e\n",
+           (long long)na, mean, wmax);
+    ck_assert_msg(mean <= 1e-3, "mean |sieve size - aperture| %g above 1e-3", mean);
+    adem_specimen_destroy(s);
+}
+END_TEST
+
 /* ---------------------------------------------------------------- volumes, voids, geometry */
 
 static adem_specimen *g_box; /* 50 x 50 x 40 mm AC13 with mastic, shared by a TCase */
@@ -295,10 +475,36 @@ START_TEST(test_air_voids_and_fractions)
            st.aggregate_fraction_target, st.pebble_fraction, st.mastic_fraction,
            st.mastic_fill_ratio, (long long)st.mastic_balls, (long long)st.bonds,
            (long long)st.bonds_mastic_mastic, (long long)st.bonds_mastic_aggregate);
-    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2,
-                  "air voids %g %%, target 4 %% within "
-                  "0.2 points",
-                  st.air_voids_pct);
+    printf("specimen 50x50x40 mm: true air voids %.3f %% (+- %.3f, unreached %.3f), mastic "
+           "%.4f, ball density %.1f kg/m^3 (%.3f x the mastic's), polyhedra %.4f mm deep at most, "
+           "coarse passing at 9.5 mm %.2f %% (target %.2f, sampling SE %.2f)\n",
+           st.air_voids_true_pct, st.air_voids_true_se_pct, st.air_voids_unreached_pct,
+           st.mastic_true_fraction, st.mastic_ball_density,
+           st.mastic_ball_density / st.mastic_density, st.max_polyhedron_penetration * 1e3,
+           st.coarse_passing_pct[2], st.coarse_passing_target_pct[2], st.coarse_passing_se_pct[2]);
+    /* True air voids at the target: the deletion stops within one cell (~6e-9 m^3, 0.006 % of
+     * the box) of it on its own sample (8 points a site, standard error ~0.05 points), and the
+     * stats measure them on an independent one (~0.02 points): 0.25 points is 4.5 combined
+     * standard errors. The floor, what no site reaches, must be below the target. */
+    ck_assert_msg(fabs(st.air_voids_true_pct - 4.0) <= 0.25,
+                  "true air voids %g %% (+- %g), target 4 %% within 0.25 points",
+                  st.air_voids_true_pct, st.air_voids_true_se_pct);
+    ck_assert_msg(st.air_voids_unreached_pct < 4.0, "unreached %g %%", st.air_voids_unreached_pct);
+    ck_assert_msg(st.air_voids_true_se_pct > 0 && st.air_voids_true_se_pct < 0.05, "SE %g",
+                  st.air_voids_true_se_pct);
+    /* aggregates + mastic + voids = 1 (the sample's aggregate volume against the polyhedra's:
+     * within 3 of its standard errors, ~0.0015) */
+    ck_assert_msg(fabs(st.aggregate_fraction + st.mastic_true_fraction +
+                       st.air_voids_true_pct / 100 - 1) < 0.0015,
+                  "aggregates %g + true mastic %g + true voids %g %% != 1", st.aggregate_fraction,
+                  st.mastic_true_fraction, st.air_voids_true_pct);
+    /* The balls weigh what the mastic they account for does, and nothing more. */
+    ADEM_ASSERT_REL(st.mastic_ball_density * st.mastic_solid_fraction,
+                    st.mastic_density * st.mastic_true_fraction, 1e-9,
+                    "ball mass = mastic density x the true mastic volume");
+    /* No polyhedron corner deeper than placement's 0.05 mm in another (1e-12 m rounding). */
+    ck_assert_msg(st.max_polyhedron_penetration <= 5e-5 + 1e-12, "penetration %g m",
+                  st.max_polyhedron_penetration);
     /* Each site is an equal share of the volume the polyhedra leave: the parts add up. */
     double sum = st.aggregate_fraction + st.mastic_fraction + st.air_voids_pct / 100;
     ck_assert_msg(fabs(sum - 1.0) < 1e-9,
@@ -309,11 +515,60 @@ START_TEST(test_air_voids_and_fractions)
     ck_assert_int_gt(st.bonds_mastic_mastic, 0);
     ck_assert_int_gt(st.bonds_mastic_aggregate, 0);
     ck_assert_int_eq(st.bonds, st.bonds_mastic_mastic + st.bonds_mastic_aggregate);
-    ck_assert_msg(st.mastic_fill_ratio > 0.1 && st.mastic_fill_ratio <= 1.0, "mastic fill ratio %g",
+    ck_assert_msg(st.mastic_fill_ratio > 0.1 && st.mastic_fill_ratio <= 1.5, "mastic fill ratio %g",
                   st.mastic_fill_ratio);
-    ADEM_ASSERT_REL(st.mastic_ball_density * st.mastic_solid_fraction,
-                    st.mastic_density * st.mastic_fraction, 1e-9,
-                    "ball density carries the mastic continuum's mass");
+}
+END_TEST
+
+/* A complete FCC lattice of balls in a box, no aggregates: an interior site's Voronoi cell is
+ * the rhombic dodecahedron of volume 4 sqrt(2) r^3, all within sqrt(2) r of it, so deleting k
+ * interior sites adds exactly k 4 sqrt(2) r^3 of true air voids (the points of the sample in
+ * those cells: binomial, the test allows 4 standard errors); with none deleted the voids are
+ * the pockets at the walls no site reaches (the lattice's first layer is r from them). */
+START_TEST(test_true_voids_lattice)
+{
+    const double r = 1e-3, a = sqrt(2.0) * r, L = 16 * a + 2 * r;
+    adem_specimen *s = adem_spc_alloc();
+    adem_specimen_def_init(&s->def);
+    s->def.threads = 1;
+    for (int k = 0; k < 3; ++k)
+        s->lo[k] = 0, s->hi[k] = L;
+    int64_t n = 0;
+    s->mastic_pos = malloc(17 * 17 * 17 * 3 * sizeof(double));
+    s->void_pos = malloc(17 * 17 * 17 * 3 * sizeof(double));
+    int64_t nv = 0;
+    for (int k = 0; k <= 16; ++k)
+        for (int j = 0; j <= 16; ++j)
+            for (int i = 0; i <= 16; ++i) {
+                if ((i + j + k) & 1) continue;
+                double x[3] = {r + i * a, r + j * a, r + k * a};
+                /* delete the sites of a central 6 x 6 x 6 block whose index sum is 0 mod 4 */
+                int inner = i >= 5 && i <= 10 && j >= 5 && j <= 10 && k >= 5 && k <= 10;
+                double *dst = inner && (i + j + k) % 4 == 0 ? s->void_pos + 3 * nv++
+                                                            : s->mastic_pos + 3 * n++;
+                memcpy(dst, x, sizeof x);
+            }
+    s->n_mastic = n, s->n_void_sites = s->mastic_deleted = nv, s->mastic_sites = n + nv;
+    adem_spc_voids with, none;
+    ADEM_OK_OR_FAIL(adem_spc_true_voids(s, 1000000, &with));
+    /* the same sites, none deleted */
+    memcpy(s->mastic_pos + 3 * n, s->void_pos, (size_t)nv * 3 * sizeof(double));
+    s->n_mastic = n + nv, s->n_void_sites = s->mastic_deleted = 0;
+    ADEM_OK_OR_FAIL(adem_spc_true_voids(s, 1000000, &none));
+    const double V = L * L * L, cell = 4.0 * sqrt(2.0) * r * r * r;
+    const double want = (double)nv * cell / V, got = with.void_frac - none.void_frac;
+    const double se = sqrt(want / (double)with.samples);
+    printf("true voids of an FCC lattice (%lld sites, %lld interior deleted): %.5f %% more, "
+           "expected %.5f %% (+- %.5f); unreached with none deleted %.4f %%\n",
+           (long long)(n + nv), (long long)nv, 100 * got, 100 * want, 100 * se,
+           100 * none.unreached_frac);
+    ck_assert_msg(fabs(got - want) <= 4 * se, "deleted cells %g of the volume, expected %g +- %g",
+                  got, want, se);
+    ADEM_ASSERT_REL(none.void_frac, none.unreached_frac, 1e-12, "nothing deleted: all unreached");
+    ADEM_ASSERT_REL(with.unreached_frac, none.unreached_frac, 1e-12,
+                    "deletions change which cells are void, not what the sites reach");
+    ADEM_ASSERT_REL(none.mastic_frac + none.void_frac, 1.0, 1e-12, "no aggregates");
+    adem_specimen_destroy(s);
 }
 END_TEST
 
@@ -379,7 +634,11 @@ START_TEST(test_no_overlap_inside_mould)
             if (dx * dx + dy * dy + dz * dz >= lim * lim) continue;
             mo = fmax(mo, lim - sqrt(dx * dx + dy * dy + dz * dz));
         }
-    ck_assert_msg(mo <= 0.5 * r * (1 + 1e-9), "a mastic ball overlaps a pebble by %g m", mo);
+    adem_specimen_def def;
+    adem_specimen_get_def(g_box, &def);
+    ck_assert_msg(mo <= def.mastic_overlap_ratio * r * (1 + 1e-9),
+                  "a mastic ball overlaps a pebble by %g m, more than the gap rule's %g r", mo,
+                  def.mastic_overlap_ratio);
     free(bb);
     free(off);
     free(bp);
@@ -583,7 +842,11 @@ START_TEST(test_moulds)
     ck_assert_msg(ex <= 1e-12, "cylinder: a sphere leaves the mould by %g m", ex);
     ADEM_ASSERT_REL(st.mould_volume, 0.25 * 3.14159265358979 * 0.06 * 0.06 * 0.04, 1e-12,
                     "cylinder volume");
-    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "cylinder air voids %g", st.air_voids_pct);
+    /* as the box (test_air_voids_and_fractions), smaller: at the target, or every site kept
+     * where more than it is unreached (a small mould: the pockets at its wall) */
+    ck_assert_msg(fabs(st.air_voids_true_pct - fmax(4.0, st.air_voids_unreached_pct)) <= 0.3,
+                  "cylinder true air voids %g (unreached %g)", st.air_voids_true_pct,
+                  st.air_voids_unreached_pct);
     ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "cylinder overlap %g",
                   st.max_aggregate_overlap);
     double lo[3], hi[3];
@@ -619,7 +882,9 @@ START_TEST(test_moulds)
     d.lattice = ADEM_LATTICE_HCP;
     s = generate_ok(&d);
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
-    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "HCP air voids %g", st.air_voids_pct);
+    ck_assert_msg(fabs(st.air_voids_true_pct - fmax(4.0, st.air_voids_unreached_pct)) <= 0.3,
+                  "HCP true air voids %g (unreached %g)", st.air_voids_true_pct,
+                  st.air_voids_unreached_pct); /* as the cylinder */
     ck_assert_int_gt(st.bonds_mastic_mastic, 0);
     ex = mould_excess(s, 0);
     ck_assert_msg(ex <= 1e-12, "HCP: a sphere leaves the mould by %g m", ex);
@@ -728,6 +993,14 @@ START_TEST(test_hdf5_round_trip)
     adem_specimen_stats a, b;
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &a));
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &b));
+    /* A schema-1 file has no deleted sites: no true volumetrics after loading (NaN), the ball
+     * density from the lattice cell and the fines from the mastic shares; the rest the same. */
+    ck_assert(isnan(b.air_voids_true_pct) && isnan(b.mastic_true_fraction));
+    b.air_voids_true_pct = a.air_voids_true_pct, b.air_voids_true_se_pct = a.air_voids_true_se_pct;
+    b.air_voids_unreached_pct = a.air_voids_unreached_pct;
+    b.mastic_true_fraction = a.mastic_true_fraction, b.volume_samples = a.volume_samples;
+    b.mastic_ball_density = a.mastic_ball_density;
+    memcpy(b.passing_pct, a.passing_pct, sizeof a.passing_pct);
     ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "stats of the loaded specimen differ");
     adem_specimen_def d0, d1;
     adem_specimen_get_def(g_box, &d0);
@@ -1033,7 +1306,11 @@ START_TEST(test_compact)
      * of the smallest pebble radius) bounds them. */
     ck_assert_msg(st.max_aggregate_overlap < 5e-5, "overlap %g m", st.max_aggregate_overlap);
     ck_assert_msg(st.max_mould_excess < 5e-5, "mould excess %g m", st.max_mould_excess);
-    ck_assert_msg(fabs(st.air_voids_pct - 4.0) <= 0.2, "air voids %g", st.air_voids_pct);
+    /* 24 x 24 x 20 mm: one cell is 0.05 % of it, the sample's error ~0.03 points; at the
+     * target, or every site kept where more than it is unreached (its walls' pockets) */
+    ck_assert_msg(fabs(st.air_voids_true_pct - fmax(4.0, st.air_voids_unreached_pct)) <= 0.4,
+                  "true air voids %g (unreached %g)", st.air_voids_true_pct,
+                  st.air_voids_unreached_pct);
     ck_assert_int_gt(st.mastic_balls, 0);
     ADEM_ASSERT_REL(st.aggregate_fraction, st0.aggregate_fraction, 1e-9,
                     "same aggregates; a loose specimen's fractions are of its final mould");
@@ -1225,18 +1502,38 @@ START_TEST(test_plane_section)
     ck_assert_msg(ps.cluster_mastic_fraction >= 0.99, "cluster %g", ps.cluster_mastic_fraction);
     ck_assert_int_eq(ps.cluster_aggregates, ps.aggregates);
     ck_assert_int_eq(ps.isolated_balls, 0);
-    /* air voids by the true area measure: within 0.5 points of the target (one deletion
-     * changes them by about 1.3 r^2 / section area = 0.07 points here), the raster's own
-     * error well below that */
-    ck_assert_msg(ps.air_voids_unfillable_pct < PLANE_AIR, "unfillable %g",
-                  ps.air_voids_unfillable_pct);
-    ck_assert_msg(fabs(ps.air_voids_pct - PLANE_AIR) <= 0.5, "air voids %g %%", ps.air_voids_pct);
-    ck_assert_msg(ps.air_voids_raster_error_pct < 0.1, "raster error %g",
-                  ps.air_voids_raster_error_pct);
-    /* aggregate + mastic + voids = the section (1e-9: the raster counts the polygons' pixels,
-     * the fractions use the exact polygon areas, so up to the raster's error) */
-    ck_assert(fabs(ps.aggregate_area_fraction + ps.mastic_area_fraction + ps.air_voids_pct / 100 -
-                   1) < 0.01);
+    /* true air voids (the Voronoi rule): within 0.5 points of the target (one deletion
+     * changes them by its cell, about 2 sqrt(3) r^2 / section area = 0.09 points here), the
+     * raster's own error well below that; today's rule (a kept ball within sqrt(2) r) can
+     * only count less */
+    ck_assert_msg(ps.air_voids_unreached_pct < PLANE_AIR, "unreached %g",
+                  ps.air_voids_unreached_pct);
+    ck_assert_msg(fabs(ps.air_voids_true_pct - PLANE_AIR) <= 0.5, "true air voids %g %%",
+                  ps.air_voids_true_pct);
+    ck_assert_msg(ps.air_voids_true_raster_error_pct < 0.1, "raster error %g",
+                  ps.air_voids_true_raster_error_pct);
+    ck_assert_msg(ps.air_voids_pct <= ps.air_voids_true_pct + 1e-9, "today's %g > true %g",
+                  ps.air_voids_pct, ps.air_voids_true_pct);
+    /* aggregate + mastic + voids = the section (the raster counts the polygons' pixels, the
+     * fractions use the exact polygon areas, so up to the raster's error) */
+    ck_assert(fabs(ps.aggregate_area_fraction + ps.mastic_true_area_fraction +
+                   ps.air_voids_true_pct / 100 - 1) < 0.01);
+    /* the balls weigh what the true mastic area they account for does, in thickness t */
+    ADEM_ASSERT_REL(ps.mastic_ball_mass * (double)ps.mastic_balls,
+                    ps.mastic_density * ps.mastic_true_area_fraction * ps.section_area *
+                        ps.thickness,
+                    1e-9, "ball mass = mastic density x true mastic area x t");
+    /* gradation of the cut: each coarse sieve within 3 sampling standard errors of Table 1
+     * (a 50 mm cut holds a few dozen stones; 3 SE so that the check is about the
+     * construction, not the draw), the error itself from the stones' areas */
+    for (int i = 0; i < ps.n_sieves; ++i) {
+        if (ps.sieve_size[i] < 2.36e-3 - 1e-12) continue;
+        ck_assert_msg(fabs(ps.coarse_passing_pct[i] - ps.coarse_passing_target_pct[i]) <=
+                          3 * ps.coarse_passing_se_pct[i] + 1e-9,
+                      "section sieve %g mm: coarse passing %g %%, target %g, SE %g",
+                      ps.sieve_size[i] * 1e3, ps.coarse_passing_pct[i],
+                      ps.coarse_passing_target_pct[i], ps.coarse_passing_se_pct[i]);
+    }
     /* bonds: every pair within the bond reach (1e-12 m rounding), types as documented */
     size_t nb = 0;
     adem_specimen_get_bonds(p, NULL, NULL, NULL, 0, &nb);
@@ -1314,6 +1611,14 @@ START_TEST(test_plane_determinism_and_file)
     remove(path);
     ck_assert_uint_eq(specimen_hash(q), h1);
     ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&b, q));
+    /* the file has no deleted sites: no true measure after loading (as the 3-D round trip) */
+    ck_assert(isnan(b.air_voids_true_pct) && isnan(b.mastic_true_area_fraction));
+    b.air_voids_true_pct = a.air_voids_true_pct;
+    b.air_voids_true_raster_error_pct = a.air_voids_true_raster_error_pct;
+    b.air_voids_unreached_pct = a.air_voids_unreached_pct;
+    b.mastic_true_area_fraction = a.mastic_true_area_fraction;
+    b.mastic_ball_density = a.mastic_ball_density, b.mastic_ball_mass = a.mastic_ball_mass;
+    memcpy(b.passing_pct, a.passing_pct, sizeof a.passing_pct);
     ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "plane statistics change through the file");
     adem_section_info s1, s2;
     ADEM_OK_OR_FAIL(adem_specimen_section_info(p1, &s1));
@@ -1430,10 +1735,16 @@ Suite *specimen_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_gradation);
     suite_add_tcase(s, tc);
+    tc = tcase_create("aperture");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, test_aperture_known_shapes);
+    tcase_add_test(tc, test_aperture_generated);
+    suite_add_tcase(s, tc);
     tc = tcase_create("box");
     tcase_set_timeout(tc, 300);
     tcase_add_unchecked_fixture(tc, box_setup, box_teardown);
     tcase_add_test(tc, test_air_voids_and_fractions);
+    tcase_add_test(tc, test_true_voids_lattice);
     tcase_add_test(tc, test_no_overlap_inside_mould);
     tcase_add_test(tc, test_section);
     tcase_add_test(tc, test_hdf5_round_trip);

@@ -54,7 +54,8 @@ class SpecimenDef(S._Struct):
                 ("loose_height_factor", _d),
                 ("fill_mastic", _i), ("mastic_radius", _d), ("lattice", _i),
                 ("mastic_overlap_ratio", _d), ("mastic_relocate", _i), ("bond_gap_ratio", _d),
-                ("seed", _u64), ("threads", _i), ("clump_resolution", _i)]
+                ("seed", _u64), ("threads", _i), ("clump_resolution", _i),
+                ("mastic_fill_spacing", _d)]
 
 
 class SpecimenStats(S._Struct):
@@ -79,7 +80,11 @@ class SpecimenStats(S._Struct):
                 ("shape_error_mean", _d), ("shape_error_max", _d),
                 ("elongation_mean", _d), ("flatness_mean", _d), ("angularity_mean", _d),
                 ("max_aggregate_overlap", _d), ("max_mould_excess", _d),
-                ("compaction_steps", _i64)]
+                ("compaction_steps", _i64),
+                ("air_voids_true_pct", _d), ("air_voids_true_se_pct", _d),
+                ("air_voids_unreached_pct", _d), ("mastic_true_fraction", _d),
+                ("volume_samples", _i64), ("max_polyhedron_penetration", _d),
+                ("coarse_passing_se_pct", _d * MAX_SIEVES)]
 
 
 class AggregateInfo(S._Struct):
@@ -121,7 +126,14 @@ class PlaneSectionStats(S._Struct):
                 ("max_mould_excess", _d), ("mastic_density", _d), ("mastic_ball_density", _d),
                 ("aggregate_clump_density", _d), ("clump_factor_min", _d),
                 ("clump_factor_max", _d), ("lightest_aggregate_mass", _d),
-                ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d)]
+                ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d),
+                ("air_voids_true_pct", _d), ("air_voids_true_raster_error_pct", _d),
+                ("air_voids_unreached_pct", _d), ("mastic_true_area_fraction", _d),
+                ("n_sieves", _i32), ("sieve_size", _d * MAX_SIEVES),
+                ("passing_target_pct", _d * MAX_SIEVES), ("passing_pct", _d * MAX_SIEVES),
+                ("coarse_passing_target_pct", _d * MAX_SIEVES),
+                ("coarse_passing_pct", _d * MAX_SIEVES),
+                ("coarse_passing_se_pct", _d * MAX_SIEVES)]
 
 
 class CompactDef(S._Struct):
