@@ -79,8 +79,14 @@ static const def_field def_fields[] = {
     DF(threads, F_INT, 1),
     DF(clump_resolution, F_INT, 1),
 };
+/* Fields of the def added after the first schema 2 files: written always, read where the file
+ * has them (a file without one keeps adem_specimen_def_init's value, which it was made with). */
+static const def_field def_fields_late[] = {
+    DF(mastic_fill_spacing, F_DOUBLE, 1),
+};
 #undef DF
 #define N_DEF_FIELDS (sizeof def_fields / sizeof def_fields[0])
+#define N_DEF_FIELDS_LATE (sizeof def_fields_late / sizeof def_fields_late[0])
 _Static_assert(sizeof(adem_mould_type) == sizeof(int) && sizeof(adem_size_dist) == sizeof(int) &&
                    sizeof(adem_lattice) == sizeof(int) &&
                    sizeof(adem_packing_mode) == sizeof(int) &&
@@ -198,7 +204,8 @@ static int write_file(const adem_specimen *s, hid_t fid)
         return -1;
     hid_t g = H5Gcreate2(fid, "def", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    int bad = write_fields(g, &s->def, def_fields, N_DEF_FIELDS);
+    int bad = write_fields(g, &s->def, def_fields, N_DEF_FIELDS) ||
+              write_fields(g, &s->def, def_fields_late, N_DEF_FIELDS_LATE);
     H5Gclose(g);
     if (bad) return -1;
 
@@ -693,6 +700,9 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     }
     adem_specimen_def_init(&s->def);
     read_fields(r, g, "/def", &s->def, def_fields, N_DEF_FIELDS);
+    for (size_t i = 0; i < N_DEF_FIELDS_LATE && !r->st; ++i)
+        if (H5Aexists(g, def_fields_late[i].name) > 0)
+            read_fields(r, g, "/def", &s->def, def_fields_late + i, 1);
     H5Gclose(g);
     if (r->st) return;
     adem_status st = adem_spc_validate(&s->def, &s->design);

@@ -27,6 +27,7 @@ static void setup(void)
     d.mould = ADEM_MOULD_BOX;
     d.mould_size[0] = 0.03, d.mould_size[1] = 0.03, d.mould_size[2] = 0.025;
     d.pebble_max = 8;
+    d.mastic_fill_spacing = 1.7; /* (not the default: the file must keep it) */
     adem_specimen_generate(&g_box, &d);
     if (!g_box) return;
     const double point[3] = {0.015, 0.015, 0.012}, nz[3] = {0, 0, 1};
@@ -164,6 +165,25 @@ START_TEST(test_round_trip_bit_for_bit)
     round_trip(g_box, "box.h5");
     round_trip(g_sec, "sec.h5");
     round_trip(g_plane, "plane.h5");
+    /* a def field added after the first schema 2 files (mastic_fill_spacing): a file without
+     * it loads with adem_specimen_def_init's value */
+    char path[512];
+    tmp_path(path, sizeof path, "late.h5");
+    ADEM_OK_OR_FAIL(adem_specimen_save(g_box, path));
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    ck_assert(f >= 0);
+    ck_assert(H5Adelete_by_name(f, "def", "mastic_fill_spacing", H5P_DEFAULT) >= 0);
+    H5Fclose(f);
+    adem_specimen *t = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_load(&t, path));
+    adem_specimen_def d0, dt;
+    adem_specimen_def_init(&d0);
+    ADEM_OK_OR_FAIL(adem_specimen_get_def(t, &dt));
+    ck_assert(dt.mastic_fill_spacing == d0.mastic_fill_spacing && d0.mastic_fill_spacing != 1.7);
+    adem_specimen_destroy(t);
+    remove(path);
+    strcpy(path + strlen(path) - 3, ".xdmf");
+    remove(path);
 }
 END_TEST
 
