@@ -238,6 +238,7 @@ static int write_file(const adem_specimen *s, hid_t fid)
     if (g < 0) return -1;
     bad = adem_h5_write_attr(g, "radius", D, MD, 0, &s->def.mastic_radius) ||
           write_ds(g, "position", F64, s->n_mastic, 3, "m", s->mastic_pos) ||
+          write_ds(g, "void_position", F64, s->n_void_sites, 3, "m", s->void_pos) ||
           write_view(g, s->n_mastic, &s->def.mastic_radius);
     H5Gclose(g);
     if (bad) return -1;
@@ -610,6 +611,35 @@ static void read_datasets(reader *r, hid_t fid, adem_specimen *s, int plane)
     if (plane) s->plane.n_poly_v = (int64_t)count[C_POLY_V];
 }
 
+/* /mastic/void_position: the deleted lattice sites, the other sites of the true air-void
+ * measure (adem_specimen_stats.air_voids_true_pct, the ball density). Written since the true
+ * measure came; a file without it loads with none (its measure then counts the kept balls'
+ * cells only). At most mastic_deleted rows, checked before reading. */
+static void read_void_sites(reader *r, hid_t fid, adem_specimen *s)
+{
+    s->void_pos = NULL, s->n_void_sites = 0;
+    if (H5Lexists(fid, "mastic/void_position", H5P_DEFAULT) <= 0) return;
+    const ds_spec d = {"mastic", "void_position", IO_F64, 3, C_MASTIC, 0, 0};
+    hsize_t rows = 0;
+    hid_t ds = ds_open(r, fid, &d, &rows);
+    if (!r->st && rows > (hsize_t)s->mastic_deleted)
+        fail(r, ADEM_ERR_FORMAT, "dataset /mastic/void_position has %llu rows, more than the "
+             "%lld deleted sites", (unsigned long long)rows, (long long)s->mastic_deleted);
+    if (!r->st) {
+        s->void_pos = malloc(((size_t)rows + 1) * 3 * sizeof(double));
+        if (!s->void_pos)
+            r->st = adem_fail(ADEM_ERR_NOMEM, "adem_specimen_load: out of memory for "
+                              "/mastic/void_position");
+        else if (rows > 0 &&
+                 H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, s->void_pos) < 0)
+            fail(r, ADEM_ERR_FORMAT, "dataset /mastic/void_position cannot be read (truncated or "
+                 "damaged file?)");
+        else
+            s->n_void_sites = (int64_t)rows;
+    }
+    if (ds >= 0) H5Dclose(ds);
+}
+
 /* The first value of v[0..n) that is not finite (or not > 0 if positive), or -1. */
 static int64_t first_bad(const double *v, int64_t n, int positive)
 {
@@ -766,6 +796,8 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
 
     read_datasets(r, fid, s, plane);
     if (r->st) return;
+    read_void_sites(r, fid, s);
+    if (r->st) return;
     const int64_t na = s->n_agg, np = s->n_peb;
     check_values(r, "/aggregates/sieve_size", s->agg_size, na, 1, 1);
     check_values(r, "/aggregates/volume", s->agg_volume, na, 1, 1);
@@ -778,6 +810,7 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     check_values(r, "/pebbles/position", s->peb_pos, np, 3, 0);
     check_values(r, "/pebbles/radius", s->peb_rad, np, 1, 1);
     check_values(r, "/mastic/position", s->mastic_pos, s->n_mastic, 3, 0);
+    check_values(r, "/mastic/void_position", s->void_pos, s->n_void_sites, 3, 0);
     check_offsets(r, s->peb_off, na, np, "pebble_offset");
     check_offsets(r, s->vert_off, na, s->n_vert, "vertex_offset");
     check_offsets(r, s->face_off, na, s->n_face, "face_offset");

@@ -94,6 +94,8 @@ static void assert_same(const adem_specimen *a, const adem_specimen *b)
     SAME_ARR(vert, 3 * a->n_vert);
     SAME_ARR(face, 3 * a->n_face);
     SAME_ARR(mastic_pos, 3 * a->n_mastic);
+    SAME(n_void_sites);
+    SAME_ARR(void_pos, 3 * a->n_void_sites);
     SAME_ARR(bond_body, 2 * a->n_bond);
     SAME_ARR(bond_peb, 2 * a->n_bond);
     SAME_ARR(bond_type, a->n_bond);
