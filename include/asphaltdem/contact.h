@@ -101,7 +101,8 @@ ADEM_API adem_status adem_world_contact_law_get(adem_contact_law *out, const ade
 
 /** Which Burger's contacts carry tension. */
 typedef enum adem_tension_mode {
-    /** bonds (contacts marked by adem_world_bond_contacts) carry tension and compression;
+    /** bonds (contacts marked by adem_world_bond_contacts or adem_world_bonds_add, e.g. a
+     *  specimen's by adem_specimen_add_to_world) carry tension and compression;
      *  other contacts act in compression only (the study's choice); default */
     ADEM_TENSION_BONDED = 0,
     /** every sphere-sphere contact carries tension once it has touched, while it exists

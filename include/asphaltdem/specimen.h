@@ -15,7 +15,8 @@
  * adem_specimen_def d; adem_specimen_def_init(&d);   // the study's AC13 slab
  * adem_specimen *s;    adem_specimen_generate(&s, &d);
  * adem_specimen_stats st; adem_specimen_stats_get(s, &st);  // achieved gradation, fractions
- * adem_specimen_add_to_world(s, world, agg_material, mastic_material, &first_id);
+ * // Burger's models for (mastic, mastic) and (mastic, aggregate) first: the bonds need them
+ * adem_specimen_add_to_world(s, world, agg_material, mastic_material, &first_id);  // + bonds
  * @endcode
  *
  * Definitions used throughout (stated once here):

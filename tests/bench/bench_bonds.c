@@ -121,6 +121,47 @@ static body_pair *bonds_of(adem_world *w, size_t *n)
     return p;
 }
 
+/* The specimen's bodies as add_to_world adds them: one clump def per aggregate (pointing
+ * into pp, pr), the mastic balls' centres and radii. */
+typedef struct bodies {
+    int64_t na, nm;
+    double *pp, *pr, *mp, *mr;
+    int64_t *off;
+    adem_clump_def *cd;
+} bodies;
+
+static bodies bodies_of(const adem_specimen *s, int32_t ma)
+{
+    adem_specimen_def d;
+    CK(adem_specimen_get_def(s, &d));
+    bodies b;
+    size_t np = 0, nmb = 0;
+    CK(adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np));
+    b.na = adem_specimen_aggregate_count(s), b.nm = adem_specimen_mastic_count(s);
+    b.pp = malloc((3 * np + 1) * sizeof *b.pp), b.pr = malloc((np + 1) * sizeof *b.pr);
+    b.mp = malloc((3 * (size_t)b.nm + 1) * sizeof *b.mp);
+    b.mr = malloc(((size_t)b.nm + 1) * sizeof *b.mr);
+    b.off = malloc(((size_t)b.na + 1) * sizeof *b.off);
+    b.cd = malloc(((size_t)b.na + 1) * sizeof *b.cd);
+    if (!b.pp || !b.pr || !b.mp || !b.mr || !b.off || !b.cd) exit(1);
+    CK(adem_specimen_get_pebbles(s, b.pp, b.pr, NULL, np, &np));
+    CK(adem_specimen_get_pebble_offsets(s, b.off, (size_t)b.na + 1));
+    CK(adem_specimen_get_mastic(s, b.mp, (size_t)b.nm, &nmb));
+    for (int64_t a = 0; a < b.na; ++a) {
+        adem_clump_def_init(&b.cd[a]);
+        b.cd[a].material = ma, b.cd[a].n_pebbles = (size_t)(b.off[a + 1] - b.off[a]);
+        b.cd[a].pebble_pos = b.pp + 3 * b.off[a], b.cd[a].pebble_radius = b.pr + b.off[a];
+        b.cd[a].resolution = d.clump_resolution;
+    }
+    for (int64_t i = 0; i < b.nm; ++i) b.mr[i] = adem_specimen_mastic_radius(s);
+    return b;
+}
+
+static void bodies_free(bodies *b)
+{
+    free(b->pp), free(b->pr), free(b->mp), free(b->mr), free(b->off), free(b->cd);
+}
+
 static void run(const char *name, adem_specimen *s, int threads, int before)
 {
     adem_specimen_def d;
@@ -134,36 +175,18 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
     if (before) {
         adem_world *w = world_for(s, threads, 1.2 * gap, &ma, &mm);
         bp_set_search(w->bp, BP_SEARCH_GRID);
-        /* the bodies as add_to_world adds them */
-        size_t np = 0, nmb = 0;
-        CK(adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np));
-        int64_t na = adem_specimen_aggregate_count(s), nm = adem_specimen_mastic_count(s);
-        double *pp = malloc((3 * np + 1) * sizeof *pp), *pr = malloc((np + 1) * sizeof *pr);
-        double *mp = malloc((3 * (size_t)nm + 1) * sizeof *mp);
-        double *mr = malloc(((size_t)nm + 1) * sizeof *mr);
-        int64_t *off = malloc(((size_t)na + 1) * sizeof *off);
-        if (!pp || !pr || !mp || !mr || !off) exit(1);
-        CK(adem_specimen_get_pebbles(s, pp, pr, NULL, np, &np));
-        CK(adem_specimen_get_pebble_offsets(s, off, (size_t)na + 1));
-        CK(adem_specimen_get_mastic(s, mp, (size_t)nm, &nmb));
+        /* the bodies as add_to_world adds them, one clump at a time as before */
+        bodies bb = bodies_of(s, ma);
         double t0 = now();
-        for (int64_t a = 0; a < na; ++a) {
-            adem_clump_def cd;
-            adem_clump_def_init(&cd);
-            cd.material = ma, cd.n_pebbles = (size_t)(off[a + 1] - off[a]);
-            cd.pebble_pos = pp + 3 * off[a], cd.pebble_radius = pr + off[a];
-            cd.resolution = d.clump_resolution;
-            CK(adem_world_add_clump(w, &cd, NULL));
-        }
-        for (int64_t i = 0; i < nm; ++i) mr[i] = r;
-        CK(adem_world_add_balls(w, mm, (size_t)nm, mp, mr, NULL));
+        for (int64_t a = 0; a < bb.na; ++a) CK(adem_world_add_clump(w, &bb.cd[a], NULL));
+        CK(adem_world_add_balls(w, mm, (size_t)bb.nm, bb.mp, bb.mr, NULL));
         double t1 = now(), c1 = cpu();
         int64_t n1 = 0, n2 = 0;
         CK(adem_world_bond_contacts(w, mm, mm, gap, &n1));
         CK(adem_world_bond_contacts(w, mm, ma, gap, &n2));
         t_old = now() - t1, t_old_bodies = t1 - t0, n_old = n1 + n2, c_old = cpu() - c1;
         A = bonds_of(w, &nA);
-        free(pp), free(pr), free(mp), free(mr), free(off);
+        bodies_free(&bb);
         adem_world_destroy(w);
     }
     /* the bodies alone as add_to_world adds them (adem_world_add_clumps, add_balls): the
@@ -171,30 +194,12 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
     double c_bodies = 0.0;
     {
         adem_world *w = world_for(s, threads, 0.0, &ma, &mm);
-        size_t np = 0, nmb = 0;
-        CK(adem_specimen_get_pebbles(s, NULL, NULL, NULL, 0, &np));
-        int64_t na = adem_specimen_aggregate_count(s), nm = adem_specimen_mastic_count(s);
-        double *pp = malloc((3 * np + 1) * sizeof *pp), *pr = malloc((np + 1) * sizeof *pr);
-        double *mp = malloc((3 * (size_t)nm + 1) * sizeof *mp);
-        double *mr = malloc(((size_t)nm + 1) * sizeof *mr);
-        int64_t *off = malloc(((size_t)na + 1) * sizeof *off);
-        adem_clump_def *cd = malloc(((size_t)na + 1) * sizeof *cd);
-        if (!pp || !pr || !mp || !mr || !off || !cd) exit(1);
-        CK(adem_specimen_get_pebbles(s, pp, pr, NULL, np, &np));
-        CK(adem_specimen_get_pebble_offsets(s, off, (size_t)na + 1));
-        CK(adem_specimen_get_mastic(s, mp, (size_t)nm, &nmb));
-        for (int64_t a = 0; a < na; ++a) {
-            adem_clump_def_init(&cd[a]);
-            cd[a].material = ma, cd[a].n_pebbles = (size_t)(off[a + 1] - off[a]);
-            cd[a].pebble_pos = pp + 3 * off[a], cd[a].pebble_radius = pr + off[a];
-            cd[a].resolution = d.clump_resolution;
-        }
-        for (int64_t i = 0; i < nm; ++i) mr[i] = r;
+        bodies bb = bodies_of(s, ma);
         double c0 = cpu();
-        CK(adem_world_add_clumps(NULL, w, cd, (size_t)na));
-        CK(adem_world_add_balls(w, mm, (size_t)nm, mp, mr, NULL));
+        CK(adem_world_add_clumps(NULL, w, bb.cd, (size_t)bb.na));
+        CK(adem_world_add_balls(w, mm, (size_t)bb.nm, bb.mp, bb.mr, NULL));
         c_bodies = cpu() - c0;
-        free(pp), free(pr), free(mp), free(mr), free(off), free(cd);
+        bodies_free(&bb);
         adem_world_destroy(w);
     }
     adem_world *w = world_for(s, threads, 0.0, &ma, &mm);

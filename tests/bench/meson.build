@@ -49,6 +49,13 @@ bench_bonds = executable('bench-bonds', 'bench_bonds.c', include_directories : [
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-bonds', bench_bonds, args : ['1'], timeout : 1800, suite : 'bench')
 
+# The corrected contact parameters of the creep calibration on a specimen of another size
+# (out-of-sample error against the macro curve; ~1 min).
+bench_creep_transfer = executable('bench-creep-transfer', 'bench_creep_transfer.c',
+  include_directories : pub_inc, link_with : adem_lib.get_static_lib(),
+  dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-creep-transfer', bench_creep_transfer, timeout : 1200, suite : 'bench')
+
 # Virtual creep test: run time against error for dt and the time scaling lambda (~8 min).
 bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : pub_inc,
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])

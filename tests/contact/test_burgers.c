@@ -1247,20 +1247,29 @@ START_TEST(test_engine_bonds_add_far)
 }
 END_TEST
 
-START_TEST(test_bad_bonds_add_input)
+/* The bad-input worlds: materials m (a Burger's model with itself), lin and none (no
+ * model), and a default linear model for (lin_a ? lin : m, lin_b ? lin : m). */
+static adem_world *bad_input_world(int lin_a, int lin_b, int32_t *m, int32_t *lin, int32_t *none)
 {
     adem_world *w = mk_world(2e-4);
-    int32_t m = mk_material(w, 2650.0), lin = mk_material(w, 2650.0);
-    int32_t none = mk_material(w, 2650.0);
+    *m = mk_material(w, 2650.0), *lin = mk_material(w, 2650.0);
+    *none = mk_material(w, 2650.0);
     adem_burgers_def def;
     adem_burgers_def_init(&def);
-    set_model(w, m, m, &def);
+    set_model(w, *m, *m, &def);
     adem_linear_def ld;
     adem_linear_def_init(&ld);
     adem_contact_model *lm = NULL;
     ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm, &ld));
-    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, m, lin, lm));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, lin_a ? *lin : *m, lin_b ? *lin : *m, lm));
     adem_contact_model_destroy(lm);
+    return w;
+}
+
+START_TEST(test_bad_bonds_add_input)
+{
+    int32_t m, lin, none;
+    adem_world *w = bad_input_world(0, 1, &m, &lin, &none);
     const double p[4][3] = {{0.5, 0.5, 0.5}, {0.503, 0.5, 0.5}, {0.2, 0.2, 0.2}, {0.3, 0.3, 0.3}};
     ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p[0], 1e-3, NULL));
     ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p[1], 1e-3, NULL));
@@ -1383,18 +1392,8 @@ END_TEST
 START_TEST(test_bad_bond_input)
 {
     const double R = 1e-3;
-    adem_world *w = mk_world(2e-4);
-    int32_t m = mk_material(w, 2650.0), lin = mk_material(w, 2650.0);
-    int32_t none = mk_material(w, 2650.0);
-    adem_burgers_def def;
-    adem_burgers_def_init(&def);
-    set_model(w, m, m, &def);
-    adem_linear_def ld;
-    adem_linear_def_init(&ld);
-    adem_contact_model *lm = NULL;
-    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm, &ld));
-    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, lin, lin, lm));
-    adem_contact_model_destroy(lm);
+    int32_t m, lin, none;
+    adem_world *w = bad_input_world(1, 1, &m, &lin, &none);
     const double p[4][3] = {
         {0.5, 0.5, 0.5}, {0.5 + 2 * R, 0.5, 0.5}, {0.2, 0.2, 0.2}, {0.2 + 2 * R, 0.2, 0.2}};
     ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, p[0], R, NULL));
