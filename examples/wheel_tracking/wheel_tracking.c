@@ -7,7 +7,7 @@
  * Outputs in --out DIR (lengths mm, forces N, angles degrees, times lab minutes): rut.csv,
  * summary.json, aggregates.csv, aggregate_stats.csv (by depth layer and inside/outside the
  * travel), contacts.csv, force_chains.csv, specimen.h5 (the specimen it
- * ran, for --specimen-file) and, where /usr/bin/python3 has matplotlib, rut.png,
+ * ran, for --specimen-file; specimen.xdmf beside it opens it in ParaView) and, where /usr/bin/python3 has matplotlib, rut.png,
  * aggregates.png and force_network.png. */
 #include <asphaltdem/asphaltdem.h>
 
@@ -85,6 +85,7 @@ static void usage(FILE *f)
         "                           wheel and the mould) at the start and every N passes\n"
         "                           (default 0: none; a resumed run starts a new series)\n"
         "  --quiet                  no progress lines\n"
+        "  --no-plot                no PNG plots\n"
         "  -h, --help               this text\n",
         DEFAULT_PASSES);
 }
@@ -337,7 +338,7 @@ int main(int argc, char **argv)
     double ckpt_every = 300.0;
     double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
     long long passes = 0, snap_every = 0;
-    int every = 4, quiet = 0;
+    int every = 4, quiet = 0, plots = 1;
     enum {
         O_SPEC = 256,
         O_SPECF,
@@ -357,7 +358,8 @@ int main(int argc, char **argv)
         O_QUIET,
         O_RESUME,
         O_CKPT,
-        O_SNAP
+        O_SNAP,
+        O_NOPLOT
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -378,6 +380,7 @@ int main(int argc, char **argv)
                                          {"resume", required_argument, 0, O_RESUME},
                                          {"checkpoint-every", required_argument, 0, O_CKPT},
                                          {"snapshot-every", required_argument, 0, O_SNAP},
+                                         {"no-plot", no_argument, 0, O_NOPLOT},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -478,6 +481,9 @@ int main(int argc, char **argv)
         case O_QUIET:
             quiet = 1;
             break;
+        case O_NOPLOT:
+            plots = 0;
+            break;
         default:
             usage(stderr);
             return 2;
@@ -555,6 +561,10 @@ int main(int argc, char **argv)
            (long long)info.steps_per_pass, info.wheel_load, info.wheel_stiffness,
            1e3 * info.surface_spacing, info.aggregate_stiffness,
            info.aggregate_stiffness / info.micro.K_mn, info.lattice_factor);
+    printf("rubber tuned on the frozen surface: patch %.2f +- %.2f mm (sd over the path), "
+           "pressure %.3f MPa, deflection %.3f mm\n",
+           1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd, 1e-6 * info.rubber_pressure,
+           1e3 * info.rubber_deflection);
     fflush(stdout);
 
     adem_plane_section_stats ps;
@@ -691,6 +701,11 @@ int main(int argc, char **argv)
             (long long)info.steps_per_pass);
     fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
             info.mass_added_fraction, info.mass_max_factor);
+    fprintf(js,
+            "  \"rubber\": {\"stiffness_N_per_m\": %.6g, \"patch_mm\": %.4f, \"patch_sd_mm\": "
+            "%.4f, \"pressure_MPa\": %.4f, \"deflection_mm\": %.4f},\n",
+            info.wheel_stiffness, 1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd,
+            1e-6 * info.rubber_pressure, 1e3 * info.rubber_deflection);
     fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n", last ? 1e3 * last->rut : 0.0,
             last ? 1e3 * last->settlement : 0.0);
     if (isnan(d45))
@@ -732,11 +747,13 @@ int main(int argc, char **argv)
     else
         printf("d45 %.4f mm, d60 %.4f mm, DS %.0f passes/mm\n", 1e3 * d45, 1e3 * d60, ds);
     printf("wrote %s/{rut.csv,summary.json,aggregates.csv,aggregate_stats.csv,contacts.csv,"
-           "force_chains.csv,specimen.h5}\n",
+           "force_chains.csv,specimen.h5,specimen.xdmf}\n",
            out_dir);
 
     char cmd[8192];
-    if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
+    if (!plots) {
+        /* (asked) */
+    } else if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
         printf("plots skipped: /usr/bin/python3 with matplotlib is not available\n");
     } else {
         snprintf(cmd, sizeof cmd,

@@ -4,6 +4,8 @@
  * bit-identical on 1 and 2 threads, and bad input. */
 #include "testutil.h"
 
+#include "analysis/rubber.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -290,6 +292,24 @@ START_TEST(test_small_section)
         ck_assert_int_eq(I.passes_planned, 4);
         ck_assert_int_eq(I.plane_mode, 1);
         ck_assert_msg(I.bonds > 0 && I.aggregates > 0 && I.mastic_balls > 0, "a bonded section");
+        /* the rubber is tuned on the frozen surface to the 22 mm patch (to its staircase: one
+         * contact more or less at one of the 51 positions moves the mean by ~0.04 mm), so the
+         * nominal pressure is the standard's 0.7 MPa within its +-0.05 */
+        ck_assert_msg(fabs(I.rubber_patch_mean - 0.022) < 1e-4, "rubber patch %g mm",
+                      1e3 * I.rubber_patch_mean);
+        ck_assert_msg(fabs(I.rubber_pressure - 0.7e6) < 0.05e6, "rubber pressure %g MPa",
+                      1e-6 * I.rubber_pressure);
+        /* the lattice factor maps the mastic's plane-strain modulus E / (1 - nu^2) onto the
+         * hexagonal monolayer's E_2D / k_n = 2 sqrt(3) (1 + b) / (3 + b) (test_hex_lattice_modulus
+         * checks that closed form against the DEM) */
+        double bb = I.micro.K_ms / I.micro.K_mn;
+        ADEM_ASSERT_REL(I.lattice_factor,
+                        1.0 / (1.0 - 0.35 * 0.35) / (2.0 * sqrt(3.0) * (1.0 + bb) / (3.0 + bb)),
+                        1e-12, "the section's lattice factor");
+        ck_assert_msg(I.rubber_patch_sd > 0.0 && I.rubber_deflection > 0.0 &&
+                          I.wheel_stiffness > 0.0,
+                      "patch sd %g, deflection %g, k %g", I.rubber_patch_sd,
+                      I.rubber_deflection, I.wheel_stiffness);
         int calls = 0;
         ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, count_pass, &calls));
         ck_assert_int_eq(calls, 4);
@@ -540,6 +560,244 @@ START_TEST(test_bad_input)
 }
 END_TEST
 
+/* ---- the rubber's tuning (lib/analysis/rubber.c) ------------------------------------------ */
+
+/* A one-thread world without gravity over the box lo..hi. */
+static adem_world *gravity_free_world(const double lo[3], const double hi[3])
+{
+    adem_world_def wdf;
+    adem_world_def_init(&wdf);
+    wdf.gravity[2] = 0.0;
+    for (int k = 0; k < 3; ++k)
+        wdf.lo[k] = lo[k], wdf.hi[k] = hi[k];
+    wdf.threads = 1;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wdf));
+    return w;
+}
+
+/* A flat row of equal spheres (radius r, spacing s, centres on z = 0) under a wheel of radius
+ * R: in the limit s -> 0 the sum of overlaps at a sinking e is the integral
+ * (1/s) int_{-a}^{a} [(R + r) - sqrt(x^2 + c^2)] dx = (a (R + r) - c^2 asinh(a / c)) / s, with
+ * c = R + r - e and a^2 = (R + r)^2 - c^2, and the contacts' extent (their points on the lines
+ * to the centres, at R from the axle as delta -> 0 at the edge) is 2 a R / (R + r). So the
+ * stiffness that makes a patch P under the load F is k = F s / (a (R + r) - c^2 asinh(a / c))
+ * with a = P (R + r) / (2 R). s = 20 um: the outermost contact lies within s of a (0.2 % of a,
+ * 0.6 % of k ~ a^-3) and the midpoint sum errs by O(s^2): 1 % tolerance. */
+START_TEST(test_rubber_fit_closed_form)
+{
+    const double R = 0.1, r = 1e-5, sp = 2e-5, F = 30.6, P = 0.022;
+    const size_t n = 10001;
+    double *x = calloc(3 * n, sizeof *x), *rad = malloc(n * sizeof *rad);
+    ck_assert_ptr_nonnull(x);
+    ck_assert_ptr_nonnull(rad);
+    for (size_t i = 0; i < n; ++i)
+        x[3 * i] = -0.1 + sp * (double)i, rad[i] = r;
+    rubber_surface rs = {.x = x, .r = rad, .n = n, .y_centre = 0.0, .half_width = 1e-3,
+                         .x_from = 0.0, .x_to = 0.0, .samples = 1, .radius = R, .load = F};
+    rubber_fit fit;
+    ADEM_OK_OR_FAIL(rubber_fit_compute(&fit, &rs, P));
+    double a = P * (R + r) / (2.0 * R), c = sqrt((R + r) * (R + r) - a * a);
+    double k = F * sp / (a * (R + r) - c * c * asinh(a / c));
+    ADEM_ASSERT_REL(fit.stiffness, k, 1e-2, "rubber stiffness against the closed form");
+    ADEM_ASSERT_REL(fit.patch_mean, P, 2.0 * sp / P, "the fitted patch");
+    ADEM_ASSERT_REL(fit.sink_mean, R + r - c, 1e-2, "the rubber's deflection");
+    ck_assert_int_eq(fit.positions, 1);
+    /* the patch falls as the rubber stiffens; no sphere under the path is ILL_POSED */
+    rubber_fit stiff;
+    ADEM_OK_OR_FAIL(rubber_patch_at(&stiff, &rs, 2.0 * fit.stiffness));
+    ck_assert_msg(stiff.patch_mean < fit.patch_mean, "patch %g at 2k", stiff.patch_mean);
+    rs.y_centre = 1.0;
+    ck_assert_int_eq(rubber_fit_compute(&fit, &rs, P), ADEM_ERR_ILL_POSED);
+    free(x), free(rad);
+}
+END_TEST
+
+/* The fit's geometry is the DEM's: a wheel standing with the load on a row of fixed balls
+ * (r = 0.5 mm, 1 mm apart) with the stiffness the fit gives for a 22 mm patch comes to rest at
+ * the axle height and with the patch that the fit predicts. The servo holds the load to 0.2 %,
+ * which moves the axle by 0.2 % of the ~0.9 mm deflection (2 um: tolerance 5 um); the patch
+ * matches to one ball spacing a side (a threshold contact may or may not be in). */
+START_TEST(test_rubber_fit_dem)
+{
+    const double R = 0.1, r = 5e-4, F = 30.6;
+    const size_t n = 201;
+    double x[3 * 201] = {0}, rad[201];
+    for (size_t i = 0; i < n; ++i)
+        x[3 * i] = -0.1 + 1e-3 * (double)i, x[3 * i + 2] = r, rad[i] = r;
+    const double xw = -0.005; /* the wheel stands at the start of a 10 mm travel about 0 */
+    rubber_surface rs = {.x = x, .r = rad, .n = n, .y_centre = 0.0, .half_width = 1e-3,
+                         .x_from = xw, .x_to = xw, .samples = 1, .radius = R, .load = F};
+    rubber_fit fit;
+    ADEM_OK_OR_FAIL(rubber_fit_compute(&fit, &rs, 0.022));
+    const double box_lo[3] = {-0.12, -0.02, -0.01}, box_hi[3] = {0.12, 0.02, 0.25};
+    adem_world *w = gravity_free_world(box_lo, box_hi);
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t ball, rubber;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &ball));
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &rubber));
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.kn = fit.stiffness, ld.ks = fit.stiffness * 2.0 / 7.0, ld.friction = 0.5;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&m, &ld));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, ball, rubber, m));
+    adem_contact_model_destroy(m);
+    int64_t first;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, ball, n, x, rad, &first));
+    for (size_t k = 0; k < n; ++k)
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + (int64_t)k, 1));
+    adem_wheel_def wd;
+    adem_wheel_def_init(&wd);
+    wd.radius = R, wd.width = 2e-3, wd.travel = 0.01, wd.pass_time = 0.1;
+    wd.load = F, wd.load_ramp_time = 0.004, wd.start_delay = 1.0;
+    wd.centre[0] = 0.0, wd.centre[1] = 0.0, wd.centre[2] = R + 2.0 * r + 1e-4;
+    wd.contact_stiffness = fit.stiffness, wd.max_velocity = 0.5, wd.material = rubber;
+    adem_fixture *wheel, *cyl;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_create(&wheel, w, &wd));
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_cylinder_get(&cyl, wheel));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = 1e-6;
+    adem_integrator *it;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 20000, NULL, NULL));
+    adem_wheel_state s;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&s, wheel));
+    ADEM_ASSERT_REL(s.load, F, 2e-3, "the standing wheel's load");
+    ck_assert_msg(fabs(s.position[0] - xw) < 1e-12, "the wheel stands at %g", s.position[0]);
+    double z_fit = R + 2.0 * r - fit.sink_mean;
+    ck_assert_msg(fabs(s.position[2] - z_fit) < 5e-6, "axle at %.7f m, the fit says %.7f m",
+                  s.position[2], z_fit);
+    /* the contacts: the same set and points as the fit's model at the DEM's axle height (each
+     * point on the line from the axle to the centre, delta / 2 inside the wheel's surface) */
+    adem_wall_contact_info ci[64];
+    size_t nc = 0;
+    ADEM_OK_OR_FAIL(adem_fixture_contacts_get(ci, 64, &nc, cyl));
+    ck_assert_msg(nc > 10 && nc < 64, "%zu wheel contacts", nc);
+    double lo = INFINITY, hi = -INFINITY, elo = INFINITY, ehi = -INFINITY, sum = 0.0;
+    size_t ne = 0;
+    for (size_t k = 0; k < nc; ++k)
+        lo = fmin(lo, ci[k].point[0]), hi = fmax(hi, ci[k].point[0]), sum += ci[k].overlap;
+    for (size_t i = 0; i < n; ++i) {
+        double dx = x[3 * i] - s.position[0], dz = x[3 * i + 2] - s.position[2];
+        double d = sqrt(dx * dx + dz * dz), delta = R + r - d;
+        if (delta <= 0.0) continue;
+        double xp = s.position[0] + dx * (R - 0.5 * delta) / d;
+        elo = fmin(elo, xp), ehi = fmax(ehi, xp), ++ne;
+    }
+    ck_assert_int_eq(nc, ne);
+    ck_assert_msg(fabs(lo - elo) < 1e-9 && fabs(hi - ehi) < 1e-9,
+                  "DEM patch %.9f .. %.9f m, the model's %.9f .. %.9f m", lo, hi, elo, ehi);
+    ADEM_ASSERT_REL(fit.stiffness * sum, F, 2e-3, "k x the sum of overlaps is the load");
+    /* and the fit's patch is the model's at its own height: within one spacing a side of the
+     * DEM's (here the outermost pair sits at the threshold: 0.3 um deeper brings it in) */
+    ck_assert_msg(fabs((hi - lo) - fit.patch_mean) <= 2e-3 + 1e-9, "DEM patch %g mm, fit %g mm",
+                  1e3 * (hi - lo), 1e3 * fit.patch_mean);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
+/* ---- the section's mastic lattice: the hexagonal monolayer's modulus ---------------------- */
+
+/* A triangular (hexagonal close-packed) monolayer of balls of diameter d joined by springs k_n
+ * and k_s = b k_n, strained uniformly by eps, carries the 2-D stress
+ *   sigma = (2 / sqrt 3) [ (3/8)(k_n - k_s) tr(eps) I + (3/4)(k_n + k_s) eps ]
+ * (the sum over its three bond directions, 60 degrees apart, of d n (x) f per cell area
+ * sqrt(3) d^2 / 2), so its in-plane Young's modulus is E_2D = 2 sqrt(3) k_n (1 + b) / (3 + b)
+ * and its Poisson ratio nu_2D = (1 - b) / (3 + b): the closed form the wheel tracking's
+ * lattice factor divides by. The DEM check: a 24 x 21 patch of bonded Burger's contacts (rigid
+ * Kelvin element, no Maxwell dashpot: the spring K_m alone) in plane mode, every ball driven
+ * along the affine field of uniaxial stress (eps_zz = -1e-4, eps_xx = nu_2D 1e-4) over 100
+ * steps; the contact forces then give, on the top row's middle balls, the traction
+ * sigma_zz d = E_2D eps_zz d per ball and none along x, and nothing on the interior balls.
+ * Tolerance 1e-3: the bonds rotate by O(eps) and the incremental shear springs see the
+ * geometry change at O(eps) of the force. */
+START_TEST(test_hex_lattice_modulus)
+{
+    const double r = 5e-4, dd = 2.0 * r, kn = 1e5, b = 0.4, ks = b * kn;
+    const int NX = 24, NZ = 21;
+    const double E2 = 2.0 * sqrt(3.0) * kn * (1.0 + b) / (3.0 + b), nu2 = (1.0 - b) / (3.0 + b);
+    const double lo[3] = {-0.01, -0.005, -0.01}, hi[3] = {0.04, 0.005, 0.04};
+    adem_world *w = gravity_free_world(lo, hi);
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t mat;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mat));
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    bd.K_mn = kn, bd.C_mn = INFINITY, bd.K_kn = INFINITY, bd.C_kn = 0.0;
+    bd.K_ms = ks, bd.C_ms = INFINITY, bd.K_ks = INFINITY, bd.C_ks = 0.0;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_burgers_create(&m, &bd));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mat, mat, m));
+    adem_contact_model_destroy(m);
+    const int n = NX * NZ;
+    double *x = calloc(3 * (size_t)n, sizeof *x), *rad = malloc((size_t)n * sizeof *rad);
+    double *v = calloc(3 * (size_t)n, sizeof *v), *f = calloc(3 * (size_t)n, sizeof *f);
+    ck_assert_ptr_nonnull(x);
+    ck_assert_ptr_nonnull(rad);
+    ck_assert_ptr_nonnull(v);
+    ck_assert_ptr_nonnull(f);
+    for (int j = 0; j < NZ; ++j)
+        for (int i = 0; i < NX; ++i) {
+            int k = j * NX + i;
+            x[3 * k] = (i + 0.5 * (j % 2)) * dd, x[3 * k + 2] = j * dd * sqrt(3.0) / 2.0;
+            rad[k] = r;
+        }
+    int64_t first;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, mat, (size_t)n, x, rad, &first));
+    int64_t nb = 0;
+    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, mat, mat, 1e-9, &nb));
+    /* bonds: 3 per ball less the boundary's */
+    /* NZ rows of NX - 1 horizontal bonds, NZ - 1 gaps of 2 NX - 1 diagonal ones */
+    ck_assert_int_eq(nb, (int64_t)(NZ * (NX - 1) + (NZ - 1) * (2 * NX - 1)));
+    const double ezz = -1e-4, exx = nu2 * 1e-4, T = 1e-3;
+    const int steps = 100;
+    for (int k = 0; k < n; ++k) {
+        v[3 * k] = exx / T * x[3 * k], v[3 * k + 2] = ezz / T * x[3 * k + 2];
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + k, 1));
+    }
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, first, n, v));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = T / steps, id.plane_axis = 1;
+    adem_integrator *it;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, steps, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_FORCE, first, n, f, 3 * (size_t)n));
+    /* the top row's middle half: each ball carries sigma_zz d (pulled up by the compressed
+     * lattice below: the contact force on it is +|sigma_zz| d along z) */
+    const double want = -E2 * ezz * dd;
+    for (int i = NX / 4; i < 3 * NX / 4; ++i) {
+        int k = (NZ - 1) * NX + i;
+        ADEM_ASSERT_REL(f[3 * k + 2], want, 1e-3, "top-row traction = E_2D eps_zz d");
+        ck_assert_msg(fabs(f[3 * k]) < 1e-3 * want, "top ball %d: shear traction %g N", i,
+                      f[3 * k]);
+    }
+    /* uniaxial stress: no net traction on a side (the zigzag edge's balls alternate: summed
+     * over pairs of rows), equilibrium inside */
+    double worst_side = 0.0, worst_inside = 0.0;
+    for (int j = 2; j < NZ - 2; ++j) {
+        if (j % 2 == 0) {
+            double fx = f[3 * (j * NX)] + f[3 * ((j + 1) * NX)];
+            worst_side = fmax(worst_side, fabs(fx));
+        }
+        for (int i = 2; i < NX - 2; ++i) {
+            int k = j * NX + i;
+            worst_inside = fmax(worst_inside, hypot(f[3 * k], f[3 * k + 2]));
+        }
+    }
+    ck_assert_msg(worst_side < 1e-3 * want, "side traction %g N against %g", worst_side, want);
+    ck_assert_msg(worst_inside < 1e-3 * want, "interior force %g N against %g", worst_inside, want);
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    free(x), free(rad), free(v), free(f);
+}
+END_TEST
+
 Suite *wheel_suite(void)
 {
     Suite *s = suite_create("wheel");
@@ -553,7 +811,10 @@ Suite *wheel_suite(void)
                  {"small_section", test_small_section},
                  {"slab_mode", test_slab_mode},
                  {"checkpoint_restart", test_checkpoint_restart},
-                 {"bad_input", test_bad_input}};
+                 {"bad_input", test_bad_input},
+                 {"rubber_fit_closed_form", test_rubber_fit_closed_form},
+                 {"rubber_fit_dem", test_rubber_fit_dem},
+                 {"hex_lattice_modulus", test_hex_lattice_modulus}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);
         tcase_set_timeout(tc, 300);

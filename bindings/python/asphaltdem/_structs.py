@@ -206,7 +206,9 @@ class WheelTrackingInfo(_Struct):
                 ("thickness", _d), ("wheel_load", _d), ("wheel_stiffness", _d),
                 ("surface_spacing", _d), ("aggregate_stiffness", _d), ("lattice_factor", _d),
                 ("micro", BurgersMicro), ("mass_added_fraction", _d), ("mass_max_factor", _d),
-                ("plane_mode", _i), ("lo", _d * 3), ("hi", _d * 3)]
+                ("plane_mode", _i), ("lo", _d * 3), ("hi", _d * 3),
+                ("rubber_patch_mean", _d), ("rubber_patch_sd", _d), ("rubber_pressure", _d),
+                ("rubber_deflection", _d)]
 
 
 class WheelTrackingPass(_Struct):
@@ -243,9 +245,13 @@ class SnapshotDef(_Struct):
                 ("deflate", _i)]
 
 
+class IoExtra(_Struct):
+    _fields_ = [("name", ctypes.c_char_p), ("data", ctypes.POINTER(_d)), ("n", ctypes.c_size_t)]
+
+
 # The C name of every mirrored struct, for the layout test.
 C_NAMES = {
-    SnapshotDef: "adem_snapshot_def",
+    SnapshotDef: "adem_snapshot_def", IoExtra: "adem_io_extra",
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
     ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
