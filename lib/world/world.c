@@ -23,8 +23,8 @@ adem_status adem_world_create(adem_world **out, const adem_world_def *def)
     ADEM_CHECK_NULL(def);
     ADEM_CHECK_DEF(def);
     ADEM_CHECK_FINITE3(def->gravity, "m/s^2");
-    ADEM_CHECK_FINITE3(def->lo, "m");
-    ADEM_CHECK_FINITE3(def->hi, "m");
+    ADEM_CHECK_COORD3(def->lo);
+    ADEM_CHECK_COORD3(def->hi);
     for (int d = 0; d < 3; ++d) {
         if (!(def->hi[d] > def->lo[d]))
             return adem_fail(ADEM_ERR_INVALID, "%s: def->hi[%d] = %g m must be > def->lo[%d] = %g m",
@@ -33,10 +33,10 @@ adem_status adem_world_create(adem_world **out, const adem_world_def *def)
             return adem_fail(ADEM_ERR_INVALID, "%s: def->periodic[%d] = %d must be 0 or 1",
                              __func__, d, def->periodic[d]);
     }
-    if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", __func__,
-                         def->threads);
-    ADEM_CHECK_NONNEG(def->skin, "m");
+    if (def->threads < 0 || def->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", __func__,
+                         def->threads, ADEM_WORLD_MAX_THREADS);
+    ADEM_CHECK_EXTENT(def->skin);
     adem_world *w = adem_calloc(1, sizeof *w);
     if (!w) return ADEM_ERR_NOMEM;
     w->def = *def;
@@ -79,8 +79,9 @@ void adem_world_destroy(adem_world *w)
 adem_status adem_world_set_threads(adem_world *w, int threads)
 {
     ADEM_CHECK_NULL(w);
-    if (threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: threads = %d must be >= 0", __func__, threads);
+    if (threads < 0 || threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: threads = %d must be in 0..%d", __func__, threads,
+                         ADEM_WORLD_MAX_THREADS);
     w->def.threads = threads;
     return ADEM_OK;
 }
@@ -174,7 +175,11 @@ adem_status adem_world_add_material(adem_world *w, const adem_material_def *def,
     return ADEM_OK;
 }
 
-int32_t adem_world_material_count(const adem_world *w) { return w ? w->nmat : 0; }
+int32_t adem_world_material_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return w->nmat;
+}
 
 adem_status adem_world_set_contact_model(adem_world *w, int32_t a, int32_t b,
                                          const adem_contact_model *model)
@@ -248,27 +253,76 @@ static void push_sphere(adem_store *s, const double *x, double r, int32_t mat, i
     s->inv_mb[i] = 1.0 / mass;
 }
 
-adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
-                                 const double *radius, int64_t *out_first_id)
+/* A sphere of radius r (m) of material mat (`what`[k], no index for k = SIZE_MAX) must have a mass and a moment of inertia that are
+ * normal numbers (not 0, subnormal or infinite): 1e-300 m gives a mass of 0 kg, 1e300 m an
+ * infinite one, and either breaks the inverse masses of the step. */
+static adem_status check_sphere(const adem_world *w, int32_t mat, double r, const char *fn,
+                                const char *what, size_t k)
 {
-    ADEM_CHECK_NULL(w);
-    adem_status st = check_mat(w, material, __func__);
+    double m = ball_mass(w, mat, r), inertia = 0.4 * m * r * r;
+    char idx[32] = "";
+    if (k != SIZE_MAX) snprintf(idx, sizeof idx, "[%zu]", k);
+    if (!(r <= ADEM_MAX_LENGTH))
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s%s = %g m is more than %g m (ADEM_MAX_LENGTH)",
+                         fn, what, idx, r, ADEM_MAX_LENGTH);
+    if (isnormal(m) && isnormal(inertia)) return ADEM_OK;
+    return adem_fail(ADEM_ERR_INVALID,
+                     "%s: %s%s = %g m gives a mass of %g kg and a moment of inertia of %g kg "
+                     "m^2 (density %g kg/m^3), which must be finite and > 0 (not subnormal): "
+                     "the radius is out of range",
+                     fn, what, idx, r, m, inertia, w->mats[mat].density);
+}
+
+/* Room for n more spheres and bodies (ADEM_WORLD_MAX_SPHERES), checked before any caller
+ * array is read. */
+static adem_status check_room(const adem_world *w, size_t n, const char *fn, const char *what)
+{
+    const size_t max = (size_t)ADEM_WORLD_MAX_SPHERES;
+    if (n > max || w->s.ns > max - n)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: %s = %zu spheres would take the world (%zu spheres) past its "
+                         "limit of ADEM_WORLD_MAX_SPHERES = %zu",
+                         fn, what, n, w->s.ns, max);
+    return ADEM_OK;
+}
+
+static adem_status add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
+                             const double *radius, int64_t *out_first_id, const char *fn)
+{
+    if (!w) return adem_fail(ADEM_ERR_NULL, "%s: argument 'world' is NULL", fn);
+    adem_status st = check_mat(w, material, fn);
     if (st) return st;
-    if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 balls", __func__);
-    ADEM_CHECK_NULL(pos);
-    ADEM_CHECK_NULL(radius);
+    const int one = strcmp(fn, "adem_world_add_ball") == 0;
+    if (n == 0) return adem_fail(ADEM_ERR_INVALID, "%s: n = 0 balls", fn);
+    if ((st = check_room(w, n, fn, "n"))) return st;
+    if (!pos) return adem_fail(ADEM_ERR_NULL, "%s: argument 'pos' is NULL", fn);
+    if (!radius) return adem_fail(ADEM_ERR_NULL, "%s: argument 'radius' is NULL", fn);
     for (size_t k = 0; k < n; ++k) {
-        if (!adem_pos(radius[k]))
+        if (!adem_pos(radius[k])) {
+            if (one)
+                return adem_fail(ADEM_ERR_INVALID, "%s: radius = %g m must be finite and > 0",
+                                 fn, radius[k]);
             return adem_fail(ADEM_ERR_INVALID, "%s: radius[%zu] = %g m must be finite and > 0",
-                             __func__, k, radius[k]);
+                             fn, k, radius[k]);
+        }
+        if ((st = check_sphere(w, material, radius[k], fn, "radius", one ? SIZE_MAX : k)))
+            return st;
         for (int d = 0; d < 3; ++d)
-            if (!isfinite(pos[3 * k + d]))
-                return adem_fail(ADEM_ERR_INVALID, "%s: pos[%zu][%d] = %g m must be finite",
-                                 __func__, k, d, pos[3 * k + d]);
+            if (!(isfinite(pos[3 * k + d]) && fabs(pos[3 * k + d]) <= ADEM_MAX_LENGTH)) {
+                if (one)
+                    return adem_fail(ADEM_ERR_INVALID,
+                                     "%s: pos[%d] = %g m must be finite and within +-%g m "
+                                     "(ADEM_MAX_LENGTH)",
+                                     fn, d, pos[d], ADEM_MAX_LENGTH);
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: pos[%zu][%d] = %g m must be finite and within +-%g m "
+                                 "(ADEM_MAX_LENGTH)",
+                                 fn, k, d, pos[3 * k + d], ADEM_MAX_LENGTH);
+            }
     }
     adem_store *s = &w->s;
     if ((st = store_reserve_spheres(s, s->ns + n)) || (st = store_reserve_bodies(s, s->nb + n)))
-        return st;
+        return adem_fail_in(st, fn);
     if (out_first_id) *out_first_id = (int64_t)s->nb;
     for (size_t k = 0; k < n; ++k) {
         double r = radius[k];
@@ -288,15 +342,16 @@ adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, cons
     return ADEM_OK;
 }
 
+adem_status adem_world_add_balls(adem_world *w, int32_t material, size_t n, const double *pos,
+                                 const double *radius, int64_t *out_first_id)
+{
+    return add_balls(w, material, n, pos, radius, out_first_id, __func__);
+}
+
 adem_status adem_world_add_ball(adem_world *w, int32_t material, const double pos[3],
                                 double radius, int64_t *out_id)
 {
-    ADEM_CHECK_NULL(w);
-    ADEM_CHECK_NULL(pos);
-    if (!adem_pos(radius))
-        return adem_fail(ADEM_ERR_INVALID, "%s: radius = %g m must be finite and > 0", __func__,
-                         radius);
-    return adem_world_add_balls(w, material, 1, pos, &radius, out_id);
+    return add_balls(w, material, 1, pos, &radius, out_id, __func__);
 }
 
 void adem_clump_def_init(adem_clump_def *def)
@@ -383,15 +438,24 @@ static adem_status check_clump(const adem_world *w, const adem_clump_def *def, c
     if (def->resolution < 8 || def->resolution > 4096)
         return adem_fail(ADEM_ERR_INVALID, "%s: %s->resolution = %d must be in [8, 4096]", fn,
                          name, def->resolution);
-    for (size_t k = 0; k < def->n_pebbles; ++k) {
+    const size_t n = def->n_pebbles;
+    char what[64];
+    snprintf(what, sizeof what, "%s->n_pebbles", name);
+    if ((st = check_room(w, n, fn, what))) return st;
+    snprintf(what, sizeof what, "%s->pebble_radius", name);
+    for (size_t k = 0; k < n; ++k) {
         if (!adem_pos(def->pebble_radius[k]))
             return adem_fail(ADEM_ERR_INVALID,
                              "%s: %s->pebble_radius[%zu] = %g m must be finite and > 0", fn,
                              name, k, def->pebble_radius[k]);
+        if ((st = check_sphere(w, def->material, def->pebble_radius[k], fn, what, k))) return st;
         for (int d = 0; d < 3; ++d)
-            if (!isfinite(def->pebble_pos[3 * k + d]))
-                return adem_fail(ADEM_ERR_INVALID, "%s: %s->pebble_pos[%zu][%d] = %g m must be "
-                                 "finite", fn, name, k, d, def->pebble_pos[3 * k + d]);
+            if (!(isfinite(def->pebble_pos[3 * k + d]) &&
+                  fabs(def->pebble_pos[3 * k + d]) <= ADEM_MAX_LENGTH))
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: %s->pebble_pos[%zu][%d] = %g m must be finite and within "
+                                 "+-%g m (ADEM_MAX_LENGTH)",
+                                 fn, name, k, d, def->pebble_pos[3 * k + d], ADEM_MAX_LENGTH);
     }
     return ADEM_OK;
 }
@@ -400,6 +464,23 @@ static adem_status check_clump(const adem_world *w, const adem_clump_def *def, c
 typedef struct clump_props {
     double vol, cen[3], J[9];
 } clump_props;
+
+/* The mass properties of a clump of density rho must be finite and normal (pebbles of 1e200 m
+ * or far apart give inf or NaN); fn, n for the message. */
+static adem_status check_props(const clump_props *cp, double rho, size_t n, const char *fn)
+{
+    double mass = rho * cp->vol;
+    int finite = isnormal(cp->vol) && isnormal(mass);
+    for (int k = 0; k < 9; ++k) finite = finite && isfinite(cp->J[k] * rho);
+    for (int k = 0; k < 3; ++k) finite = finite && isfinite(cp->cen[k]);
+    if (!finite)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: the %zu pebbles give a volume of %g m^3, a mass of %g kg and a "
+                         "centre (%g, %g, %g) m that are not finite (the pebbles lie too far "
+                         "apart or are too large or small)",
+                         fn, n, cp->vol, mass, cp->cen[0], cp->cen[1], cp->cen[2]);
+    return ADEM_OK;
+}
 
 /* Appends the clump of `def` with its mass properties (the store has room). */
 static void insert_clump(adem_world *w, const adem_clump_def *def, const clump_props *cp,
@@ -460,6 +541,8 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
     clump_props cp;
     if ((st = clump_mass_props(def->n_pebbles, def->pebble_pos, def->pebble_radius,
                                def->resolution, &cp.vol, cp.cen, cp.J)))
+        return adem_fail_in(st, __func__);
+    if ((st = check_props(&cp, w->mats[def->material].density, def->n_pebbles, __func__)))
         return st;
     adem_store *s = &w->s;
     if ((st = store_reserve_spheres(s, s->ns + def->n_pebbles)) ||
@@ -485,6 +568,7 @@ adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *w,
     for (size_t k = 0; k < n; ++k) {
         if ((st = check_clump(w, defs + k, __func__, (long long)k))) return st;
         npeb += defs[k].n_pebbles;
+        if ((st = check_room(w, npeb, __func__, "the defs' n_pebbles together"))) return st;
     }
     clump_props *cp = malloc(n * sizeof *cp);
     if (!cp) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu clumps", __func__, n);
@@ -502,8 +586,15 @@ adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *w,
                                   defs[k].resolution, &one.vol, one.cen, one.J);
         }
         free(cp);
-        return st ? st : adem_fail(ADEM_ERR_STATE, "%s: clump mass properties failed", __func__);
+        return st ? adem_fail_in(st, __func__)
+                  : adem_fail(ADEM_ERR_STATE, "%s: clump mass properties failed", __func__);
     }
+    for (size_t k = 0; k < n; ++k)
+        if ((st = check_props(cp + k, w->mats[defs[k].material].density, defs[k].n_pebbles,
+                              __func__))) {
+            free(cp);
+            return st;
+        }
     adem_store *s = &w->s;
     if ((st = store_reserve_spheres(s, s->ns + npeb)) || (st = store_reserve_bodies(s, s->nb + n)) ||
         (st = store_reserve_clumps(s, s->nc + n, s->npeb + npeb))) {
@@ -517,8 +608,17 @@ adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *w,
     return ADEM_OK;
 }
 
-int64_t adem_world_body_count(const adem_world *w) { return w ? (int64_t)w->s.nb : 0; }
-int64_t adem_world_sphere_count(const adem_world *w) { return w ? (int64_t)w->s.ns : 0; }
+int64_t adem_world_body_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return (int64_t)w->s.nb;
+}
+
+int64_t adem_world_sphere_count(const adem_world *w)
+{
+    ADEM_NULL_RETURN(w, 0);
+    return (int64_t)w->s.ns;
+}
 
 static adem_status check_id(const adem_world *w, int64_t id, const char *fn)
 {
@@ -581,6 +681,7 @@ int adem_state_width(adem_state_field f)
     case ADEM_STATE_TORQUE:
     case ADEM_STATE_DISPLACEMENT: return 3;
     }
+    adem_fail(ADEM_ERR_INVALID, "%s: field = %d is not an adem_state_field", __func__, (int)f);
     return 0;
 }
 
@@ -665,19 +766,31 @@ adem_status adem_world_set_state(adem_world *w, adem_state_field field, int64_t 
     if (field != ADEM_STATE_POSITION && field != ADEM_STATE_VELOCITY &&
         field != ADEM_STATE_ANGVEL && field != ADEM_STATE_ORIENTATION)
         return adem_fail(ADEM_ERR_INVALID, "%s: state field %d is read-only", __func__, (int)field);
-    for (size_t k = 0; k < (size_t)count * width; ++k)
+    /* everything is checked before the first body changes */
+    for (size_t k = 0; k < (size_t)count * width; ++k) {
         if (!isfinite(in[k]))
             return adem_fail(ADEM_ERR_INVALID, "%s: in[%zu] = %g is not finite (body %lld)",
                              __func__, k, in[k], (long long)(first + (int64_t)(k / width)));
+        if (field == ADEM_STATE_POSITION && !(fabs(in[k]) <= ADEM_MAX_LENGTH))
+            return adem_fail(ADEM_ERR_INVALID,
+                             "%s: in[%zu] = %g m is beyond +-%g m (ADEM_MAX_LENGTH; body %lld)",
+                             __func__, k, in[k], ADEM_MAX_LENGTH,
+                             (long long)(first + (int64_t)(k / width)));
+    }
+    if (field == ADEM_STATE_ORIENTATION)
+        for (int64_t q = 0; q < count; ++q) {
+            const double *v = in + (size_t)q * width;
+            double nq = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+            if (!(isfinite(nq) && nq > 1e-150))
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "%s: the quaternion of body %lld has length %g (it must be "
+                                 "finite and nonzero)",
+                                 __func__, (long long)(first + q), nq);
+        }
     adem_store *s = &w->s;
     for (int64_t q = 0; q < count; ++q) {
         const double *v = in + (size_t)q * width;
         size_t b = (size_t)(first + q), k = s->bidx[b];
-        if (field == ADEM_STATE_ORIENTATION) {
-            double nq = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-            if (!(nq > 0.0))
-                return adem_fail(ADEM_ERR_INVALID, "%s: zero quaternion for body %zu", __func__, b);
-        }
         if (s->bkind[b] == ADEM_BODY_CLUMP) {
             switch (field) {
             case ADEM_STATE_POSITION: for (int d = 0; d < 3; ++d) s->cx[3 * k + d] = v[d]; break;
@@ -822,7 +935,7 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 uint64_t adem_world_state_hash(const adem_world *w)
 {
     uint64_t h = 0xCBF29CE484222325ull;
-    if (!w) return h;
+    ADEM_NULL_RETURN(w, h);
     const adem_store *s = &w->s;
     for (size_t b = 0; b < s->nb; ++b) {
         size_t k = s->bidx[b];

@@ -123,7 +123,7 @@ START_TEST(test_ball_bad)
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, -0.001, &id), ADEM_ERR_INVALID, "-0.001");
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, NAN, &id), ADEM_ERR_INVALID, "nan");
     ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, p, INFINITY, &id), ADEM_ERR_INVALID, "inf");
-    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, pnan, 0.01, &id), ADEM_ERR_INVALID, "pos[0][1]");
+    ADEM_ASSERT_FAILS(adem_world_add_ball(w, 0, pnan, 0.01, &id), ADEM_ERR_INVALID, "adem_world_add_ball: pos[1]");
     ck_assert_int_eq(id, -9);
     ck_assert_int_eq(adem_world_body_count(w), 3); /* nothing was added */
     /* add_balls: all or nothing, message names the first bad index */
@@ -329,7 +329,7 @@ START_TEST(test_state_bad)
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_VELOCITY, 2, 5, v), ADEM_ERR_RANGE,
                       "first = 2, count = 5");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, ADEM_STATE_ORIENTATION, 2, 1, q0),
-                      ADEM_ERR_INVALID, "zero quaternion");
+                      ADEM_ERR_INVALID, "quaternion of body 2 has length 0");
     ADEM_ASSERT_FAILS(adem_world_set_state(w, (adem_state_field)-4, 0, 1, v), ADEM_ERR_INVALID,
                       "field -4");
     /* the rejected NaN left the velocities untouched (validated before any write) */
