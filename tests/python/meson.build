@@ -7,6 +7,8 @@ if py.found()
     args : ['-m', 'pytest', '-q', meson.current_source_dir()],
     env : ['ASPHALTDEM_LIBRARY=' + adem_lib.get_shared_lib().full_path(), 'OMP_WAIT_POLICY=PASSIVE',
            'PYTHONPATH=' + meson.project_source_root() / 'bindings' / 'python',
+           # test_install_list.py reads meson-info
+           'ADEM_BUILD_ROOT=' + meson.project_build_root(),
            # keep the source tree free of __pycache__ folders
            'PYTHONDONTWRITEBYTECODE=1'],
     suite : 'python',
