@@ -6,6 +6,7 @@ project('asphaltdem', 'c',
                      'b_ndebug=if-release', 'default_library=both'])
 
 cc = meson.get_compiler('c')
+fs = import('fs')
 ver = meson.project_version().split('.')
 adem_major = ver[0]
 
@@ -15,9 +16,12 @@ add_project_arguments(cc.get_supported_arguments(['-D_POSIX_C_SOURCE=200809L', '
 
 m_dep = cc.find_library('m', required : false)
 omp_dep = dependency('openmp', required : get_option('openmp'))
-sundials_dep = dependency('SUNDIALS', method : 'cmake',
-  modules : ['SUNDIALS::cvodes', 'SUNDIALS::nvecserial', 'SUNDIALS::sunlinsoldense',
-             'SUNDIALS::sunmatrixdense'])
+sundials_libs = ['cvodes', 'nvecserial', 'sunlinsoldense', 'sunmatrixdense']
+sundials_modules = []
+foreach l : sundials_libs
+  sundials_modules += 'SUNDIALS::' + l
+endforeach
+sundials_dep = dependency('SUNDIALS', method : 'cmake', modules : sundials_modules)
 hdf5_dep = dependency('hdf5-serial', required : false)
 if not hdf5_dep.found()
   hdf5_dep = dependency('hdf5', language : 'c')
@@ -36,16 +40,39 @@ asphaltdem_dep = declare_dependency(
   dependencies : [m_dep, omp_dep])
 meson.override_dependency('asphaltdem', asphaltdem_dep)
 
+# pkg-config: -lasphaltdem, and for static linking (pkg-config --static) what the library needs,
+# as flags and .pc names only: hdf5 through Requires.private, the sundials libraries as -l
+# flags (Debian's libsundials-dev has no .pc file), libm and OpenMP. (Given the library
+# object, pkg.generate would write the sundials libraries as absolute .so paths.) A program
+# linked against a prefix outside the loader's path needs an rpath: README, "Installing".
 pkg = import('pkgconfig')
-pkg.generate(adem_lib.get_shared_lib(),
+pkg_libs_private = []
+foreach l : sundials_libs
+  pkg_libs_private += '-lsundials_' + l
+endforeach
+pkg_requires_private = []
+if hdf5_dep.type_name() == 'pkgconfig'
+  pkg_requires_private += hdf5_dep.name()
+else
+  pkg_libs_private += hdf5_dep
+endif
+pkg.generate(
   name : 'asphaltdem',
+  filebase : 'asphaltdem',
   description : 'Discrete-element simulation of asphalt mixtures',
-  subdirs : [],
-  requires_private : ['hdf5-serial'])
+  libraries : ['-L${libdir}', '-lasphaltdem'],
+  libraries_private : pkg_libs_private + [m_dep, omp_dep],
+  requires_private : pkg_requires_private)
 
+if get_option('examples') or get_option('tests')
+  subdir('examples/common')
+endif
 if get_option('examples')
   subdir('examples')
 endif
 if get_option('tests')
   subdir('tests')
+  # plain `meson test` leaves out the suite install (a fresh build and install each,
+  # minutes): meson test --suite install runs it (.ci/run does)
+  add_test_setup('default', is_default : true, exclude_suites : ['install'])
 endif

@@ -44,6 +44,29 @@ endif
 if fs.exists('python/meson.build')
   subdir('python')
 endif
+subdir('install')
 if fs.exists('bench/meson.build')
   subdir('bench')
+endif
+
+# The example and benchmark programs' command lines (tests/python/example_cli.py): --help at
+# once, a bad number, an unknown option, a missing value; suite python.
+cli_py = find_program('/usr/bin/python3', required : false)
+if cli_py.found()
+  cli_specs = [[adem_bench, '--n=1e3x'], [bench_creep, '--duration=nan'],
+               [bench_io, '--n=-5'], [bench_wheel, '--passes=2.5'],
+               [bench_plane, '--threads=x'], [bench_specimen, '--seed=x'],
+               [host_probe, '--threads=0']]
+  if get_option('examples')
+    cli_specs += [[settle_exe, '--n=12x'], [creep_exe, '--lambda=abc'],
+                  [wheel_exe, '--passes=1.5'], [custom_exe, '--load=x']]
+  endif
+  cli_args = [meson.current_source_dir() / 'python' / 'example_cli.py']
+  cli_deps = []
+  foreach c : cli_specs
+    cli_args += c[0].full_path() + '=' + c[1]
+    cli_deps += c[0]
+  endforeach
+  test('example-cli', cli_py, args : cli_args, depends : cli_deps, suite : 'python',
+       timeout : 120, env : ['PYTHONDONTWRITEBYTECODE=1'])
 endif

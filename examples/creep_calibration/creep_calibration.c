@@ -8,6 +8,9 @@
  *   5. write CSV, HDF5 and a PNG plot (python3 + matplotlib, skipped if missing).
  *
  *   adem-creep-calibration [options] [data.csv]
+ *     data.csv          default: mastic_creep_60C.csv installed with the examples (beside
+ *                       the program in the build tree, ../share/asphaltdem installed;
+ *                       ASPHALTDEM_DATA_DIR=DIR looks in DIR instead)
  *     --full            the laboratory specimen, 100 x 150 mm (about 2e5 balls: hours to days)
  *     --diameter M      specimen diameter, m (default 0.012, a scaled-down specimen)
  *     --height M        specimen height, m (default 0.018)
@@ -22,19 +25,19 @@
  *                       parameters at every N-th of its 40 output times (N, 2N, ...),
  *                       stamped with the physical time; default 0 = none
  *     --no-plot         no PREFIX.png
+ *     -h, --help        the options
  */
 #include <asphaltdem/asphaltdem.h>
 #include <asphaltdem/experiment.h>
 
+#include "example_util.h"
+
+#include <getopt.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifndef ADEM_SOURCE_DIR
-#define ADEM_SOURCE_DIR "."
-#endif
 
 #define CHECK(call)                                                                                \
     do {                                                                                           \
@@ -179,45 +182,96 @@ static int write_h5(const char *path, const adem_creep_data *data, const double 
 
 /* ---- main ------------------------------------------------------------------------------- */
 
+static void usage(FILE *f)
+{
+    fprintf(f, "Usage: adem-creep-calibration [options] [data.csv]\n"
+               "Fits the macro Burger's model to a creep test (CSV: time s, strain, stress MPa),\n"
+               "converts it to contact parameters, runs the virtual creep test of a bonded mastic\n"
+               "cylinder, corrects the parameters on it and writes CSV, HDF5 and a PNG plot.\n\n"
+               "  data.csv             default: mastic_creep_60C.csv installed with the examples\n"
+               "                       (ASPHALTDEM_DATA_DIR=DIR: look in DIR)\n"
+               "  --full               the laboratory specimen, 100 x 150 mm (hours to days)\n"
+               "  --diameter M         specimen diameter, m (default 0.012)\n"
+               "  --height M           specimen height, m (default 0.018)\n"
+               "  --lambda L           time scaling (default 4000; --full: 500)\n"
+               "  --threads N          OpenMP threads (default 1; --full: 0 = OpenMP's default)\n"
+               "  --out PREFIX         output prefix (default creep_calibration): PREFIX.csv,\n"
+               "                       PREFIX_fit.csv, PREFIX.h5, PREFIX.png, PREFIX_burgers.txt\n"
+               "  --snapshot-every N   also PREFIX_snapshots.h5 + .xdmf of the corrected run at\n"
+               "                       every N-th of its 40 outputs (default 0: none)\n"
+               "  --no-plot            no PREFIX.png\n"
+               "  -h, --help           this text\n");
+}
+
 int main(int argc, char **argv)
 {
-    const char *csv = ADEM_SOURCE_DIR "/examples/data/mastic_creep_60C.csv";
+    static const char *prog = "adem-creep-calibration";
+    char csv_default[4096];
+    const char *csv = NULL;
     const char *prefix = "creep_calibration";
     double diameter = 0.012, height = 0.018, lambda = 0.0;
     int threads = -1, full = 0, plot = 1;
-    long snapshot_every = 0;
-    for (int a = 1; a < argc; ++a) {
-        if (!strcmp(argv[a], "--full"))
+    long long snapshot_every = 0;
+    enum { O_FULL = 256, O_DIAM, O_HEIGHT, O_LAMBDA, O_THREADS, O_OUT, O_NOPLOT, O_SNAP };
+    static const struct option opts[] = {{"full", no_argument, 0, O_FULL},
+                                         {"diameter", required_argument, 0, O_DIAM},
+                                         {"height", required_argument, 0, O_HEIGHT},
+                                         {"lambda", required_argument, 0, O_LAMBDA},
+                                         {"threads", required_argument, 0, O_THREADS},
+                                         {"out", required_argument, 0, O_OUT},
+                                         {"no-plot", no_argument, 0, O_NOPLOT},
+                                         {"snapshot-every", required_argument, 0, O_SNAP},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int o, bad = 0;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (o) {
+        case 'h':
+            usage(stdout);
+            return 0;
+        case O_FULL:
             full = 1;
-        else if (!strcmp(argv[a], "--diameter") && a + 1 < argc)
-            diameter = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--height") && a + 1 < argc)
-            height = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--lambda") && a + 1 < argc)
-            lambda = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--threads") && a + 1 < argc)
-            threads = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--out") && a + 1 < argc)
-            prefix = argv[++a];
-        else if (!strcmp(argv[a], "--no-plot"))
+            break;
+        case O_DIAM:
+            bad = ex_parse_double(prog, "diameter", optarg, 1e-4, 10.0, &diameter);
+            break;
+        case O_HEIGHT:
+            bad = ex_parse_double(prog, "height", optarg, 1e-4, 10.0, &height);
+            break;
+        case O_LAMBDA:
+            bad = ex_parse_double(prog, "lambda", optarg, 1.0, 1e9, &lambda);
+            break;
+        case O_THREADS:
+            bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
+            break;
+        case O_OUT:
+            prefix = optarg;
+            break;
+        case O_NOPLOT:
             plot = 0;
-        else if (!strcmp(argv[a], "--snapshot-every") && a + 1 < argc) {
-            char *end;
-            snapshot_every = strtol(argv[++a], &end, 10);
-            if (*end || snapshot_every < 0) {
-                fprintf(stderr, "--snapshot-every %s: expected a whole number >= 0\n", argv[a]);
-                return 2;
-            }
-        } else if (argv[a][0] != '-')
-            csv = argv[a];
-        else {
-            fprintf(stderr,
-                    "usage: %s [--full] [--diameter M] [--height M] [--lambda L] "
-                    "[--threads N] [--out PREFIX] [--snapshot-every N] [--no-plot] [data.csv]\n",
-                    argv[0]);
-            return 2;
+            break;
+        case O_SNAP:
+            bad = ex_parse_int(prog, "snapshot-every", optarg, 0, 1000000, &snapshot_every);
+            break;
+        default:
+            bad = 1;
         }
     }
+    if (!bad && optind + 1 < argc) {
+        fprintf(stderr, "%s: one data file only ('%s' and '%s')\n", prog, argv[optind],
+                argv[optind + 1]);
+        bad = 1;
+    }
+    if (bad) {
+        usage(stderr);
+        return 2;
+    }
+    if (optind < argc)
+        csv = argv[optind];
+    else if (ex_data_file(csv_default, sizeof csv_default, prog, "mastic_creep_60C.csv") == 0)
+        csv = csv_default;
+    else
+        return 1;
     if (full) diameter = 0.1, height = 0.15;
     if (lambda == 0.0) lambda = full ? 500.0 : 4000.0;
     if (threads < 0) threads = full ? 0 : 1;
@@ -355,21 +409,21 @@ int main(int argc, char **argv)
     fclose(fo);
     printf("\nwrote %s, %s, %s, %s\n", path, fitpath, h5path, bpath);
     if (snapshot_every > 0)
-        printf("wrote %s and %s_snapshots.xdmf: %lld snapshots of the corrected run, every %ld "
+        printf("wrote %s and %s_snapshots.xdmf: %lld snapshots of the corrected run, every %lld "
                "outputs\n",
                snappath, prefix, (long long)nsnap, snapshot_every);
 
-    char cmd[4096];
+    char cmd[8192], script[4096];
     snprintf(cmd, sizeof cmd, "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null");
     if (!plot) {
         printf("plot skipped (--no-plot)\n");
     } else if (system(cmd) != 0) {
         printf("plot skipped: /usr/bin/python3 with matplotlib is not available\n");
+    } else if (ex_data_file(script, sizeof script, prog, "plot_creep.py")) {
+        printf("plot skipped: plot_creep.py not found\n");
     } else {
-        snprintf(cmd, sizeof cmd,
-                 "/usr/bin/python3 '%s/examples/creep_calibration/plot_creep.py'"
-                 " '%s' '%s' '%s'",
-                 ADEM_SOURCE_DIR, path, fitpath, png);
+        snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' '%s'", script, path, fitpath,
+                 png);
         if (system(cmd) == 0)
             printf("wrote %s\n", png);
         else

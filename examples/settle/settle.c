@@ -1,8 +1,12 @@
 /* Demo: a pack of balls and two-pebble clumps settling under gravity in a box.
  * Prints the figures of the settled pack: kinetic energy, mean height, contacts, wall load.
- *   adem-settle [--n N] [--threads T] [--time SECONDS]
+ *   adem-settle [--n N] [--threads T] [--time SECONDS]    (--help)
  */
 #include <asphaltdem/asphaltdem.h>
+
+#include "example_util.h"
+
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,18 +38,49 @@ static int report(adem_world *w, int64_t step, double t, void *user)
     return 0;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "Usage: adem-settle [--n N] [--threads T] [--time S]\n"
+               "Balls and two-pebble clumps (every third body) settling under gravity in a\n"
+               "30 x 30 mm box: prints the critical step, the step used (0.2 of it), the\n"
+               "settled pack's energies and contacts, and the floor load against the weight.\n\n"
+               "  --n N        bodies (default 2000; 1e3 is 1000)\n"
+               "  --threads T  OpenMP threads (default 0: OpenMP's default)\n"
+               "  --time S     simulated time, s (default 0.25)\n"
+               "  -h, --help   this text\n");
+}
+
 int main(int argc, char **argv)
 {
+    static const char *prog = "adem-settle";
     int n = 2000, threads = 0;
     double t_end = 0.25;
-    for (int a = 1; a + 1 < argc; a += 2) {
-        if (!strcmp(argv[a], "--n")) n = atoi(argv[a + 1]);
-        else if (!strcmp(argv[a], "--threads")) threads = atoi(argv[a + 1]);
-        else if (!strcmp(argv[a], "--time")) t_end = atof(argv[a + 1]);
-        else {
-            fprintf(stderr, "usage: %s [--n N] [--threads T] [--time S]\n", argv[0]);
-            return 2;
-        }
+    static const struct option opts[] = {{"n", required_argument, 0, 'n'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"time", required_argument, 0, 'T'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int o, bad = 0;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 'h') {
+            usage(stdout);
+            return 0;
+        } else if (o == 'n')
+            bad = ex_parse_int32(prog, "n", optarg, 1, 1000000, &n);
+        else if (o == 't')
+            bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
+        else if (o == 'T')
+            bad = ex_parse_double(prog, "time", optarg, 0.0, 100.0, &t_end);
+        else
+            bad = 1;
+    }
+    if (!bad && optind < argc) {
+        fprintf(stderr, "%s: unexpected argument '%s'\n", prog, argv[optind]);
+        bad = 1;
+    }
+    if (bad) {
+        usage(stderr);
+        return 2;
     }
     const double R = 1e-3, L = 0.03;
     adem_world_def wd;
@@ -98,8 +133,12 @@ int main(int argc, char **argv)
     CHECK(adem_integrator_create(&it, w, &id));
     double dtc;
     CHECK(adem_integrator_critical_dt(it, &dtc));
-    printf("settle: %d bodies (%d clumps of 2 pebbles), box %.0f x %.0f mm, critical dt %.3e s\n",
-           placed, clumps, L * 1e3, L * 1e3, dtc);
+    /* the step it runs with: the safety factor times the estimate, fixed for the run (the
+     * automatic step would be the same: auto_dt_interval 0 estimates it once) */
+    CHECK(adem_integrator_set_dt(it, id.safety * dtc));
+    printf("settle: %d bodies (%d clumps of 2 pebbles), box %.0f x %.0f mm, critical dt %.3e s, "
+           "dt %.3e s (%.1f x critical)\n",
+           placed, clumps, L * 1e3, L * 1e3, dtc, adem_integrator_dt(it), id.safety);
     progress pr = {.every = 20000, .t_end = t_end};
     clock_t c0 = clock();
     CHECK(adem_integrator_run_until(it, t_end, report, &pr));

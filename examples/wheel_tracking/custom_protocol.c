@@ -8,6 +8,8 @@
  */
 #include <asphaltdem/asphaltdem.h>
 
+#include "example_util.h"
+
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,20 +34,33 @@ int main(int argc, char **argv)
                                          {"out", required_argument, 0, 'o'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
-    int o;
-    while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    int o, bad = 0, help = 0;
+    while (!bad && !help && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (o == 'l')
-            lambda = atof(optarg);
+            bad = ex_parse_double("adem-wheel-custom", "lambda", optarg, 1.0, 1e6, &lambda);
         else if (o == 'f')
-            load = atof(optarg);
+            bad = ex_parse_double("adem-wheel-custom", "load", optarg, 1e-3, 1e6, &load);
         else if (o == 'o')
             out = optarg;
-        else {
-            printf("Usage: adem-wheel-custom [--lambda L] [--load N per 50 mm] [--out FILE.csv]\n"
-                   "A standing wheel on the central section: 0.5 lab s of creep under the load,\n"
-                   "then 0.5 lab s of recovery at 1 %% of it; prints the axle height.\n");
-            return o == 'h' ? 0 : 2;
-        }
+        else if (o == 'h')
+            help = 1;
+        else
+            bad = 1;
+    }
+    if (!bad && !help && optind < argc) {
+        fprintf(stderr, "adem-wheel-custom: unexpected argument '%s'\n", argv[optind]);
+        bad = 1;
+    }
+    if (bad || help) {
+        fprintf(bad ? stderr : stdout,
+                "Usage: adem-wheel-custom [--lambda L] [--load N per 50 mm] [--out FILE.csv]\n"
+                "A standing wheel on the central section: 0.5 lab s of creep under the load,\n"
+                "then 0.5 lab s of recovery at 1 %% of it; prints the axle height.\n\n"
+                "  --lambda L    time scaling (default 100)\n"
+                "  --load N      wheel load, N per 50 mm of width (default 765)\n"
+                "  --out FILE    CSV of the axle height (default wheel_custom.csv)\n"
+                "  -h, --help    this text\n");
+        return bad ? 2 : 0;
     }
     adem_wheel_tracking_def d;
     adem_wheel_tracking_def_init(&d);

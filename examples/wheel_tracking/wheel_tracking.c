@@ -11,6 +11,8 @@
  * aggregates.png and force_network.png. */
 #include <asphaltdem/asphaltdem.h>
 
+#include "example_util.h"
+
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -21,10 +23,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-#ifndef ADEM_SOURCE_DIR
-#define ADEM_SOURCE_DIR "."
-#endif
 
 /* Passes of the default run: the full 2520 of the protocol need the cycle jumping of a later
  * release; the first lab minute (42 passes) fits in ~5 minutes on two cores (README). */
@@ -384,17 +382,11 @@ int main(int argc, char **argv)
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
-    char *end;
-#define NUM(dst, conv)                                                                             \
-    do {                                                                                           \
-        errno = 0;                                                                                 \
-        dst = conv;                                                                                \
-        if (errno || *end || end == optarg) {                                                      \
-            fprintf(stderr, "adem-wheel-tracking: --%s: '%s' is not a number\n",                   \
-                    opts[o - O_SPEC].name, optarg);                                                \
-            return 2;                                                                              \
-        }                                                                                          \
-    } while (0)
+    static const char *prog = "adem-wheel-tracking";
+#define DBL(name, lo, hi, dst)                                                                     \
+    if (ex_parse_double(prog, name, optarg, lo, hi, &(dst))) return 2
+#define INT(name, lo, hi, dst)                                                                     \
+    if (ex_parse_int(prog, name, optarg, lo, hi, &(dst))) return 2
     while ((o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (o) {
         case 'h':
@@ -415,22 +407,22 @@ int main(int argc, char **argv)
             spec_file = optarg;
             break;
         case O_MIN:
-            NUM(minutes, strtod(optarg, &end));
+            DBL("minutes", 0.0, 1e5, minutes);
             break;
         case O_PASSES:
-            NUM(passes, strtoll(optarg, &end, 10));
+            INT("passes", 0, 1000000000, passes);
             break;
         case O_ACC:
-            NUM(accel, strtod(optarg, &end));
+            DBL("acceleration", 0.0, 1e6, accel);
             break;
         case O_LAM:
-            NUM(lambda, strtod(optarg, &end));
+            DBL("lambda", 0.0, 1e9, lambda);
             break;
         case O_DS:
-            NUM(fscale, strtod(optarg, &end));
+            DBL("density-scale", 0.0, 1e12, fscale);
             break;
         case O_SAFE:
-            NUM(d.safety, strtod(optarg, &end));
+            DBL("safety", 1e-6, 1.0, d.safety);
             break;
         case O_DRIVE:
             if (!strcmp(optarg, "constant"))
@@ -447,13 +439,13 @@ int main(int argc, char **argv)
             break;
         case O_SEED: {
             long long s;
-            NUM(s, strtoll(optarg, &end, 10));
+            INT("seed", 0, 9000000000000000000LL, s);
             d.seed = (uint64_t)s;
             break;
         }
         case O_THR: {
             long long t;
-            NUM(t, strtoll(optarg, &end, 10));
+            INT("threads", 0, 4096, t);
             d.threads = (int)t;
             break;
         }
@@ -462,7 +454,7 @@ int main(int argc, char **argv)
             break;
         case O_EVERY: {
             long long e;
-            NUM(e, strtoll(optarg, &end, 10));
+            INT("output-every", 1, 1000000000, e);
             every = (int)e;
             break;
         }
@@ -473,10 +465,10 @@ int main(int argc, char **argv)
             resume = optarg;
             break;
         case O_CKPT:
-            NUM(ckpt_every, strtod(optarg, &end));
+            DBL("checkpoint-every", 0.0, 1e9, ckpt_every);
             break;
         case O_SNAP:
-            NUM(snap_every, strtoll(optarg, &end, 10));
+            INT("snapshot-every", 0, 1000000000, snap_every);
             break;
         case O_QUIET:
             quiet = 1;
@@ -489,7 +481,8 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-#undef NUM
+#undef DBL
+#undef INT
     if (optind < argc) {
         fprintf(stderr, "adem-wheel-tracking: unexpected argument '%s' (see --help)\n",
                 argv[optind]);
@@ -750,15 +743,15 @@ int main(int argc, char **argv)
            "force_chains.csv,specimen.h5,specimen.xdmf}\n",
            out_dir);
 
-    char cmd[8192];
+    char cmd[8192], script[4096];
     if (!plots) {
         /* (asked) */
     } else if (system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0) {
         printf("plots skipped: /usr/bin/python3 with matplotlib is not available\n");
+    } else if (ex_data_file(script, sizeof script, prog, "plot_wheel_tracking.py")) {
+        printf("plots skipped: plot_wheel_tracking.py not found\n");
     } else {
-        snprintf(cmd, sizeof cmd,
-                 "/usr/bin/python3 '%s/examples/wheel_tracking/plot_wheel_tracking.py' '%s'",
-                 ADEM_SOURCE_DIR, out_dir);
+        snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s'", script, out_dir);
         if (system(cmd) == 0)
             printf("wrote %s/{rut.png,aggregates.png,force_network.png}\n", out_dir);
         else

@@ -44,6 +44,9 @@
 #define _GNU_SOURCE /* sched_setaffinity (--interleave) */
 #include <asphaltdem/asphaltdem.h>
 
+#include "example_util.h"
+
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -312,9 +315,9 @@ static int interleave(const scene *sc, const char *scene_name, long long n, long
 }
 #endif
 
-static void usage(const char *argv0)
+static void usage(FILE *f, const char *argv0)
 {
-    fprintf(stderr,
+    fprintf(f,
             "usage: %s --scene settle|dense --n N [--steps S] [--threads T] [--inputs DIR]\n"
             "          [--reps R] [--quiet] [--interleave K]\n"
             "  defaults: steps as the peers (settle 20000 @10k / 3000 @100k, dense 5000 @10k /\n"
@@ -328,42 +331,64 @@ int main(int argc, char **argv)
     long long n = 10000, steps = -1;
     int threads = 1, reps = 1, quiet = 0;
     long long block = 0;
-    for (int a = 1; a < argc; ++a) {
-        const char *k = argv[a];
-        if (!strcmp(k, "--quiet")) {
-            quiet = 1;
-            continue;
-        }
-        if (!strcmp(k, "--help") || !strcmp(k, "-h")) {
-            usage(argv[0]);
+    static const char *prog = "adem-bench";
+    static const struct option opts[] = {{"scene", required_argument, 0, 's'},
+                                         {"n", required_argument, 0, 'n'},
+                                         {"steps", required_argument, 0, 'S'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"inputs", required_argument, 0, 'i'},
+                                         {"reps", required_argument, 0, 'r'},
+                                         {"interleave", required_argument, 0, 'I'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int o, bad = 0;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (o) {
+        case 'h':
+            usage(stdout, argv[0]);
             return 0;
+        case 's':
+            scene_name = optarg;
+            break;
+        case 'n':
+            bad = ex_parse_int(prog, "n", optarg, 1, 100000000, &n);
+            break;
+        case 'S':
+            bad = ex_parse_int(prog, "steps", optarg, 0, 1000000000, &steps);
+            break;
+        case 't':
+            bad = ex_parse_int32(prog, "threads", optarg, 1, 4096, &threads);
+            break;
+        case 'i':
+            inputs = optarg;
+            break;
+        case 'r':
+            bad = ex_parse_int32(prog, "reps", optarg, 1, 1000000, &reps);
+            break;
+        case 'I':
+            bad = ex_parse_int(prog, "interleave", optarg, 0, 1000000000, &block);
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        default:
+            bad = 1;
         }
-        if (a + 1 >= argc) {
-            usage(argv[0]);
-            return 2;
-        }
-        const char *v = argv[++a];
-        if (!strcmp(k, "--scene")) scene_name = v;
-        else if (!strcmp(k, "--n")) n = atoll(v);
-        else if (!strcmp(k, "--steps")) steps = atoll(v);
-        else if (!strcmp(k, "--threads")) threads = atoi(v);
-        else if (!strcmp(k, "--inputs")) inputs = v;
-        else if (!strcmp(k, "--reps")) reps = atoi(v);
-        else if (!strcmp(k, "--interleave")) block = atoll(v);
-        else {
-            usage(argv[0]);
-            return 2;
-        }
+    }
+    if (bad || optind < argc) {
+        usage(stderr, argv[0]);
+        return 2;
     }
     char letter;
     if (!strcmp(scene_name, "settle") || !strcmp(scene_name, "A")) scene_name = "settle", letter = 'A';
     else if (!strcmp(scene_name, "dense") || !strcmp(scene_name, "B")) scene_name = "dense", letter = 'B';
     else {
-        usage(argv[0]);
+        usage(stderr, argv[0]);
         return 2;
     }
     if (n <= 0 || threads < 1 || reps < 1 || block < 0 || (block > 0 && threads < 2)) {
-        usage(argv[0]);
+        usage(stderr, argv[0]);
         return 2;
     }
     if (steps < 0) {

@@ -17,6 +17,10 @@
 #include <asphaltdem/asphaltdem.h>
 #include <asphaltdem/experiment.h>
 
+#include "example_util.h"
+
+#include <getopt.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,24 +53,40 @@ int main(int argc, char **argv)
 {
     double duration = 2.0, diameter = 0.010, height = 0.015;
     int threads = 1, quick = 0;
-    for (int a = 1; a < argc; ++a) {
-        if (!strcmp(argv[a], "--duration") && a + 1 < argc)
-            duration = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--diameter") && a + 1 < argc)
-            diameter = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--height") && a + 1 < argc)
-            height = atof(argv[++a]);
-        else if (!strcmp(argv[a], "--threads") && a + 1 < argc)
-            threads = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--quick"))
+    static const char *prog = "adem-bench-creep";
+    static const struct option opts[] = {{"duration", required_argument, 0, 'd'},
+                                         {"diameter", required_argument, 0, 'D'},
+                                         {"height", required_argument, 0, 'H'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"quick", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int o, bad = 0;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 'd')
+            bad = ex_parse_double(prog, "duration", optarg, 0.0, 1e6, &duration);
+        else if (o == 'D')
+            bad = ex_parse_double(prog, "diameter", optarg, 1e-4, 10.0, &diameter);
+        else if (o == 'H')
+            bad = ex_parse_double(prog, "height", optarg, 1e-4, 10.0, &height);
+        else if (o == 't')
+            bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
+        else if (o == 'q')
             quick = 1;
-        else {
-            fprintf(stderr,
-                    "usage: %s [--duration S] [--diameter M] [--height M] "
-                    "[--threads N] [--quick]\n",
-                    argv[0]);
-            return 2;
-        }
+        else if (o == 'h') {
+            printf("Usage: %s [--duration S] [--diameter M] [--height M] [--threads N] "
+                   "[--quick]\nVirtual creep test: run time against error for dt and lambda.\n",
+                   prog);
+            return 0;
+        } else
+            bad = 1;
+    }
+    if (bad || optind < argc) {
+        fprintf(stderr,
+                "usage: %s [--duration S] [--diameter M] [--height M] [--threads N] "
+                "[--quick] (--help)\n",
+                prog);
+        return 2;
     }
     if (!(duration > 0.5)) {
         fprintf(stderr, "--duration must exceed the 0.5 s loading ramp\n");

@@ -20,6 +20,10 @@
 #endif
 #include <asphaltdem/asphaltdem.h>
 
+#include "example_util.h"
+
+#include <getopt.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -177,20 +181,36 @@ int main(int argc, char **argv)
     int threads = 2, specimen = 0;
     const char *dir = getenv("TMPDIR");
     if (!dir || !*dir) dir = "/tmp";
-    for (int a = 1; a < argc; ++a) {
-        if (!strcmp(argv[a], "--n") && a + 1 < argc)
-            n = (size_t)strtoull(argv[++a], NULL, 10);
-        else if (!strcmp(argv[a], "--threads") && a + 1 < argc)
-            threads = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--dir") && a + 1 < argc)
-            dir = argv[++a];
-        else if (!strcmp(argv[a], "--specimen"))
+    static const char *prog = "adem-bench-io";
+    static const struct option opts[] = {
+        {"n", required_argument, 0, 'n'},   {"threads", required_argument, 0, 't'},
+        {"dir", required_argument, 0, 'd'}, {"specimen", no_argument, 0, 's'},
+        {"help", no_argument, 0, 'h'},      {0, 0, 0, 0}};
+    int o, bad = 0;
+    long long nn = (long long)n;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 'n')
+            bad = ex_parse_int(prog, "n", optarg, 8, 100000000, &nn);
+        else if (o == 't')
+            bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
+        else if (o == 'd')
+            dir = optarg;
+        else if (o == 's')
             specimen = 1;
-        else {
-            fprintf(stderr, "usage: %s [--n N] [--threads T] [--dir DIR] [--specimen]\n", argv[0]);
-            return 2;
-        }
+        else if (o == 'h') {
+            printf("Usage: %s [--n N] [--threads T] [--dir DIR] [--specimen]\n"
+                   "Snapshot and checkpoint write/restore times and sizes.\n",
+                   prog);
+            return 0;
+        } else
+            bad = 1;
     }
+    if (bad || optind < argc) {
+        fprintf(stderr, "usage: %s [--n N] [--threads T] [--dir DIR] [--specimen] (--help)\n",
+                prog);
+        return 2;
+    }
+    n = (size_t)nn;
     if (n < 8) n = 8;
     printf("adem-bench-io: library %s, %d threads, files in %s\n", adem_version(), threads, dir);
 

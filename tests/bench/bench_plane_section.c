@@ -3,8 +3,13 @@
  * 15 mm are placed like the slab's interior). Prints the generation times and the sections'
  * figures for the default plane def, for 0.5 mm mastic balls and for a 1 mm^2 chip limit.
  *
- *   bench-plane-section [threads] [slab|box|both]      threads 0 = OpenMP's default */
+ *   bench-plane-section [--threads T] [--which slab|box|both]    threads 0 = OpenMP's default
+ *   bench-plane-section [T] [slab|box|both]                       (the same, positional) */
 #include <asphaltdem/asphaltdem.h>
+
+#include "example_util.h"
+
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -116,10 +121,40 @@ static int run(const char *name, const double *box, int threads)
 
 int main(int argc, char **argv)
 {
-    int threads = argc > 1 ? atoi(argv[1]) : 0;
-    const char *which = argc > 2 ? argv[2] : "both";
+    static const char *prog = "bench-plane-section";
+    static const struct option opts[] = {{"threads", required_argument, 0, 't'},
+                                         {"which", required_argument, 0, 'w'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int threads = 0, o, bad = 0;
+    const char *which = "both", *thr = NULL;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 't')
+            thr = optarg;
+        else if (o == 'w')
+            which = optarg;
+        else if (o == 'h') {
+            printf("Usage: %s [--threads T] [--which slab|box|both]   (or: %s [T] [WHICH])\n"
+                   "Plane sections of the default slab and of a thin box around the same cut.\n",
+                   prog, prog);
+            return 0;
+        } else
+            bad = 1;
+    }
+    if (!bad && optind < argc) thr = argv[optind++];
+    if (!bad && optind < argc) which = argv[optind++];
+    if (!bad && thr) bad = ex_parse_int32(prog, "threads", thr, 0, 4096, &threads);
+    if (!bad && (optind < argc ||
+                 (strcmp(which, "slab") && strcmp(which, "box") && strcmp(which, "both")))) {
+        fprintf(stderr, "%s: unexpected argument or --which not slab, box or both\n", prog);
+        bad = 1;
+    }
+    if (bad) {
+        fprintf(stderr, "usage: %s [--threads T] [--which slab|box|both] (--help)\n", prog);
+        return 2;
+    }
     static const double thin[3] = {0.3, 0.03, 0.05};
-    int bad = 0;
+    bad = 0;
     if (strcmp(which, "slab") != 0) bad |= run("box 300x30x50", thin, threads);
     if (strcmp(which, "box") != 0) bad |= run("slab 300x300x50", NULL, threads);
     return bad;

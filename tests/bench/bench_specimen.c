@@ -2,8 +2,13 @@
  * 50 mm) and the creep cylinder (100 x 150 mm), default definitions. One line per specimen:
  * generation time, counts, fractions, air voids, worst coarse-sieve error, pebble errors.
  *
- *   bench_specimen [threads] [seed]      threads 0 = OpenMP's default */
+ *   bench-specimen [--threads T] [--seed S]      threads 0 = OpenMP's default
+ *   bench-specimen [T] [S]                       (the same, positional) */
 #include <asphaltdem/asphaltdem.h>
+
+#include "example_util.h"
+
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,9 +65,41 @@ static int run(const char *name, adem_mould_type mould, int threads, uint64_t se
 
 int main(int argc, char **argv)
 {
-    int threads = argc > 1 ? atoi(argv[1]) : 0;
-    uint64_t seed = argc > 2 ? strtoull(argv[2], NULL, 10) : 1;
-    int bad = run("slab", ADEM_MOULD_SLAB, threads, seed);
+    static const char *prog = "bench-specimen";
+    static const struct option opts[] = {{"threads", required_argument, 0, 't'},
+                                         {"seed", required_argument, 0, 's'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int threads = 0, o, bad = 0;
+    long long seed_ll = 1;
+    const char *thr = NULL, *sd = NULL;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 't')
+            thr = optarg;
+        else if (o == 's')
+            sd = optarg;
+        else if (o == 'h') {
+            printf("Usage: %s [--threads T] [--seed S]   (or: %s [T] [S])\n"
+                   "Generation of the AC13 slab and the creep cylinder: times and counts.\n",
+                   prog, prog);
+            return 0;
+        } else
+            bad = 1;
+    }
+    if (!bad && optind < argc) thr = argv[optind++];
+    if (!bad && optind < argc) sd = argv[optind++];
+    if (!bad && thr) bad = ex_parse_int32(prog, "threads", thr, 0, 4096, &threads);
+    if (!bad && sd) bad = ex_parse_int(prog, "seed", sd, 0, 9000000000000000000LL, &seed_ll);
+    if (!bad && optind < argc) {
+        fprintf(stderr, "%s: unexpected argument '%s'\n", prog, argv[optind]);
+        bad = 1;
+    }
+    if (bad) {
+        fprintf(stderr, "usage: %s [--threads T] [--seed S] (--help)\n", prog);
+        return 2;
+    }
+    uint64_t seed = (uint64_t)seed_ll;
+    bad = run("slab", ADEM_MOULD_SLAB, threads, seed);
     bad |= run("cylinder", ADEM_MOULD_CYLINDER, threads, seed);
     return bad;
 }

@@ -16,6 +16,10 @@
 #endif
 #include <asphaltdem/asphaltdem.h>
 
+#include "example_util.h"
+
+#include <getopt.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,30 +106,53 @@ int main(int argc, char **argv)
     uint64_t seed = 1;
     setting list[32];
     int ns = 0;
-    for (int a = 1; a < argc; ++a) {
-        if (!strcmp(argv[a], "--passes") && a + 1 < argc)
-            passes = atoll(argv[++a]);
-        else if (!strcmp(argv[a], "--threads") && a + 1 < argc)
-            threads = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--seed") && a + 1 < argc)
-            seed = (uint64_t)atoll(argv[++a]);
-        else if (!strcmp(argv[a], "--quick"))
+    static const char *prog = "adem-bench-wheel";
+    static const struct option opts[] = {{"passes", required_argument, 0, 'p'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"seed", required_argument, 0, 's'},
+                                         {"quick", no_argument, 0, 'q'},
+                                         {"run", required_argument, 0, 'r'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int opt, bad = 0;
+    long long ll = 0;
+    while (!bad && (opt = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (opt == 'p') {
+            bad = ex_parse_int(prog, "passes", optarg, 0, 1000000, &ll);
+            passes = ll;
+        } else if (opt == 't')
+            bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
+        else if (opt == 's') {
+            bad = ex_parse_int(prog, "seed", optarg, 0, 9000000000000000000LL, &ll);
+            seed = (uint64_t)ll;
+        } else if (opt == 'q')
             quick = 1;
-        else if (!strcmp(argv[a], "--run") && a + 1 < argc && ns < 32) {
+        else if (opt == 'r') {
             setting *s = &list[ns];
-            if (sscanf(argv[++a], "%lf,%lf,%lf,%lf,%d", &s->accel, &s->fscale, &s->safety,
-                       &s->ratio, &s->threads) != 5) {
-                fprintf(stderr, "--run A,F,SAFETY,RATIO,THREADS\n");
+            char tail;
+            if (ns >= 32 || sscanf(optarg, "%lf,%lf,%lf,%lf,%d%c", &s->accel, &s->fscale,
+                                   &s->safety, &s->ratio, &s->threads, &tail) != 5) {
+                fprintf(stderr, "%s: --run '%s': A,F,SAFETY,RATIO,THREADS (32 at most)\n", prog,
+                        optarg);
                 return 2;
             }
             ns++;
-        } else {
-            fprintf(stderr,
-                    "usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
-                    "[--run A,F,SAFETY,RATIO,THREADS]...\n",
-                    argv[0]);
-            return 2;
-        }
+        } else if (opt == 'h') {
+            printf("Usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
+                   "[--run A,F,SAFETY,RATIO,THREADS]...\n"
+                   "Wheel tracking on the default section: cost of a pass, run time against\n"
+                   "error (tests/bench/README.md).\n",
+                   prog);
+            return 0;
+        } else
+            bad = 1;
+    }
+    if (bad || optind < argc) {
+        fprintf(stderr,
+                "usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
+                "[--run A,F,SAFETY,RATIO,THREADS]... (--help)\n",
+                prog);
+        return 2;
     }
     if (passes < 2) passes = 2;
     if (!ns) {

@@ -1,6 +1,7 @@
 /* host-probe: what this machine's cores give the engine's threads, in figures.
  *
- *   build/tests/bench/host-probe [threads]      (default: all OpenMP threads, at least 2)
+ *   build/tests/bench/host-probe [--threads T]   (default: all OpenMP threads, at least 2;
+ *                                                 a bare T is the same)
  *
  * Prints, for the thread count asked:
  *   - the round trip of one cache line between thread 0 and thread 1 (a flag passed back and
@@ -11,6 +12,9 @@
  * A ratio near 1 with a long round trip means separate but distant cores: the engine's
  * threads scale on big scenes and pay fixed costs per step on small ones (README, "Speed").
  * Figures, not a test: nothing here fails. */
+#include "example_util.h"
+
+#include <getopt.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -83,7 +87,33 @@ static double rate(int kind, int nt, double **bufs, long nbuf, long reps, int on
 
 int main(int argc, char **argv)
 {
-    int nt = argc > 1 ? atoi(argv[1]) : omp_get_max_threads();
+    static const char *prog = "host-probe";
+    static const struct option opts[] = {
+        {"threads", required_argument, 0, 't'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    int nt = omp_get_max_threads(), o, bad = 0;
+    const char *thr = NULL;
+    while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (o == 't')
+            thr = optarg;
+        else if (o == 'h') {
+            printf("Usage: %s [--threads T]   (or: %s [T]; default all OpenMP threads, >= 2)\n"
+                   "What the cores give threads: cache line round trip, region and barrier\n"
+                   "cost, per-thread compute and memory rates alone and together.\n",
+                   prog, prog);
+            return 0;
+        } else
+            bad = 1;
+    }
+    if (!bad && optind < argc) thr = argv[optind++];
+    if (!bad && thr) bad = ex_parse_int32(prog, "threads", thr, 1, 4096, &nt);
+    if (!bad && optind < argc) {
+        fprintf(stderr, "%s: unexpected argument '%s'\n", prog, argv[optind]);
+        bad = 1;
+    }
+    if (bad) {
+        fprintf(stderr, "usage: %s [--threads T] (--help)\n", prog);
+        return 2;
+    }
     if (nt < 2) nt = 2;
     printf("host-probe: %d threads (%d CPUs online to OpenMP)\n", nt, omp_get_num_procs());
     ping_pong(20000); /* warm up */

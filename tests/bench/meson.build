@@ -7,8 +7,8 @@ bench_inputs = meson.project_source_root() / '..' / 'shared' / 'peers' / 'inputs
 
 adem_bench = executable('adem-bench', 'adem_bench.c',
   c_args : ['-DADEM_BENCH_INPUTS="' + bench_inputs + '"'],
-  include_directories : pub_inc,
-  link_with : adem_lib.get_static_lib(),
+  include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util],
   dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 
 # name, scene, N, threads, timeout (s); step counts are the peers' defaults
@@ -39,37 +39,38 @@ foreach b : [['bench-scaling-settle-10k', 'settle', '10000', '500', 300],
 endforeach
 
 # Specimen generation: the full AC13 slab and the creep cylinder, time and counts.
-bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_directories : pub_inc,
-  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+bench_specimen = executable('bench-specimen', 'bench_specimen.c', include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util], dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-specimen', bench_specimen, args : ['0'], timeout : 600, suite : 'bench')
 
 # Virtual creep test: run time against error for dt and the time scaling lambda (~8 min).
-bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : pub_inc,
-  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+bench_creep = executable('adem-bench-creep', 'bench_creep.c', include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util], dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-creep', bench_creep, timeout : 1200, suite : 'bench')
 
 # What the machine's cores give threads: core-to-core round trip, region and barrier cost,
 # per-thread compute and memory rates alone and together (figures for README's speed notes).
-host_probe = executable('host-probe', 'host_probe.c', include_directories : inc,
+host_probe = executable('host-probe', 'host_probe.c',
+  include_directories : [inc, example_util_inc], link_with : example_util,
   dependencies : [omp_dep])
 benchmark('host-probe', host_probe, timeout : 120, suite : 'bench')
 
 # Plane sections of the default slab and of a thin box around the same cut: times and figures.
 bench_plane = executable('bench-plane-section', 'bench_plane_section.c',
-  include_directories : pub_inc, link_with : adem_lib.get_static_lib(),
+  include_directories : [pub_inc, example_util_inc], link_with : [adem_lib.get_static_lib(), example_util],
   dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-plane-section', bench_plane, args : ['0'], timeout : 1200, suite : 'bench')
 
 # Virtual wheel tracking on the central section: cost of a pass and run time against error for
 # the acceleration, time step, aggregate stiffness and threads (tests/bench/README.md).
-bench_wheel = executable('adem-bench-wheel', 'bench_wheel.c', include_directories : pub_inc,
-  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+bench_wheel = executable('adem-bench-wheel', 'bench_wheel.c', include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util], dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-wheel', bench_wheel, timeout : 3600, suite : 'bench')
 benchmark('bench-wheel-quick', bench_wheel, args : ['--quick'], timeout : 1200, suite : 'bench')
 
 # Output and restart: snapshot write time and size per 1e5 spheres by deflate level, checkpoint
 # write/restore time and size for 1e4 and 1e5 balls against a step; --specimen adds the default
 # slab's specimen file (tests/bench/README.md).
-bench_io = executable('adem-bench-io', 'bench_io.c', include_directories : pub_inc,
-  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+bench_io = executable('adem-bench-io', 'bench_io.c', include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util], dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-io', bench_io, timeout : 1200, suite : 'bench')
