@@ -3,7 +3,8 @@
 # Run as root (or with sudo). Skips apt when everything is already present.
 set -euo pipefail
 pkgs=(build-essential pkg-config meson ninja-build cmake libsundials-dev libhdf5-dev check
-      python3 python3-numpy python3-pytest python3-h5py python3-matplotlib)
+      python3 python3-numpy python3-pytest python3-h5py python3-matplotlib
+      python3-venv python3-setuptools python3-wheel)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
