@@ -64,6 +64,12 @@ int ex_parse_int32(const char *prog, const char *opt, const char *arg, int lo, i
     return 0;
 }
 
+int ex_usage(const char *usage, int bad)
+{
+    fputs(usage, bad ? stderr : stdout);
+    return bad ? 2 : 0;
+}
+
 /* dir/name into buf if it fits and the file can be read (without "..", where it fits) */
 static int try_path(char *buf, size_t size, const char *dir, const char *name)
 {

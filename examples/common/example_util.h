@@ -20,6 +20,10 @@ int ex_parse_int(const char *prog, const char *opt, const char *arg, long long l
 /* ex_parse_int into an int (the range must fit an int). */
 int ex_parse_int32(const char *prog, const char *opt, const char *arg, int lo, int hi, int *out);
 
+/* Prints USAGE (a text ending in a newline) on stdout and returns 0 when bad is 0 (--help), or
+ * on stderr and returns 2 (a bad command line): main returns what it returns. */
+int ex_usage(const char *usage, int bad);
+
 /* Finds NAME, a data file installed with the examples (the creep test's CSV, the plot scripts):
  *   1. $ASPHALTDEM_DATA_DIR/NAME when that variable is set and not empty (and only there);
  *   2. NAME beside the running executable (/proc/self/exe: the build tree, where meson copies

@@ -54,6 +54,9 @@ int main(int argc, char **argv)
     double duration = 2.0, diameter = 0.010, height = 0.015;
     int threads = 1, quick = 0;
     static const char *prog = "adem-bench-creep";
+    static const char *usage =
+        "Usage: adem-bench-creep [--duration S] [--diameter M] [--height M] [--threads N] "
+        "[--quick]\nVirtual creep test: run time against error for dt and lambda.\n";
     static const struct option opts[] = {{"duration", required_argument, 0, 'd'},
                                          {"diameter", required_argument, 0, 'D'},
                                          {"height", required_argument, 0, 'H'},
@@ -73,21 +76,11 @@ int main(int argc, char **argv)
             bad = ex_parse_int32(prog, "threads", optarg, 0, 4096, &threads);
         else if (o == 'q')
             quick = 1;
-        else if (o == 'h') {
-            printf("Usage: %s [--duration S] [--diameter M] [--height M] [--threads N] "
-                   "[--quick]\nVirtual creep test: run time against error for dt and lambda.\n",
-                   prog);
-            return 0;
-        } else
-            bad = 1;
+        else
+            bad = o != 'h';
+        if (o == 'h' || bad) return ex_usage(usage, bad);
     }
-    if (bad || optind < argc) {
-        fprintf(stderr,
-                "usage: %s [--duration S] [--diameter M] [--height M] [--threads N] "
-                "[--quick] (--help)\n",
-                prog);
-        return 2;
-    }
+    if (optind < argc) return ex_usage(usage, 1);
     if (!(duration > 0.5)) {
         fprintf(stderr, "--duration must exceed the 0.5 s loading ramp\n");
         return 2;

@@ -182,6 +182,9 @@ int main(int argc, char **argv)
     const char *dir = getenv("TMPDIR");
     if (!dir || !*dir) dir = "/tmp";
     static const char *prog = "adem-bench-io";
+    static const char *usage = "Usage: adem-bench-io [--n N] [--threads T] [--dir DIR] "
+                               "[--specimen]\nSnapshot and checkpoint write/restore times and "
+                               "sizes.\n";
     static const struct option opts[] = {
         {"n", required_argument, 0, 'n'},   {"threads", required_argument, 0, 't'},
         {"dir", required_argument, 0, 'd'}, {"specimen", no_argument, 0, 's'},
@@ -197,19 +200,11 @@ int main(int argc, char **argv)
             dir = optarg;
         else if (o == 's')
             specimen = 1;
-        else if (o == 'h') {
-            printf("Usage: %s [--n N] [--threads T] [--dir DIR] [--specimen]\n"
-                   "Snapshot and checkpoint write/restore times and sizes.\n",
-                   prog);
-            return 0;
-        } else
-            bad = 1;
+        else
+            bad = o != 'h';
+        if (o == 'h' || bad) return ex_usage(usage, bad);
     }
-    if (bad || optind < argc) {
-        fprintf(stderr, "usage: %s [--n N] [--threads T] [--dir DIR] [--specimen] (--help)\n",
-                prog);
-        return 2;
-    }
+    if (optind < argc) return ex_usage(usage, 1);
     n = (size_t)nn;
     if (n < 8) n = 8;
     printf("adem-bench-io: library %s, %d threads, files in %s\n", adem_version(), threads, dir);

@@ -122,6 +122,9 @@ static int run(const char *name, const double *box, int threads)
 int main(int argc, char **argv)
 {
     static const char *prog = "bench-plane-section";
+    static const char *usage =
+        "Usage: bench-plane-section [--threads T] [--which slab|box|both]   (or: [T] [WHICH])\n"
+        "Plane sections of the default slab and of a thin box around the same cut.\n";
     static const struct option opts[] = {{"threads", required_argument, 0, 't'},
                                          {"which", required_argument, 0, 'w'},
                                          {"help", no_argument, 0, 'h'},
@@ -133,12 +136,9 @@ int main(int argc, char **argv)
             thr = optarg;
         else if (o == 'w')
             which = optarg;
-        else if (o == 'h') {
-            printf("Usage: %s [--threads T] [--which slab|box|both]   (or: %s [T] [WHICH])\n"
-                   "Plane sections of the default slab and of a thin box around the same cut.\n",
-                   prog, prog);
-            return 0;
-        } else
+        else if (o == 'h')
+            return ex_usage(usage, 0);
+        else
             bad = 1;
     }
     if (!bad && optind < argc) thr = argv[optind++];
@@ -149,10 +149,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s: unexpected argument or --which not slab, box or both\n", prog);
         bad = 1;
     }
-    if (bad) {
-        fprintf(stderr, "usage: %s [--threads T] [--which slab|box|both] (--help)\n", prog);
-        return 2;
-    }
+    if (bad) return ex_usage(usage, 1);
     static const double thin[3] = {0.3, 0.03, 0.05};
     bad = 0;
     if (strcmp(which, "slab") != 0) bad |= run("box 300x30x50", thin, threads);

@@ -66,6 +66,9 @@ static int run(const char *name, adem_mould_type mould, int threads, uint64_t se
 int main(int argc, char **argv)
 {
     static const char *prog = "bench-specimen";
+    static const char *usage =
+        "Usage: bench-specimen [--threads T] [--seed S]   (or: bench-specimen [T] [S])\n"
+        "Generation of the AC13 slab and the creep cylinder: times and counts.\n";
     static const struct option opts[] = {{"threads", required_argument, 0, 't'},
                                          {"seed", required_argument, 0, 's'},
                                          {"help", no_argument, 0, 'h'},
@@ -78,12 +81,9 @@ int main(int argc, char **argv)
             thr = optarg;
         else if (o == 's')
             sd = optarg;
-        else if (o == 'h') {
-            printf("Usage: %s [--threads T] [--seed S]   (or: %s [T] [S])\n"
-                   "Generation of the AC13 slab and the creep cylinder: times and counts.\n",
-                   prog, prog);
-            return 0;
-        } else
+        else if (o == 'h')
+            return ex_usage(usage, 0);
+        else
             bad = 1;
     }
     if (!bad && optind < argc) thr = argv[optind++];
@@ -94,10 +94,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s: unexpected argument '%s'\n", prog, argv[optind]);
         bad = 1;
     }
-    if (bad) {
-        fprintf(stderr, "usage: %s [--threads T] [--seed S] (--help)\n", prog);
-        return 2;
-    }
+    if (bad) return ex_usage(usage, 1);
     uint64_t seed = (uint64_t)seed_ll;
     bad = run("slab", ADEM_MOULD_SLAB, threads, seed);
     bad |= run("cylinder", ADEM_MOULD_CYLINDER, threads, seed);

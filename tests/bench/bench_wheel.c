@@ -107,6 +107,10 @@ int main(int argc, char **argv)
     setting list[32];
     int ns = 0;
     static const char *prog = "adem-bench-wheel";
+    static const char *usage =
+        "Usage: adem-bench-wheel [--passes N] [--threads T] [--seed S] [--quick] "
+        "[--run A,F,SAFETY,RATIO,THREADS]...\nWheel tracking on the default section: cost of a "
+        "pass, run time against\nerror (tests/bench/README.md).\n";
     static const struct option opts[] = {{"passes", required_argument, 0, 'p'},
                                          {"threads", required_argument, 0, 't'},
                                          {"seed", required_argument, 0, 's'},
@@ -137,23 +141,11 @@ int main(int argc, char **argv)
                 return 2;
             }
             ns++;
-        } else if (opt == 'h') {
-            printf("Usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
-                   "[--run A,F,SAFETY,RATIO,THREADS]...\n"
-                   "Wheel tracking on the default section: cost of a pass, run time against\n"
-                   "error (tests/bench/README.md).\n",
-                   prog);
-            return 0;
         } else
-            bad = 1;
+            bad = opt != 'h';
+        if (opt == 'h' || bad) return ex_usage(usage, bad);
     }
-    if (bad || optind < argc) {
-        fprintf(stderr,
-                "usage: %s [--passes N] [--threads T] [--seed S] [--quick] "
-                "[--run A,F,SAFETY,RATIO,THREADS]... (--help)\n",
-                prog);
-        return 2;
-    }
+    if (optind < argc) return ex_usage(usage, 1);
     if (passes < 2) passes = 2;
     if (!ns) {
         setting def[] = {{25, 1, 0.3, 100, threads},  {50, 1, 0.3, 100, threads},

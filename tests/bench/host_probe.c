@@ -88,6 +88,10 @@ static double rate(int kind, int nt, double **bufs, long nbuf, long reps, int on
 int main(int argc, char **argv)
 {
     static const char *prog = "host-probe";
+    static const char *usage =
+        "Usage: host-probe [--threads T]   (or: host-probe [T]; default all OpenMP threads, "
+        ">= 2)\nWhat the cores give threads: cache line round trip, region and barrier\n"
+        "cost, per-thread compute and memory rates alone and together.\n";
     static const struct option opts[] = {
         {"threads", required_argument, 0, 't'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     int nt = omp_get_max_threads(), o, bad = 0;
@@ -95,13 +99,9 @@ int main(int argc, char **argv)
     while (!bad && (o = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (o == 't')
             thr = optarg;
-        else if (o == 'h') {
-            printf("Usage: %s [--threads T]   (or: %s [T]; default all OpenMP threads, >= 2)\n"
-                   "What the cores give threads: cache line round trip, region and barrier\n"
-                   "cost, per-thread compute and memory rates alone and together.\n",
-                   prog, prog);
-            return 0;
-        } else
+        else if (o == 'h')
+            return ex_usage(usage, 0);
+        else
             bad = 1;
     }
     if (!bad && optind < argc) thr = argv[optind++];
@@ -110,10 +110,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s: unexpected argument '%s'\n", prog, argv[optind]);
         bad = 1;
     }
-    if (bad) {
-        fprintf(stderr, "usage: %s [--threads T] (--help)\n", prog);
-        return 2;
-    }
+    if (bad) return ex_usage(usage, 1);
     if (nt < 2) nt = 2;
     printf("host-probe: %d threads (%d CPUs online to OpenMP)\n", nt, omp_get_num_procs());
     ping_pong(20000); /* warm up */
