@@ -326,7 +326,7 @@ void adem_creep_data_free(adem_creep_data *data)
 
 static adem_status check_loaded(const char *fn, const adem_creep_data *d)
 {
-    ADEM_CHECK_NULL(d);
+    if (!d) return adem_fail(ADEM_ERR_NULL, "%s: argument 'data' is NULL", fn);
     if (d->n == 0 || !d->t || !d->strain)
         return adem_fail(ADEM_ERR_INVALID, "%s: data holds no records (n = %zu)", fn, d->n);
     if (!d->stress)

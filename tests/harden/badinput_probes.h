@@ -198,6 +198,27 @@ PROBE(p_world_add_clump)
     S(K_HUGE, (pp[0] = -1e200, pp[3] = 1e200, adem_world_add_clump(W(f), &d, &id)));
     END;
 }
+PROBE(p_world_add_clumps)
+{
+    BEGIN;
+    adem_clump_def d[2], z;
+    adem_clump_def_init(&d[0]);
+    memset(&z, 0, sizeof z);
+    double pp[6] = {0.3, 0.3, 0.3, 0.31, 0.3, 0.3}, pr[2] = {0.01, 0.01};
+    d[0].n_pebbles = 2, d[0].pebble_pos = pp, d[0].pebble_radius = pr, d[0].resolution = 16;
+    d[1] = d[0];
+    int64_t id;
+    S(K_NULL, adem_world_add_clumps(&id, NULL, d, 2));
+    S(K_NULL, adem_world_add_clumps(&id, W(f), NULL, 2));
+    S(K_UNINIT, (d[1] = z, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_NULL, (d[1] = d[0], d[1].pebble_pos = NULL, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_ZERO, (d[1] = d[0], d[1].n_pebbles = 0, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_SIZE, (d[1] = d[0], d[1].n_pebbles = SIZE_MAX, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_RANGE, (d[1] = d[0], d[1].material = 5, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_NAN, (d[1] = d[0], pr[1] = NAN, adem_world_add_clumps(&id, W(f), d, 2)));
+    S(K_HUGE, (pr[0] = pr[1] = 1e200, adem_world_add_clumps(&id, W(f), d, 2)));
+    END;
+}
 PROBE(p_world_body_mass_props)
 {
     BEGIN;
@@ -464,6 +485,28 @@ PROBE(p_world_bond_counts)
     BEGIN;
     int64_t a, b;
     S(K_NULL, adem_world_bond_counts(NULL, &a, &b));
+    END;
+}
+PROBE(p_world_bonds_add)
+{
+    BEGIN;
+    int64_t n, ids[4] = {0, 1, 0, 1}, bad[2] = {0, 1000000};
+    S(K_NULL, adem_world_bonds_add(&n, NULL, ids, 2));
+    S(K_NULL, adem_world_bonds_add(&n, W(f), NULL, 2));
+    S(K_SIZE, adem_world_bonds_add(&n, W(f), ids, OVER));
+    S(K_RANGE, adem_world_bonds_add(&n, W(f), bad, 1));
+    S(K_NEG, (bad[1] = -1, adem_world_bonds_add(&n, W(f), bad, 1)));
+    S(K_ORDER, adem_world_bonds_add(&n, W(f), ids, 1)); /* a linear model on the pair */
+    END;
+}
+PROBE(p_world_contact_law_get)
+{
+    BEGIN;
+    adem_contact_law law;
+    S(K_NULL, adem_world_contact_law_get(NULL, W(f), 0, 0));
+    S(K_NULL, adem_world_contact_law_get(&law, NULL, 0, 0));
+    S(K_RANGE, adem_world_contact_law_get(&law, W(f), 0, 7));
+    S(K_NEG, adem_world_contact_law_get(&law, W(f), -1, 0));
     END;
 }
 
@@ -1040,6 +1083,29 @@ PROBE(p_creep_data_free)
     NOOP(adem_creep_data_free(NULL));
     END;
 }
+PROBE(p_creep_data_ramp_get)
+{
+    BEGIN;
+    double t, sg;
+    adem_creep_data d;
+    memset(&d, 0, sizeof d);
+    S(K_NULL, adem_creep_data_ramp_get(NULL, &sg, &d));
+    S(K_NULL, adem_creep_data_ramp_get(&t, NULL, &d));
+    S(K_NULL, adem_creep_data_ramp_get(&t, &sg, NULL));
+    S(K_ZERO, adem_creep_data_ramp_get(&t, &sg, &d)); /* no records */
+    END;
+}
+PROBE(p_creep_data_history_create)
+{
+    BEGIN;
+    adem_stress_history *h = NULL;
+    adem_creep_data d;
+    memset(&d, 0, sizeof d);
+    S(K_NULL, adem_creep_data_history_create(NULL, &d));
+    S(K_NULL, adem_creep_data_history_create(&h, NULL));
+    S(K_ZERO, adem_creep_data_history_create(&h, &d)); /* no records */
+    END;
+}
 PROBE(p_burgers_micro_from_macro)
 {
     BEGIN;
@@ -1468,6 +1534,28 @@ PROBE(p_specimen_get_def)
     adem_specimen_def d;
     S(K_NULL, adem_specimen_get_def(NULL, &d));
     S(K_NULL, adem_specimen_get_def(SP(f), NULL));
+    END;
+}
+PROBE(p_specimen_connectivity_get)
+{
+    BEGIN;
+    adem_specimen_connectivity c;
+    S(K_NULL, adem_specimen_connectivity_get(NULL, SP(f)));
+    S(K_NULL, adem_specimen_connectivity_get(&c, NULL));
+    END;
+}
+PROBE(p_specimen_aperture_compute)
+{
+    BEGIN;
+    double a, dir[3], cube[24];
+    for (int k = 0; k < 8; ++k)
+        cube[3 * k] = k & 1, cube[3 * k + 1] = (k >> 1) & 1, cube[3 * k + 2] = (k >> 2) & 1;
+    S(K_NULL, adem_specimen_aperture_compute(NULL, dir, cube, 8));
+    S(K_NULL, adem_specimen_aperture_compute(&a, dir, NULL, 8));
+    S(K_ZERO, adem_specimen_aperture_compute(&a, dir, cube, 0));
+    S(K_SIZE, adem_specimen_aperture_compute(&a, dir, cube, OVER));
+    S(K_NAN, (cube[4] = NAN, adem_specimen_aperture_compute(&a, dir, cube, 8)));
+    S(K_INF, (cube[4] = INFINITY, adem_specimen_aperture_compute(&a, dir, cube, 8)));
     END;
 }
 PROBE(p_specimen_is_loose)
@@ -2064,6 +2152,7 @@ static const probe_row rows[] = {
     R(world, world_set_threads), R(world, world_set_gravity), R(world, material_def_init),
     R(world, world_add_material), R(world, world_material_count), R(world, world_add_ball),
     R(world, world_add_balls), R(world, clump_def_init), R(world, world_add_clump),
+    R(world, world_add_clumps),
     R(world, world_body_mass_props), R(world, world_body_count), R(world, world_sphere_count),
     R(world, world_body_info), R(world, state_width), R(world, world_get_state),
     R(world, world_spheres_get), R(world, world_set_state), R(world, world_set_external_force),
@@ -2074,7 +2163,7 @@ static const probe_row rows[] = {
     R(contact, contact_model_destroy), R(contact, contact_model_law),
     R(contact, world_set_contact_model), R(contact, burgers_def_init),
     R(contact, contact_model_burgers_create), R(contact, world_bond_contacts),
-    R(contact, world_bond_counts),
+    R(contact, world_bond_counts), R(contact, world_bonds_add), R(contact, world_contact_law_get),
 
     R(integrator, integrator_def_init), R(integrator, integrator_create),
     R(integrator, integrator_destroy), R(integrator, integrator_run_steps),
@@ -2098,6 +2187,7 @@ static const probe_row rows[] = {
     R(material, burgers_solver_def_init), R(material, burgers_response),
     R(material, burgers_fit_def_init), R(material, burgers_fit), R(material, creep_csv_def_init),
     R(material, creep_data_read), R(material, creep_data_read_into), R(material, creep_data_free),
+    R(material, creep_data_ramp_get), R(material, creep_data_history_create),
     R(material, burgers_micro_from_macro), R(material, burgers_micro_mastic_aggregate),
 
     R(experiment, servo_def_init), R(experiment, fixture_servo_create),
@@ -2114,7 +2204,8 @@ static const probe_row rows[] = {
     R(io, snapshot_write), R(io, snapshot_step_count), R(io, snapshot_close),
 
     R(specimen, specimen_def_init), R(specimen, specimen_generate), R(specimen, specimen_destroy),
-    R(specimen, specimen_get_def), R(specimen, specimen_is_loose), R(specimen, specimen_bounds),
+    R(specimen, specimen_get_def), R(specimen, specimen_connectivity_get),
+    R(specimen, specimen_aperture_compute), R(specimen, specimen_is_loose), R(specimen, specimen_bounds),
     R(specimen, specimen_stats_get), R(specimen, specimen_aggregate_count),
     R(specimen, specimen_pebble_count), R(specimen, specimen_mastic_count),
     R(specimen, specimen_bond_count), R(specimen, specimen_mastic_radius),

@@ -227,15 +227,12 @@ def test_plane_section(spec, tmp_path):
         path = tmp_path / "plane.h5"
         p.save(path)
         with asphaltdem.Specimen.load(path) as q:
-            # the file has no deleted sites: no true measure after loading, the rest the same
+            # the file keeps the deleted sites: every statistic comes back, the true
+            # measure included
             sq = q.plane_section_stats()
-            true_fields = ("air_voids_true_pct", "air_voids_true_raster_error_pct",
-                           "air_voids_unreached_pct", "mastic_true_area_fraction",
-                           "mastic_ball_density", "mastic_ball_mass", "passing_pct")
-            assert np.isnan(sq["air_voids_true_pct"])
+            assert not np.isnan(sq["air_voids_true_pct"])
             for k in st:
-                if k not in true_fields:
-                    assert np.all(sq[k] == st[k]), k
+                assert np.all((sq[k] == st[k]) | (np.isnan(sq[k]) & np.isnan(st[k]))), k
     with pytest.raises(asphaltdem.Error, match="normal_axis = 5"):
         spec.plane_section(normal_axis=5)
     with pytest.raises(asphaltdem.Error, match="not a plane section"):

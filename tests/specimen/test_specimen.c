@@ -1002,14 +1002,9 @@ START_TEST(test_hdf5_round_trip)
     adem_specimen_stats a, b;
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &a));
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &b));
-    /* A schema-1 file has no deleted sites: no true volumetrics after loading (NaN), the ball
-     * density from the lattice cell and the fines from the mastic shares; the rest the same. */
-    ck_assert(isnan(b.air_voids_true_pct) && isnan(b.mastic_true_fraction));
-    b.air_voids_true_pct = a.air_voids_true_pct, b.air_voids_true_se_pct = a.air_voids_true_se_pct;
-    b.air_voids_unreached_pct = a.air_voids_unreached_pct;
-    b.mastic_true_fraction = a.mastic_true_fraction, b.volume_samples = a.volume_samples;
-    b.mastic_ball_density = a.mastic_ball_density;
-    memcpy(b.passing_pct, a.passing_pct, sizeof a.passing_pct);
+    /* the file keeps the deleted sites (/mastic/void_position): the true volumetrics, the
+     * ball density and the gradation come back as they were */
+    ck_assert(!isnan(b.air_voids_true_pct) && !isnan(b.mastic_true_fraction));
     ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "stats of the loaded specimen differ");
     adem_specimen_def d0, d1;
     adem_specimen_get_def(g_box, &d0);
@@ -1634,14 +1629,8 @@ START_TEST(test_plane_determinism_and_file)
     remove_saved(path);
     ck_assert_uint_eq(specimen_hash(q), h1);
     ADEM_OK_OR_FAIL(adem_specimen_plane_section_stats_get(&b, q));
-    /* the file has no deleted sites: no true measure after loading (as the 3-D round trip) */
-    ck_assert(isnan(b.air_voids_true_pct) && isnan(b.mastic_true_area_fraction));
-    b.air_voids_true_pct = a.air_voids_true_pct;
-    b.air_voids_true_raster_error_pct = a.air_voids_true_raster_error_pct;
-    b.air_voids_unreached_pct = a.air_voids_unreached_pct;
-    b.mastic_true_area_fraction = a.mastic_true_area_fraction;
-    b.mastic_ball_density = a.mastic_ball_density, b.mastic_ball_mass = a.mastic_ball_mass;
-    memcpy(b.passing_pct, a.passing_pct, sizeof a.passing_pct);
+    /* the file keeps the deleted sites: the true measure comes back (as the 3-D round trip) */
+    ck_assert(!isnan(b.air_voids_true_pct) && !isnan(b.mastic_true_area_fraction));
     ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "plane statistics change through the file");
     adem_section_info s1, s2;
     ADEM_OK_OR_FAIL(adem_specimen_section_info(p1, &s1));
