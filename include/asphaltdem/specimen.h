@@ -809,16 +809,19 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
  * direction, is solved exactly (the widths along the square's sides are piecewise
  * sinusoids between the projection's edge normals: the larger of the two is smallest at a
  * breakpoint or where they cross). The passage direction is searched globally (the three
- * axes of the points' frame and 64 directions on the half sphere) and then locally (a
- * pattern search from the 3 best, to 1e-4 rad). The result is the aperture of an actual
+ * axes of the points' frame and 96 directions on the half sphere) and then locally (a
+ * pattern search from the 4 best, to 1e-4 rad). The result is the aperture of an actual
  * orientation, so it is never below the true one. Accuracy on 300 default aggregates against
- * a far finer search (20000 directions, 12 local searches to 1e-9 rad): mean excess 8e-5,
- * 98 % within 1e-3, the largest 0.5 %; the same bodies turned into other frames stop in
- * another local minimum now and then (about 1 % of them by more than 1e-3, the worst seen
- * 1.7 %). Boxes whose optimum lies along an axis of the points' frame are exact to round-off,
- * turned arbitrarily within 1e-4. Cost: about 0.2-0.5 ms for a 20-vertex aggregate. Fails with
- * ADEM_ERR_NULL, ADEM_ERR_INVALID (n_points outside [1, 1e6], a coordinate not finite: the message
- * names it), ADEM_ERR_NOMEM; `*out` is NaN on failure.
+ * a far finer search (20000 directions, 12 local searches to 1e-9 rad): mean excess 5e-5,
+ * 99 % within 1e-3, the largest 0.3 %; 4000 default aggregates, each also turned into 4
+ * other frames (the search then meets other local minima): 1.2 % of them above the best of
+ * the 5 by more than 1e-3, none by more than 1e-2 (the largest 0.9 %); the 40 000 of the
+ * AC13 slab, computed again in the world frame: within 2.2 % of their generation-frame value
+ * (tests/bench/README.md). Boxes whose optimum lies along an axis of the points' frame are
+ * exact to round-off, turned arbitrarily within 1e-4. Cost: about 0.4-0.8 ms for a 20-vertex
+ * aggregate (about 800 projections). Fails with ADEM_ERR_NULL, ADEM_ERR_INVALID (n_points outside
+ * [1, 1e6], a coordinate not finite: the message names it), ADEM_ERR_NOMEM; `*out` is NaN on
+ * failure.
  */
 ADEM_API adem_status adem_specimen_aperture_compute(double *out, double passage[3],
                                                     const double *points, size_t n_points);

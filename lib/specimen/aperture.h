@@ -8,8 +8,8 @@
  * points, the local search's smallest step (rad), its poll directions and its most
  * evaluations. Accuracy of the result against a far finer search: tests/specimen and
  * include/asphaltdem/specimen.h. */
-#define ADEM_SPC_AP_GRID 64
-#define ADEM_SPC_AP_STARTS 3
+#define ADEM_SPC_AP_GRID 96
+#define ADEM_SPC_AP_STARTS 4
 #define ADEM_SPC_AP_HMIN 1e-4
 #define ADEM_SPC_AP_DIRS 8
 #define ADEM_SPC_AP_EVALS 400

@@ -43,10 +43,14 @@ static int section(const char *name, const adem_specimen *src, const char *varia
         adem_specimen_destroy(p);
         return 1;
     }
-    double worst = 0;
-    for (int i = 0; i < g.n_sieves; ++i)
-        if (g.coarse_passing_target_pct[i] > 0 || i == 0)
-            worst = fmax(worst, fabs(g.coarse_passing_pct[i] - g.coarse_passing_target_pct[i]));
+    double worst = 0, worst_se = 0;
+    for (int i = 0; i < o.n_sieves; ++i)
+        if (o.coarse_passing_target_pct[i] > 0 || i == 0) {
+            double dev = fabs(o.coarse_passing_pct[i] - o.coarse_passing_target_pct[i]);
+            worst = fmax(worst, dev);
+            if (o.coarse_passing_se_pct[i] > 0)
+                worst_se = fmax(worst_se, dev / o.coarse_passing_se_pct[i]);
+        }
     printf("  %-10s plane %6.2f s  stats %5.2f s  spheres %lld: disks %lld (%lld aggregates, "
            "max %d/agg), balls %lld (lattice %lld, relocated %lld, gap fill %lld, relaxed %lld, "
            "deleted %lld, "
@@ -63,13 +67,14 @@ static int section(const char *name, const adem_specimen *src, const char *varia
            (long long)o.cluster_aggregates, (long long)o.aggregates, (long long)o.isolated_balls,
            o.rows, o.row_spacing_ratio, o.top_gap, o.bottom_gap);
     printf("             areas: aggregate %.4f (before chips %.4f, %lld chips, %.4f dropped), "
-           "disks %.4f (area error %.4f, max %.3f, shape %.3f), mastic %.4f, air voids %.3f %% "
-           "(target %.2f, unfillable %.3f, raster error %.3f)  worst coarse sieve by area %.2f "
-           "pts\n",
+           "disks %.4f (area error %.4f, max %.3f, shape %.3f), mastic %.4f, true air voids "
+           "%.3f %% (target %.2f, unreached %.3f, raster error %.3f; by the former rule %.3f)  "
+           "worst coarse sieve by aperture and area %.2f pts, %.2f sampling SE\n",
            o.aggregate_area_fraction, o.aggregate_area_fraction_before, (long long)o.chips_removed,
            o.chip_area_fraction, o.disk_fraction, o.disk_area_error, o.disk_area_error_max,
-           o.disk_shape_error, o.mastic_area_fraction, o.air_voids_pct, o.air_voids_target_pct,
-           o.air_voids_unfillable_pct, o.air_voids_raster_error_pct, worst);
+           o.disk_shape_error, o.mastic_true_area_fraction, o.air_voids_true_pct,
+           o.air_voids_target_pct, o.air_voids_unreached_pct, o.air_voids_true_raster_error_pct,
+           o.air_voids_pct, worst, worst_se);
     printf("             masses: t %.3g m, mastic ball density %.1f kg/m^3 (mastic %.1f), clump "
            "density %.1f kg/m^3 (factor %.3f .. %.3f), lightest aggregate %.3g kg (%.3g mm^2), "
            "ball %.3g kg\n",
@@ -104,9 +109,10 @@ static int run(const char *name, const double *box, int threads)
         return 1;
     }
     printf("%s: generate %.2f s, %lld aggregates, %lld pebbles, %lld mastic balls, coarse "
-           "fraction %.4f (target %.4f), air voids %.3f %%\n",
+           "fraction %.4f (target %.4f), true air voids %.3f %% (+- %.3f)\n",
            name, t1 - t0, (long long)g.aggregates, (long long)g.pebbles, (long long)g.mastic_balls,
-           g.aggregate_fraction, g.aggregate_fraction_target, g.air_voids_pct);
+           g.aggregate_fraction, g.aggregate_fraction_target, g.air_voids_true_pct,
+           g.air_voids_true_se_pct);
     fflush(stdout);
     int bad = section(name, s, "default", 0, 0) || section(name, s, "r 0.5 mm", 0.5e-3, 0) ||
               section(name, s, "chip 1mm2", 0, 1e-6);

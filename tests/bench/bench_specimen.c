@@ -45,13 +45,16 @@ static int run(const char *name, adem_mould_type mould, int threads, uint64_t se
             worst = fmax(worst, fabs(o.coarse_passing_pct[i] - o.coarse_passing_target_pct[i]));
     printf("%-8s generate %7.2f s  stats %5.2f s  aggregates %7lld (unplaced %lld)  pebbles "
            "%8lld (%.1f/agg)  mastic %8lld  bonds %8lld (mm %lld, ma %lld)  coarse frac %.4f "
-           "(target %.4f)  pebble frac %.4f  air voids %.3f %%  mastic fill %.3f  worst "
-           "coarse sieve %.2f pts  vol err %.4f/%.4f  shape err %.3f\n",
+           "(target %.4f)  pebble frac %.4f  true air voids %.3f %% (+- %.3f, unreached %.3f; "
+           "count %.3f)  ball density %.3f x mastic  polyhedra %.3f mm deep  mastic fill %.3f  "
+           "worst coarse sieve %.2f pts  vol err %.4f/%.4f  shape err %.3f\n",
            name, t1 - t0, t2 - t1, (long long)o.aggregates, (long long)o.aggregates_unplaced,
            (long long)o.pebbles, o.pebbles_per_aggregate_mean, (long long)o.mastic_balls,
            (long long)o.bonds, (long long)o.bonds_mastic_mastic,
            (long long)o.bonds_mastic_aggregate, o.aggregate_fraction, o.aggregate_fraction_target,
-           o.pebble_fraction, o.air_voids_pct, o.mastic_fill_ratio, worst, o.volume_error_mean,
+           o.pebble_fraction, o.air_voids_true_pct, o.air_voids_true_se_pct,
+           o.air_voids_unreached_pct, o.air_voids_pct, o.mastic_ball_density / o.mastic_density,
+           o.max_polyhedron_penetration * 1e3, o.mastic_fill_ratio, worst, o.volume_error_mean,
            o.volume_error_max, o.shape_error_mean);
     fflush(stdout);
     adem_specimen_destroy(s);

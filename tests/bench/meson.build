@@ -66,3 +66,9 @@ bench_wheel = executable('adem-bench-wheel', 'bench_wheel.c', include_directorie
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-wheel', bench_wheel, timeout : 3600, suite : 'bench')
 benchmark('bench-wheel-quick', bench_wheel, args : ['--quick'], timeout : 1200, suite : 'bench')
+
+# The specimen audit of issue 14 (gradation by square aperture, true air voids, ball density,
+# interpenetration) by definitions independent of the library's statistics.
+bench_audit = executable('bench-specimen-audit', 'bench_audit.c', include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-specimen-audit', bench_audit, timeout : 1800, suite : 'bench')

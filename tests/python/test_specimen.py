@@ -285,3 +285,19 @@ def test_offsets_match_the_c_compiler(tmp_path):
                     str(src), "-o", str(exe)], check=True, capture_output=True)
     got = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout
     assert got.split("\n")[:-1] == expected
+
+
+def test_aperture():
+    # a box a >= b >= c passes min(b, (b + c) / sqrt 2): both regimes, turned arbitrarily
+    # (the search's last step, 1e-4 rad, leaves at most 2e-4 relative above the optimum)
+    rng = np.random.default_rng(3)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    for a, b, c in ((3e-3, 2e-3, 1e-3), (3e-3, 2e-3, 0.5e-3)):
+        corners = np.array([[x, y, z] for x in (-a / 2, a / 2) for y in (-b / 2, b / 2)
+                            for z in (-c / 2, c / 2)]) @ q.T
+        size, n = asphaltdem.specimen.aperture(corners)
+        want = min(b, (b + c) / np.sqrt(2))
+        assert want * (1 - 1e-12) <= size <= want * (1 + 2e-4)
+        assert abs(np.linalg.norm(n) - 1) < 1e-12
+    with pytest.raises(asphaltdem.Error, match="n_points = 0"):
+        asphaltdem.specimen.aperture(np.zeros((0, 3)))

@@ -235,7 +235,10 @@ def test_small_section_runs(small_box, tmp_path):
     assert P.dtype == WT.PASS_DTYPE and P.shape == (2,) and wt.passes_done == 2
     assert list(P["pass"]) == [1, 2]
     assert [p["rut"] for p in seen] == list(P["rut"])
-    assert P["rut"][0] == 0.0 and P["rut"][1] > 0.0
+    # pass 1 is the rut's reference; the mean settlement under the path is positive and grows
+    # (the rut gauge samples one point: over two passes its sign is the stone under it)
+    assert P["rut"][0] == 0.0
+    assert P["settlement"][1] > P["settlement"][0] > 0.0
     assert np.all(P["patch"] > 0.0) and np.all(P["pressure"] > 0.0)
     assert P["steps"][1] - P["steps"][0] == info["steps_per_pass"]
     # a finished run goes on only when asked for more

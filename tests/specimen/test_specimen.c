@@ -352,7 +352,7 @@ START_TEST(test_aperture_generated)
      * the half sphere, each with the exact smallest square. That grid's best is an upper
      * bound of the true aperture; the library's global + local search must come within 5e-3
      * of it (its measured worst against a 20000-direction search with 12 local searches is
-     * 4.9e-3, the mean 8e-5) and never below the exact square of its own direction. */
+     * 2.9e-3, the mean 5e-5) and be the exact square of its own direction. */
     adem_specimen_def d;
     adem_specimen_def_init(&d);
     double work[10 * 256 + 8], uv[512], sum = 0, worst = 0;
@@ -406,8 +406,8 @@ START_TEST(test_aperture_generated)
     /* Generation: every aggregate's sieve size is the aperture of its polyhedron, recomputed
      * in the world frame, where the search's grid meets the body in another orientation and
      * may stop in another local minimum: the two agree within the search's accuracy (mean
-     * below 1e-3; at most 3e-2, the worst seen being 1.7 % in one of ~300) and the size lies
-     * in one sieve class. */
+     * below 1e-3; at most 2e-2, the worst seen 0.9 % over 4000 aggregates in 5 frames each)
+     * and the size lies in one sieve class. */
     adem_specimen_def g;
     box_def(&g, 0.05, 0.05, 0.04);
     g.fill_mastic = 0;
@@ -652,7 +652,7 @@ END_TEST
 /* Fraction of Monte-Carlo points of aggregate a's box inside its polyhedron, and inside the
  * union of its pebbles (an estimate independent of the library's grids). */
 static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly, double *v_union,
-                       double *v_sym, int *pebbles_inside)
+                       double *v_sym, int *pebbles_inside, double *v_box)
 {
     adem_aggregate_info in;
     ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(s, a, &in));
@@ -712,6 +712,7 @@ static void mc_volumes(const adem_specimen *s, int64_t a, int n, double *v_poly,
         n_x += in_p != in_u;
     }
     double box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    *v_box = box;
     *v_poly = box * n_in / n;
     *v_union = box * n_u / n;
     *v_sym = box * n_x / n;
@@ -744,15 +745,18 @@ START_TEST(test_pebble_volume_error)
             mean += in.volume_error / (double)na;
             mx = fmax(mx, in.volume_error);
             if (a % (na / 12 + 1) != 0) continue;
-            double vp, vu, vx;
+            double vp, vu, vx, vb;
             int inside;
-            mc_volumes(s, a, 40000, &vp, &vu, &vx, &inside);
+            mc_volumes(s, a, 40000, &vp, &vu, &vx, &inside, &vb);
             double err_mc = 1.0 - vu / in.volume;
             worst_dev = fmax(worst_dev, fabs(err_mc - in.volume_error));
             mc_mean += err_mc;
             dev_mean += err_mc - in.volume_error;
             ++nsample;
-            ADEM_ASSERT_REL(vp, in.volume, 0.02, "MC volume of the polyhedron (sigma ~0.5 %)");
+            /* the MC volume's relative error: sqrt((1 - p) / (p n)), p the polyhedron's share
+             * of its box (0.5 % for a box half filled, 1.5 % for a slender stone turned in it) */
+            double pb = in.volume / vb, sig = sqrt((1 - pb) / (pb * 40000));
+            ADEM_ASSERT_REL(vp, in.volume, 4 * sig, "MC volume of the polyhedron (4 sigma)");
             if (!fit) {
                 ck_assert_msg(inside,
                               "aggregate %lld: a pebble pokes out of its polyhedron "

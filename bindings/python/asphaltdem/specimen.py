@@ -184,6 +184,7 @@ _PROTOS = {
     "adem_specimen_get_section_polygon": (_i, [_vp, _i64, _c_double_p, _sz, _c_int32_p]),
     "adem_specimen_save": (_i, [_vp, ctypes.c_char_p]),
     "adem_specimen_load": (_i, [_c_void_pp, ctypes.c_char_p]),
+    "adem_specimen_aperture_compute": (_i, [_c_double_p, _c_double_p, _c_double_p, _sz]),
 }
 
 _missing = []
@@ -245,6 +246,20 @@ def _set_fields(d, kwargs, enums=None):
         else:
             setattr(d, name, int(v))
     return d
+
+
+def aperture(points):
+    """Sieve size of a convex body (adem_specimen_aperture_compute, experimental): the side of
+    the smallest square aperture the convex hull of `points` ((n, 3), m) passes through, and
+    the unit direction of passage. Returns (size, passage)."""
+    p = np.ascontiguousarray(points, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise ValueError("points must have shape (n, 3), got %s" % (p.shape,))
+    out = ctypes.c_double()
+    n = np.zeros(3)
+    call(lib.adem_specimen_aperture_compute, ctypes.byref(out),
+         n.ctypes.data_as(_c_double_p), p.ctypes.data_as(_c_double_p), p.shape[0])
+    return out.value, n
 
 
 def default_def(**fields):
