@@ -91,3 +91,9 @@ benchmark('bench-rubber', bench_rubber, timeout : 1200, suite : 'bench')
 bench_io = executable('adem-bench-io', 'bench_io.c', include_directories : [pub_inc, example_util_inc],
   link_with : [adem_lib.get_static_lib(), example_util], dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-io', bench_io, timeout : 1200, suite : 'bench')
+
+# The specimen audit of issue 14 (gradation by square aperture, true air voids, ball density,
+# interpenetration) by definitions independent of the library's statistics.
+bench_audit = executable('bench-specimen-audit', 'bench_audit.c', include_directories : pub_inc,
+  link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
+benchmark('bench-specimen-audit', bench_audit, timeout : 1800, suite : 'bench')
