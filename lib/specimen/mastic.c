@@ -110,16 +110,25 @@ static void aggregate_box(const void *vctx, int64_t a, double bmin[3], double bm
         }
 }
 
-static int inside_polyhedron(const adem_specimen *s, int64_t a, const double *x)
+/* Face f of aggregate a: its first vertex (*p) and its outward normal, not normalised. */
+static void face_normal(const adem_specimen *s, int64_t a, int64_t f, const double **p, double n[3])
 {
     const double *V = s->vert + 3 * s->vert_off[a];
+    const double *q = V + 3 * s->face[3 * f + 1], *r = V + 3 * s->face[3 * f + 2];
+    *p = V + 3 * s->face[3 * f];
+    double e1[3] = {q[0] - (*p)[0], q[1] - (*p)[1], q[2] - (*p)[2]};
+    double e2[3] = {r[0] - (*p)[0], r[1] - (*p)[1], r[2] - (*p)[2]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
+static int inside_polyhedron(const adem_specimen *s, int64_t a, const double *x)
+{
     for (int64_t f = s->face_off[a]; f < s->face_off[a + 1]; ++f) {
-        const double *p = V + 3 * s->face[3 * f], *q = V + 3 * s->face[3 * f + 1],
-                     *r = V + 3 * s->face[3 * f + 2];
-        double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-        double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
+        const double *p;
+        double n[3];
+        face_normal(s, a, f, &p, n);
         if (n[0] * (x[0] - p[0]) + n[1] * (x[1] - p[1]) + n[2] * (x[2] - p[2]) >= 0) return 0;
     }
     return 1;
@@ -971,15 +980,11 @@ adem_status adem_spc_true_voids(const adem_specimen *s, int64_t n_samples, adem_
 /* Depth of x inside polyhedron a: the distance to its nearest face plane (<= 0 outside). */
 static double polyhedron_depth(const adem_specimen *s, int64_t a, const double *x)
 {
-    const double *V = s->vert + 3 * s->vert_off[a];
     double best = 1e300;
     for (int64_t f = s->face_off[a]; f < s->face_off[a + 1]; ++f) {
-        const double *p = V + 3 * s->face[3 * f], *q = V + 3 * s->face[3 * f + 1],
-                     *r = V + 3 * s->face[3 * f + 2];
-        double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-        double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
+        const double *p;
+        double n[3];
+        face_normal(s, a, f, &p, n);
         double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         if (!(l > 0)) continue;
         double d = -(n[0] * (x[0] - p[0]) + n[1] * (x[1] - p[1]) + n[2] * (x[2] - p[2])) / l;

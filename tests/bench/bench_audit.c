@@ -253,6 +253,20 @@ static unsigned char *kept_flags(const double *sites, int64_t n_sites, const dou
     return k;
 }
 
+/* The kept balls of s, the sites (the balls of s0, the same made without air voids) and
+ * which sites are kept. */
+static unsigned char *load_sites(const adem_specimen *s, const adem_specimen *s0, double **kept,
+                                 size_t *nk, double **sites, size_t *ns, int64_t *matched)
+{
+    CHECK(adem_specimen_get_mastic(s, NULL, 0, nk));
+    CHECK(adem_specimen_get_mastic(s0, NULL, 0, ns));
+    *kept = malloc((*nk + 1) * 3 * sizeof **kept);
+    *sites = malloc((*ns + 1) * 3 * sizeof **sites);
+    CHECK(adem_specimen_get_mastic(s, *kept, *nk, NULL));
+    CHECK(adem_specimen_get_mastic(s0, *sites, *ns, NULL));
+    return kept_flags(*sites, (int64_t)*ns, *kept, (int64_t)*nk, matched);
+}
+
 /* ---------------------------------------------------------------- gradation */
 
 static void gradation(const char *name, const adem_specimen_def *d, const poly *p, int64_t n,
@@ -374,14 +388,9 @@ static void audit_3d(const char *name, adem_specimen *s, adem_specimen *s0, long
     free(seen);
     /* sites and kept balls */
     size_t nk = 0, ns = 0;
-    CHECK(adem_specimen_get_mastic(s, NULL, 0, &nk));
-    CHECK(adem_specimen_get_mastic(s0, NULL, 0, &ns));
-    double *kept = malloc((nk + 1) * 3 * sizeof *kept),
-           *sites = malloc((ns + 1) * 3 * sizeof *sites);
-    CHECK(adem_specimen_get_mastic(s, kept, nk, NULL));
-    CHECK(adem_specimen_get_mastic(s0, sites, ns, NULL));
+    double *kept, *sites;
     int64_t matched = 0;
-    unsigned char *kf = kept_flags(sites, (int64_t)ns, kept, (int64_t)nk, &matched);
+    unsigned char *kf = load_sites(s, s0, &kept, &nk, &sites, &ns, &matched);
     pgrid gs, gk;
     pgrid_build(&gs, sites, (int64_t)ns, lo, hi, R);
     pgrid_build(&gk, kept, (int64_t)nk, lo, hi, R);
@@ -526,14 +535,9 @@ static void audit_plane(const char *name, const adem_specimen *src, double slab_
     cgrid ga;
     cgrid_build(&ga, lo2, hi2, 3e-3, na, blo, bhi, 3);
     size_t nk = 0, ns = 0;
-    CHECK(adem_specimen_get_mastic(ps, NULL, 0, &nk));
-    CHECK(adem_specimen_get_mastic(p0, NULL, 0, &ns));
-    double *kept = malloc((nk + 1) * 3 * sizeof *kept),
-           *sites = malloc((ns + 1) * 3 * sizeof *sites);
-    CHECK(adem_specimen_get_mastic(ps, kept, nk, NULL));
-    CHECK(adem_specimen_get_mastic(p0, sites, ns, NULL));
+    double *kept, *sites;
     int64_t matched = 0;
-    unsigned char *kf = kept_flags(sites, (int64_t)ns, kept, (int64_t)nk, &matched);
+    unsigned char *kf = load_sites(ps, p0, &kept, &nk, &sites, &ns, &matched);
     /* the points in (x, z, 0) for the grids */
     double *s2 = malloc((ns + 1) * 3 * sizeof *s2), *k2 = malloc((nk + 1) * 3 * sizeof *k2);
     for (size_t i = 0; i < ns; ++i)
