@@ -416,61 +416,85 @@ static void sym_eig3(const double *A, double *ev, double *V)
         for (int k = 0; k < 3; ++k) V[3 * k + 2] = -V[3 * k + 2];
 }
 
-adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64_t *out_id)
+/* The checks of adem_world_add_clump and adem_world_add_clumps (fn) on one def; `which`: the
+ * def's index in the array (-1: a single def) for the messages. */
+static adem_status check_clump(const adem_world *w, const adem_clump_def *def, const char *fn,
+                               long long which)
 {
-    ADEM_CHECK_NULL(w);
-    ADEM_CHECK_NULL(def);
-    ADEM_CHECK_DEF(def);
-    adem_status st = check_mat(w, def->material, __func__);
+    char name[48];
+    if (which < 0) snprintf(name, sizeof name, "def");
+    else snprintf(name, sizeof name, "defs[%lld]", which);
+    if (def->version != ADEM_DEF_VERSION)
+        return adem_fail(ADEM_ERR_UNINIT, "%s: '%s' was not initialised by its _def_init "
+                         "(version field 0x%x)", fn, name, (unsigned)def->version);
+    adem_status st = check_mat(w, def->material, fn);
     if (st) return st;
     if (def->n_pebbles == 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->n_pebbles = 0 (a clump needs >= 1)", __func__);
-    ADEM_CHECK_NULL(def->pebble_pos);
-    ADEM_CHECK_NULL(def->pebble_radius);
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s->n_pebbles = 0 (a clump needs >= 1)", fn,
+                         name);
+    if (!def->pebble_pos || !def->pebble_radius)
+        return adem_fail(ADEM_ERR_NULL, "%s: argument '%s->%s' is NULL", fn, name,
+                         def->pebble_pos ? "pebble_radius" : "pebble_pos");
     if (def->resolution < 8 || def->resolution > 4096)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->resolution = %d must be in [8, 4096]",
-                         __func__, def->resolution);
-    size_t n = def->n_pebbles;
-    if ((st = check_room(w, n, __func__, "def->n_pebbles"))) return st;
+        return adem_fail(ADEM_ERR_INVALID, "%s: %s->resolution = %d must be in [8, 4096]", fn,
+                         name, def->resolution);
+    const size_t n = def->n_pebbles;
+    char what[64];
+    snprintf(what, sizeof what, "%s->n_pebbles", name);
+    if ((st = check_room(w, n, fn, what))) return st;
+    snprintf(what, sizeof what, "%s->pebble_radius", name);
     for (size_t k = 0; k < n; ++k) {
         if (!adem_pos(def->pebble_radius[k]))
             return adem_fail(ADEM_ERR_INVALID,
-                             "%s: def->pebble_radius[%zu] = %g m must be finite and > 0",
-                             __func__, k, def->pebble_radius[k]);
-        if ((st = check_sphere(w, def->material, def->pebble_radius[k], __func__,
-                               "def->pebble_radius", k)))
-            return st;
+                             "%s: %s->pebble_radius[%zu] = %g m must be finite and > 0", fn,
+                             name, k, def->pebble_radius[k]);
+        if ((st = check_sphere(w, def->material, def->pebble_radius[k], fn, what, k))) return st;
         for (int d = 0; d < 3; ++d)
             if (!(isfinite(def->pebble_pos[3 * k + d]) &&
                   fabs(def->pebble_pos[3 * k + d]) <= ADEM_MAX_LENGTH))
                 return adem_fail(ADEM_ERR_INVALID,
-                                 "%s: def->pebble_pos[%zu][%d] = %g m must be finite and within "
+                                 "%s: %s->pebble_pos[%zu][%d] = %g m must be finite and within "
                                  "+-%g m (ADEM_MAX_LENGTH)",
-                                 __func__, k, d, def->pebble_pos[3 * k + d], ADEM_MAX_LENGTH);
+                                 fn, name, k, d, def->pebble_pos[3 * k + d], ADEM_MAX_LENGTH);
     }
+    return ADEM_OK;
+}
+
+/* The mass properties of one clump: the union's volume, centre and inertia J about it. */
+typedef struct clump_props {
     double vol, cen[3], J[9];
-    if ((st = clump_mass_props(n, def->pebble_pos, def->pebble_radius, def->resolution, &vol,
-                               cen, J)))
-        return adem_fail_in(st, __func__);
-    double rho = w->mats[def->material].density;
-    double mass = rho * vol, ev[3], V[9];
-    for (int k = 0; k < 9; ++k) J[k] *= rho;
-    int finite = isnormal(vol) && isnormal(mass);
-    for (int k = 0; k < 9; ++k) finite = finite && isfinite(J[k]);
-    for (int k = 0; k < 3; ++k) finite = finite && isfinite(cen[k]);
+} clump_props;
+
+/* The mass properties of a clump of density rho must be finite and normal (pebbles of 1e200 m
+ * or far apart give inf or NaN); fn, n for the message. */
+static adem_status check_props(const clump_props *cp, double rho, size_t n, const char *fn)
+{
+    double mass = rho * cp->vol;
+    int finite = isnormal(cp->vol) && isnormal(mass);
+    for (int k = 0; k < 9; ++k) finite = finite && isfinite(cp->J[k] * rho);
+    for (int k = 0; k < 3; ++k) finite = finite && isfinite(cp->cen[k]);
     if (!finite)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: the %zu pebbles give a volume of %g m^3, a mass of %g kg and a "
                          "centre (%g, %g, %g) m that are not finite (the pebbles lie too far "
                          "apart or are too large or small)",
-                         __func__, n, vol, mass, cen[0], cen[1], cen[2]);
+                         fn, n, cp->vol, mass, cp->cen[0], cp->cen[1], cp->cen[2]);
+    return ADEM_OK;
+}
+
+/* Appends the clump of `def` with its mass properties (the store has room). */
+static void insert_clump(adem_world *w, const adem_clump_def *def, const clump_props *cp,
+                         int64_t *out_id)
+{
+    const size_t n = def->n_pebbles;
+    double vol = cp->vol, cen[3] = {cp->cen[0], cp->cen[1], cp->cen[2]}, J[9];
+    double rho = w->mats[def->material].density;
+    double mass = rho * vol, ev[3], V[9];
+    for (int k = 0; k < 9; ++k) J[k] = cp->J[k] * rho;
     sym_eig3(J, ev, V);
     for (int k = 0; k < 3; ++k)
         if (!(ev[k] > 0.0)) ev[k] = 1e-300;
     adem_store *s = &w->s;
-    if ((st = store_reserve_spheres(s, s->ns + n)) || (st = store_reserve_bodies(s, s->nb + 1)) ||
-        (st = store_reserve_clumps(s, s->nc + 1, s->npeb + n)))
-        return st;
     size_t c = s->nc++;
     size_t b = s->nb++;
     s->bkind[b] = ADEM_BODY_CLUMP;
@@ -506,6 +530,80 @@ adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64
     s->crad[c] = crad;
     store_clump_update_pebbles(s, c); /* positions from the rigid state (rounding only) */
     if (out_id) *out_id = (int64_t)b;
+}
+
+adem_status adem_world_add_clump(adem_world *w, const adem_clump_def *def, int64_t *out_id)
+{
+    ADEM_CHECK_NULL(w);
+    ADEM_CHECK_NULL(def);
+    adem_status st = check_clump(w, def, __func__, -1);
+    if (st) return st;
+    clump_props cp;
+    if ((st = clump_mass_props(def->n_pebbles, def->pebble_pos, def->pebble_radius,
+                               def->resolution, &cp.vol, cp.cen, cp.J)))
+        return adem_fail_in(st, __func__);
+    if ((st = check_props(&cp, w->mats[def->material].density, def->n_pebbles, __func__)))
+        return st;
+    adem_store *s = &w->s;
+    if ((st = store_reserve_spheres(s, s->ns + def->n_pebbles)) ||
+        (st = store_reserve_bodies(s, s->nb + 1)) ||
+        (st = store_reserve_clumps(s, s->nc + 1, s->npeb + def->n_pebbles)))
+        return st;
+    insert_clump(w, def, &cp, out_id);
+    world_invalidate(w);
+    return ADEM_OK;
+}
+
+adem_status adem_world_add_clumps(int64_t *out_first_id, adem_world *w,
+                                  const adem_clump_def *defs, size_t n)
+{
+    ADEM_CHECK_NULL(w);
+    if (n == 0) {
+        if (out_first_id) *out_first_id = (int64_t)w->s.nb;
+        return ADEM_OK;
+    }
+    ADEM_CHECK_NULL(defs);
+    adem_status st = ADEM_OK;
+    size_t npeb = 0;
+    for (size_t k = 0; k < n; ++k) {
+        if ((st = check_clump(w, defs + k, __func__, (long long)k))) return st;
+        npeb += defs[k].n_pebbles;
+        if ((st = check_room(w, npeb, __func__, "the defs' n_pebbles together"))) return st;
+    }
+    clump_props *cp = malloc(n * sizeof *cp);
+    if (!cp) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu clumps", __func__, n);
+    /* the mass properties, each clump's alone: on the world's threads */
+    int bad = 0;
+#pragma omp parallel for num_threads(world_threads(w)) schedule(dynamic, 16) reduction(| : bad)
+    for (size_t k = 0; k < n; ++k)
+        bad |= clump_mass_props(defs[k].n_pebbles, defs[k].pebble_pos, defs[k].pebble_radius,
+                                defs[k].resolution, &cp[k].vol, cp[k].cen, cp[k].J) != ADEM_OK;
+    if (bad) {
+        /* (again on this thread, in order: the first failure, with its message) */
+        for (size_t k = 0; k < n && !st; ++k) {
+            clump_props one;
+            st = clump_mass_props(defs[k].n_pebbles, defs[k].pebble_pos, defs[k].pebble_radius,
+                                  defs[k].resolution, &one.vol, one.cen, one.J);
+        }
+        free(cp);
+        return st ? adem_fail_in(st, __func__)
+                  : adem_fail(ADEM_ERR_STATE, "%s: clump mass properties failed", __func__);
+    }
+    for (size_t k = 0; k < n; ++k)
+        if ((st = check_props(cp + k, w->mats[defs[k].material].density, defs[k].n_pebbles,
+                              __func__))) {
+            free(cp);
+            return st;
+        }
+    adem_store *s = &w->s;
+    if ((st = store_reserve_spheres(s, s->ns + npeb)) || (st = store_reserve_bodies(s, s->nb + n)) ||
+        (st = store_reserve_clumps(s, s->nc + n, s->npeb + npeb))) {
+        free(cp);
+        return st;
+    }
+    if (out_first_id) *out_first_id = (int64_t)s->nb;
+    for (size_t k = 0; k < n; ++k) insert_clump(w, defs + k, cp + k, NULL);
+    free(cp);
     world_invalidate(w);
     return ADEM_OK;
 }
@@ -928,6 +1026,104 @@ adem_status adem_world_bond_contacts(adem_world *w, int32_t ma, int32_t mb, doub
                          ">= gap)", __func__, gap, w->skin);
     st = bp_bond(w->bp, &w->s, ma, mb, gap, out_count);
     w->forces_valid = 0;
+    return st;
+}
+
+adem_status adem_world_contact_law_get(adem_contact_law *out, const adem_world *w, int32_t ma,
+                                       int32_t mb)
+{
+    ADEM_CHECK_NULL(out);
+    ADEM_CHECK_NULL(w);
+    if (ma < 0 || ma >= w->nmat || mb < 0 || mb >= w->nmat)
+        return adem_fail(ADEM_ERR_RANGE, "%s: material pair (%d, %d) not defined (%d materials)",
+                         __func__, (int)ma, (int)mb, (int)w->nmat);
+    const adem_contact_model *m = w->table[ma * w->capmat + mb];
+    if (!m)
+        return adem_fail(ADEM_ERR_STATE, "%s: no contact model assigned to materials (%d, %d)",
+                         __func__, (int)ma, (int)mb);
+    *out = m->ops->law;
+    return ADEM_OK;
+}
+
+adem_status adem_world_bonds_add(int64_t *out_count, adem_world *w, const int64_t *sphere_ids,
+                                 size_t n_pairs)
+{
+    if (out_count) *out_count = 0;
+    ADEM_CHECK_NULL(w);
+    if (n_pairs == 0) return ADEM_OK;
+    ADEM_CHECK_NULL(sphere_ids);
+    const adem_store *s = &w->s;
+    int64_t *idx = malloc((s->ns + 1) * sizeof *idx), *sid = malloc(2 * n_pairs * sizeof *sid);
+    int64_t *tag = malloc(n_pairs * sizeof *tag);
+    adem_status st = ADEM_OK;
+    if (!idx || !sid || !tag) {
+        st = adem_fail(ADEM_ERR_NOMEM, "%s: out of memory for %zu pairs", __func__, n_pairs);
+        goto done;
+    }
+    for (size_t i = 0; i < s->ns; ++i) idx[s->sid[i]] = (int64_t)i;
+    /* check every pair before bonding any */
+    for (size_t q = 0; q < n_pairs; ++q) {
+        int64_t a = sphere_ids[2 * q], b = sphere_ids[2 * q + 1];
+        for (int e = 0; e < 2; ++e) {
+            int64_t id = e ? b : a;
+            if (id < 0 || id >= (int64_t)s->ns) {
+                st = adem_fail(ADEM_ERR_RANGE,
+                               "%s: sphere_ids[%zu] = %lld is not a sphere id (the world has "
+                               "%zu spheres)",
+                               __func__, 2 * q + e, (long long)id, s->ns);
+                goto done;
+            }
+        }
+        size_t i = (size_t)idx[a], j = (size_t)idx[b];
+        if (a == b || (s->clump[i] >= 0 && s->clump[i] == s->clump[j])) {
+            st = adem_fail(ADEM_ERR_INVALID,
+                           "%s: pair %zu (spheres %lld, %lld) %s", __func__, q, (long long)a,
+                           (long long)b, a == b ? "is one sphere" : "are pebbles of one clump");
+            goto done;
+        }
+        const adem_contact_model *m = w->table[s->mat[i] * w->capmat + s->mat[j]];
+        if (!m || !m->ops->bond) {
+            st = adem_fail(ADEM_ERR_INVALID,
+                           "%s: pair %zu (spheres %lld, %lld): materials (%d, %d) %s%s%s", __func__,
+                           q, (long long)a, (long long)b, (int)s->mat[i], (int)s->mat[j],
+                           m ? "use the " : "have no contact model",
+                           m ? m->ops->name : "", m ? " law, which has no bonds (use a Burger's "
+                                                      "model)" : "");
+            goto done;
+        }
+        /* the lower stable id first; the nearest periodic image */
+        int64_t lo = a < b ? a : b, hi = a < b ? b : a;
+        size_t il = (size_t)idx[lo], ih = (size_t)idx[hi];
+        int T[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
+            if (w->def.periodic[k]) {
+                double L = w->def.hi[k] - w->def.lo[k];
+                T[k] = -(int)nearbyint((s->x[3 * ih + k] - s->x[3 * il + k]) / L);
+            }
+        sid[2 * q] = lo, sid[2 * q + 1] = hi, tag[q] = bp_tag_pack(T);
+    }
+    /* a list to be built anyway (bodies added since the last): its build makes the bonds;
+     * else the pairs it holds are bonded at once, the others (apart by more than the skin)
+     * by one more build */
+    step_params p = {.dt = w->dt_last > 0 ? w->dt_last : 1e-300, .safety = 1.0};
+    int64_t now = 0;
+    if (!bp_valid(w->bp)) {
+        if ((st = bp_queue_bonds(w->bp, sid, tag, n_pairs))) goto done;
+        if ((st = world_setup_forces_p(w, &p))) goto done;
+        now = bp_bonds_added(w->bp);
+    } else {
+        if ((st = world_setup_forces_p(w, &p))) goto done;
+        size_t waiting = 0;
+        if ((st = bp_bond_pairs(w->bp, s, sid, tag, n_pairs, &now, &waiting))) goto done;
+        if (waiting) {
+            if ((st = world_setup_forces_p(w, &p))) goto done;
+            now += bp_bonds_added(w->bp);
+        }
+    }
+    w->forces_valid = 0;
+    if (out_count) *out_count = now;
+done:
+    free(idx), free(sid), free(tag);
     return st;
 }
 

@@ -65,7 +65,11 @@ def test_stats_against_def(spec):
     assert st["bonds"] == st["bonds_mastic_mastic"] + st["bonds_mastic_aggregate"]
     assert st["n_sieves"] == 10 and st["sieve_size"].shape == (10,)
     assert st["air_voids_target_pct"] == 4.0
-    assert abs(st["air_voids_pct"] - 4.0) <= 0.2
+    # true air voids at the target, or every site kept where more than it is unreached (the
+    # pockets at the walls of this small box); one cell is 0.03 % of it
+    assert abs(st["air_voids_true_pct"] - max(4.0, st["air_voids_unreached_pct"])) <= 0.5
+    assert 0 < st["air_voids_true_se_pct"] < 0.1
+    assert st["max_polyhedron_penetration"] <= 5e-5 + 1e-12
     assert st["mould_volume"] == pytest.approx(0.03 * 0.03 * 0.025, rel=1e-12)
     total = st["aggregate_fraction"] + st["mastic_fraction"] + st["air_voids_pct"] / 100
     assert total == pytest.approx(1.0, abs=1e-9)
@@ -158,8 +162,21 @@ def test_add_to_world(spec):
             spec.add_to_world(w, 7, mm)
         assert e.value.name == "ADEM_ERR_RANGE" and "aggregate_material 7" in e.value.message
         assert w.body_count == 0
+        # the bonds need Burger's models: refused without them, nothing added
+        with pytest.raises(asphaltdem.Error) as e:
+            spec.add_to_world(w, ma, mm)
+        assert e.value.name == "ADEM_ERR_STATE" and "Burger's model" in e.value.message
+        assert w.body_count == 0
+        w.set_contact_model(mm, mm, asphaltdem.BurgersModel())
+        w.set_contact_model(mm, ma, asphaltdem.BurgersModel())
+        assert w.contact_law(ma, mm) == "burgers"
         first = spec.add_to_world(w, ma, mm)
         assert first == 0
+        # every bond of the specimen, once
+        assert w.bond_counts() == (spec.counts["bonds"], 0)
+        conn = spec.connectivity()
+        assert conn["mastic_balls"] == c["mastic"] and conn["aggregates"] == c["aggregates"]
+        assert 0 < conn["largest_cluster_fraction"] <= conn["joint_cluster_fraction"] <= 1
         assert w.body_count == c["aggregates"] + c["mastic"]
         assert w.sphere_count == c["pebbles"] + c["mastic"]
         ids = spec.world_ids()
@@ -201,15 +218,21 @@ def test_plane_section(spec, tmp_path):
         assert st["aggregates"] == c["aggregates"] and st["mastic_balls"] == c["mastic"]
         assert st["cluster_mastic_fraction"] >= 0.99
         assert st["cluster_aggregates"] == st["aggregates"]
-        assert st["air_voids_unfillable_pct"] < 20.0
-        assert abs(st["air_voids_pct"] - 20.0) <= 0.5  # the creation's tolerance
+        assert st["air_voids_unreached_pct"] < 20.0
+        assert abs(st["air_voids_true_pct"] - 20.0) <= 0.5  # the creation's tolerance
+        assert st["air_voids_pct"] <= st["air_voids_true_pct"] + 1e-9
         assert abs(st["top_gap"]) <= 1e-12 and abs(st["bottom_gap"]) <= 1e-12
         poly = p.section_polygon(0)
         assert poly.shape[0] >= 3 and poly.shape[1] == 3 and np.all(poly[:, 1] == mid)
         path = tmp_path / "plane.h5"
         p.save(path)
         with asphaltdem.Specimen.load(path) as q:
-            assert q.plane_section_stats() == st
+            # the file keeps the deleted sites: every statistic comes back, the true
+            # measure included
+            sq = q.plane_section_stats()
+            assert not np.isnan(sq["air_voids_true_pct"])
+            for k in st:
+                assert np.all((sq[k] == st[k]) | (np.isnan(sq[k]) & np.isnan(st[k]))), k
     with pytest.raises(asphaltdem.Error, match="normal_axis = 5"):
         spec.plane_section(normal_axis=5)
     with pytest.raises(asphaltdem.Error, match="not a plane section"):
@@ -272,3 +295,19 @@ def test_offsets_match_the_c_compiler(tmp_path):
                     str(src), "-o", str(exe)], check=True, capture_output=True)
     got = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout
     assert got.split("\n")[:-1] == expected
+
+
+def test_aperture():
+    # a box a >= b >= c passes min(b, (b + c) / sqrt 2): both regimes, turned arbitrarily
+    # (the search's last step, 1e-4 rad, leaves at most 2e-4 relative above the optimum)
+    rng = np.random.default_rng(3)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    for a, b, c in ((3e-3, 2e-3, 1e-3), (3e-3, 2e-3, 0.5e-3)):
+        corners = np.array([[x, y, z] for x in (-a / 2, a / 2) for y in (-b / 2, b / 2)
+                            for z in (-c / 2, c / 2)]) @ q.T
+        size, n = asphaltdem.specimen.aperture(corners)
+        want = min(b, (b + c) / np.sqrt(2))
+        assert want * (1 - 1e-12) <= size <= want * (1 + 2e-4)
+        assert abs(np.linalg.norm(n) - 1) < 1e-12
+    with pytest.raises(asphaltdem.Error, match="n_points = 0"):
+        asphaltdem.specimen.aperture(np.zeros((0, 3)))

@@ -249,6 +249,8 @@ _PROTOS = {
     "adem_contact_model_burgers_create": (_i, [c_void_pp, _ptr(S.BurgersDef)]),
     "adem_world_bond_contacts": (_i, [_vp, _i32, _i32, _d, c_int64_p]),
     "adem_world_bond_counts": (_i, [_vp, c_int64_p, c_int64_p]),
+    "adem_world_bonds_add": (_i, [c_int64_p, _vp, c_int64_p, _sz]),
+    "adem_world_contact_law_get": (_i, [ctypes.POINTER(ctypes.c_int), _vp, _i32, _i32]),
     # fixture.h
     "adem_plane_def_init": (None, [_ptr(S.PlaneDef)]),
     "adem_fixture_plane_create": (_i, [c_void_pp, _vp, _ptr(S.PlaneDef)]),
@@ -302,6 +304,8 @@ _MATERIAL_PROTOS = {
     "adem_creep_data_read_into": (_i, [c_size_t_p, c_double_p, c_double_p, c_double_p, _sz,
                                        ctypes.c_char_p, _ptr(S.CreepCsvDef)]),
     "adem_creep_data_free": (None, [_ptr(S.CreepData)]),
+    "adem_creep_data_history_create": (_i, [c_void_pp, _ptr(S.CreepData)]),
+    "adem_creep_data_ramp_get": (_i, [c_double_p, c_double_p, _ptr(S.CreepData)]),
     "adem_burgers_micro_from_macro": (_i, [_ptr(S.BurgersMicro), _ptr(S.BurgersParams), _d,
                                            _d]),
     "adem_burgers_micro_mastic_aggregate": (_i, [_ptr(S.BurgersMicro), _ptr(S.BurgersMicro),

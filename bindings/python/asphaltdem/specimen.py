@@ -54,7 +54,8 @@ class SpecimenDef(S._Struct):
                 ("loose_height_factor", _d),
                 ("fill_mastic", _i), ("mastic_radius", _d), ("lattice", _i),
                 ("mastic_overlap_ratio", _d), ("mastic_relocate", _i), ("bond_gap_ratio", _d),
-                ("seed", _u64), ("threads", _i), ("clump_resolution", _i)]
+                ("seed", _u64), ("threads", _i), ("clump_resolution", _i),
+                ("mastic_fill_spacing", _d)]
 
 
 class SpecimenStats(S._Struct):
@@ -79,7 +80,11 @@ class SpecimenStats(S._Struct):
                 ("shape_error_mean", _d), ("shape_error_max", _d),
                 ("elongation_mean", _d), ("flatness_mean", _d), ("angularity_mean", _d),
                 ("max_aggregate_overlap", _d), ("max_mould_excess", _d),
-                ("compaction_steps", _i64)]
+                ("compaction_steps", _i64),
+                ("air_voids_true_pct", _d), ("air_voids_true_se_pct", _d),
+                ("air_voids_unreached_pct", _d), ("mastic_true_fraction", _d),
+                ("volume_samples", _i64), ("max_polyhedron_penetration", _d),
+                ("coarse_passing_se_pct", _d * MAX_SIEVES)]
 
 
 class AggregateInfo(S._Struct):
@@ -121,7 +126,22 @@ class PlaneSectionStats(S._Struct):
                 ("max_mould_excess", _d), ("mastic_density", _d), ("mastic_ball_density", _d),
                 ("aggregate_clump_density", _d), ("clump_factor_min", _d),
                 ("clump_factor_max", _d), ("lightest_aggregate_mass", _d),
-                ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d)]
+                ("lightest_aggregate_area", _d), ("mastic_ball_mass", _d),
+                ("air_voids_true_pct", _d), ("air_voids_true_raster_error_pct", _d),
+                ("air_voids_unreached_pct", _d), ("mastic_true_area_fraction", _d),
+                ("n_sieves", _i32), ("sieve_size", _d * MAX_SIEVES),
+                ("passing_target_pct", _d * MAX_SIEVES), ("passing_pct", _d * MAX_SIEVES),
+                ("coarse_passing_target_pct", _d * MAX_SIEVES),
+                ("coarse_passing_pct", _d * MAX_SIEVES),
+                ("coarse_passing_se_pct", _d * MAX_SIEVES)]
+
+
+class SpecimenConnectivity(S._Struct):
+    _fields_ = [("mastic_balls", _i64), ("aggregates", _i64), ("clusters", _i64),
+                ("isolated_balls", _i64), ("largest_cluster", _i64),
+                ("largest_cluster_fraction", _d), ("aggregates_joined", _i64),
+                ("aggregates_unbonded", _i64), ("joint_cluster_fraction", _d),
+                ("joint_cluster_aggregates", _i64)]
 
 
 class CompactDef(S._Struct):
@@ -135,7 +155,8 @@ class CompactDef(S._Struct):
 C_NAMES = {SpecimenDef: "adem_specimen_def", SpecimenStats: "adem_specimen_stats",
            AggregateInfo: "adem_aggregate_info", SectionInfo: "adem_section_info",
            CompactDef: "adem_compact_def", PlaneSectionDef: "adem_plane_section_def",
-           PlaneSectionStats: "adem_plane_section_stats"}
+           PlaneSectionStats: "adem_plane_section_stats",
+           SpecimenConnectivity: "adem_specimen_connectivity"}
 
 # ---------------------------------------------------------------- prototypes
 
@@ -161,6 +182,7 @@ _PROTOS = {
     "adem_specimen_get_bonds": (_i, [_vp, _c_int64_p, _c_int32_p, _c_int32_p, _sz,
                                      _c_size_t_p]),
     "adem_specimen_add_to_world": (_i, [_vp, _vp, _i32, _i32, _c_int64_p]),
+    "adem_specimen_connectivity_get": (_i, [_ptr(SpecimenConnectivity), _vp]),
     "adem_specimen_get_world_ids": (_i, [_vp, _i64, _i64, _c_int64_p, _sz]),
     "adem_compact_def_init": (None, [_ptr(CompactDef)]),
     "adem_specimen_compact": (_i, [_vp, _ptr(CompactDef)]),
@@ -172,6 +194,7 @@ _PROTOS = {
     "adem_specimen_get_section_polygon": (_i, [_vp, _i64, _c_double_p, _sz, _c_int32_p]),
     "adem_specimen_save": (_i, [_vp, ctypes.c_char_p]),
     "adem_specimen_load": (_i, [_c_void_pp, ctypes.c_char_p]),
+    "adem_specimen_aperture_compute": (_i, [_c_double_p, _c_double_p, _c_double_p, _sz]),
 }
 
 _missing = []
@@ -233,6 +256,20 @@ def _set_fields(d, kwargs, enums=None):
         else:
             setattr(d, name, int(v))
     return d
+
+
+def aperture(points):
+    """Sieve size of a convex body (adem_specimen_aperture_compute, experimental): the side of
+    the smallest square aperture the convex hull of `points` ((n, 3), m) passes through, and
+    the unit direction of passage. Returns (size, passage)."""
+    p = np.ascontiguousarray(points, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise ValueError("points must have shape (n, 3), got %s" % (p.shape,))
+    out = ctypes.c_double()
+    n = np.zeros(3)
+    call(lib.adem_specimen_aperture_compute, ctypes.byref(out),
+         n.ctypes.data_as(_c_double_p), p.ctypes.data_as(_c_double_p), p.shape[0])
+    return out.value, n
 
 
 def default_def(**fields):
@@ -408,9 +445,17 @@ class Specimen(Handle):
 
     # ------------------------------------------------------------ world
 
+    def connectivity(self):
+        """adem_specimen_connectivity (the mastic's clusters through the bonds) as a dict."""
+        c = SpecimenConnectivity()
+        call(lib.adem_specimen_connectivity_get, ctypes.byref(c), self._require())
+        return c.as_dict()
+
     def add_to_world(self, world, aggregate_material, mastic_material):
-        """Adds one clump per aggregate then all mastic balls to `world`; returns the world
-        id of body 0 (ids are consecutive, world id = first + body index)."""
+        """Adds one clump per aggregate then all mastic balls to `world` and makes the
+        specimen's bonds (the world needs a BurgersModel for (mastic, mastic) and (mastic,
+        aggregate) first); returns the world id of body 0 (ids are consecutive, world id =
+        first + body index)."""
         out = ctypes.c_int64()
         call(lib.adem_specimen_add_to_world, self._require(), world._require(),
              int(aggregate_material), int(mastic_material), ctypes.byref(out))
@@ -476,5 +521,5 @@ class Specimen(Handle):
 
 
 __all__ = ["AggregateInfo", "CompactDef", "PlaneSectionDef", "PlaneSectionStats", "SectionInfo",
-           "Specimen", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
+           "Specimen", "SpecimenConnectivity", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
            "default_plane_section_def"]
