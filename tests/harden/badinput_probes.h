@@ -1989,7 +1989,7 @@ PROBE(p_wheel_tracking_create)
     adem_wheel_tracking_def d, z;
     adem_wheel_tracking_def_init(&d);
     memset(&z, 0, sizeof z);
-    d.wheel.travel = 0.05, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
+    d.wheel.travel = 0.02, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
 #define WTC(set) (d.source = WTSRC(f), set, adem_wheel_tracking_create(&o, &d))
     S(K_NULL, adem_wheel_tracking_create(NULL, &d));
     S(K_NULL, adem_wheel_tracking_create(&o, NULL));
@@ -2020,7 +2020,7 @@ PROBE(p_wheel_tracking_create)
     S(K_ZERO, WTC(d.safety = 0));
     S(K_RANGE, WTC(d.local_damping = 1.5));
     S(K_NEG, WTC(d.threads = -1));
-    S(K_ORDER, WTC(d.source = PSEC(f))); /* a plane section of another make-up is run as it is? */
+    S(K_HUGE, WTC(d.wheel.travel = 0.07)); /* longer than the 60 mm section */
 #undef WTC
     END;
 }

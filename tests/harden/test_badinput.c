@@ -307,14 +307,14 @@ static const char *SPFILE(fx *f)
     return f->spfile;
 }
 
-/* the small box that tests/analysis/test_wheel.c cuts its section from */
+/* a small box (60 x 30 x 25 mm, no mastic) that the test cuts its section from */
 static const adem_specimen *WTSRC(fx *f)
 {
     if (!f->wtsrc) {
         adem_specimen_def sd;
         adem_specimen_def_init(&sd);
         sd.mould = ADEM_MOULD_BOX;
-        sd.mould_size[0] = 0.1, sd.mould_size[1] = 0.04, sd.mould_size[2] = 0.03;
+        sd.mould_size[0] = 0.06, sd.mould_size[1] = 0.03, sd.mould_size[2] = 0.025;
         sd.fill_mastic = 0, sd.seed = 7, sd.threads = 1;
         MUST(adem_specimen_generate(&f->wtsrc, &sd));
     }
@@ -328,7 +328,7 @@ static adem_wheel_tracking *WT(fx *f)
     adem_wheel_tracking_def d;
     adem_wheel_tracking_def_init(&d);
     d.source = WTSRC(f);
-    d.wheel.travel = 0.05, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
+    d.wheel.travel = 0.02, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
     MUST(adem_wheel_tracking_create(&f->wt, &d));
     return f->wt;
 }
