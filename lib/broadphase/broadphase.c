@@ -1867,6 +1867,19 @@ adem_status bp_ckpt_check(const ck_set *in, size_t ns, adem_contact_model *const
         (st = ck_get(in, "bp/ov", CK_F64, np, &a)) || (st = ck_finite(a)) ||
         (st = ck_get(in, "bp/pc", CK_F64, np, &a)))
         return st;
+    /* each law's own check of its states (a Burger's contact's flags) */
+    const ck_array *sa;
+    if ((st = ck_get(in, "bp/state", CK_F64, nstate, &sa))) return st;
+    const double *S = sa->data;
+    for (size_t b = 0, off = 0; b < key->n; ++b) {
+        const law_ops *ops = table[(K[b] / nmat) * capmat + K[b] % nmat]->ops;
+        for (int64_t k = 0; k < C[b]; ++k, off += ops->state_size)
+            if (ops->state_valid && !ops->state_valid(S + off))
+                return adem_fail(ADEM_ERR_FORMAT,
+                                 "checkpoint: dataset 'bp/state' holds a %s state at value %zu "
+                                 "that the law cannot have",
+                                 ops->name, off);
+    }
     if ((st = ck_get(in, "bp/x0", CK_F64, CK_ANY, &a))) return st;
     if (a->n != 0 && a->n != 3 * ns)
         return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/x0' has %zu values, want 0 "

@@ -199,6 +199,13 @@ static int bg_bond_state(const double *st)
     return (f & BG_BROKEN) ? 2 : (f & BG_BONDED) ? 1 : 0;
 }
 
+/* the flags are a small integer: a checkpoint's must be, before the kernels cast them */
+static int bg_state_valid(const double *st)
+{
+    double f = st[BG_FLAGS];
+    return f >= 0.0 && f <= (double)(BG_BONDED | BG_BROKEN | BG_TOUCHED) && f == floor(f);
+}
+
 const law_ops adem_burgers_ops = {
     .law = ADEM_LAW_BURGERS,
     .name = "burgers",
@@ -210,4 +217,5 @@ const law_ops adem_burgers_ops = {
     .energy = bg_energy,
     .bond = bg_bond,
     .bond_state = bg_bond_state,
+    .state_valid = bg_state_valid,
 };

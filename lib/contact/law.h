@@ -184,6 +184,9 @@ typedef struct law_ops {
     void (*bond)(const void *params, double *state, double delta);
     /* optional: 0 no bond, 1 intact bond (the pair stays in the list), 2 broken bond */
     int (*bond_state)(const double *state);
+    /* optional: 1 if a (finite) state read from a checkpoint is one the law can hold (its
+     * flags, say), else 0 */
+    int (*state_valid)(const double *state);
 } law_ops;
 
 /* The handle behind adem_contact_model: a law and its parameter block. */

@@ -151,10 +151,13 @@ static hid_t open_checkpoint(reader *r)
     }
     char fmt[64] = "";
     hid_t a = H5Aexists(fid, "format") > 0 ? H5Aopen(fid, "format", H5P_DEFAULT) : -1;
-    hid_t t = a >= 0 ? H5Aget_type(a) : -1;
-    int ok = t >= 0 && H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) == 0 &&
+    hid_t t = a >= 0 ? H5Aget_type(a) : -1, fsp = a >= 0 ? H5Aget_space(a) : -1;
+    /* (one string: an array of them would be read past fmt) */
+    int ok = t >= 0 && fsp >= 0 && H5Sget_simple_extent_npoints(fsp) == 1 &&
+             H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) == 0 &&
              H5Tget_size(t) < sizeof fmt && H5Aread(a, t, fmt) >= 0;
     fmt[sizeof fmt - 1] = '\0';
+    if (fsp >= 0) H5Sclose(fsp);
     if (t >= 0) H5Tclose(t);
     if (a >= 0) H5Aclose(a);
     if (!ok || strcmp(fmt, FORMAT_NAME) != 0) {

@@ -386,8 +386,11 @@ static int read_string_attr(reader *r, hid_t loc, const char *name, char *buf, s
         return -1;
     }
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    hid_t ft = a >= 0 ? H5Aget_type(a) : -1;
-    int bad = ft < 0 || H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) > 0;
+    hid_t ft = a >= 0 ? H5Aget_type(a) : -1, sp = a >= 0 ? H5Aget_space(a) : -1;
+    /* (one string: an array of them would be read past buf) */
+    int bad = ft < 0 || sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
+              H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) > 0;
+    if (sp >= 0) H5Sclose(sp);
     size_t sz = bad ? 0 : H5Tget_size(ft);
     if (!bad && sz + 1 <= cap) {
         hid_t mt = H5Tcopy(H5T_C_S1);

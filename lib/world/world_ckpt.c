@@ -206,9 +206,9 @@ adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
     if (st) return st;
     for (size_t c = 0; c < nc; ++c)
         if (cbody[c] != s->cbody[c] || pst[c + 1] != (int64_t)s->peb_start[c + 1])
-            return adem_fail(ADEM_ERR_STATE, "%s: clump %zu differs (body %lld, %lld pebbles in "
-                             "the checkpoint)", FN, c, (long long)cbody[c],
-                             (long long)(pst[c + 1] - pst[c]));
+            return adem_fail(ADEM_ERR_STATE, "%s: clump %zu differs (body %lld, pebbles %lld to "
+                             "%lld in the checkpoint)", FN, c, (long long)cbody[c],
+                             (long long)pst[c], (long long)pst[c + 1]);
     if ((st = get_range(in, "world/peb_idx", s->npeb, 0, (int64_t)ns - 1, &a))) return st;
     const int64_t *pidx = a->data;
     for (size_t c = 0; c < nc; ++c)

@@ -700,6 +700,107 @@ START_TEST(test_damaged_files)
 }
 END_TEST
 
+/* Found by tests/fuzz (structure-aware edits): each edit must give ADEM_ERR_FORMAT and leave
+ * the world as it was. A Burger's contact's flags of 2.25e307 were cast to int by the kernels
+ * (UBSan); a 'format' attribute of two strings was read past its 64-byte buffer (ASan); a
+ * pebble start of INT64_MIN overflowed the difference in a message (UBSan). */
+static void edit_f64_all(const char *path, const char *ds, double v)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT), d = H5Dopen2(f, ds, H5P_DEFAULT);
+    hid_t sp = H5Dget_space(d);
+    hssize_t n = H5Sget_simple_extent_npoints(sp);
+    ck_assert(d >= 0 && n > 0);
+    double *b = malloc((size_t)n * sizeof *b);
+    for (hssize_t i = 0; i < n; ++i) b[i] = v;
+    ck_assert(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, b) >= 0);
+    free(b);
+    H5Sclose(sp), H5Dclose(d), H5Fclose(f);
+}
+
+/* b[0] = v and b[1] one more than it was */
+static void edit_i64_first(const char *path, const char *ds, int64_t v)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT), d = H5Dopen2(f, ds, H5P_DEFAULT);
+    hid_t sp = H5Dget_space(d);
+    hssize_t n = H5Sget_simple_extent_npoints(sp);
+    ck_assert(d >= 0 && n > 1);
+    int64_t *b = malloc((size_t)n * sizeof *b);
+    ck_assert(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, b) >= 0);
+    b[0] = v, b[1] += 1;
+    ck_assert(H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, b) >= 0);
+    free(b);
+    H5Sclose(sp), H5Dclose(d), H5Fclose(f);
+}
+
+static void edit_format_array(const char *path)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(f, "format");
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 60);
+    hsize_t two = 2;
+    hid_t sp = H5Screate_simple(1, &two, NULL), a = H5Acreate2(f, "format", t, sp, H5P_DEFAULT,
+                                                               H5P_DEFAULT);
+    char v[120];
+    memset(v, 'x', sizeof v);
+    ck_assert(a >= 0 && H5Awrite(a, t, v) >= 0);
+    H5Aclose(a), H5Sclose(sp), H5Tclose(t), H5Fclose(f);
+}
+
+static void copy_path(const char *from, const char *to)
+{
+    size_t n;
+    unsigned char *b = slurp(from, &n);
+    spill(to, b, n);
+    free(b);
+}
+
+START_TEST(test_fuzz_findings)
+{
+    char dir[64], good[128], bad[140], good2[140];
+    make_dir(dir, sizeof dir);
+    snprintf(good, sizeof good, "%s/g.h5", dir);
+    snprintf(good2, sizeof good2, "%s/g2.h5", dir);
+    snprintf(bad, sizeof bad, "%s/bad.h5", dir);
+    scene a = scene_lattice(1, 0.5);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(a.it, 20, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_write(good, a.w, a.it, NULL, 0));
+    scene_free(&a);
+    scene p = scene_pack(1, 0.5);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(p.it, 5, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_write(good2, p.w, p.it, NULL, 0));
+    scene_free(&p);
+    scene b = scene_lattice(1, 0.5), c = scene_pack(1, 0.5);
+    const uint64_t fb = adem_world_state_hash(b.w), fc = adem_world_state_hash(c.w);
+
+    copy_path(good, bad);
+    edit_f64_all(bad, "bp/state", 2.24712e307);
+    ADEM_ASSERT_FAILS(adem_io_checkpoint_restore(b.w, b.it, bad), ADEM_ERR_FORMAT,
+                      "'bp/state' holds a burgers state");
+    ck_assert(adem_world_state_hash(b.w) == fb);
+
+    copy_path(good, bad);
+    edit_format_array(bad);
+    ADEM_ASSERT_FAILS(adem_io_checkpoint_restore(b.w, b.it, bad), ADEM_ERR_FORMAT,
+                      "not an asphaltdem checkpoint");
+    ck_assert(adem_world_state_hash(b.w) == fb);
+
+    copy_path(good2, bad);
+    edit_i64_first(bad, "world/peb_start", INT64_MIN);
+    adem_status st = adem_io_checkpoint_restore(c.w, c.it, bad);
+    ck_assert_msg(st == ADEM_ERR_FORMAT || st == ADEM_ERR_STATE, "%s: %s", adem_status_name(st),
+                  adem_last_error());
+    ck_assert(adem_test_contains(adem_last_error(), "adem_io_checkpoint_restore"));
+    ck_assert(adem_world_state_hash(c.w) == fc);
+    /* the intact files restore */
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_restore(b.w, b.it, good));
+    ADEM_OK_OR_FAIL(adem_io_checkpoint_restore(c.w, c.it, good2));
+    scene_free(&b);
+    scene_free(&c);
+    cleanup_dir(dir);
+}
+END_TEST
+
 /* ---------------------------------------------------------------- crash safety */
 
 static double wall_time(void)
@@ -848,6 +949,7 @@ Suite *io_suite(void)
         {"extras_and_bad_input", test_extras_and_bad_input},
         {"mismatched_world", test_mismatched_world},
         {"damaged_files", test_damaged_files},
+        {"fuzz_findings", test_fuzz_findings},
         {"killed_writer", test_killed_writer},
         {"size_and_time", test_size_and_time},
     };

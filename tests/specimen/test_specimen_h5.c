@@ -614,6 +614,20 @@ static void e_plane_rect_huge(hid_t f)
 /* found by tests/fuzz: a polygon vertex 1e9 m away overflowed the raster's int indices */
 static void e_plane_polygon_far(hid_t f) { set_f64(f, "/section/polygon_vertices", 4, 1e9); }
 static void e_pebble_far(hid_t f) { set_f64(f, "/pebbles/position", 3, -1e6); }
+/* found by tests/fuzz: a 'format' of two strings was read past its 64-byte buffer (ASan) */
+static void e_format_array(hid_t f)
+{
+    H5Adelete(f, "format");
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 60);
+    hsize_t two = 2;
+    hid_t sp = H5Screate_simple(1, &two, NULL);
+    hid_t a = H5Acreate2(f, "format", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    char v[120];
+    memset(v, 'x', sizeof v);
+    ck_assert(a >= 0 && H5Awrite(a, t, v) >= 0);
+    H5Aclose(a), H5Sclose(sp), H5Tclose(t);
+}
 static void e_cut_normal(hid_t f)
 {
     double n[3] = {0, 0, NAN};
@@ -696,6 +710,7 @@ static const hostile_case cases[] = {
     {"huge section rectangle", 2, e_plane_rect_huge, ADEM_ERR_FORMAT, "/section rect"},
     {"far polygon vertex", 2, e_plane_polygon_far, ADEM_ERR_FORMAT, "lies far outside the box"},
     {"far pebble", 0, e_pebble_far, ADEM_ERR_FORMAT, "/pebbles/position row 1"},
+    {"format of two strings", 0, e_format_array, ADEM_ERR_FORMAT, "format"},
 };
 #define N_CASES ((int)(sizeof cases / sizeof cases[0]))
 
