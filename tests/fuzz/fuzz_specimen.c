@@ -104,8 +104,23 @@ static void check(const adem_specimen *s)
     FZ_ASSERT(adem_world_create(&w, &wd) == ADEM_OK, "world");
     adem_material_def md;
     adem_material_def_init(&md);
-    adem_world_add_material(w, &md, NULL);
-    adem_status as = adem_specimen_add_to_world((adem_specimen *)s, w, 0, 0, NULL);
+    adem_world_add_material(w, &md, NULL); /* 0: aggregates */
+    adem_world_add_material(w, &md, NULL); /* 1: mastic */
+    /* the models the bonds need (Burger's between mastic and anything) */
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    adem_contact_model *lin = NULL, *bur = NULL;
+    FZ_ASSERT(adem_contact_model_linear_create(&lin, &ld) == ADEM_OK &&
+                  adem_contact_model_burgers_create(&bur, &bd) == ADEM_OK,
+              "models");
+    adem_world_set_contact_model(w, 0, 0, lin);
+    adem_world_set_contact_model(w, 0, 1, bur);
+    adem_world_set_contact_model(w, 1, 1, bur);
+    adem_contact_model_destroy(lin);
+    adem_contact_model_destroy(bur);
+    adem_status as = adem_specimen_add_to_world((adem_specimen *)s, w, 0, 1, NULL);
     FZ_ASSERT(as == ADEM_OK || as == ADEM_ERR_INVALID || as == ADEM_ERR_NOMEM,
               "add_to_world: %s", adem_status_name(as));
     adem_world_destroy(w);

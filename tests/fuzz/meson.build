@@ -12,13 +12,17 @@ make_seeds = executable('adem-fuzz-make-seeds', 'make_seeds.c',
   dependencies : fuzz_deps)
 fuzz_run = files('run.sh')
 fuzz_sh = find_program('sh')
-# name, source, structure-aware, seed folder, -max_len, executions in the suite
+# name, source, structure-aware, seed folder, -max_len, executions, libFuzzer options. The
+# byte-level HDF5 targets run in fork mode for a fixed time, going on after a crash inside
+# libhdf5 (which run.sh sorts out and counts apart); any crash of ours fails the test.
 # (the suite's budget: about a minute in all on 2 cores, tests/fuzz/README.md)
-foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000'],
-             ['specimen', 'fuzz_specimen.c', '0', 'specimen', '200000', '1000'],
-             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '1000'],
-             ['checkpoint', 'fuzz_checkpoint.c', '0', 'checkpoint', '300000', '1000'],
-             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000']]
+foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000', []],
+             ['specimen', 'fuzz_specimen.c', '0', 'specimen', '200000', '100000000',
+              ['-fork=1', '-ignore_crashes=1', '-max_total_time=10']],
+             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '1000', []],
+             ['checkpoint', 'fuzz_checkpoint.c', '0', 'checkpoint', '300000', '100000000',
+              ['-fork=1', '-ignore_crashes=1', '-max_total_time=10']],
+             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000', []]]
   exe = executable('adem-fuzz-' + t[0], t[1],
     c_args : ['-DFUZZ_STRUCTURE=' + t[2]],
     include_directories : pub_inc,
@@ -27,6 +31,6 @@ foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000'],
     dependencies : fuzz_deps)
   test('fuzz-' + t[0], fuzz_sh,
     args : [fuzz_run, exe, make_seeds, meson.current_build_dir() / 'seeds', t[3],
-            meson.current_build_dir() / 'corpus-' + t[0], t[4], t[5]],
+            meson.current_build_dir() / 'corpus-' + t[0], t[4], t[5]] + t[6],
     suite : 'fuzz', timeout : 600, is_parallel : false)
 endforeach
