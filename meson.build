@@ -14,6 +14,13 @@ add_project_arguments(cc.get_supported_arguments(['-D_POSIX_C_SOURCE=200809L', '
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wno-unknown-pragmas']),
   language : 'c')
 
+# gcc's -fsanitize=undefined leaves out float-cast-overflow, which clang's has (a NaN or an
+# out-of-range double cast to an integer is undefined behaviour): checked in both
+if get_option('b_sanitize').contains('undefined')
+  add_project_arguments(cc.get_supported_arguments('-fsanitize=float-cast-overflow'),
+    language : 'c')
+endif
+
 m_dep = cc.find_library('m', required : false)
 omp_dep = dependency('openmp', required : get_option('openmp'))
 sundials_libs = ['cvodes', 'nvecserial', 'sunlinsoldense', 'sunmatrixdense']

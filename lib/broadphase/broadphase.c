@@ -547,6 +547,17 @@ static double fine_cell(const adem_broadphase *bp, const adem_store *s, double s
     return cut >= 2.0 * h ? h : 0.0;
 }
 
+/* The cell of a sphere along one axis of n cells: floor(t) clamped to [0, n), t the distance
+ * from the grid's low end in cells. The clamp is made in double, before the cast: along an
+ * axis where every centre has the same coordinate (a plane section, a single sphere) the
+ * extent and the cell size are 0 and t is 0/0 = NaN, which lands in cell 0 (casting a NaN
+ * to an integer is undefined). */
+static inline long cell_index(double t, int n)
+{
+    t = floor(t);
+    return t >= 1.0 ? (t < (double)n ? (long)t : n - 1) : 0;
+}
+
 static inline int floor_div(int q, int n) { return q >= 0 ? q / n : -((n - 1 - q) / n); }
 
 /* Distance from x to the interval [c, c + h] (0 inside). */
@@ -606,8 +617,7 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
         for (int k = 0; k < 3; ++k) {
             double xk = s->x[3 * i + k];
             if (cfg->periodic[k]) xk -= floor((xk - sc->lo[k]) / bp->plen[k]) * bp->plen[k];
-            long c = (long)floor((xk - sc->lo[k]) / hk[k]);
-            q[k] = (size_t)(c < 0 ? 0 : c >= nf[k] ? nf[k] - 1 : c);
+            q[k] = (size_t)cell_index((xk - sc->lo[k]) / hk[k], nf[k]);
         }
         fcell[i] = (q[2] * nf[1] + q[1]) * nf[0] + q[0];
     }
@@ -1162,10 +1172,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 double im = floor((xk - lo[k]) / bp->plen[k]);
                 xk -= im * bp->plen[k];
             }
-            long q = (long)floor((xk - lo[k]) / csz[k]);
-            if (q < 0) q = 0;
-            if (q >= nc[k]) q = nc[k] - 1;
-            ci[k] = (size_t)q;
+            ci[k] = (size_t)cell_index((xk - lo[k]) / csz[k], nc[k]);
         }
         cell_of[i] = (ci[2] * nc[1] + ci[1]) * nc[0] + ci[0];
     }
