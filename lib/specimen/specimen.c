@@ -388,6 +388,11 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
 {
     ADEM_CHECK_NULL(s);
     ADEM_CHECK_NULL(o);
+    return adem_spc_stats(s, 1000000, o);
+}
+
+adem_status adem_spc_stats(const adem_specimen *s, int64_t n_samples, adem_specimen_stats *o)
+{
     memset(o, 0, sizeof *o);
     const adem_specimen_def *d = &s->def;
     const adem_spc_design *ds = &s->design;
@@ -499,7 +504,7 @@ adem_status adem_specimen_stats_get(const adem_specimen *s, adem_specimen_stats 
         o->air_voids_unreached_pct = ps.air_voids_unreached_pct;
         o->mastic_true_fraction = ps.mastic_true_area_fraction;
     } else {
-        adem_status st = adem_spc_true_voids(s, 1000000, &tv);
+        adem_status st = adem_spc_true_voids(s, n_samples, &tv);
         if (st) {
             free(agg_v);
             return st;

@@ -142,6 +142,10 @@ typedef struct adem_spc_voids {
 } adem_spc_voids;
 /* NaN figures when the deleted sites are not known (a specimen read from a file). */
 adem_status adem_spc_true_voids(const adem_specimen *s, int64_t n_samples, adem_spc_voids *out);
+/* adem_specimen_stats_get (which takes 1e6 samples) with n_samples for the true volumetrics
+ * of a 3-D specimen: the fuzz target of the loader (tests/fuzz) takes a few thousand, which
+ * run the same code in a thousandth of the time. s and o are not NULL. */
+adem_status adem_spc_stats(const adem_specimen *s, int64_t n_samples, adem_specimen_stats *o);
 /* Largest overlap of two pebbles of different aggregates, m. */
 adem_status adem_spc_max_overlap(const adem_specimen *s, double *out);
 /* Deepest vertex of a polyhedron inside another polyhedron (distance to its nearest face), m. */

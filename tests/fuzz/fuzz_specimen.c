@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fuzz_common.h"
+#include "specimen/specimen_impl.h"
 
 #ifndef FUZZ_STRUCTURE
 #define FUZZ_STRUCTURE 0
@@ -92,8 +93,10 @@ static void check(const adem_specimen *s)
     for (size_t i = 0; i < 2 * n; ++i)
         FZ_ASSERT(bb[i] >= 0 && bb[i] < na + nm, "bond body %lld", (long long)bb[i]);
     free(bb), free(bp), free(bt);
+    /* the statistics, as adem_specimen_stats_get computes them, with 4096 samples of the true
+     * volumetrics instead of its 1e6 (which take 16 s here) */
     adem_specimen_stats st;
-    FZ_ASSERT(adem_specimen_stats_get(s, &st) == ADEM_OK, "stats");
+    FZ_ASSERT(adem_spc_stats(s, 4096, &st) == ADEM_OK, "stats");
     adem_section_info si;
     FZ_ASSERT(adem_specimen_section_info(s, &si) == ADEM_OK, "section info");
     /* into a world: every sphere the file gives must pass the world's own checks */

@@ -25,7 +25,7 @@ foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000', []],
              ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000', []]]
   exe = executable('adem-fuzz-' + t[0], t[1],
     c_args : ['-DFUZZ_STRUCTURE=' + t[2]],
-    include_directories : pub_inc,
+    include_directories : inc,
     link_with : [fuzz_common, adem_lib.get_static_lib()],
     link_args : fuzz_link,
     dependencies : fuzz_deps)
