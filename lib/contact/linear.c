@@ -96,7 +96,7 @@ ADEM_INLINE int lin_phase1(lin_lanes *restrict L, const lin_consts *restrict q,
     const double fn_floor = q->clip ? 0.0 : -INFINITY; /* clip_attraction: 0, else -inf */
     const double kn0 = q->kn, ks0 = q->ks, ek = q->ek, kratio = q->kratio;
     int any = 0;
-#pragma omp simd reduction(| : any)
+    ADEM_SIMD(reduction(| : any))
     for (int l = 0; l < LIN_BLOCK; ++l) {
         double dx = L->dx[l], dy = L->dy[l], dz = L->dz[l], r1 = L->r1[l], r2 = L->r2[l];
         double rs = r1 + r2, d2 = dx * dx + dy * dy + dz * dz, rs2 = rs * rs;
@@ -153,7 +153,7 @@ ADEM_INLINE int lin_phase2(lin_lanes *restrict L, const lin_consts *restrict q)
 {
     const double mu = q->mu, dt = q->dt;
     int any = 0;
-#pragma omp simd reduction(| : any)
+    ADEM_SIMD(reduction(| : any))
     for (int l = 0; l < LIN_BLOCK; ++l) {
         double sc = L->old2[l] == 0.0 ? 1.0 : L->sc[l]; /* x 1 is exact */
         double nx = L->nx[l], ny = L->ny[l], nz = L->nz[l], vn = L->vn[l], ks = L->ks[l];
@@ -175,7 +175,7 @@ ADEM_INLINE int lin_phase2(lin_lanes *restrict L, const lin_consts *restrict q)
  * shear force. */
 ADEM_INLINE void lin_phase3(lin_lanes *restrict L)
 {
-#pragma omp simd
+    ADEM_SIMD()
     for (int l = 0; l < LIN_BLOCK; ++l) {
         int touch = L->touch[l];
         double fn = L->fn[l], fx = L->fx[l], fy = L->fy[l], fz = L->fz[l];

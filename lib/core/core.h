@@ -35,6 +35,23 @@
 #define ADEM_PREFETCH(p) ((void)(p))
 #endif
 
+/* ADEM_SIMD(clauses): `#pragma omp simd clauses` on a loop of the lanes of a kernel (a request
+ * to vectorize it). Clang builds with UBSan (its pointer-overflow check branches on every
+ * indexed access) or with the coverage instrumentation of a fuzz build (tests/fuzz) cannot
+ * vectorize such a loop and say so (-Wpass-failed); they leave the request out, and the loop
+ * runs lane by lane as it would anyway. Every other build (gcc's included) keeps it. */
+#define ADEM_PRAGMA_(x) _Pragma(#x)
+#if defined(__clang__) && defined(__has_feature)
+#if __has_feature(undefined_behavior_sanitizer) || __has_feature(coverage_sanitizer)
+#define ADEM_SIMD_INSTRUMENTED 1
+#endif
+#endif
+#ifdef ADEM_SIMD_INSTRUMENTED
+#define ADEM_SIMD(...)
+#else
+#define ADEM_SIMD(...) ADEM_PRAGMA_(omp simd __VA_ARGS__)
+#endif
+
 /* Hot kernels are compiled three times on x86-64 (baseline, x86-64-v3: AVX2, x86-64-v4:
  * AVX-512) and the best one for the machine is picked when the library loads (GCC only:
  * clang 14's target_clones wants the attribute on every declaration, and with that it still
