@@ -596,9 +596,9 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
     int nf[3];
     double hk[3];
     for (int k = 0; k < 3; ++k) {
-        double len = sc->hi[k] - sc->lo[k];
-        nf[k] = len > hf ? (int)(len / hf) : 1;
-        if (nf[k] > 1000000) nf[k] = 1000000;
+        /* (the ratio in double: spheres far apart would overflow an int) */
+        double len = sc->hi[k] - sc->lo[k], q = len / hf;
+        nf[k] = !(len > hf) ? 1 : q >= 1000000.0 ? 1000000 : (int)q;
     }
     while ((size_t)nf[0] * nf[1] * nf[2] > 4 * ns + 64)
         for (int k = 0; k < 3; ++k)
@@ -668,8 +668,13 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
             }
             for (int k = 0; k < 3; ++k) {
                 /* (an axis of one cell: all its spheres in it; the extent may be 0, the
-                 * spheres of a plane section) */
-                int n = nf[k] == 1 && !cfg->periodic[k] ? 0 : (int)ceil(R / hk[k]);
+                 * spheres of a plane section. The reach in cells in double: a sphere many
+                 * cells across would overflow an int; nf + 1 cells reach every cell, and on a
+                 * periodic axis R <= the period, so there it is never more than nf + 1) */
+                double reach = ceil(R / hk[k]);
+                int n = nf[k] == 1 && !cfg->periodic[k] ? 0
+                        : reach < (double)nf[k] + 1.0   ? (int)reach
+                                                        : nf[k] + 1;
                 lo[k] = cu[k] - n, hi[k] = cu[k] + n;
                 if (!cfg->periodic[k]) {
                     if (lo[k] < 0) lo[k] = 0;

@@ -12,6 +12,7 @@
 #include "testutil.h"
 
 #include "core/scene.h"
+#include "world/world_link.h"
 #include "world/world_priv.h"
 
 Suite *search_suite(void);
@@ -195,6 +196,44 @@ END_TEST
 START_TEST(test_fine_search_same_list_flat) { compare(2, "flat"); }
 END_TEST
 
+/* Found by tests/fuzz (a specimen file with a pebble of 1e12 m, added to a world): the fine
+ * search's cell counts were cast from double to int (undefined: UBSan float-cast-overflow)
+ * for spheres 2.5e14 fine cells apart (the grid's extent) and for a sphere 1e14 fine cells
+ * across (its reach). 64 balls of 1 mm on a 1.9 mm cubic lattice (its 144 face neighbours in
+ * contact) and one ball of 1e11 m, far from them at 5e11 m (144 contacts) or around them (64
+ * more): the lists of the set-up (no step) of both searches must be the same, with those
+ * contacts. */
+START_TEST(test_fine_search_extreme_sizes)
+{
+    for (int around = 0; around < 2; ++around) {
+        uint64_t lists[2];
+        for (int m = 0; m < 2; ++m) {
+            const double zero[3] = {0, 0, 0}, one[3] = {1, 1, 1};
+            adem_world *w = sc_world(zero, zero, one);
+            int32_t mat = sc_material(w, 2650.0);
+            sc_assign(w, mat, mat, sc_linear(1e4, 4e3, 0.3, 0.1));
+            double pos[3 * 65], rad[65];
+            for (int k = 0; k < 64; ++k) {
+                pos[3 * k] = 0.0019 * (k % 4), pos[3 * k + 1] = 0.0019 * ((k / 4) % 4);
+                pos[3 * k + 2] = 0.0019 * (k / 16), rad[k] = 0.001;
+            }
+            pos[3 * 64] = around ? 0.003 : 5e11, pos[3 * 64 + 1] = pos[3 * 64 + 2] = 0.003;
+            rad[64] = 1e11;
+            ADEM_OK_OR_FAIL(adem_world_add_balls(w, mat, 65, pos, rad, NULL));
+            bp_set_search(w->bp, m ? BP_SEARCH_FINE : BP_SEARCH_GRID);
+            ADEM_OK_OR_FAIL(world_setup_forces(w));
+            ck_assert_int_eq(bp_search_used(w->bp), m ? BP_SEARCH_FINE : BP_SEARCH_GRID);
+            lists[m] = bp_list_hash(w->bp, &w->s);
+            ck_assert_int_eq(sc_stats(w).contacts, around ? 144 + 64 : 144);
+            adem_world_destroy(w);
+        }
+        ck_assert_msg(lists[0] == lists[1], "%s: list hashes %016llx != %016llx",
+                      around ? "around" : "far", (unsigned long long)lists[0],
+                      (unsigned long long)lists[1]);
+    }
+}
+END_TEST
+
 Suite *search_suite(void)
 {
     Suite *s = suite_create("search");
@@ -203,6 +242,7 @@ Suite *search_suite(void)
     tcase_add_test(tc, test_fine_search_same_list_box);
     tcase_add_test(tc, test_fine_search_same_list_periodic);
     tcase_add_test(tc, test_fine_search_same_list_flat);
+    tcase_add_test(tc, test_fine_search_extreme_sizes);
     suite_add_tcase(s, tc);
     return s;
 }
