@@ -228,9 +228,9 @@ typedef struct adem_specimen_def {
 
     /* ---- run */
     uint64_t seed;        /**< seed of every random choice; default 1 */
-    int threads;          /**< OpenMP threads for the pebble covers and the mastic fill
-                               (0 = OpenMP's default); the result does not depend on
-                               it; default 0 */
+    int threads;          /**< OpenMP threads for the pebble covers and the mastic fill,
+                               0 .. ADEM_WORLD_MAX_THREADS (0 = OpenMP's default); the
+                               result does not depend on it; default 0 */
     int clump_resolution; /**< adem_clump_def.resolution used by
                                adem_specimen_add_to_world; default 32 */
     /* ---- fields added at the end */
@@ -571,7 +571,8 @@ typedef struct adem_compact_def {
     double dt;            /**< time step, s; 0 = with density scaling: the platen moves 2 % of
                                the smallest pebble radius per step; without: the engine's
                                automatic estimate; default 0 */
-    int threads;          /**< world threads (0 = default); default 0 */
+    int threads;          /**< world threads, 0 .. ADEM_WORLD_MAX_THREADS (0 = default);
+                               default 0 */
 } adem_compact_def;
 
 /** Fills `def` with the defaults listed in adem_compact_def. */
@@ -651,8 +652,9 @@ typedef struct adem_plane_section_def {
                                 default 0 = keep all */
     uint64_t seed;         /**< seed of the air-void deletion; default 0 = the source def's
                                 seed */
-    int threads;           /**< OpenMP threads for the disk covers, >= 0 (0 = the source
-                                def's); the result does not depend on it; default 0 */
+    int threads;           /**< OpenMP threads for the disk covers, 0 ..
+                                ADEM_WORLD_MAX_THREADS (0 = the source def's); the result
+                                does not depend on it; default 0 */
 } adem_plane_section_def;
 
 /** Fills `def` with the defaults listed in adem_plane_section_def. */

@@ -138,11 +138,13 @@ adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *d
     if (def->density_scaling != 0 && def->density_scaling != 1)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->density_scaling = %d must be 0 or 1", fn,
                          def->density_scaling);
-    if (def->max_steps < 1 || def->settle_steps < 0 || def->threads < 0)
+    if (def->max_steps < 1 || def->settle_steps < 0 || def->threads < 0 ||
+        def->threads > ADEM_WORLD_MAX_THREADS)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: def->max_steps = %lld must be >= 1, "
-                         "settle_steps = %lld and threads = %d >= 0",
-                         fn, (long long)def->max_steps, (long long)def->settle_steps, def->threads);
+                         "settle_steps = %lld >= 0 and threads = %d in 0..%d",
+                         fn, (long long)def->max_steps, (long long)def->settle_steps, def->threads,
+                         ADEM_WORLD_MAX_THREADS);
     if (spec->is_section) return adem_fail(ADEM_ERR_STATE, "%s: a section cannot be compacted", fn);
 
     const adem_spc_design *ds = &spec->design;

@@ -280,8 +280,9 @@ adem_status adem_spc_validate(const adem_specimen_def *def, adem_spc_design *ds)
     if (st) return st;
     st = check_fraction_open(fn, "bond_gap_ratio", def->bond_gap_ratio);
     if (st) return st;
-    if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn, def->threads);
+    if (def->threads < 0 || def->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", fn,
+                         def->threads, ADEM_WORLD_MAX_THREADS);
     if (def->clump_resolution < 1 || def->clump_resolution > 4096)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: def->clump_resolution = %d must be in "

@@ -1251,8 +1251,9 @@ adem_status adem_specimen_plane_section_create(adem_specimen **out, const adem_s
                          "%s: def->mastic_radius = %g m would need %.3g raster pixels (limit "
                          "4e8)",
                          FN, r, pixels);
-    if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", FN, def->threads);
+    if (def->threads < 0 || def->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", FN,
+                         def->threads, ADEM_WORLD_MAX_THREADS);
     const uint64_t seed = def->seed ? def->seed : sd->seed;
     int iu, iv;
     inplane_axes(axis, &iu, &iv);

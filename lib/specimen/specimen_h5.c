@@ -685,6 +685,21 @@ static void check_near(reader *r, const adem_specimen *s, const char *name, cons
              s->lo[1], s->hi[1], s->lo[2], s->hi[2]);
 }
 
+/* A sphere larger than the box along its longest side is no part of the specimen (a
+ * pebble lies in its aggregate, which lies in the mould; a world's neighbour search would be
+ * sized by it). */
+static void check_radii(reader *r, const adem_specimen *s, const char *name, const double *v,
+                        int64_t rows)
+{
+    double e = 0;
+    for (int k = 0; k < 3; ++k) e = fmax(e, s->hi[k] - s->lo[k]);
+    for (int64_t i = 0; i < rows && !r->st; ++i)
+        if (!(v[i] <= e))
+            fail(r, ADEM_ERR_FORMAT,
+                 "%s row %lld holds %g m, more than the box's longest side of %g m", name,
+                 (long long)i, v[i], e);
+}
+
 static int check_offsets(reader *r, const int64_t *off, int64_t n, int64_t total, const char *name)
 {
     if (r->st) return -1;
@@ -845,6 +860,7 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
     check_values(r, "/aggregates/vertices", s->vert, s->n_vert, 3, 0);
     check_values(r, "/pebbles/position", s->peb_pos, np, 3, 0);
     check_values(r, "/pebbles/radius", s->peb_rad, np, 1, 1);
+    check_radii(r, s, "/pebbles/radius", s->peb_rad, np);
     check_values(r, "/mastic/position", s->mastic_pos, s->n_mastic, 3, 0);
     check_values(r, "/mastic/void_position", s->void_pos, s->n_void_sites, 3, 0);
     check_near(r, s, "/aggregates/centroid", s->agg_centroid, na);

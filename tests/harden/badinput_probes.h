@@ -1518,6 +1518,7 @@ PROBE(p_specimen_generate)
     S(K_RANGE, GEN(d.mastic_relocate = -1));
     S(K_RANGE, GEN(d.bond_gap_ratio = 1));
     S(K_NEG, GEN(d.threads = -1));
+    S(K_HUGE, GEN(d.threads = 2147483647)); /* (an OpenMP team of 2^31 - 1: fuzz, round 3) */
     S(K_ZERO, GEN(d.clump_resolution = 0));
 #undef GEN
     END;
@@ -1734,6 +1735,7 @@ PROBE(p_specimen_compact)
     S(K_RANGE, (d.density_scaling = 2, adem_specimen_compact(SP(f), &d)));
     S(K_NEG, (d.dt = -1, adem_specimen_compact(SP(f), &d)));
     S(K_NEG, (d.threads = -1, adem_specimen_compact(SP(f), &d)));
+    S(K_HUGE, (d.threads = 2147483647, adem_specimen_compact(SP(f), &d)));
     END;
 }
 PROBE(p_specimen_section)
@@ -1795,6 +1797,7 @@ PROBE(p_specimen_plane_section_create)
     S(K_ZERO, PSC(d.pebble_max = 0));
     S(K_NEG, PSC(d.min_chip_area = -1));
     S(K_NEG, PSC(d.threads = -1));
+    S(K_HUGE, PSC(d.threads = 2147483647));
     S(K_ORDER, adem_specimen_plane_section_create(&o, PSEC(f), &d));
 #undef PSC
     END;

@@ -628,6 +628,17 @@ static void e_format_array(hid_t f)
     ck_assert(a >= 0 && H5Awrite(a, t, v) >= 0);
     H5Aclose(a), H5Sclose(sp), H5Tclose(t);
 }
+/* found by tests/fuzz: a pebble radius of 1e12 m in a 12 mm specimen was loaded, and the
+ * world's neighbour search cast its reach in cells (1e15) to an int (UBSan) */
+static void e_pebble_radius_huge(hid_t f) { set_f64(f, "/pebbles/radius", 3, 1e12); }
+/* found by tests/fuzz: a /def threads of 2^31 - 1 was loaded and used as the OpenMP team of
+ * the statistics (gcc's libgomp ends the process: out of memory for the team) */
+static void e_threads_huge(hid_t f)
+{
+    hid_t g = H5Gopen2(f, "def", H5P_DEFAULT);
+    set_i32_attr(g, "threads", 2147483647);
+    H5Gclose(g);
+}
 static void e_cut_normal(hid_t f)
 {
     double n[3] = {0, 0, NAN};
@@ -711,6 +722,8 @@ static const hostile_case cases[] = {
     {"far polygon vertex", 2, e_plane_polygon_far, ADEM_ERR_FORMAT, "lies far outside the box"},
     {"far pebble", 0, e_pebble_far, ADEM_ERR_FORMAT, "/pebbles/position row 1"},
     {"format of two strings", 0, e_format_array, ADEM_ERR_FORMAT, "format"},
+    {"huge pebble radius", 0, e_pebble_radius_huge, ADEM_ERR_FORMAT, "/pebbles/radius row 3"},
+    {"huge thread count", 0, e_threads_huge, ADEM_ERR_FORMAT, "def->threads = 2147483647"},
 };
 #define N_CASES ((int)(sizeof cases / sizeof cases[0]))
 
