@@ -15,10 +15,11 @@ add_project_arguments(cc.get_supported_arguments(['-D_POSIX_C_SOURCE=200809L', '
   language : 'c')
 
 # gcc's -fsanitize=undefined leaves out float-cast-overflow, which clang's has (a NaN or an
-# out-of-range double cast to an integer is undefined behaviour): checked in both
+# out-of-range double cast to an integer is undefined behaviour): the library is checked for
+# it in both (c_args of the library: b_sanitize cannot name it)
+adem_san_args = []
 if get_option('b_sanitize').contains('undefined')
-  add_project_arguments(cc.get_supported_arguments('-fsanitize=float-cast-overflow'),
-    language : 'c')
+  adem_san_args = cc.get_supported_arguments('-fsanitize=float-cast-overflow')
 endif
 
 m_dep = cc.find_library('m', required : false)
@@ -40,7 +41,9 @@ if get_option('fuzz')
   if cc.get_id() != 'clang'
     error('-Dfuzz=true needs CC=clang (libFuzzer)')
   endif
-  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+  # (as c_args of the library and of the targets: add_project_arguments would have meson warn
+  # that b_sanitize should be used, which cannot name it)
+  adem_san_args += ['-fsanitize=fuzzer-no-link']
 endif
 
 inc = include_directories('include', 'lib')

@@ -7,7 +7,7 @@ endforeach
 
 adem_lib = both_libraries('asphaltdem', adem_sources, version_h,
   include_directories : inc,
-  c_args : ['-DADEM_BUILDING_SHARED'],
+  c_args : ['-DADEM_BUILDING_SHARED'] + adem_san_args,
   gnu_symbol_visibility : 'hidden',
   dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep],
   version : meson.project_version(),

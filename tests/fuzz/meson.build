@@ -3,7 +3,7 @@
 # the structure-aware HDF5 editor. `meson test --suite fuzz` runs each for a fixed number of
 # executions from the seeds that make_seeds writes (not part of the default test run: the
 # suite exists only in a fuzz build).
-fuzz_common = static_library('adem-fuzz-common', 'fuzz_common.c',
+fuzz_common = static_library('adem-fuzz-common', 'fuzz_common.c', c_args : adem_san_args,
   include_directories : pub_inc, dependencies : [hdf5_dep])
 fuzz_link = ['-fsanitize=fuzzer']
 fuzz_deps = [m_dep, omp_dep, sundials_dep, hdf5_dep]
@@ -24,7 +24,7 @@ foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000', []],
               ['-fork=1', '-ignore_crashes=1', '-max_total_time=10']],
              ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000', []]]
   exe = executable('adem-fuzz-' + t[0], t[1],
-    c_args : ['-DFUZZ_STRUCTURE=' + t[2]],
+    c_args : ['-DFUZZ_STRUCTURE=' + t[2]] + adem_san_args,
     include_directories : inc,
     link_with : [fuzz_common, adem_lib.get_static_lib()],
     link_args : fuzz_link,
