@@ -9,8 +9,10 @@
  *
  * Each module (header) runs in a child process, case after case; a case that crashes (a
  * signal, a sanitizer report) or runs past CASE_TIMEOUT seconds is recorded and the child is
- * started again at the next case. The test prints the table of outcomes per module (crash,
- * hang, silent, unnamed, clear) and fails unless all but `clear` are 0. Under ASan/UBSan
+ * started again at the next case. The test prints the table of outcomes per module (refused
+ * with a message that names the function; the documented result of a destroy of NULL or of a
+ * function that cannot fail; refused unnamed, accepted silently, crashed, hung: as Markdown,
+ * tests/harden/README.md) and fails unless the last four are 0. Under ASan/UBSan
  * (build-asan) every case also runs under the sanitizers; a child exits through exit() after
  * freeing its fixtures, so that LeakSanitizer sees leaks of the error paths. */
 #include <errno.h>
@@ -45,8 +47,11 @@ static const pub_fn public_functions[] = {
 enum { K_NULL, K_NAN, K_INF, K_NEG, K_ZERO, K_HUGE, K_SIZE, K_RANGE, K_UNINIT, K_ORDER, K_NCLASS };
 static const char *class_name[K_NCLASS] = {"null", "nan", "inf", "negative", "zero",
                                            "huge", "size", "range", "uninit", "order"};
-enum { O_CLEAR, O_SILENT, O_UNNAMED, O_CRASH, O_HANG, O_NOUT };
-static const char *outcome_name[O_NOUT] = {"clear", "silent", "unnamed", "crash", "hang"};
+/* clear: refused, the message names the function; documented: a destroy of NULL that returns,
+ * a function that cannot fail with its documented value; the others are bad outcomes */
+enum { O_CLEAR, O_DOC, O_SILENT, O_UNNAMED, O_CRASH, O_HANG, O_NOUT };
+static const char *outcome_name[O_NOUT] = {"clear",   "documented", "silent",
+                                           "unnamed", "crash",      "hang"};
 
 /* how a case is judged */
 enum { M_STATUS, /* returns an adem_status: must not be ADEM_OK, message names the function */
@@ -455,9 +460,9 @@ static void child_run(int fd, const char *dir, int r0, int r1, int row, int kase
             int named = strncmp(msg, rows[r].name, ln) == 0 && msg[ln] == ':';
             int out;
             if (mode == M_NOOP)
-                out = O_CLEAR;
+                out = O_DOC;
             else if (mode == M_PURE)
-                out = got ? O_CLEAR : O_SILENT;
+                out = got ? O_DOC : O_SILENT;
             else if (mode == M_VALUE)
                 out = !got ? O_SILENT : named ? O_CLEAR : O_UNNAMED;
             else
@@ -517,7 +522,7 @@ static int run_module(const char *dir, int r0, int r1, tally *t, FILE *log)
             in_case = 0;
             int c = r.kase >> 16;
             t->inputs++, t->out[r.outcome]++, t->cls[c]++;
-            if (r.outcome != O_CLEAR) {
+            if (r.outcome != O_CLEAR && r.outcome != O_DOC) {
                 ++bad;
                 fprintf(log, "%s: %s: %s\n", outcome_name[r.outcome], rows[r.row].name, r.msg);
             }
@@ -589,9 +594,13 @@ START_TEST(test_bad_input_table)
     tally total;
     memset(&total, 0, sizeof total);
     int bad = 0;
-    printf("\nbad input per module (issue 15; cases: %s)\n", "tests/harden/badinput_probes.h");
-    printf("%-15s %5s %6s %6s %6s %6s %8s %6s %7s\n", "module", "fns", "inputs", "crash", "hang",
-           "silent", "unnamed", "clear", "wall s");
+    double total_wall = 0.0;
+    /* (a Markdown table: tests/harden/README.md is this output) */
+    printf("\nbad input per module (issue 15; cases: %s)\n\n", "tests/harden/badinput_probes.h");
+    printf("| module | public functions | bad-input cases | refused, the message names the "
+           "function | documented result (destroy of NULL, cannot fail) | refused, unnamed | accepted "
+           "(silent) | crashed | hung | wall s |\n");
+    printf("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
     for (int r0 = 0; r0 < N_ROWS;) {
         int r1 = r0;
         while (r1 < N_ROWS && strcmp(rows[r1].module, rows[r0].module) == 0) ++r1;
@@ -602,20 +611,22 @@ START_TEST(test_bad_input_table)
         clock_gettime(CLOCK_MONOTONIC, &t0);
         bad += run_module(dir, r0, r1, &t, log);
         clock_gettime(CLOCK_MONOTONIC, &t1);
-        printf("%-15s %5d %6d %6d %6d %6d %8d %6d %7.2f\n", rows[r0].module, t.fns, t.inputs,
-               t.out[O_CRASH], t.out[O_HANG], t.out[O_SILENT], t.out[O_UNNAMED], t.out[O_CLEAR],
-               (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
+        double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        printf("| %s | %d | %d | %d | %d | %d | %d | %d | %d | %.2f |\n", rows[r0].module,
+               t.fns, t.inputs, t.out[O_CLEAR], t.out[O_DOC], t.out[O_UNNAMED], t.out[O_SILENT],
+               t.out[O_CRASH], t.out[O_HANG], wall);
+        total_wall += wall;
         total.fns += t.fns, total.inputs += t.inputs;
         for (int o = 0; o < O_NOUT; ++o) total.out[o] += t.out[o];
         for (int c = 0; c < K_NCLASS; ++c) total.cls[c] += t.cls[c];
         r0 = r1;
     }
-    printf("%-15s %5d %6d %6d %6d %6d %8d %6d\n", "all", total.fns, total.inputs,
-           total.out[O_CRASH], total.out[O_HANG], total.out[O_SILENT], total.out[O_UNNAMED],
-           total.out[O_CLEAR]);
-    printf("inputs by class:");
+    printf("| **all** | %d | %d | %d | %d | %d | %d | %d | %d | %.2f |\n\n", total.fns,
+           total.inputs, total.out[O_CLEAR], total.out[O_DOC], total.out[O_UNNAMED],
+           total.out[O_SILENT], total.out[O_CRASH], total.out[O_HANG], total_wall);
+    printf("bad-input cases by class:");
     for (int c = 0; c < K_NCLASS; ++c) printf(" %s %d", class_name[c], total.cls[c]);
-    printf("\n");
+    printf("\n\n");
     fflush(log);
     rewind(log);
     char line[600];
