@@ -14,15 +14,19 @@ fuzz_run = files('run.sh')
 fuzz_sh = find_program('sh')
 # name, source, structure-aware, seed folder, -max_len, executions, libFuzzer options. The
 # byte-level HDF5 targets run in fork mode for a fixed time, going on after a crash inside
-# libhdf5 (which run.sh sorts out and counts apart); any crash of ours fails the test.
+# libhdf5 (which run.sh sorts out and counts apart); any crash of ours fails the test. The
+# edit targets take edit scripts of any length from the start (-len_control=0: their seeds
+# are a few bytes, and libFuzzer would otherwise let the length grow over ~1e5 executions).
 # (the suite's budget: about a minute in all on 2 cores, tests/fuzz/README.md)
 foreach t : [['csv', 'fuzz_csv.c', '0', 'csv', '4096', '100000', []],
              ['specimen', 'fuzz_specimen.c', '0', 'specimen', '200000', '100000000',
               ['-fork=1', '-ignore_crashes=1', '-max_total_time=10']],
-             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '1000', []],
+             ['specimen-edit', 'fuzz_specimen.c', '1', 'specimen_edit', '256', '1000',
+              ['-len_control=0']],
              ['checkpoint', 'fuzz_checkpoint.c', '0', 'checkpoint', '300000', '100000000',
               ['-fork=1', '-ignore_crashes=1', '-max_total_time=10']],
-             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000', []]]
+             ['checkpoint-edit', 'fuzz_checkpoint.c', '1', 'checkpoint_edit', '256', '1000',
+              ['-len_control=0']]]
   exe = executable('adem-fuzz-' + t[0], t[1],
     c_args : ['-DFUZZ_STRUCTURE=' + t[2]] + adem_san_args,
     include_directories : inc,
