@@ -838,6 +838,76 @@ ADEM_API adem_status adem_specimen_get_section_polygon(const adem_specimen *spec
                                                        double *vertices, size_t cap,
                                                        int32_t *n_vertices);
 
+/* ---------------------------------------------------------------- slices (experimental)
+ * Experimental: the pieces' pebble covers and the mastic fill may change in a minor release. */
+
+/** Version of adem_slice_def (set by adem_slice_def_init()). */
+#define ADEM_SLICE_DEF_VERSION 0x534c0001u
+
+/** Definition of a slice with flat-cut stones; fill with adem_slice_def_init(). */
+typedef struct adem_slice_def {
+    uint32_t version;       /**< set by adem_slice_def_init(); do not touch */
+    int normal_axis;        /**< axis of the cut faces' normal, 0, 1 or 2; default 1 (a slice
+                                 along the wheel path, x-z faces) */
+    double position;        /**< the slice's mid-plane along normal_axis, m; NAN (default) =
+                                 the middle of the source's box */
+    double thickness;       /**< m, > 0, at least two mastic ball diameters and inside the
+                                 source's box; default 0.01 */
+    double min_chip_volume; /**< m^3, >= 0: cut pieces smaller than this are dropped (their
+                                 space is filled with mastic); NAN (default) = the volume of
+                                 one mastic ball */
+} adem_slice_def;
+
+/** Fills `def` with the defaults listed in adem_slice_def. NULL is a no-op. */
+ADEM_API void adem_slice_def_init(adem_slice_def *def);
+
+/**
+ * A 3-D slice of `src` between the two planes x[normal_axis] = position -+ thickness / 2,
+ * with its stones **cut flat** there, in a new specimen `*out`, for a model with walls on
+ * the cut faces (frictionless side walls: ADEM_WHEEL_TRACKING_SLICE):
+ * - an aggregate wholly inside the slice is copied as it is (polyhedron and pebbles);
+ * - an aggregate that a face cuts becomes the convex piece of its polyhedron inside the
+ *   slice, with a pebble cover of its own made as adem_specimen_generate makes one (src's
+ *   pebble settings), its pebbles then trimmed to the faces (a pebble's radius is cut to
+ *   its centre's distance from the face it pokes through); its sieve size, extents and
+ *   volume are the piece's; a piece smaller than min_chip_volume is dropped;
+ * - the mastic is filled anew in the slice's box (src's mastic settings: lattice, ball
+ *   radius, air-void target by the true measure, bonds), as adem_specimen_generate fills a
+ *   mould, so that the balls reach the cut faces; src's own mastic balls are not used.
+ * The slice is a specimen in its own mould (its box, adem_specimen_bounds: src's box with the
+ * slice's extent along the axis; its def stays src's), not a section
+ * (adem_specimen_section_info says is_section 0): the cut faces are two of its mould's walls.
+ * What the cut did is in adem_slice_stats. `src` must be a compacted (not loose) specimen of
+ * a box mould. A saved slice loads as a specimen in its box.
+ * @return ADEM_OK; ADEM_ERR_NULL; ADEM_ERR_UNINIT (def not initialised); ADEM_ERR_INVALID
+ *         (a field out of range, named in the message; a section or a plane section as
+ *         src); ADEM_ERR_NOMEM. `*out` is NULL on failure.
+ */
+ADEM_API adem_status adem_specimen_slice_create(adem_specimen **out, const adem_specimen *src,
+                                                const adem_slice_def *def);
+
+/** What adem_specimen_slice_create did. Volume fractions are of the slice's box. */
+typedef struct adem_slice_stats {
+    int64_t aggregates_whole;    /**< copied as they were */
+    int64_t aggregates_cut;      /**< cut by a face and kept as pieces */
+    int64_t chips_dropped;       /**< pieces smaller than min_chip_volume */
+    double aggregate_fraction_cut;  /**< the source's polyhedra clipped to the slice, before
+                                         any piece is dropped */
+    double aggregate_fraction;   /**< the slice's polyhedra (after dropping chips) */
+    double chip_fraction;        /**< the dropped pieces */
+    double max_trim;             /**< largest cut of a pebble radius at a face, m */
+    double position, thickness;  /**< where the slice lies, m */
+    int normal_axis;
+} adem_slice_stats;
+
+/**
+ * The figures of a slice made by adem_specimen_slice_create in this process (a saved and
+ * loaded slice is a specimen in its box and no longer has them).
+ * @return ADEM_OK; ADEM_ERR_NULL; ADEM_ERR_INVALID when `spec` is not such a slice
+ */
+ADEM_API adem_status adem_specimen_slice_stats_get(adem_slice_stats *out,
+                                                   const adem_specimen *spec);
+
 /* ---------------------------------------------------------------- sieve size (experimental)
  * Experimental: the search's settings and so its last digits may change in a minor release. */
 

@@ -32,6 +32,69 @@ static double truncated_normal(adem_spc_rng *rng, double mean, double sd, double
     return mean;
 }
 
+adem_status adem_spc_shape_mesh(adem_spc_agg *a, const double *pts, int n, const int32_t *faces,
+                               int nf, const char *fn)
+{
+    int map[256], nv = 0;
+    for (int i = 0; i < n; ++i)
+        map[i] = -1;
+    for (int k = 0; k < 3 * nf; ++k)
+        if (map[faces[k]] < 0) map[faces[k]] = nv++;
+    a->v = malloc((size_t)nv * 3 * sizeof *a->v);
+    a->f = malloc((size_t)nf * 3 * sizeof *a->f);
+    if (!a->v || !a->f) {
+        adem_spc_agg_free(a);
+        return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory (shape)", fn);
+    }
+    for (int i = 0; i < n; ++i)
+        if (map[i] >= 0) memcpy(a->v + 3 * map[i], pts + 3 * i, 3 * sizeof *pts);
+    for (int k = 0; k < 3 * nf; ++k)
+        a->f[k] = map[faces[k]];
+    a->nv = nv;
+    a->nf = nf;
+    return ADEM_OK;
+}
+
+void adem_spc_shape_measure(adem_spc_agg *a, double centroid[3])
+{
+    const int nv = a->nv, nf = a->nf;
+    double vol, c[3], S[9];
+    adem_spc_mesh_mass(a->v, a->f, nf, &vol, c, S);
+    for (int i = 0; i < nv; ++i)
+        for (int k = 0; k < 3; ++k)
+            a->v[3 * i + k] -= c[k];
+    if (centroid) memcpy(centroid, c, sizeof c);
+    double w[3], V[9];
+    adem_spc_sym3_eigen(S, w, V);
+    double ext[3];
+    for (int j = 0; j < 3; ++j) {
+        double lo = 1e300, hi = -1e300;
+        for (int i = 0; i < nv; ++i) {
+            double p = a->v[3 * i] * V[j] + a->v[3 * i + 1] * V[3 + j] + a->v[3 * i + 2] * V[6 + j];
+            lo = p < lo ? p : lo;
+            hi = p > hi ? p : hi;
+        }
+        ext[j] = hi - lo;
+    }
+    /* Largest second moment = longest axis; sort descending. */
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            if (ext[j] > ext[i]) {
+                double t = ext[i];
+                ext[i] = ext[j];
+                ext[j] = t;
+            }
+    memcpy(a->extent, ext, sizeof ext);
+    double area = adem_spc_mesh_area(a->v, a->f, nf);
+    double k3 = vol / (ADEM_SPC_PI / 6.0 * ext[0] * ext[1] * ext[2]);
+    double k = cbrt(k3);
+    a->angularity =
+        area / adem_spc_ellipsoid_area(0.5 * k * ext[0], 0.5 * k * ext[1], 0.5 * k * ext[2]);
+    a->volume = vol;
+    double work[10 * 256 + 8];
+    a->size = adem_spc_aperture(a->v, nv, work, NULL);
+}
+
 adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, uint64_t index)
 {
     const double size = 1.0; /* the unit shape; adem_spc_shape_scale gives it its size */
@@ -61,23 +124,9 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, u
                          "adem_specimen_generate: no convex hull for "
                          "aggregate %llu",
                          (unsigned long long)index);
-    int map[256], nv = 0;
-    for (int i = 0; i < n; ++i)
-        map[i] = -1;
-    for (int k = 0; k < 3 * nf; ++k)
-        if (map[faces[k]] < 0) map[faces[k]] = nv++;
-    a->v = malloc((size_t)nv * 3 * sizeof *a->v);
-    a->f = malloc((size_t)nf * 3 * sizeof *a->f);
-    if (!a->v || !a->f) {
-        adem_spc_agg_free(a);
-        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_generate: out of memory (shape)");
-    }
-    for (int i = 0; i < n; ++i)
-        if (map[i] >= 0) memcpy(a->v + 3 * map[i], pts + 3 * i, 3 * sizeof *pts);
-    for (int k = 0; k < 3 * nf; ++k)
-        a->f[k] = map[faces[k]];
-    a->nv = nv;
-    a->nf = nf;
+    adem_status st = adem_spc_shape_mesh(a, pts, n, faces, nf, "adem_specimen_generate");
+    if (st) return st;
+    const int nv = a->nv;
     /* Scale each generating axis so that the extents are exactly (d/e, d, d f). */
     double target[3] = {size / e, size, size * fl};
     for (int k = 0; k < 3; ++k) {
@@ -91,41 +140,8 @@ adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, u
         for (int i = 0; i < nv; ++i)
             a->v[3 * i + k] = (a->v[3 * i + k] - mid) * s;
     }
-    double vol, c[3], S[9];
-    adem_spc_mesh_mass(a->v, a->f, nf, &vol, c, S);
-    for (int i = 0; i < nv; ++i)
-        for (int k = 0; k < 3; ++k)
-            a->v[3 * i + k] -= c[k];
-    double w[3], V[9];
-    adem_spc_sym3_eigen(S, w, V);
-    double ext[3];
-    for (int j = 0; j < 3; ++j) {
-        double lo = 1e300, hi = -1e300;
-        for (int i = 0; i < nv; ++i) {
-            double p = a->v[3 * i] * V[j] + a->v[3 * i + 1] * V[3 + j] + a->v[3 * i + 2] * V[6 + j];
-            lo = p < lo ? p : lo;
-            hi = p > hi ? p : hi;
-        }
-        ext[j] = hi - lo;
-    }
-    /* Largest second moment = longest axis; sort descending. */
-    for (int i = 0; i < 3; ++i)
-        for (int j = i + 1; j < 3; ++j)
-            if (ext[j] > ext[i]) {
-                double t = ext[i];
-                ext[i] = ext[j];
-                ext[j] = t;
-            }
-    memcpy(a->extent, ext, sizeof ext);
-    double area = adem_spc_mesh_area(a->v, a->f, nf);
-    double k3 = vol / (ADEM_SPC_PI / 6.0 * ext[0] * ext[1] * ext[2]);
-    double k = cbrt(k3);
-    a->angularity =
-        area / adem_spc_ellipsoid_area(0.5 * k * ext[0], 0.5 * k * ext[1], 0.5 * k * ext[2]);
-    a->volume = vol;
+    adem_spc_shape_measure(a, NULL);
     a->index = index;
-    double work[10 * 256 + 8];
-    a->size = adem_spc_aperture(a->v, nv, work, NULL);
     return ADEM_OK;
 }
 

@@ -826,6 +826,16 @@ static void read_file(reader *r, hid_t fid, adem_specimen *s)
                  axis);
     }
     if (r->st) return;
+    /* a box specimen's volumes are its box's: the mould's for a generated one (the same
+     * numbers: lo = 0, hi = the mould's size), a slice's own (adem_specimen_slice_create keeps
+     * the source's def) */
+    if (!s->is_section && !s->loose && !s->design.cylinder) {
+        s->design.mould_volume = 1.0;
+        for (int k = 0; k < 3; ++k) {
+            s->design.mould_size[k] = s->hi[k] - s->lo[k];
+            s->design.mould_volume *= s->design.mould_size[k];
+        }
+    }
 
     read_datasets(r, fid, s, plane);
     if (r->st) return;

@@ -103,6 +103,9 @@ struct adem_specimen {
 
     adem_spc_plane plane;
 
+    int is_slice; /* made by adem_specimen_slice_create (slice.c) */
+    adem_slice_stats slice;
+
     int in_world;
     int64_t world_first;
 };
@@ -117,6 +120,13 @@ adem_status adem_spc_sample(const adem_specimen_def *def, const adem_spc_design 
  * aperture in a->size; adem_spc_shape_scale then scales it to the sieve size `size`. */
 adem_status adem_spc_shape_make(adem_spc_agg *a, const adem_specimen_def *def, uint64_t index);
 void adem_spc_shape_scale(adem_spc_agg *a, double size);
+/* The mesh of a->v, a->f from the hull `faces` (nf triangles) of pts (n <= 256 points; those
+ * not on the hull are left out). Frees a and fails with ADEM_ERR_NOMEM naming `fn`. */
+adem_status adem_spc_shape_mesh(adem_spc_agg *a, const double *pts, int n, const int32_t *faces,
+                                int nf, const char *fn);
+/* Moves the mesh's centroid to the origin (the shift in centroid, may be NULL) and sets the
+ * volume, principal extents, angularity and sieve size (aperture). */
+void adem_spc_shape_measure(adem_spc_agg *a, double centroid[3]);
 adem_status adem_spc_shape_cover(adem_spc_agg *a, const adem_specimen_def *def);
 void adem_spc_agg_free(adem_spc_agg *a);
 

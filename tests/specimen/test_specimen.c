@@ -974,6 +974,147 @@ START_TEST(test_section)
 }
 END_TEST
 
+/* A slice with flat-cut stones (adem_specimen_slice_create), y in [20, 30] mm of the 50 x 50 x
+ * 40 mm box: every sphere inside the faces, the pieces' volumes those of the polyhedra clipped
+ * to the slice (against the section's stats, another code path), mastic filled to the target
+ * air voids by the true measure, one bonded network, and a saved slice loads with its box. */
+START_TEST(test_slice)
+{
+    ck_assert_ptr_nonnull(g_box);
+    adem_slice_def d;
+    adem_slice_def_init(&d);
+    ck_assert_int_eq(d.normal_axis, 1);
+    d.thickness = 0.01;
+    adem_specimen *sl = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_slice_create(&sl, g_box, &d));
+    adem_slice_stats ss;
+    ADEM_OK_OR_FAIL(adem_specimen_slice_stats_get(&ss, sl));
+    const double y0 = 0.02, y1 = 0.03, r = adem_specimen_mastic_radius(sl);
+    ADEM_ASSERT_REL(ss.position, 0.025, 1e-12, "the box's middle");
+    double lo[3], hi[3];
+    ADEM_OK_OR_FAIL(adem_specimen_bounds(sl, lo, hi));
+    ADEM_ASSERT_REL(lo[1], y0, 1e-12, "slice box lo");
+    ADEM_ASSERT_REL(hi[1], y1, 1e-12, "slice box hi");
+    adem_section_info si;
+    ADEM_OK_OR_FAIL(adem_specimen_section_info(sl, &si));
+    ck_assert_int_eq(si.is_section, 0);
+    /* every sphere inside the faces (the walls' planes), to round-off */
+    size_t nm = 0, np = 0;
+    adem_specimen_get_mastic(sl, NULL, 0, &nm);
+    adem_specimen_get_pebbles(sl, NULL, NULL, NULL, 0, &np);
+    ck_assert_int_gt(nm, 100);
+    ck_assert_int_gt(np, 10);
+    double *mp = malloc(3 * nm * sizeof *mp), *pp = malloc(3 * np * sizeof *pp),
+           *pr = malloc(np * sizeof *pr);
+    adem_specimen_get_mastic(sl, mp, nm, NULL);
+    adem_specimen_get_pebbles(sl, pp, pr, NULL, np, NULL);
+    for (size_t i = 0; i < nm; ++i)
+        ck_assert_msg(mp[3 * i + 1] - r >= y0 - 1e-12 && mp[3 * i + 1] + r <= y1 + 1e-12,
+                      "mastic ball %zu at y = %g", i, mp[3 * i + 1]);
+    for (size_t i = 0; i < np; ++i)
+        ck_assert_msg(pr[i] > 0 && pp[3 * i + 1] - pr[i] >= y0 - 1e-12 &&
+                          pp[3 * i + 1] + pr[i] <= y1 + 1e-12,
+                      "pebble %zu at y = %g, r %g", i, pp[3 * i + 1], pr[i]);
+    /* every polyhedron vertex inside; at least one stone cut flat (vertices on a face) */
+    int64_t na = adem_specimen_aggregate_count(sl), on_face = 0;
+    ck_assert_int_eq(na, ss.aggregates_whole + ss.aggregates_cut);
+    ck_assert_int_gt(ss.aggregates_cut, 0);
+    for (int64_t a = 0; a < na; ++a) {
+        adem_aggregate_info ai;
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate(sl, a, &ai));
+        double v[3 * 512];
+        int32_t f[3 * 1024];
+        ck_assert(ai.n_vertices <= 512 && ai.n_faces <= 1024);
+        ADEM_OK_OR_FAIL(adem_specimen_get_aggregate_shape(sl, a, v, 512, f, 1024));
+        int flat = 0;
+        for (int k = 0; k < ai.n_vertices; ++k) {
+            ck_assert(v[3 * k + 1] >= y0 - 1e-12 && v[3 * k + 1] <= y1 + 1e-12);
+            flat += fabs(v[3 * k + 1] - y0) <= 1e-12 || fabs(v[3 * k + 1] - y1) <= 1e-12;
+        }
+        on_face += flat >= 3;
+    }
+    ck_assert_int_ge(on_face, ss.aggregates_cut);
+    /* volumes: the source's polyhedra clipped to the slab, as the section's stats clip them */
+    adem_specimen *sec = NULL;
+    const double point[3] = {0.025, 0.025, 0.02}, ny[3] = {0, 1, 0};
+    ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, ny, 0.01));
+    adem_specimen_stats st_sec, st;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(sec, &st_sec));
+    /* (1e-4: the section counts a polyhedron only where one of its pebbles meets the slab,
+     * the slice every one that does; the corners they differ by hold 2.5e-5 of the volume) */
+    ADEM_ASSERT_REL(ss.aggregate_fraction_cut, st_sec.aggregate_fraction, 1e-4,
+                    "clipped polyhedra vs the section's stats");
+    ADEM_ASSERT_REL(ss.aggregate_fraction + ss.chip_fraction, ss.aggregate_fraction_cut, 1e-9,
+                    "kept pieces + chips = the clipped polyhedra");
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(sl, &st));
+    ADEM_ASSERT_REL(st.mould_volume, 0.05 * 0.01 * 0.04, 1e-12, "the slice's box");
+    ADEM_ASSERT_REL(st.aggregate_fraction, ss.aggregate_fraction, 1e-9, "stats = slice stats");
+    printf("specimen slice (y, 10 mm): %lld aggregates (%lld whole, %lld cut, %lld chips "
+           "dropped: %.4f of the volume), %zu pebbles (largest trim %.3f mm), %zu mastic balls, "
+           "aggregate fraction %.4f (3-D %.4f), true air voids %.2f %% (unreached %.2f), ball "
+           "density %.3f x the mastic's\n",
+           (long long)na, (long long)ss.aggregates_whole, (long long)ss.aggregates_cut,
+           (long long)ss.chips_dropped, ss.chip_fraction, np, 1e3 * ss.max_trim, nm,
+           st.aggregate_fraction, st_sec.aggregate_fraction, st.air_voids_true_pct,
+           st.air_voids_unreached_pct, st.mastic_ball_density / st.mastic_density);
+    /* air voids: the fill's target by the true measure, as for a mould (test_air_voids) */
+    ck_assert_msg(fabs(st.air_voids_true_pct - fmax(4.0, st.air_voids_unreached_pct)) <= 0.3,
+                  "slice true air voids %g (unreached %g)", st.air_voids_true_pct,
+                  st.air_voids_unreached_pct);
+    adem_specimen_connectivity cn;
+    ADEM_OK_OR_FAIL(adem_specimen_connectivity_get(&cn, sl));
+    ck_assert_msg(cn.joint_cluster_fraction >= 0.99, "bonded network %g",
+                  cn.joint_cluster_fraction);
+    /* saved and loaded: a specimen in the slice's box */
+    char path[512];
+    const char *dir = getenv("TMPDIR");
+    snprintf(path, sizeof path, "%s/adem_slice_%ld.h5", dir && *dir ? dir : "/tmp",
+             (long)getpid());
+    ADEM_OK_OR_FAIL(adem_specimen_save(sl, path));
+    adem_specimen *ld = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_load(&ld, path));
+    adem_specimen_stats st2;
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(ld, &st2));
+    ADEM_ASSERT_REL(st2.mould_volume, st.mould_volume, 1e-15, "loaded slice's box");
+    ADEM_ASSERT_REL(st2.aggregate_fraction, st.aggregate_fraction, 1e-12, "loaded fraction");
+    ck_assert_int_eq(st2.mastic_balls, st.mastic_balls);
+    adem_slice_stats ss2;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_stats_get(&ss2, ld), ADEM_ERR_INVALID,
+                      "adem_specimen_slice_stats_get");
+    remove(path);
+    char x[600];
+    snprintf(x, sizeof x, "%.*s.xdmf", (int)(strlen(path) - 3), path);
+    remove(x);
+    adem_specimen_destroy(ld);
+    /* bad input */
+    adem_specimen *bad = NULL;
+    d.thickness = 3.9 * r;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, g_box, &d), ADEM_ERR_INVALID,
+                      "def->thickness");
+    d.thickness = 0.01, d.position = 0.046;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, g_box, &d), ADEM_ERR_INVALID,
+                      "leaves the source's box");
+    d.position = NAN, d.normal_axis = 3;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, g_box, &d), ADEM_ERR_INVALID,
+                      "def->normal_axis");
+    d.normal_axis = 1, d.min_chip_volume = -1;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, g_box, &d), ADEM_ERR_INVALID,
+                      "def->min_chip_volume");
+    adem_slice_def_init(&d);
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, sec, &d), ADEM_ERR_INVALID,
+                      "is a section");
+    d.version = 0;
+    ADEM_ASSERT_FAILS(adem_specimen_slice_create(&bad, g_box, &d), ADEM_ERR_UNINIT,
+                      "adem_slice_def_init");
+    ck_assert_ptr_null(bad);
+    adem_specimen_destroy(sec);
+    adem_specimen_destroy(sl);
+    free(mp);
+    free(pp);
+    free(pr);
+}
+END_TEST
+
 /* ---------------------------------------------------------------- HDF5 */
 
 static void tmp_path(char *buf, size_t n, const char *name)
@@ -1763,6 +1904,7 @@ Suite *specimen_suite(void)
     tcase_add_test(tc, test_true_voids_lattice);
     tcase_add_test(tc, test_no_overlap_inside_mould);
     tcase_add_test(tc, test_section);
+    tcase_add_test(tc, test_slice);
     tcase_add_test(tc, test_hdf5_round_trip);
     tcase_add_test(tc, test_hdf5_bad_files);
     tcase_add_test(tc, test_plane_section);
