@@ -54,8 +54,12 @@ static void usage(FILE *f)
         "Usage: adem-wheel-tracking [options]\n"
         "Virtual wheel tracking test (AC13, 60 C, 765 N rubber wheel at 0.7 MPa, 230 mm travel,\n"
         "42 passes a minute): rut depth, dynamic stability DS and the aggregate skeleton.\n\n"
-        "  --specimen section|slab  the central x-z section as a 2-D sample in plane mode\n"
-        "                           (default) or the 3-D slab in its mould (slow)\n"
+        "  --specimen section|slab|slice\n"
+        "                           the central x-z section as a 2-D sample in plane mode\n"
+        "                           (default), the 3-D slab in its mould (slow), or a 3-D\n"
+        "                           slice along the path with its stones cut flat, between\n"
+        "                           frictionless side walls (experimental)\n"
+        "  --slice-thickness T      the slice's thickness, mm (default 10)\n"
         "  --specimen-file FILE     run this specimen (a 3-D specimen, or a plane section such\n"
         "                           as DIR/specimen.h5 of an earlier run) instead of generating\n"
         "  --minutes M              lab minutes to run (default: %d passes, see below)\n"
@@ -357,7 +361,8 @@ int main(int argc, char **argv)
         O_RESUME,
         O_CKPT,
         O_SNAP,
-        O_NOPLOT
+        O_NOPLOT,
+        O_SLICET
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -379,6 +384,7 @@ int main(int argc, char **argv)
                                          {"checkpoint-every", required_argument, 0, O_CKPT},
                                          {"snapshot-every", required_argument, 0, O_SNAP},
                                          {"no-plot", no_argument, 0, O_NOPLOT},
+                                         {"slice-thickness", required_argument, 0, O_SLICET},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -397,14 +403,20 @@ int main(int argc, char **argv)
                 d.specimen = ADEM_WHEEL_TRACKING_SECTION;
             else if (!strcmp(optarg, "slab"))
                 d.specimen = ADEM_WHEEL_TRACKING_SLAB;
+            else if (!strcmp(optarg, "slice"))
+                d.specimen = ADEM_WHEEL_TRACKING_SLICE;
             else {
-                fprintf(stderr, "adem-wheel-tracking: --specimen %s: use section or slab\n",
+                fprintf(stderr, "adem-wheel-tracking: --specimen %s: use section, slab or slice\n",
                         optarg);
                 return 2;
             }
             break;
         case O_SPECF:
             spec_file = optarg;
+            break;
+        case O_SLICET:
+            DBL("slice-thickness", 1.0, 300.0, d.slice_thickness);
+            d.slice_thickness *= 1e-3;
             break;
         case O_MIN:
             DBL("minutes", 0.0, 1e5, minutes);
@@ -521,7 +533,9 @@ int main(int argc, char **argv)
     double t_start = now();
     if (!quiet)
         fprintf(stderr, "building the %s (generation of the specimen included) ...\n",
-                d.specimen == ADEM_WHEEL_TRACKING_SECTION ? "central section" : "slab");
+                d.specimen == ADEM_WHEEL_TRACKING_SECTION ? "central section"
+                : d.specimen == ADEM_WHEEL_TRACKING_SLICE ? "central slice"
+                                                          : "slab");
     adem_wheel_tracking *wt;
     CHECK(adem_wheel_tracking_create(&wt, &d));
     double t_built = now();
@@ -540,7 +554,11 @@ int main(int argc, char **argv)
     int64_t planned = info.passes_planned;
     fflush(stdout);
     printf("protocol: %s, %lld passes = %.3f lab minutes of the study's 60 (2520 passes)%s\n",
-           info.plane_mode ? "central x-z section in plane mode" : "3-D slab", (long long)planned,
+           info.plane_mode ? "central x-z section in plane mode"
+           : d.specimen == ADEM_WHEEL_TRACKING_SLICE
+               ? "central 3-D slice between frictionless side walls"
+               : "3-D slab",
+           (long long)planned,
            info.lab_minutes,
            planned < 2520 ? "; the full protocol needs cycle jumping (not in this release)" : "");
     printf("specimen: %lld bodies (%lld aggregates, %lld mastic balls), %lld spheres, %lld bonds, "
@@ -575,6 +593,27 @@ int main(int argc, char **argv)
                ps.air_voids_pct, ps.air_voids_target_pct, ps.air_voids_unfillable_pct,
                ps.cluster_mastic_fraction, (long long)ps.cluster_aggregates,
                (long long)ps.aggregates);
+        fflush(stdout);
+    }
+    if (d.specimen == ADEM_WHEEL_TRACKING_SLICE) {
+        const adem_specimen *sp = NULL;
+        CHECK(adem_wheel_tracking_specimen_get(&sp, wt));
+        adem_specimen_stats ss;
+        adem_specimen_connectivity cn;
+        CHECK(adem_specimen_stats_get(sp, &ss));
+        CHECK(adem_specimen_connectivity_get(&cn, sp));
+        adem_slice_stats sl;
+        if (adem_specimen_slice_stats_get(&sl, sp) == ADEM_OK)
+            printf("slice: %lld stones whole, %lld cut flat at the faces, %lld chips dropped "
+                   "(%.4f of the volume; aggregate fraction %.4f before, %.4f after)\n",
+                   (long long)sl.aggregates_whole, (long long)sl.aggregates_cut,
+                   (long long)sl.chips_dropped, sl.chip_fraction, sl.aggregate_fraction_cut,
+                   sl.aggregate_fraction);
+        printf("slice: true air voids %.2f %% (target %.1f %%), mastic-mastic cluster %.4f of the "
+               "balls, bonded network %.4f of the balls with %lld of %lld aggregates\n",
+               ss.air_voids_true_pct, ss.air_voids_target_pct, cn.largest_cluster_fraction,
+               cn.joint_cluster_fraction, (long long)cn.joint_cluster_aggregates,
+               (long long)cn.aggregates);
         fflush(stdout);
     }
     run_ctx c = {0};
@@ -683,8 +722,13 @@ int main(int argc, char **argv)
             "{\n  \"protocol\": {\"minutes\": %.6g, \"passes\": %lld, \"full_protocol_passes\": "
             "2520, \"specimen\": \"%s\", \"section_mode\": \"%s\", \"drive\": \"%s\", "
             "\"rolling\": %s},\n",
-            info.lab_minutes, (long long)planned, info.plane_mode ? "section" : "slab",
-            info.plane_mode ? "plane" : "none",
+            info.lab_minutes, (long long)planned,
+            info.plane_mode                            ? "section"
+            : d.specimen == ADEM_WHEEL_TRACKING_SLICE ? "slice"
+                                                      : "slab",
+            info.plane_mode                            ? "plane"
+            : d.specimen == ADEM_WHEEL_TRACKING_SLICE ? "side walls"
+                                                      : "none",
             d.wheel.drive == ADEM_WHEEL_DRIVE_CRANK ? "crank" : "constant",
             d.wheel.rolling ? "true" : "false");
     fprintf(js,

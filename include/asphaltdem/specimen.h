@@ -869,7 +869,8 @@ ADEM_API void adem_slice_def_init(adem_slice_def *def);
  * - an aggregate that a face cuts becomes the convex piece of its polyhedron inside the
  *   slice, with a pebble cover of its own made as adem_specimen_generate makes one (src's
  *   pebble settings), its pebbles then trimmed to the faces (a pebble's radius is cut to
- *   its centre's distance from the face it pokes through); its sieve size, extents and
+ *   its centre's distance from the face it pokes through) and shrunk where it overlaps a
+ *   pebble of another stone (the source's stones do not overlap); its sieve size, extents and
  *   volume are the piece's; a piece smaller than min_chip_volume is dropped;
  * - the mastic is filled anew in the slice's box (src's mastic settings: lattice, ball
  *   radius, air-void target by the true measure, bonds), as adem_specimen_generate fills a
@@ -896,6 +897,10 @@ typedef struct adem_slice_stats {
     double aggregate_fraction;   /**< the slice's polyhedra (after dropping chips) */
     double chip_fraction;        /**< the dropped pieces */
     double max_trim;             /**< largest cut of a pebble radius at a face, m */
+    double max_separation;       /**< largest shrink of a piece's pebble that overlapped a
+                                      pebble of another stone (its cover is grown to the
+                                      piece's volume, the source's placement kept stones
+                                      apart), m */
     double position, thickness;  /**< where the slice lies, m */
     int normal_axis;
 } adem_slice_stats;

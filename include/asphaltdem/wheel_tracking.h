@@ -196,7 +196,7 @@ ADEM_API adem_status adem_wheel_drive_eval(double *out_u, int64_t *out_pass,
 /* ---------------------------------------------------------------------------------------- */
 
 /** Version of adem_wheel_tracking_def (set by adem_wheel_tracking_def_init()). */
-#define ADEM_WHEEL_TRACKING_DEF_VERSION 0x57540001u
+#define ADEM_WHEEL_TRACKING_DEF_VERSION 0x57540002u
 
 /** What the test runs on. */
 typedef enum adem_wheel_tracking_specimen {
@@ -205,7 +205,11 @@ typedef enum adem_wheel_tracking_specimen {
      *  (bodies keep their y and rotate about y only) */
     ADEM_WHEEL_TRACKING_SECTION = 0,
     /** the 3-D specimen itself in its rigid mould (bottom and four sides) */
-    ADEM_WHEEL_TRACKING_SLAB = 1
+    ADEM_WHEEL_TRACKING_SLAB = 1,
+    /** a 3-D slice along the wheel path, `slice_thickness` thick (its stones cut flat at the
+     *  two faces, adem_specimen_slice_create), between frictionless side walls on the faces
+     *  (experimental): plane strain as the SECTION's, with the skeleton in 3-D */
+    ADEM_WHEEL_TRACKING_SLICE = 2
 } adem_wheel_tracking_specimen;
 
 /**
@@ -255,14 +259,20 @@ typedef struct adem_wheel_tracking_def {
                                       section, or the 3-D specimen in SLAB: it must then
                                       outlive the test, which records its world ids in it,
                                       adem_specimen_get_world_ids); NULL (default) = generate the
-                                      AC13 specimen with `seed`: for SECTION a box of
+                                      AC13 specimen with `seed`: for SECTION and SLICE a box of
                                       300 x `slice_width` x 50 mm (its middle is the slab's
                                       interior: the cut does not see the mould's y walls), for
-                                      SLAB the 300 x 300 x 50 mm slab */
+                                      SLAB the 300 x 300 x 50 mm slab. SLICE cuts its slice
+                                      out of a 3-D source at the middle of its y extent, or runs
+                                      the source as it is when that extent is
+                                      slice_thickness (a slice saved by an earlier run) */
     double slice_width;          /**< y extent of the generated box for SECTION, m (>= 4 x
                                       the largest sieve); default 0.06 */
     double section_thickness;    /**< nominal thickness of the 2-D sample, m (0 = one mastic
                                       ball diameter); default 0 */
+    double slice_thickness;      /**< SLICE: the slice's thickness between its side walls, m
+                                      (at least two mastic ball diameters, at most
+                                      slice_width); default 0.01 */
     double min_chip_area;        /**< SECTION: aggregate cross-sections smaller than this are
                                       dropped (their area becomes mastic), m^2: slivers where
                                       the plane grazes a stone, far below what the 2 mm mastic
@@ -416,6 +426,16 @@ ADEM_API adem_status adem_wheel_tracking_ds_compute(double *out, double d45, dou
  *  (they belong to the test). Each output may be NULL. */
 ADEM_API adem_status adem_wheel_tracking_parts_get(adem_world **world, adem_fixture **wheel,
                                                    adem_fixture **mould,
+                                                   const adem_wheel_tracking *wt);
+
+/**
+ * The walls of the test's mould, in this order: the bottom plate, the end walls at the low and
+ * the high x, and (SLAB and SLICE) the side walls at the low and the high y (frictionless in
+ * SLICE), for their reactions (adem_fixture_wall_force, adem_fixture_contacts_get); they belong
+ * to the test. `out` (may be NULL when `cap` is 0) gets up to `cap` of them, `*count` (may be
+ * NULL) how many there are (3 or 5).
+ */
+ADEM_API adem_status adem_wheel_tracking_mould_get(adem_fixture **out, size_t cap, size_t *count,
                                                    const adem_wheel_tracking *wt);
 
 /** The specimen the test runs (the plane section in SECTION; it belongs to the test, or to the

@@ -22,7 +22,7 @@ struct adem_wheel_tracking {
     adem_integrator *it;
     adem_fixture *wheel, *cyl, *mould[MAX_MOULD];
     int n_mould;
-    int32_t mat_agg, mat_mastic, mat_mould, mat_wheel;
+    int32_t mat_agg, mat_mastic, mat_mould, mat_wheel, mat_side;
     int64_t first_id, n_agg, n_mastic;
     adem_wheel_tracking_info info;
     double load, pass_time, travel, x_centre, y_plane, start_delay;
@@ -53,6 +53,7 @@ void adem_wheel_tracking_def_init(adem_wheel_tracking_def *def)
     def->version = ADEM_WHEEL_TRACKING_DEF_VERSION;
     def->specimen = ADEM_WHEEL_TRACKING_SECTION;
     def->slice_width = 0.06;
+    def->slice_thickness = 0.01;
     def->min_chip_area = 0.5e-6;
     def->seed = 1;
     def->macro.E1 = 50e6, def->macro.eta1 = 5e9, def->macro.E2 = 12e6, def->macro.eta2 = 180e6;
@@ -79,7 +80,8 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "%s: 'def' was not initialised by adem_wheel_tracking_def_init "
                          "(version field 0x%x)",
                          fn, (unsigned)d->version);
-    if (d->specimen != ADEM_WHEEL_TRACKING_SECTION && d->specimen != ADEM_WHEEL_TRACKING_SLAB)
+    if (d->specimen != ADEM_WHEEL_TRACKING_SECTION && d->specimen != ADEM_WHEEL_TRACKING_SLAB &&
+        d->specimen != ADEM_WHEEL_TRACKING_SLICE)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: def->specimen = %d is not an "
                          "adem_wheel_tracking_specimen",
@@ -94,6 +96,7 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "%s: def->" #f " = %g " unit " must be finite and >= 0", fn,              \
                          (double)d->f);
     POS(slice_width, "m")
+    POS(slice_thickness, "m")
     NONNEG(section_thickness, "m")
     NONNEG(min_chip_area, "m^2")
     POS(macro.E1, "Pa") POS(macro.eta1, "Pa s") POS(macro.E2, "Pa") POS(macro.eta2, "Pa s")
@@ -111,6 +114,11 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
     if (!(isfinite(d->density_scale) && d->density_scale >= 1.0))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->density_scale = %g must be finite and >= 1",
                          fn, d->density_scale);
+    if (d->specimen == ADEM_WHEEL_TRACKING_SLICE && !d->source && d->slice_thickness > d->slice_width)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->slice_thickness = %g m is more than def->slice_width = %g m "
+                         "(the box it is cut from)",
+                         fn, d->slice_thickness, d->slice_width);
     if (d->micro_lambda > 0.0 && d->micro_lambda != d->lambda)
         return adem_fail(ADEM_ERR_INVALID,
                          "%s: def->micro was corrected at lambda = %g (def->micro_lambda) and "
@@ -176,8 +184,10 @@ static adem_status make_specimen(adem_wheel_tracking *wt)
         if ((st = adem_specimen_get_def(use, &sd))) return st;
         if (si.is_section) {
             if (d->specimen != ADEM_WHEEL_TRACKING_SECTION)
-                return adem_fail(ADEM_ERR_INVALID, "adem_wheel_tracking_create: def->source is a "
-                                                   "section but def->specimen is SLAB");
+                return adem_fail(ADEM_ERR_INVALID,
+                                 "adem_wheel_tracking_create: def->source is a section but "
+                                 "def->specimen is %s",
+                                 d->specimen == ADEM_WHEEL_TRACKING_SLAB ? "SLAB" : "SLICE");
             /* a section given as it is: run it (a copy through save would cost a file; the
              * test keeps only a pointer it does not free) */
             wt->spec = (adem_specimen *)use;
@@ -188,13 +198,28 @@ static adem_status make_specimen(adem_wheel_tracking *wt)
         adem_specimen_def_init(&sd);
         sd.seed = d->seed;
         sd.threads = d->threads;
-        if (d->specimen == ADEM_WHEEL_TRACKING_SECTION) {
+        if (d->specimen != ADEM_WHEEL_TRACKING_SLAB) {
             sd.mould = ADEM_MOULD_BOX;
             sd.mould_size[0] = 0.3, sd.mould_size[1] = d->slice_width, sd.mould_size[2] = 0.05;
-            sd.fill_mastic = 0; /* the plane section fills its own 2-D mastic */
+            sd.fill_mastic = 0; /* the section and the slice fill their own mastic */
         }
         if ((st = adem_specimen_generate(&src, &sd))) return st;
         use = src;
+    }
+    if (d->specimen == ADEM_WHEEL_TRACKING_SLICE) {
+        double lo[3], hi[3];
+        if ((st = adem_specimen_bounds(use, lo, hi))) goto slice_done;
+        if (!src && fabs(hi[1] - lo[1] - d->slice_thickness) <= 1e-9 * d->slice_thickness) {
+            wt->spec = (adem_specimen *)use; /* a slice already: kept by the caller */
+            return ADEM_OK;
+        }
+        adem_slice_def cd;
+        adem_slice_def_init(&cd);
+        cd.thickness = d->slice_thickness;
+        st = adem_specimen_slice_create(&wt->spec, use, &cd);
+    slice_done:
+        adem_specimen_destroy(src);
+        return adem_fail_in(st, "adem_wheel_tracking_create");
     }
     if (d->specimen == ADEM_WHEEL_TRACKING_SLAB) {
         wt->spec = src; /* NULL for a given 3-D specimen: kept by the caller */
@@ -261,13 +286,13 @@ static adem_status burgers_model(adem_world *w, int32_t a, int32_t b, const adem
 }
 
 static adem_status add_plane(adem_wheel_tracking *wt, double px, double py, double pz, double nx,
-                             double ny, double nz)
+                             double ny, double nz, int32_t material)
 {
     adem_plane_def pd;
     adem_plane_def_init(&pd);
     pd.point[0] = px, pd.point[1] = py, pd.point[2] = pz;
     pd.normal[0] = nx, pd.normal[1] = ny, pd.normal[2] = nz;
-    pd.material = wt->mat_mould;
+    pd.material = material;
     return adem_fixture_plane_create(&wt->mould[wt->n_mould++], wt->world, &pd);
 }
 
@@ -394,6 +419,9 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     const adem_wheel_tracking_def *d = &wt->def;
     adem_wheel_tracking_info *I = &wt->info;
     const int section = d->specimen == ADEM_WHEEL_TRACKING_SECTION;
+    const int slice = d->specimen == ADEM_WHEEL_TRACKING_SLICE;
+    /* the section and the slice carry the wheel's load per width of the sample */
+    const int thin = section || slice;
 #define TRY(call)                                                                                  \
     do {                                                                                           \
         if ((st = (call))) {                                                                       \
@@ -465,6 +493,10 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     TRY(adem_world_add_material(w, &md, &wt->mat_mould));
     md.density = 1000.0, md.name = "wheel";
     TRY(adem_world_add_material(w, &md, &wt->mat_wheel));
+    if (slice) {
+        md.density = 7850.0, md.name = "side wall";
+        TRY(adem_world_add_material(w, &md, &wt->mat_side));
+    }
     /* ---- contact parameters */
     adem_burgers_micro mm = d->micro;
     I->lattice_factor = 1.0;
@@ -487,7 +519,12 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     TRY(burgers_model(w, wt->mat_mastic, wt->mat_agg, &ma, d->lambda));
     TRY(linear_model(w, wt->mat_mould, wt->mat_agg, ka, ka / 2.5, d->mould_friction));
     TRY(linear_model(w, wt->mat_mould, wt->mat_mastic, mm.K_mn, mm.K_ms, d->mould_friction));
-    wt->load = section ? d->wheel.load * thickness / d->wheel.width : d->wheel.load;
+    if (slice) {
+        /* frictionless side walls: normal springs only (the plane-strain constraint) */
+        TRY(linear_model(w, wt->mat_side, wt->mat_agg, ka, 0.0, 0.0));
+        TRY(linear_model(w, wt->mat_side, wt->mat_mastic, mm.K_mn, 0.0, 0.0));
+    }
+    wt->load = thin ? d->wheel.load * thickness / d->wheel.width : d->wheel.load;
     I->wheel_load = wt->load;
     sphere_set S;
     TRY(spheres_of(sp, &S));
@@ -501,10 +538,10 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
      * (the standard's rigid plate is the specimen's own surface: rubber.h), over positions
      * 1 mm apart along the loaded path (5 mm in the slab, whose band is 25 times wider) */
     rubber_surface rs = {.x = S.x, .r = S.r, .n = S.n, .y_centre = wt->y_plane,
-                         .half_width = 0.5 * (section ? thickness : d->wheel.width),
+                         .half_width = 0.5 * (thin ? thickness : d->wheel.width),
                          .x_from = wt->x_centre - 0.5 * wt->travel,
                          .x_to = wt->x_centre + 0.5 * wt->travel, .radius = R, .load = wt->load};
-    rs.samples = 1 + (int)floor(wt->travel / (section ? 1e-3 : 5e-3));
+    rs.samples = 1 + (int)floor(wt->travel / (thin ? 1e-3 : 5e-3));
     rubber_fit rf;
     st = rubber_fit_compute(&rf, &rs, d->patch_length);
     spheres_free(&S);
@@ -512,7 +549,7 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     double kw = rf.stiffness;
     I->wheel_stiffness = kw, I->surface_spacing = spacing;
     I->rubber_patch_mean = rf.patch_mean, I->rubber_patch_sd = rf.patch_sd;
-    I->rubber_pressure = wt->load / (rf.patch_mean * (section ? thickness : d->wheel.width));
+    I->rubber_pressure = wt->load / (rf.patch_mean * (thin ? thickness : d->wheel.width));
     I->rubber_deflection = rf.sink_mean;
     TRY(linear_model(w, wt->mat_wheel, wt->mat_agg, kw, kw * 2.0 / 7.0, d->wheel_friction));
     TRY(linear_model(w, wt->mat_wheel, wt->mat_mastic, kw, kw * 2.0 / 7.0, d->wheel_friction));
@@ -525,12 +562,13 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     I->spheres = adem_world_sphere_count(w);
     I->aggregates = wt->n_agg, I->mastic_balls = wt->n_mastic;
     /* ---- mould: bottom and the two ends (and the two sides of a slab) */
-    TRY(add_plane(wt, 0, 0, lo[2], 0, 0, 1));
-    TRY(add_plane(wt, lo[0], 0, 0, 1, 0, 0));
-    TRY(add_plane(wt, hi[0], 0, 0, -1, 0, 0));
+    TRY(add_plane(wt, 0, 0, lo[2], 0, 0, 1, wt->mat_mould));
+    TRY(add_plane(wt, lo[0], 0, 0, 1, 0, 0, wt->mat_mould));
+    TRY(add_plane(wt, hi[0], 0, 0, -1, 0, 0, wt->mat_mould));
     if (!section) {
-        TRY(add_plane(wt, 0, lo[1], 0, 0, 1, 0));
-        TRY(add_plane(wt, 0, hi[1], 0, 0, -1, 0));
+        int32_t side = slice ? wt->mat_side : wt->mat_mould;
+        TRY(add_plane(wt, 0, lo[1], 0, 0, 1, 0, side));
+        TRY(add_plane(wt, 0, hi[1], 0, 0, -1, 0, side));
     }
     /* ---- initial state for the kinematics and the settlement */
     size_t na = (size_t)wt->n_agg;
@@ -796,6 +834,20 @@ adem_status adem_wheel_tracking_parts_get(adem_world **world, adem_fixture **whe
     if (world) *world = wt->world;
     if (wheel) *wheel = wt->wheel;
     if (mould) *mould = wt->mould[0];
+    return ADEM_OK;
+}
+
+adem_status adem_wheel_tracking_mould_get(adem_fixture **out, size_t cap, size_t *count,
+                                          const adem_wheel_tracking *wt)
+{
+    if (count) *count = 0;
+    ADEM_CHECK_NULL(wt);
+    if (cap > 0 && !out)
+        return adem_fail(ADEM_ERR_NULL, "%s: argument 'out' is NULL with cap = %zu", __func__,
+                         cap);
+    for (int k = 0; k < wt->n_mould && (size_t)k < cap; ++k)
+        out[k] = wt->mould[k];
+    if (count) *count = (size_t)wt->n_mould;
     return ADEM_OK;
 }
 

@@ -134,6 +134,85 @@ static adem_status make_piece(adem_spc_agg *a, const adem_specimen *src, int64_t
     return ADEM_OK;
 }
 
+static int cmp_i64(const void *a, const void *b)
+{
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The new covers of the cut pieces are volume-matched (grown past their polyhedra), so they
+ * may overlap the pebbles of neighbouring stones, which the source's placement kept apart:
+ * each pebble of a cut piece (fresh[aggregate] = 1) shrinks until it only touches every pebble
+ * of another aggregate, in pebble order (of two fresh ones the first shrinks). The largest
+ * shrink goes to *most. */
+static adem_status separate_pieces(adem_specimen *s, const unsigned char *fresh, double *most)
+{
+    const int64_t n = s->n_peb;
+    double rmax = 0;
+    for (int64_t p = 0; p < n; ++p)
+        rmax = s->peb_rad[p] > rmax ? s->peb_rad[p] : rmax;
+    if (n == 0 || !(rmax > 0)) return ADEM_OK;
+    const double h = 2.0 * rmax;
+    int64_t dim[3];
+    for (int k = 0; k < 3; ++k) {
+        dim[k] = (int64_t)ceil((s->hi[k] - s->lo[k]) / h) + 3;
+        if (dim[k] > 4096) dim[k] = 4096;
+    }
+    int64_t *key = malloc((size_t)n * 2 * sizeof *key), *owner = malloc((size_t)n * sizeof *owner);
+    if (!key || !owner) {
+        free(key), free(owner);
+        return adem_fail(ADEM_ERR_NOMEM, "adem_specimen_slice_create: out of memory");
+    }
+    for (int64_t a = 0; a < s->n_agg; ++a)
+        for (int64_t p = s->peb_off[a]; p < s->peb_off[a + 1]; ++p)
+            owner[p] = a;
+#define CELL_OF(x, k)                                                                                  (int64_t) fmin(fmax(floor(((x) - s->lo[k]) / h) + 1, 0), (double)(dim[k] - 1))
+    for (int64_t p = 0; p < n; ++p) {
+        const double *x = s->peb_pos + 3 * p;
+        int64_t c = (CELL_OF(x[2], 2) * dim[1] + CELL_OF(x[1], 1)) * dim[0] + CELL_OF(x[0], 0);
+        key[2 * p] = c, key[2 * p + 1] = p;
+    }
+    qsort(key, (size_t)n, 2 * sizeof *key, cmp_i64);
+    for (int64_t p = 0; p < n; ++p) {
+        if (!fresh[owner[p]]) continue;
+        const double *x = s->peb_pos + 3 * p;
+        int64_t c0[3] = {CELL_OF(x[0], 0), CELL_OF(x[1], 1), CELL_OF(x[2], 2)};
+        for (int64_t dz = -1; dz <= 1; ++dz)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dx = -1; dx <= 1; ++dx) {
+                    int64_t cx = c0[0] + dx, cy = c0[1] + dy, cz = c0[2] + dz;
+                    if (cx < 0 || cy < 0 || cz < 0 || cx >= dim[0] || cy >= dim[1] ||
+                        cz >= dim[2])
+                        continue;
+                    int64_t c = (cz * dim[1] + cy) * dim[0] + cx;
+                    /* first entry of cell c (keys sorted by cell) */
+                    int64_t lo = 0, hi = n;
+                    while (lo < hi) {
+                        int64_t mid = (lo + hi) / 2;
+                        if (key[2 * mid] < c) lo = mid + 1;
+                        else hi = mid;
+                    }
+                    for (int64_t e = lo; e < n && key[2 * e] == c; ++e) {
+                        int64_t q = key[2 * e + 1];
+                        if (owner[q] == owner[p]) continue;
+                        const double *y = s->peb_pos + 3 * q;
+                        double d = sqrt((x[0] - y[0]) * (x[0] - y[0]) +
+                                        (x[1] - y[1]) * (x[1] - y[1]) +
+                                        (x[2] - y[2]) * (x[2] - y[2]));
+                        double over = s->peb_rad[p] + s->peb_rad[q] - d;
+                        if (over <= 0) continue;
+                        /* (a centre inside the other pebble keeps a tenth of its radius) */
+                        double r_new = fmax(d - s->peb_rad[q], 0.1 * s->peb_rad[p]);
+                        *most = fmax(*most, s->peb_rad[p] - r_new);
+                        s->peb_rad[p] = r_new;
+                    }
+                }
+    }
+#undef CELL_OF
+    free(key), free(owner);
+    return ADEM_OK;
+}
+
 adem_status adem_specimen_slice_create(adem_specimen **out, const adem_specimen *src,
                                        const adem_slice_def *def)
 {
@@ -320,6 +399,18 @@ adem_status adem_specimen_slice_create(adem_specimen **out, const adem_specimen 
                            fn, (long long)p, S.max_trim);
             goto done;
         }
+    {
+        unsigned char *fresh = calloc((size_t)nk + 1, 1);
+        if (!fresh) {
+            st = adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", fn);
+            goto done;
+        }
+        for (int64_t q = 0, a = 0; q < na; ++q)
+            if (kind[q] == 1 || kind[q] == 2) fresh[a++] = kind[q] == 2;
+        st = separate_pieces(s, fresh, &S.max_separation);
+        free(fresh);
+        if (st) goto done;
+    }
     if ((st = adem_spc_fill_mastic(s))) goto done;
     S.aggregate_fraction_cut = v_cut / box;
     S.aggregate_fraction = v_kept / box;

@@ -1764,6 +1764,49 @@ PROBE(p_specimen_section_info)
     S(K_NULL, adem_specimen_section_info(SEC(f), NULL));
     END;
 }
+PROBE(p_slice_def_init)
+{
+    BEGIN;
+    NOOP(adem_slice_def_init(NULL));
+    END;
+}
+PROBE(p_specimen_slice_create)
+{
+    BEGIN;
+    adem_specimen *o = NULL;
+    adem_slice_def d, z;
+    adem_slice_def_init(&d);
+    memset(&z, 0, sizeof z);
+#define SLC(set) (set, adem_specimen_slice_create(&o, SP(f), &d))
+    S(K_NULL, adem_specimen_slice_create(NULL, SP(f), &d));
+    S(K_NULL, adem_specimen_slice_create(&o, NULL, &d));
+    S(K_NULL, adem_specimen_slice_create(&o, SP(f), NULL));
+    S(K_UNINIT, adem_specimen_slice_create(&o, SP(f), &z));
+    S(K_RANGE, SLC(d.normal_axis = 3));
+    S(K_NEG, SLC(d.normal_axis = -1));
+    S(K_INF, SLC(d.position = INFINITY));
+    S(K_HUGE, SLC(d.position = 1e300));
+    S(K_RANGE, SLC(d.position = 0.029));
+    S(K_NEG, SLC(d.thickness = -1));
+    S(K_ZERO, SLC(d.thickness = 0));
+    S(K_NAN, SLC(d.thickness = NAN));
+    S(K_HUGE, SLC(d.thickness = 1.0));
+    S(K_NEG, SLC(d.min_chip_volume = -1));
+    S(K_INF, SLC(d.min_chip_volume = INFINITY));
+    S(K_ORDER, adem_specimen_slice_create(&o, SEC(f), &d));
+    S(K_ORDER, adem_specimen_slice_create(&o, PSEC(f), &d));
+#undef SLC
+    END;
+}
+PROBE(p_specimen_slice_stats_get)
+{
+    BEGIN;
+    adem_slice_stats st;
+    S(K_NULL, adem_specimen_slice_stats_get(NULL, SP(f)));
+    S(K_NULL, adem_specimen_slice_stats_get(&st, NULL));
+    S(K_ORDER, adem_specimen_slice_stats_get(&st, SP(f)));
+    END;
+}
 PROBE(p_plane_section_def_init)
 {
     BEGIN;
@@ -2085,6 +2128,15 @@ PROBE(p_wheel_tracking_specimen_get)
     S(K_NULL, adem_wheel_tracking_specimen_get(&s, NULL));
     END;
 }
+PROBE(p_wheel_tracking_mould_get)
+{
+    BEGIN;
+    adem_fixture *m[5];
+    size_t n;
+    S(K_NULL, adem_wheel_tracking_mould_get(m, 5, &n, NULL));
+    S(K_NULL, adem_wheel_tracking_mould_get(NULL, 5, &n, WT(f)));
+    END;
+}
 PROBE(p_wheel_tracking_checkpoint_write)
 {
     BEGIN;
@@ -2216,7 +2268,9 @@ static const probe_row rows[] = {
     R(specimen, compact_def_init), R(specimen, specimen_compact), R(specimen, specimen_section),
     R(specimen, specimen_section_info), R(specimen, plane_section_def_init),
     R(specimen, specimen_plane_section_create), R(specimen, specimen_plane_section_stats_get),
-    R(specimen, specimen_get_section_polygon), R(specimen, specimen_save),
+    R(specimen, specimen_get_section_polygon), R(specimen, slice_def_init),
+    R(specimen, specimen_slice_create), R(specimen, specimen_slice_stats_get),
+    R(specimen, specimen_save),
     R(specimen, specimen_load),
 
     R(wheel_tracking, wheel_def_init), R(wheel_tracking, fixture_wheel_create),
@@ -2227,7 +2281,8 @@ static const probe_row rows[] = {
     R(wheel_tracking, wheel_tracking_create), R(wheel_tracking, wheel_tracking_destroy),
     R(wheel_tracking, wheel_tracking_info_get), R(wheel_tracking, wheel_tracking_run),
     R(wheel_tracking, wheel_tracking_passes_get), R(wheel_tracking, wheel_tracking_ds_compute),
-    R(wheel_tracking, wheel_tracking_parts_get), R(wheel_tracking, wheel_tracking_specimen_get),
+    R(wheel_tracking, wheel_tracking_parts_get), R(wheel_tracking, wheel_tracking_mould_get),
+    R(wheel_tracking, wheel_tracking_specimen_get),
     R(wheel_tracking, wheel_tracking_checkpoint_write),
     R(wheel_tracking, wheel_tracking_checkpoint_restore),
     R(wheel_tracking, wheel_tracking_aggregates_get),

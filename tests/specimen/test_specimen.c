@@ -1038,8 +1038,9 @@ START_TEST(test_slice)
     adem_specimen *sec = NULL;
     const double point[3] = {0.025, 0.025, 0.02}, ny[3] = {0, 1, 0};
     ADEM_OK_OR_FAIL(adem_specimen_section(&sec, g_box, point, ny, 0.01));
-    adem_specimen_stats st_sec, st;
+    adem_specimen_stats st_sec, st, st0;
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(sec, &st_sec));
+    ADEM_OK_OR_FAIL(adem_specimen_stats_get(g_box, &st0));
     /* (1e-4: the section counts a polyhedron only where one of its pebbles meets the slab,
      * the slice every one that does; the corners they differ by hold 2.5e-5 of the volume) */
     ADEM_ASSERT_REL(ss.aggregate_fraction_cut, st_sec.aggregate_fraction, 1e-4,
@@ -1052,11 +1053,17 @@ START_TEST(test_slice)
     printf("specimen slice (y, 10 mm): %lld aggregates (%lld whole, %lld cut, %lld chips "
            "dropped: %.4f of the volume), %zu pebbles (largest trim %.3f mm), %zu mastic balls, "
            "aggregate fraction %.4f (3-D %.4f), true air voids %.2f %% (unreached %.2f), ball "
-           "density %.3f x the mastic's\n",
+           "density %.3f x the mastic's, pebble overlap between stones %.3g mm (source %.3g; "
+           "largest shrink %.3f mm)\n",
            (long long)na, (long long)ss.aggregates_whole, (long long)ss.aggregates_cut,
            (long long)ss.chips_dropped, ss.chip_fraction, np, 1e3 * ss.max_trim, nm,
            st.aggregate_fraction, st_sec.aggregate_fraction, st.air_voids_true_pct,
-           st.air_voids_unreached_pct, st.mastic_ball_density / st.mastic_density);
+           st.air_voids_unreached_pct, st.mastic_ball_density / st.mastic_density,
+           1e3 * st.max_aggregate_overlap, 1e3 * st0.max_aggregate_overlap,
+           1e3 * ss.max_separation);
+    /* the stones do not overlap, as in the source (placement: 0) */
+    ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "pebbles of two stones overlap by %g m",
+                  st.max_aggregate_overlap);
     /* air voids: the fill's target by the true measure, as for a mould (test_air_voids) */
     ck_assert_msg(fabs(st.air_voids_true_pct - fmax(4.0, st.air_voids_unreached_pct)) <= 0.3,
                   "slice true air voids %g (unreached %g)", st.air_voids_true_pct,

@@ -187,7 +187,8 @@ class WheelPass(_Struct):
 
 class WheelTrackingDef(_Struct):
     _fields_ = [("version", _u32), ("specimen", _i), ("source", ctypes.c_void_p),
-                ("slice_width", _d), ("section_thickness", _d), ("min_chip_area", _d),
+                ("slice_width", _d), ("section_thickness", _d), ("slice_thickness", _d),
+                ("min_chip_area", _d),
                 ("seed", ctypes.c_uint64), ("macro", BurgersParams), ("nu", _d),
                 ("micro", BurgersMicro), ("micro_lambda", _d), ("aggregate_stiffness", _d),
                 ("aggregate_stiffness_ratio", _d), ("aggregate_friction", _d),

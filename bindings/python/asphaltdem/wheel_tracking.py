@@ -36,7 +36,7 @@ ADEM_ERR_CALLBACK = -16
 ADEM_WT_CONTACT_TYPES = 5
 
 DRIVES = {"constant": 0, "crank": 1}
-SPECIMENS = {"section": 0, "slab": 1}
+SPECIMENS = {"section": 0, "slab": 1, "slice": 2}
 #: adem_wheel_tracking_contact_type -> name
 CONTACT_TYPES = {0: "agg-agg", 1: "agg-mastic", 2: "mastic-mastic", 3: "wheel", 4: "mould"}
 
@@ -496,16 +496,17 @@ class WheelTracking(Handle):
     wheel, built at once; run() runs it pass by pass.
 
     Keyword arguments are the fields of adem_wheel_tracking_def (None or absent keeps the C
-    default, the study's protocol): specimen 'section' ('slab'), source None (an
-    asphaltdem.Specimen: a 3-D specimen, or a plane section run as it is; kept alive by this
-    object), slice_width 0.06 m, section_thickness 0 m, min_chip_area 0.5e-6 m^2, seed 1,
+    default, the study's protocol): specimen 'section' ('slab', or 'slice': a 3-D slice
+    between frictionless side walls, experimental), source None (an asphaltdem.Specimen: a
+    3-D specimen, or a plane section run as it is; kept alive by this object), slice_width
+    0.06 m, section_thickness 0 m, slice_thickness 0.01 m, min_chip_area 0.5e-6 m^2, seed 1,
     macro {E1: 50e6, eta1: 5e9, E2: 12e6, eta2: 180e6} (a dict of the fields to change, a
     BurgersParams or a 4-sequence), nu 0.35, micro all zero (from macro; a dict, BurgersMicro
     or 8-sequence), micro_lambda 0, aggregate_stiffness 0 N/m, aggregate_stiffness_ratio 100,
     aggregate_friction 0.5, wheel {adem_wheel_def fields to change} (the study's wheel),
     patch_length 0.022 m, wheel_friction 0.5, mould_friction 0.5, minutes 60, passes 0,
-    passes_per_minute 42, lambda_ 100, density_scale 1, raise_light_bodies 1, dt 0 s,
-    safety 0.3, local_damping 0.7, threads 0.
+    passes_per_minute 42, lambda_ 50, density_scale 1, raise_light_bodies 1, dt 0 s,
+    safety 0.5, local_damping 0.7, threads 0.
 
     Ownership: close() (or leaving a ``with`` block, or garbage collection) destroys the
     test and everything it made; ``world``, ``wheel`` and ``mould`` are views that belong to
