@@ -76,10 +76,11 @@ static double slab_part(const double *v, const int32_t *f, int nf, int axis, dou
 }
 
 /* One source aggregate's piece: a->v local about its centroid `c`, pebbles covering it in the
- * same frame, trimmed to the faces. Returns 0 when the piece is degenerate (no hull). */
+ * same frame, trimmed to the slice's box; *ok = 0 when the piece is degenerate (no hull). */
 static adem_status make_piece(adem_spc_agg *a, const adem_specimen *src, int64_t q, int axis,
                               double lo, double hi, double c[3], double *trim, int *ok)
 {
+    const double *box_lo = src->lo, *box_hi = src->hi;
     const char *fn = "adem_specimen_slice_create";
     enum { CAP = 256 };
     double pts[3 * CAP];
@@ -111,10 +112,14 @@ static adem_status make_piece(adem_spc_agg *a, const adem_specimen *src, int64_t
         return adem_fail(st, "%s: out of memory (pebble cover)", fn);
     }
     /* a volume-matched cover grows the pebbles a little past the polyhedron: not past the
-     * faces, where the walls are */
+     * faces nor the source's mould walls (the slice's box), where the walls are */
     for (int k = 0; k < a->np; ++k) {
-        double x = c[axis] + a->pp[3 * k + axis];
-        double room = fmin(x - lo, hi - x);
+        double room = INFINITY;
+        for (int j = 0; j < 3; ++j) {
+            double x = c[j] + a->pp[3 * k + j];
+            double b0 = j == axis ? lo : box_lo[j], b1 = j == axis ? hi : box_hi[j];
+            room = fmin(room, fmin(x - b0, b1 - x));
+        }
         if (room < a->pr[k]) {
             double cut = a->pr[k] - (room > 0 ? room : 0);
             *trim = cut > *trim ? cut : *trim;

@@ -418,6 +418,74 @@ START_TEST(test_slab_mode)
 }
 END_TEST
 
+START_TEST(test_slice_mode)
+{
+    /* the small box cut into an 8 mm slice between frictionless side walls: the load per
+     * thickness, no plane mode, the side walls push only along y (their reactions have no x or
+     * z part: normal springs without friction), the slab settles under the wheel, no body leaves
+     * the slice, and 1 and 2 threads give the same state bit for bit */
+    adem_specimen *src = small_box();
+    uint64_t hash[2] = {0, 0};
+    for (int run = 0; run < 2; ++run) {
+        adem_wheel_tracking_def d;
+        small_def(&d, src, run + 1);
+        d.specimen = ADEM_WHEEL_TRACKING_SLICE;
+        d.slice_thickness = 0.008;
+        d.passes = 1;
+        adem_wheel_tracking *wt;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+        adem_wheel_tracking_info I;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+        ck_assert_int_eq(I.plane_mode, 0);
+        ADEM_ASSERT_REL(I.thickness, 0.008, 1e-12, "slice thickness");
+        ADEM_ASSERT_REL(I.wheel_load, d.wheel.load * 0.008 / d.wheel.width, 1e-12,
+                        "load per thickness");
+        ck_assert_msg(I.lattice_factor == 1.0, "3-D mastic: no lattice factor");
+        adem_fixture *m[5];
+        size_t nm = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_mould_get(m, 5, &nm, wt));
+        ck_assert_int_eq(nm, 5);
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
+        adem_wheel_tracking_pass P[1];
+        size_t n = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
+        ck_assert_int_eq(n, 1);
+        ck_assert_msg(P[0].settlement > 0.0, "slice settles: %g m", P[0].settlement);
+        ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "slice: mean load error %g",
+                      P[0].load_error_mean);
+        double Fs = 0.0;
+        for (int k = 3; k < 5; ++k) {
+            double F[3];
+            ADEM_OK_OR_FAIL(adem_fixture_wall_force(m[k], 0, F));
+            ck_assert_msg(fabs(F[0]) + fabs(F[2]) <= 1e-12 * (fabs(F[1]) + 1e-30),
+                          "side wall %d: tangential reaction (%g, %g) against %g N normal", k,
+                          F[0], F[2], F[1]);
+            Fs += fabs(F[1]);
+        }
+        ck_assert_msg(Fs > 0.0, "the side walls hold the slice (%g N)", Fs);
+        adem_world *w;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+        int64_t nb = adem_world_body_count(w);
+        double *x = malloc(3 * (size_t)nb * sizeof *x);
+        ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
+        for (int64_t k = 0; k < nb; ++k)
+            ck_assert_msg(x[3 * k + 1] > I.lo[1] && x[3 * k + 1] < I.hi[1],
+                          "body %lld left the slice: y = %g", (long long)k, x[3 * k + 1]);
+        free(x);
+        hash[run] = adem_world_state_hash(w);
+        if (run == 0)
+            printf("slice mode: %lld bodies, %lld spheres, %lld bonds, settlement %.4f mm after a "
+                   "pass, side walls %.3f N\n",
+                   (long long)I.bodies, (long long)I.spheres, (long long)I.bonds,
+                   1e3 * P[0].settlement, Fs);
+        adem_wheel_tracking_destroy(wt);
+    }
+    ck_assert_msg(hash[0] == hash[1], "1 and 2 threads differ: %016llx %016llx",
+                  (unsigned long long)hash[0], (unsigned long long)hash[1]);
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 /* ---- checkpoint and restart ---------------------------------------------------------------- */
 
 START_TEST(test_checkpoint_restart)
@@ -812,6 +880,7 @@ Suite *wheel_suite(void)
                  {"ds", test_ds},
                  {"small_section", test_small_section},
                  {"slab_mode", test_slab_mode},
+                 {"slice_mode", test_slice_mode},
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},

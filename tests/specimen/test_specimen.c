@@ -1061,6 +1061,8 @@ START_TEST(test_slice)
            st.air_voids_unreached_pct, st.mastic_ball_density / st.mastic_density,
            1e3 * st.max_aggregate_overlap, 1e3 * st0.max_aggregate_overlap,
            1e3 * ss.max_separation);
+    ck_assert_msg(st.max_mould_excess <= 1e-12, "a sphere leaves the slice's box by %g m",
+                  st.max_mould_excess);
     /* the stones do not overlap, as in the source (placement: 0) */
     ck_assert_msg(st.max_aggregate_overlap <= 1e-12, "pebbles of two stones overlap by %g m",
                   st.max_aggregate_overlap);
