@@ -5,8 +5,12 @@
  * against the first (least accelerated) setting, on the same specimen.
  *
  *   adem-bench-wheel [--passes N] [--threads T] [--seed S] [--quick]
- *                    [--run A,F,SAFETY,RATIO,THREADS]...
- *     --run adds a setting (A: acceleration, F: density scale; lambda = A / sqrt F); without
+ *                    [--run A,F,SAFETY,RATIO,THREADS[,MODE[,RAISE]]]...
+ *     --run adds a setting (A: acceleration, F: density scale; lambda = A / sqrt F; MODE:
+ *     plane (the 2-D section in plane mode, default) or sliceT (a 3-D slice of T mm between
+ *     frictionless side walls, ADEM_WHEEL_TRACKING_SLICE); RAISE: 1 (default) raises the
+ *     bodies lighter than the mastic ball's step to it, 0 keeps the true masses and takes the
+ *     step of the lightest body); without
  *     any, the default table: A = 25, 50, 100, 200 at F = 1, A = 100 with F = 4, safety 0.6
  *     and aggregate ratio 30 at A = 100, and A = 100 on 1 thread.
  *     --quick: only A = 100 on 1 and 2 threads (the cost of a pass).
@@ -29,6 +33,8 @@
 typedef struct setting {
     double accel, fscale, safety, ratio;
     int threads;
+    double slice_mm; /* 0: plane mode */
+    int raise;
 } setting;
 
 typedef struct outcome {
@@ -54,6 +60,11 @@ static int run_one(const adem_specimen *src, const setting *s, int64_t passes, o
     d.aggregate_stiffness_ratio = s->ratio;
     d.threads = s->threads;
     d.passes = passes;
+    d.raise_light_bodies = s->raise;
+    if (s->slice_mm > 0) {
+        d.specimen = ADEM_WHEEL_TRACKING_SLICE;
+        d.slice_thickness = 1e-3 * s->slice_mm;
+    }
     adem_wheel_tracking *wt;
     adem_status st = adem_wheel_tracking_create(&wt, &d);
     if (st) {
@@ -109,7 +120,8 @@ int main(int argc, char **argv)
     static const char *prog = "adem-bench-wheel";
     static const char *usage =
         "Usage: adem-bench-wheel [--passes N] [--threads T] [--seed S] [--quick] "
-        "[--run A,F,SAFETY,RATIO,THREADS]...\nWheel tracking on the default section: cost of a "
+        "[--run A,F,SAFETY,RATIO,THREADS[,MODE[,RAISE]]]...\nWheel tracking on the default "
+        "section (MODE plane, or sliceT: a T mm 3-D slice\nbetween frictionless walls): cost of a "
         "pass, run time against\nerror (tests/bench/README.md).\n";
     static const struct option opts[] = {{"passes", required_argument, 0, 'p'},
                                          {"threads", required_argument, 0, 't'},
@@ -132,12 +144,24 @@ int main(int argc, char **argv)
         } else if (opt == 'q')
             quick = 1;
         else if (opt == 'r') {
+            if (ns >= 32) {
+                fprintf(stderr, "%s: --run: 32 settings at most\n", prog);
+                return 2;
+            }
             setting *s = &list[ns];
-            char tail;
-            if (ns >= 32 || sscanf(optarg, "%lf,%lf,%lf,%lf,%d%c", &s->accel, &s->fscale,
-                                   &s->safety, &s->ratio, &s->threads, &tail) != 5) {
-                fprintf(stderr, "%s: --run '%s': A,F,SAFETY,RATIO,THREADS (32 at most)\n", prog,
-                        optarg);
+            char mode[32] = "plane", tail;
+            int raise = 1, got = sscanf(optarg, "%lf,%lf,%lf,%lf,%d,%31[^,],%d%c", &s->accel,
+                                        &s->fscale, &s->safety, &s->ratio, &s->threads, mode,
+                                        &raise, &tail);
+            s->slice_mm = 0.0, s->raise = raise;
+            int ok = got >= 5 && got <= 7 && (raise == 0 || raise == 1);
+            if (ok && strcmp(mode, "plane") != 0)
+                ok = sscanf(mode, "slice%lf%c", &s->slice_mm, &tail) == 1 && s->slice_mm > 0;
+            if (!ok) {
+                fprintf(stderr,
+                        "%s: --run '%s': A,F,SAFETY,RATIO,THREADS[,plane|sliceT[,0|1]] (32 at "
+                        "most)\n",
+                        prog, optarg);
                 return 2;
             }
             ns++;
@@ -148,11 +172,11 @@ int main(int argc, char **argv)
     if (optind < argc) return ex_usage(usage, 1);
     if (passes < 2) passes = 2;
     if (!ns) {
-        setting def[] = {{25, 1, 0.3, 100, threads},  {50, 1, 0.3, 100, threads},
-                         {100, 1, 0.3, 100, threads}, {200, 1, 0.3, 100, threads},
-                         {100, 4, 0.3, 100, threads}, {100, 1, 0.6, 100, threads},
-                         {100, 1, 0.3, 30, threads},  {100, 1, 0.3, 100, 1}};
-        setting qk[] = {{100, 1, 0.3, 100, 1}, {100, 1, 0.3, 100, 2}};
+        setting def[] = {{25, 1, 0.3, 100, threads, 0, 1},  {50, 1, 0.3, 100, threads, 0, 1},
+                         {100, 1, 0.3, 100, threads, 0, 1}, {200, 1, 0.3, 100, threads, 0, 1},
+                         {100, 4, 0.3, 100, threads, 0, 1}, {100, 1, 0.6, 100, threads, 0, 1},
+                         {100, 1, 0.3, 30, threads, 0, 1},  {100, 1, 0.3, 100, 1, 0, 1}};
+        setting qk[] = {{100, 1, 0.3, 100, 1, 0, 1}, {100, 1, 0.3, 100, 2, 0, 1}};
         const setting *src = quick ? qk : def;
         ns = quick ? 2 : (int)(sizeof def / sizeof def[0]);
         memcpy(list, src, (size_t)ns * sizeof *list);
@@ -172,20 +196,25 @@ int main(int argc, char **argv)
     printf("# wheel tracking on the central section (box 300 x 60 x 50 mm, seed %llu, generated "
            "in %.1f s), %lld passes each; errors against the first row\n",
            (unsigned long long)seed, wall() - tg, (long long)passes);
-    printf("# %5s %5s %6s %5s %3s | %8s %7s %8s | %9s %12s %9s | %7s %7s | %8s %8s %7s\n", "A", "f",
-           "safety", "ratio", "thr", "s/pass", "steps", "Msph-st/s", "d_N mm", "rate um/pass",
-           "settle mm", "err d_N", "err rate", "KE/E max", "load err", "m added");
+    printf("# %5s %5s %6s %5s %3s %8s %5s | %8s %7s %8s %7s | %9s %12s %9s | %7s %7s %7s | %8s "
+           "%8s %7s\n",
+           "A", "f", "safety", "ratio", "thr", "mode", "raise", "s/pass", "steps", "Msph-st/s",
+           "spheres", "d_N mm", "rate um/pass", "settle mm", "err d_N", "err rate", "err set",
+           "KE/E max", "load err", "m added");
     outcome ref = {0};
     for (int k = 0; k < ns; ++k) {
         outcome o;
         if (run_one(spec, &list[k], passes, &o)) return 1;
         if (k == 0) ref = o;
-        printf("  %5.0f %5.2g %6.2f %5.0f %3d | %8.2f %7.0f %8.2f | %9.5f %12.4f %9.5f | %+6.1f%% "
-               "%+6.1f%% | %8.1e %8.1e %7.1e\n",
-               list[k].accel, list[k].fscale, list[k].safety, list[k].ratio, list[k].threads,
-               o.s_per_pass, o.steps_per_pass, o.msph_steps, 1e3 * o.d_n, 1e6 * o.rate,
-               1e3 * o.settle, 100.0 * (o.d_n / ref.d_n - 1.0), 100.0 * (o.rate / ref.rate - 1.0),
-               o.ke, o.load_err, o.mass_added);
+        char mode[32] = "plane";
+        if (list[k].slice_mm > 0) snprintf(mode, sizeof mode, "slice%g", list[k].slice_mm);
+        printf("  %5.0f %5.2g %6.2f %5.0f %3d %8s %5d | %8.2f %7.0f %8.2f %7lld | %9.5f %12.4f "
+               "%9.5f | %+6.1f%% %+6.1f%% %+6.1f%% | %8.1e %8.1e %7.1e\n",
+               list[k].accel, list[k].fscale, list[k].safety, list[k].ratio, list[k].threads, mode,
+               list[k].raise, o.s_per_pass, o.steps_per_pass, o.msph_steps, (long long)o.spheres,
+               1e3 * o.d_n, 1e6 * o.rate, 1e3 * o.settle, 100.0 * (o.d_n / ref.d_n - 1.0),
+               100.0 * (o.rate / ref.rate - 1.0), 100.0 * (o.settle / ref.settle - 1.0), o.ke,
+               o.load_err, o.mass_added);
         fflush(stdout);
     }
     adem_specimen_destroy(spec);
