@@ -60,6 +60,9 @@ static void usage(FILE *f)
         "                           slice along the path with its stones cut flat, between\n"
         "                           frictionless side walls (experimental)\n"
         "  --slice-thickness T      the slice's thickness, mm (default 10)\n"
+        "  --rubber-fit path|centre tune the rubber's 22 mm patch on the frozen surface over\n"
+        "                           the whole travel (default) or within half a patch of the\n"
+        "                           centre, where the rut gauge reads\n"
         "  --specimen-file FILE     run this specimen (a 3-D specimen, or a plane section such\n"
         "                           as DIR/specimen.h5 of an earlier run) instead of generating\n"
         "  --minutes M              lab minutes to run (default: %d passes, see below)\n"
@@ -362,7 +365,8 @@ int main(int argc, char **argv)
         O_CKPT,
         O_SNAP,
         O_NOPLOT,
-        O_SLICET
+        O_SLICET,
+        O_RFIT
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -385,6 +389,7 @@ int main(int argc, char **argv)
                                          {"snapshot-every", required_argument, 0, O_SNAP},
                                          {"no-plot", no_argument, 0, O_NOPLOT},
                                          {"slice-thickness", required_argument, 0, O_SLICET},
+                                         {"rubber-fit", required_argument, 0, O_RFIT},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -413,6 +418,17 @@ int main(int argc, char **argv)
             break;
         case O_SPECF:
             spec_file = optarg;
+            break;
+        case O_RFIT:
+            if (!strcmp(optarg, "path"))
+                d.rubber_fit = ADEM_RUBBER_FIT_PATH;
+            else if (!strcmp(optarg, "centre") || !strcmp(optarg, "center"))
+                d.rubber_fit = ADEM_RUBBER_FIT_CENTRE;
+            else {
+                fprintf(stderr, "adem-wheel-tracking: --rubber-fit %s: use path or centre\n",
+                        optarg);
+                return 2;
+            }
             break;
         case O_SLICET:
             DBL("slice-thickness", 1.0, 300.0, d.slice_thickness);
@@ -572,8 +588,10 @@ int main(int argc, char **argv)
            (long long)info.steps_per_pass, info.wheel_load, info.wheel_stiffness,
            1e3 * info.surface_spacing, info.aggregate_stiffness,
            info.aggregate_stiffness / info.micro.K_mn, info.lattice_factor);
-    printf("rubber tuned on the frozen surface: patch %.2f +- %.2f mm (sd over the path), "
+    printf("rubber tuned on the frozen surface (%s): patch %.2f +- %.2f mm (sd over the "
+           "positions), "
            "pressure %.3f MPa, deflection %.3f mm\n",
+           d.rubber_fit == ADEM_RUBBER_FIT_CENTRE ? "at the centre" : "over the path",
            1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd, 1e-6 * info.rubber_pressure,
            1e3 * info.rubber_deflection);
     fflush(stdout);
@@ -739,9 +757,9 @@ int main(int argc, char **argv)
     fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
             info.mass_added_fraction, info.mass_max_factor);
     fprintf(js,
-            "  \"rubber\": {\"stiffness_N_per_m\": %.6g, \"patch_mm\": %.4f, \"patch_sd_mm\": "
-            "%.4f, \"pressure_MPa\": %.4f, \"deflection_mm\": %.4f},\n",
-            info.wheel_stiffness, 1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd,
+            "  \"rubber\": {\"fit\": \"%s\", \"stiffness_N_per_m\": %.6g, \"patch_mm\": %.4f, "
+            "\"patch_sd_mm\": %.4f, \"pressure_MPa\": %.4f, \"deflection_mm\": %.4f},\n",
+            d.rubber_fit == ADEM_RUBBER_FIT_CENTRE ? "centre" : "path", info.wheel_stiffness, 1e3 * info.rubber_patch_mean, 1e3 * info.rubber_patch_sd,
             1e-6 * info.rubber_pressure, 1e3 * info.rubber_deflection);
     fprintf(js, "  \"rut_mm\": %.6f,\n  \"settlement_mm\": %.6f,\n", last ? 1e3 * last->rut : 0.0,
             last ? 1e3 * last->settlement : 0.0);

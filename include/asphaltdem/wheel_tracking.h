@@ -212,6 +212,15 @@ typedef enum adem_wheel_tracking_specimen {
     ADEM_WHEEL_TRACKING_SLICE = 2
 } adem_wheel_tracking_specimen;
 
+/** Where the rubber's patch is fitted (adem_wheel_tracking_def.rubber_fit). */
+typedef enum adem_rubber_fit {
+    /** the mean patch over positions along the whole travel (default) */
+    ADEM_RUBBER_FIT_PATH = 0,
+    /** the mean patch over the positions within half a patch of the slab's centre, where the
+     *  rut depth is sampled */
+    ADEM_RUBBER_FIT_CENTRE = 1
+} adem_rubber_fit;
+
 /**
  * Definition of a virtual wheel tracking test; fill with adem_wheel_tracking_def_init(),
  * whose defaults are the study's protocol (AC13 at 60 C, 300 x 300 x 50 mm slab in a rigid
@@ -225,10 +234,12 @@ typedef enum adem_wheel_tracking_specimen {
  * with its Maxwell springs in series with the aggregate stiffness. Every mastic-mastic and
  * mastic-aggregate pair within bond_gap_ratio x r of each other at the start is bonded. The
  * wheel's rubber is a linear law (friction `wheel_friction`) whose stiffness per contact is
- * chosen so that a rigid wheel of radius R pressing the rubber by delta makes the patch
- * `patch_length` = 2 a, delta = a^2 / (2 R), at the load: k = F s / ((4/3) a delta), s the mean
- * spacing of the surface spheres along the travel (adem_wheel_tracking_info reports k, s and
- * the patch and pressure measured).
+ * tuned as the standard tunes the wheel, on a rigid plate: the specimen's own surface, held
+ * fixed, where the wheel pressed with the load makes a patch of `patch_length` (0.7 MPa over
+ * 22 mm x the width), on average over positions 1 mm apart (5 mm in SLAB) along the whole
+ * travel (ADEM_RUBBER_FIT_PATH, default) or over the positions within half a patch of the
+ * slab's centre, where the rut gauge reads (ADEM_RUBBER_FIT_CENTRE); adem_wheel_tracking_info
+ * reports the stiffness and the fit's patch, its spread and pressure.
  *
  * The micro parameters. With `micro` all zero they come from `macro` by Liu, Dai & You
  * (adem_burgers_micro_from_macro with L = 2 r) times a lattice factor: for the section's
@@ -301,6 +312,7 @@ typedef struct adem_wheel_tracking_def {
                                 scaled to the section's thickness in SECTION) */
     double patch_length;   /**< contact patch length the rubber is tuned to, m; default
                                 0.022 (0.7 MPa x 50 mm x 22 mm = 765 N) */
+    adem_rubber_fit rubber_fit; /**< where the patch is fitted; default ADEM_RUBBER_FIT_PATH */
     double wheel_friction; /**< rubber friction; default 0.5 */
     double mould_friction; /**< friction of the mould walls; default 0.5 */
     /* ---- protocol */
@@ -363,7 +375,7 @@ typedef struct adem_wheel_tracking_info {
     int plane_mode;          /**< 1 for SECTION */
     double lo[3], hi[3];     /**< the mould's box, m */
     /* the rubber's tuning on the frozen surface (wheel_stiffness is its result) */
-    double rubber_patch_mean; /**< mean patch at the load over positions along the path, m
+    double rubber_patch_mean; /**< mean patch at the load over the fit's positions, m
                                    (the target, patch_length, to the staircase of the fit) */
     double rubber_patch_sd;   /**< its standard deviation over the positions (the surface's
                                    roughness), m */

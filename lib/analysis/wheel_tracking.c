@@ -124,6 +124,9 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "%s: def->micro was corrected at lambda = %g (def->micro_lambda) and "
                          "carries it: run at def->lambda = %g, or give uncorrected parameters",
                          fn, d->micro_lambda, d->lambda);
+    if (d->rubber_fit != ADEM_RUBBER_FIT_PATH && d->rubber_fit != ADEM_RUBBER_FIT_CENTRE)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->rubber_fit = %d is not an adem_rubber_fit",
+                         fn, (int)d->rubber_fit);
     if (d->passes < 0)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->passes = %lld must be >= 0", fn,
                          (long long)d->passes);
@@ -542,6 +545,11 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
                          .x_from = wt->x_centre - 0.5 * wt->travel,
                          .x_to = wt->x_centre + 0.5 * wt->travel, .radius = R, .load = wt->load};
     rs.samples = 1 + (int)floor(wt->travel / (thin ? 1e-3 : 5e-3));
+    if (d->rubber_fit == ADEM_RUBBER_FIT_CENTRE) {
+        rs.x_from = wt->x_centre - 0.5 * d->patch_length;
+        rs.x_to = wt->x_centre + 0.5 * d->patch_length;
+        rs.samples = 1 + (int)floor(d->patch_length / 1e-3);
+    }
     rubber_fit rf;
     st = rubber_fit_compute(&rf, &rs, d->patch_length);
     spheres_free(&S);

@@ -418,6 +418,40 @@ START_TEST(test_slab_mode)
 }
 END_TEST
 
+START_TEST(test_rubber_fit_centre)
+{
+    /* the rubber tuned within half a patch of the centre (where the gauge reads) instead of
+     * over the travel: the fit's own patch is the target there to a fraction of the surface
+     * spacing (a staircase over 23 positions), and the stiffness is another one */
+    adem_specimen *src = small_box();
+    double k[2], patch[2], sd[2];
+    for (int m = 0; m < 2; ++m) {
+        adem_wheel_tracking_def d;
+        small_def(&d, src, 1);
+        d.rubber_fit = m ? ADEM_RUBBER_FIT_CENTRE : ADEM_RUBBER_FIT_PATH;
+        adem_wheel_tracking *wt;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+        adem_wheel_tracking_info I;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+        k[m] = I.wheel_stiffness, patch[m] = I.rubber_patch_mean, sd[m] = I.rubber_patch_sd;
+        ck_assert_msg(fabs(I.rubber_patch_mean - d.patch_length) <= 0.25 * I.surface_spacing,
+                      "fit %d: patch %g m against %g (spacing %g)", m, I.rubber_patch_mean,
+                      d.patch_length, I.surface_spacing);
+        adem_wheel_tracking_destroy(wt);
+    }
+    printf("rubber fit: path k %.1f N/m (patch %.2f +- %.2f mm), centre k %.1f N/m (%.2f +- "
+           "%.2f mm)\n",
+           k[0], 1e3 * patch[0], 1e3 * sd[0], k[1], 1e3 * patch[1], 1e3 * sd[1]);
+    ck_assert_msg(k[0] != k[1], "the centre's fit is its own");
+    adem_wheel_tracking_def d;
+    small_def(&d, src, 1);
+    d.rubber_fit = (adem_rubber_fit)7;
+    adem_wheel_tracking *bad = NULL;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&bad, &d), ADEM_ERR_INVALID, "def->rubber_fit");
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 START_TEST(test_slice_mode)
 {
     /* the small box cut into an 8 mm slice between frictionless side walls: the load per
@@ -881,6 +915,7 @@ Suite *wheel_suite(void)
                  {"small_section", test_small_section},
                  {"slab_mode", test_slab_mode},
                  {"slice_mode", test_slice_mode},
+                 {"rubber_fit_centre", test_rubber_fit_centre},
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},

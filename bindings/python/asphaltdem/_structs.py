@@ -192,7 +192,7 @@ class WheelTrackingDef(_Struct):
                 ("seed", ctypes.c_uint64), ("macro", BurgersParams), ("nu", _d),
                 ("micro", BurgersMicro), ("micro_lambda", _d), ("aggregate_stiffness", _d),
                 ("aggregate_stiffness_ratio", _d), ("aggregate_friction", _d),
-                ("wheel", WheelDef), ("patch_length", _d), ("wheel_friction", _d),
+                ("wheel", WheelDef), ("patch_length", _d), ("rubber_fit", _i), ("wheel_friction", _d),
                 ("mould_friction", _d), ("minutes", _d), ("passes", _i64),
                 ("passes_per_minute", _d), ("lambda", _d), ("density_scale", _d),
                 ("raise_light_bodies", _i), ("dt", _d), ("safety", _d),

@@ -37,6 +37,7 @@ ADEM_WT_CONTACT_TYPES = 5
 
 DRIVES = {"constant": 0, "crank": 1}
 SPECIMENS = {"section": 0, "slab": 1, "slice": 2}
+RUBBER_FITS = {"path": 0, "centre": 1}
 #: adem_wheel_tracking_contact_type -> name
 CONTACT_TYPES = {0: "agg-agg", 1: "agg-mastic", 2: "mastic-mastic", 3: "wheel", 4: "mould"}
 
@@ -468,6 +469,8 @@ def tracking_def(**fields):
             continue
         if name == "specimen":
             d.specimen = _choice(SPECIMENS, v, "specimen")
+        elif name == "rubber_fit":
+            d.rubber_fit = _choice(RUBBER_FITS, v, "rubber_fit")
         elif name == "source":
             if not isinstance(v, Specimen):
                 raise TypeError("source must be an asphaltdem.Specimen or None, got %s"
@@ -504,9 +507,9 @@ class WheelTracking(Handle):
     BurgersParams or a 4-sequence), nu 0.35, micro all zero (from macro; a dict, BurgersMicro
     or 8-sequence), micro_lambda 0, aggregate_stiffness 0 N/m, aggregate_stiffness_ratio 100,
     aggregate_friction 0.5, wheel {adem_wheel_def fields to change} (the study's wheel),
-    patch_length 0.022 m, wheel_friction 0.5, mould_friction 0.5, minutes 60, passes 0,
-    passes_per_minute 42, lambda_ 50, density_scale 1, raise_light_bodies 1, dt 0 s,
-    safety 0.5, local_damping 0.7, threads 0.
+    patch_length 0.022 m, rubber_fit 'path' ('centre'), wheel_friction 0.5, mould_friction
+    0.5, minutes 60, passes 0, passes_per_minute 42, lambda_ 50, density_scale 1,
+    raise_light_bodies 1, dt 0 s, safety 0.5, local_damping 0.7, threads 0.
 
     Ownership: close() (or leaving a ``with`` block, or garbage collection) destroys the
     test and everything it made; ``world``, ``wheel`` and ``mould`` are views that belong to
@@ -568,6 +571,8 @@ class WheelTracking(Handle):
         out["source"] = self._source
         out["specimen"] = {v: k for k, v in SPECIMENS.items()}.get(out["specimen"],
                                                                   out["specimen"])
+        out["rubber_fit"] = {v: k for k, v in RUBBER_FITS.items()}.get(out["rubber_fit"],
+                                                                      out["rubber_fit"])
         out["wheel"] = _definition_dict(self._def.wheel)
         return out
 
