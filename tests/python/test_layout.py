@@ -13,7 +13,7 @@ import subprocess
 import pytest
 
 import asphaltdem
-from asphaltdem import _lib, _structs as S
+from asphaltdem import _lib, _structs as S, specimen as SP
 
 from conftest import INCLUDE_DIR
 
@@ -40,8 +40,9 @@ ADEM_DEF_VERSION = 0x41440001
 # Definition structs with a version tag of their own (wheel_tracking.h).
 TAGGED_DEF_INITS = [
     (S.WheelDef, "adem_wheel_def_init", 0x57480001),
-    (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540001),
+    (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540002),
     (S.SnapshotDef, "adem_snapshot_def_init", 0x534E0001),
+    (SP.SliceDef, "adem_slice_def_init", 0x534C0001),
 ]
 
 

@@ -203,6 +203,26 @@ def test_section(spec):
     assert spec.section_info()["is_section"] == 0
 
 
+def test_slice(spec):
+    lo, hi = spec.bounds()
+    mid = 0.5 * (lo[1] + hi[1])
+    with spec.slice(thickness=0.008) as sl:
+        slo, shi = sl.bounds()
+        assert slo[1] == pytest.approx(mid - 0.004) and shi[1] == pytest.approx(mid + 0.004)
+        st = sl.slice_stats()
+        assert st["thickness"] == 0.008 and st["normal_axis"] == 1
+        assert st["aggregates_whole"] + st["aggregates_cut"] == sl.counts["aggregates"]
+        assert st["aggregate_fraction"] + st["chip_fraction"] == \
+            pytest.approx(st["aggregate_fraction_cut"], rel=1e-9)
+        m = sl.mastic()
+        r = sl.mastic_radius
+        assert np.all(m[:, 1] - r >= slo[1] - 1e-12) and np.all(m[:, 1] + r <= shi[1] + 1e-12)
+    with pytest.raises(asphaltdem.Error, match="thickness"):
+        spec.slice(thickness=-1.0)
+    with pytest.raises(asphaltdem.Error, match="adem_specimen_slice_stats_get"):
+        spec.slice_stats()
+
+
 def test_plane_section(spec, tmp_path):
     lo, hi = spec.bounds()
     mid = 0.5 * (lo[1] + hi[1])

@@ -136,6 +136,18 @@ class PlaneSectionStats(S._Struct):
                 ("coarse_passing_se_pct", _d * MAX_SIEVES)]
 
 
+class SliceDef(S._Struct):
+    _fields_ = [("version", _u32), ("normal_axis", _i), ("position", _d), ("thickness", _d),
+                ("min_chip_volume", _d)]
+
+
+class SliceStats(S._Struct):
+    _fields_ = [("aggregates_whole", _i64), ("aggregates_cut", _i64), ("chips_dropped", _i64),
+                ("aggregate_fraction_cut", _d), ("aggregate_fraction", _d),
+                ("chip_fraction", _d), ("max_trim", _d), ("max_separation", _d),
+                ("position", _d), ("thickness", _d), ("normal_axis", _i)]
+
+
 class SpecimenConnectivity(S._Struct):
     _fields_ = [("mastic_balls", _i64), ("aggregates", _i64), ("clusters", _i64),
                 ("isolated_balls", _i64), ("largest_cluster", _i64),
@@ -155,7 +167,8 @@ class CompactDef(S._Struct):
 C_NAMES = {SpecimenDef: "adem_specimen_def", SpecimenStats: "adem_specimen_stats",
            AggregateInfo: "adem_aggregate_info", SectionInfo: "adem_section_info",
            CompactDef: "adem_compact_def", PlaneSectionDef: "adem_plane_section_def",
-           PlaneSectionStats: "adem_plane_section_stats",
+           PlaneSectionStats: "adem_plane_section_stats", SliceDef: "adem_slice_def",
+           SliceStats: "adem_slice_stats",
            SpecimenConnectivity: "adem_specimen_connectivity"}
 
 # ---------------------------------------------------------------- prototypes
@@ -192,6 +205,9 @@ _PROTOS = {
     "adem_specimen_plane_section_create": (_i, [_c_void_pp, _vp, _ptr(PlaneSectionDef)]),
     "adem_specimen_plane_section_stats_get": (_i, [_ptr(PlaneSectionStats), _vp]),
     "adem_specimen_get_section_polygon": (_i, [_vp, _i64, _c_double_p, _sz, _c_int32_p]),
+    "adem_slice_def_init": (None, [_ptr(SliceDef)]),
+    "adem_specimen_slice_create": (_i, [_c_void_pp, _vp, _ptr(SliceDef)]),
+    "adem_specimen_slice_stats_get": (_i, [_ptr(SliceStats), _vp]),
     "adem_specimen_save": (_i, [_vp, ctypes.c_char_p]),
     "adem_specimen_load": (_i, [_c_void_pp, ctypes.c_char_p]),
     "adem_specimen_aperture_compute": (_i, [_c_double_p, _c_double_p, _c_double_p, _sz]),
@@ -283,6 +299,13 @@ def default_plane_section_def(**fields):
     """The C defaults of adem_plane_section_def_init, overridden by `fields`."""
     d = PlaneSectionDef()
     lib.adem_plane_section_def_init(ctypes.byref(d))
+    return _set_fields(d, fields)
+
+
+def default_slice_def(**fields):
+    """The C defaults of adem_slice_def_init, overridden by `fields`."""
+    d = SliceDef()
+    lib.adem_slice_def_init(ctypes.byref(d))
     return _set_fields(d, fields)
 
 
@@ -503,6 +526,19 @@ class Specimen(Handle):
         call(lib.adem_specimen_plane_section_stats_get, ctypes.byref(st), self._require())
         return st.as_dict()
 
+    def slice(self, **slice_def_fields):
+        """A 3-D slice with its stones cut flat at the two faces, its mastic filled anew, as a
+        new Specimen (adem_specimen_slice_create, experimental); fields of adem_slice_def not
+        given keep the C defaults (10 mm about the middle of y)."""
+        d = default_slice_def(**slice_def_fields)
+        return Specimen._wrap(lib.adem_specimen_slice_create, self._require(), ctypes.byref(d))
+
+    def slice_stats(self):
+        """adem_slice_stats of a slice made in this process, as a dict."""
+        st = SliceStats()
+        call(lib.adem_specimen_slice_stats_get, ctypes.byref(st), self._require())
+        return st.as_dict()
+
     def section_polygon(self, index):
         """Cross-section polygon of aggregate `index` of a plane section: (n, 3) array, m."""
         p = self._require()
@@ -521,5 +557,6 @@ class Specimen(Handle):
 
 
 __all__ = ["AggregateInfo", "CompactDef", "PlaneSectionDef", "PlaneSectionStats", "SectionInfo",
-           "Specimen", "SpecimenConnectivity", "SpecimenDef", "SpecimenStats", "default_compact_def", "default_def",
-           "default_plane_section_def"]
+           "SliceDef", "SliceStats", "Specimen", "SpecimenConnectivity", "SpecimenDef",
+           "SpecimenStats", "default_compact_def", "default_def", "default_plane_section_def",
+           "default_slice_def"]
