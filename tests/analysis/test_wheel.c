@@ -372,6 +372,34 @@ END_TEST
 
 /* ---- the 3-D option ------------------------------------------------------------------------ */
 
+/* Runs the test's one pass: it settles and holds the mean load within 0.5 %. */
+static adem_wheel_tracking_pass one_pass_settles(adem_wheel_tracking *wt, const char *what)
+{
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
+    adem_wheel_tracking_pass P[1];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
+    ck_assert_int_eq(n, 1);
+    ck_assert_msg(P[0].settlement > 0.0, "%s settles: %g m", what, P[0].settlement);
+    ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "%s: mean load error %g", what,
+                  P[0].load_error_mean);
+    return P[0];
+}
+
+/* No body's centre leaves lo - margin < y < hi + margin. */
+static void bodies_inside_y(adem_wheel_tracking *wt, double lo, double hi, double margin)
+{
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    int64_t nb = adem_world_body_count(w);
+    double *x = malloc(3 * (size_t)nb * sizeof *x);
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
+    for (int64_t k = 0; k < nb; ++k)
+        ck_assert_msg(x[3 * k + 1] > lo - margin && x[3 * k + 1] < hi + margin,
+                      "body %lld left the y range: y = %g", (long long)k, x[3 * k + 1]);
+    free(x);
+}
+
 START_TEST(test_slab_mode)
 {
     /* the same small box with its 3-D mastic, run as a slab in its mould (bottom, ends, sides):
@@ -396,23 +424,8 @@ START_TEST(test_slab_mode)
     ck_assert_int_eq(I.plane_mode, 0);
     ck_assert_msg(I.wheel_load == d.wheel.load, "slab: the full load (%g N)", I.wheel_load);
     ck_assert_msg(I.bonds > 0, "slab bonded");
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
-    adem_wheel_tracking_pass P[1];
-    size_t n = 0;
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
-    ck_assert_int_eq(n, 1);
-    ck_assert_msg(P[0].settlement > 0.0, "slab settles: %g m", P[0].settlement);
-    ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "slab: mean load error %g",
-                  P[0].load_error_mean);
-    adem_world *w;
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
-    int64_t nb = adem_world_body_count(w);
-    double *x = malloc(3 * (size_t)nb * sizeof *x);
-    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
-    for (int64_t k = 0; k < nb; ++k)
-        ck_assert_msg(x[3 * k + 1] > I.lo[1] - 1e-3 && x[3 * k + 1] < I.hi[1] + 1e-3,
-                      "body %lld left the mould's sides: y = %g", (long long)k, x[3 * k + 1]);
-    free(x);
+    one_pass_settles(wt, "slab");
+    bodies_inside_y(wt, I.lo[1], I.hi[1], 1e-3);
     adem_wheel_tracking_destroy(wt);
     adem_specimen_destroy(src);
 }
@@ -479,14 +492,7 @@ START_TEST(test_slice_mode)
         size_t nm = 0;
         ADEM_OK_OR_FAIL(adem_wheel_tracking_mould_get(m, 5, &nm, wt));
         ck_assert_int_eq(nm, 5);
-        ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
-        adem_wheel_tracking_pass P[1];
-        size_t n = 0;
-        ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
-        ck_assert_int_eq(n, 1);
-        ck_assert_msg(P[0].settlement > 0.0, "slice settles: %g m", P[0].settlement);
-        ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "slice: mean load error %g",
-                      P[0].load_error_mean);
+        adem_wheel_tracking_pass P = one_pass_settles(wt, "slice");
         double Fs = 0.0;
         for (int k = 3; k < 5; ++k) {
             double F[3];
@@ -497,21 +503,15 @@ START_TEST(test_slice_mode)
             Fs += fabs(F[1]);
         }
         ck_assert_msg(Fs > 0.0, "the side walls hold the slice (%g N)", Fs);
+        bodies_inside_y(wt, I.lo[1], I.hi[1], 0.0);
         adem_world *w;
         ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
-        int64_t nb = adem_world_body_count(w);
-        double *x = malloc(3 * (size_t)nb * sizeof *x);
-        ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
-        for (int64_t k = 0; k < nb; ++k)
-            ck_assert_msg(x[3 * k + 1] > I.lo[1] && x[3 * k + 1] < I.hi[1],
-                          "body %lld left the slice: y = %g", (long long)k, x[3 * k + 1]);
-        free(x);
         hash[run] = adem_world_state_hash(w);
         if (run == 0)
             printf("slice mode: %lld bodies, %lld spheres, %lld bonds, settlement %.4f mm after a "
                    "pass, side walls %.3f N\n",
                    (long long)I.bodies, (long long)I.spheres, (long long)I.bonds,
-                   1e3 * P[0].settlement, Fs);
+                   1e3 * P.settlement, Fs);
         adem_wheel_tracking_destroy(wt);
     }
     ck_assert_msg(hash[0] == hash[1], "1 and 2 threads differ: %016llx %016llx",
