@@ -9,10 +9,14 @@
  *    bonds (adem_world_bonds_add), on the default search and the automatic skin;
  *  - the two bond sets compared as body pairs, and the mastic's connectivity
  *    (adem_specimen_connectivity_get).
+ * With --wheel instead only the connectivity of the wheel tracking test's default specimen (its plane
+ * section of the generated 300 x 60 x 50 mm box, adem_wheel_tracking_create with the default
+ * def, seed 1, read back with adem_wheel_tracking_specimen_get).
  * Times are wall-clock seconds on `threads` world threads, and the process's CPU seconds (on
  * a shared host the wall clock of a one-thread run includes what other processes took).
  *
- *   bench-bonds [threads] [--load slab.h5] [--no-before]     threads 0 = OpenMP's default */
+ *   bench-bonds [threads] [--load slab.h5] [--no-before] [--wheel]   threads 0 = OpenMP's
+ *                                                                     default */
 #include <asphaltdem/asphaltdem.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -162,6 +166,22 @@ static void bodies_free(bodies *b)
     free(b->pp), free(b->pr), free(b->mp), free(b->mr), free(b->off), free(b->cd);
 }
 
+/* The mastic's connectivity through the specimen's bonds. */
+static void print_connectivity(const char *name, const adem_specimen *s)
+{
+    adem_specimen_connectivity c;
+    CK(adem_specimen_connectivity_get(&c, s));
+    printf("%-8s mastic-mastic bonds: largest cluster %lld of %lld balls = %.2f %% (%lld "
+           "clusters, %lld balls without one); %lld of %lld aggregates bonded to it (%lld without "
+           "a mastic-aggregate bond); whole bond graph %.2f %% of the balls, %lld aggregates\n",
+           name, (long long)c.largest_cluster, (long long)c.mastic_balls,
+           100 * c.largest_cluster_fraction, (long long)c.clusters, (long long)c.isolated_balls,
+           (long long)c.aggregates_joined, (long long)c.aggregates,
+           (long long)c.aggregates_unbonded, 100 * c.joint_cluster_fraction,
+           (long long)c.joint_cluster_aggregates);
+    fflush(stdout);
+}
+
 static void run(const char *name, adem_specimen *s, int threads, int before)
 {
     adem_specimen_def d;
@@ -219,32 +239,43 @@ static void run(const char *name, adem_specimen *s, int threads, int before)
             else if (c < 0) ++only_old, ++i;
             else ++only_new, ++j;
         }
-    adem_specimen_connectivity c;
-    CK(adem_specimen_connectivity_get(&c, s));
     printf("%-8s spheres %8lld  before: bodies %6.2f s, bond_contacts x2 %7.2f s (cpu %7.2f s), "
            "%8lld bonds | after: add_to_world %6.2f s (cpu %6.2f s: bodies %.2f, bonds %.2f), "
-           "%8lld bonds (specimen %lld) | only before %zu, only after %zu | mm cluster %.1f %% of "
-           "%lld balls, %lld of %lld aggregates joined to it (%lld without a bond); whole bond "
-           "graph %.1f %%\n",
+           "%8lld bonds (specimen %lld) | only before %zu, only after %zu\n",
            name, (long long)(adem_specimen_pebble_count(s) + adem_specimen_mastic_count(s)),
            t_old_bodies, t_old, c_old, (long long)n_old, t_new, c_new, c_bodies,
            c_new - c_bodies, (long long)n_new,
-           (long long)adem_specimen_bond_count(s), only_old, only_new,
-           100 * c.largest_cluster_fraction, (long long)c.mastic_balls,
-           (long long)c.aggregates_joined, (long long)c.aggregates,
-           (long long)c.aggregates_unbonded, 100 * c.joint_cluster_fraction);
-    fflush(stdout);
+           (long long)adem_specimen_bond_count(s), only_old, only_new);
+    print_connectivity(name, s);
     free(A), free(B);
 }
 
 int main(int argc, char **argv)
 {
-    int threads = 0, before = 1;
+    int threads = 0, before = 1, wheel = 0;
     const char *load = NULL;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--load") && i + 1 < argc) load = argv[++i];
         else if (!strcmp(argv[i], "--no-before")) before = 0;
+        else if (!strcmp(argv[i], "--wheel")) wheel = 1;
         else threads = atoi(argv[i]);
+    }
+    if (wheel) {
+        adem_wheel_tracking_def wd;
+        adem_wheel_tracking_def_init(&wd);
+        wd.threads = threads;
+        adem_wheel_tracking *wt = NULL;
+        const adem_specimen *ws = NULL;
+        double t0 = now();
+        CK(adem_wheel_tracking_create(&wt, &wd));
+        CK(adem_wheel_tracking_specimen_get(&ws, wt));
+        printf("wheel tracking test built in %.1f s: its section, %lld mastic balls, %lld "
+               "aggregates, %lld bonds\n",
+               now() - t0, (long long)adem_specimen_mastic_count(ws),
+               (long long)adem_specimen_aggregate_count(ws), (long long)adem_specimen_bond_count(ws));
+        print_connectivity("wheel", ws);
+        adem_wheel_tracking_destroy(wt);
+        return 0;
     }
     adem_specimen *slab = NULL;
     double t0 = now();
