@@ -375,8 +375,12 @@ ADEM_API adem_status adem_creep_test_run(adem_creep_result *out, const adem_cree
  *  adem_creep_calibration_free()). */
 typedef struct adem_creep_calibration {
     adem_burgers_micro micro_initial;   /**< contact parameters before the correction */
-    adem_burgers_micro micro_corrected; /**< corrected contact parameters (use these in
-                                             specimens of the same lattice and ball size) */
+    adem_burgers_micro micro_corrected; /**< corrected contact parameters of this specimen:
+                                             another size or ball radius has another size
+                                             factor and misses the macro curve with them
+                                             (-24 % at twice the volume of the creep
+                                             example's cylinder); predict its parameters
+                                             with adem_creep_test_micro_predict() */
     double elastic_factor;  /**< E1 eps_elastic / sigma0 of the specimen with the initial
                                  parameters: its elastic compliance per macro 1/E1 (its
                                  Maxwell modulus is E1 / factor); the ELASTIC correction
@@ -393,6 +397,19 @@ typedef struct adem_creep_calibration {
     int iterations;         /**< fit-and-rescale iterations done */
     adem_creep_result before; /**< creep test with the initial parameters */
     adem_creep_result after;  /**< creep test with the corrected parameters */
+    double size_factor;     /**< the calibration specimen's geometric size factor (its elastic
+                                 compliance over that of the unbounded lattice of the same
+                                 contacts, from the elastic run: elastic_factor / the bulk
+                                 factor of adem_creep_test_elastic_run) */
+    adem_burgers_micro micro_bulk; /**< micro_corrected / size_factor: the corrected
+                                        parameters of the unbounded lattice (no free surface,
+                                        no platens), for balls of ball_radius.
+                                        adem_creep_test_micro_predict() turns them into the
+                                        parameters of another specimen (another size or ball
+                                        radius) */
+    double ball_radius;     /**< the calibration's ball radius, m (def->ball_radius) */
+    double lambda;          /**< the time scaling the corrections were fitted at (def->lambda) */
+    double height;          /**< the calibration specimen's height, m (after.height) */
 } adem_creep_calibration;
 
 /** Frees the results inside a calibration and zeroes it. NULL is a no-op. */
@@ -421,6 +438,124 @@ ADEM_API void adem_creep_calibration_free(adem_creep_calibration *cal);
 ADEM_API adem_status adem_creep_test_calibrate(adem_creep_calibration *out,
                                                const adem_creep_test_def *def,
                                                adem_creep_progress_fn progress, void *user);
+
+/* ---------------------------------------------------------------------------------------- */
+/* Experimental: the elastic stage alone, and the pieces of the specimen's size effect       */
+/* The fields and the split of the elastic factor below may change in a minor release.      */
+/* ---------------------------------------------------------------------------------------- */
+
+/**
+ * Result of adem_creep_test_elastic_run(): the elastic run of a creep test's specimen and
+ * the pieces of its elastic factor (output only; no arrays to free).
+ *
+ * The factor splits exactly into four pieces, factor = bulk_factor x area_ratio x
+ * surface_factor x end_factor:
+ *  - bulk_factor: E1 over the modulus of the unbounded FCC lattice of the contacts along a
+ *    cube axis (closed form, see adem_creep_test_elastic_run);
+ *  - area_ratio = area / lattice_area: the nominal stress over the stress on the lattice's
+ *    own cross-section;
+ *  - surface_factor = gauge strain of the specimen / that of the unbounded lattice under the
+ *    stress on lattice_area: what the free lateral surface, with its balls' missing bonds,
+ *    adds;
+ *  - end_factor = strain / gauge_strain: the platen contacts and the end layers against the
+ *    gauge length in the middle.
+ */
+typedef struct adem_creep_elastic_result {
+    double strain;         /**< platen displacement / height in the steady state, as in the
+                                calibration's elastic run (adem_creep_calibration.elastic_strain) */
+    double factor;         /**< E1 strain / stress: the elastic factor (the calibration's
+                                elastic_factor) */
+    double gauge_strain;   /**< axial strain between the layers gauge_layer[0] and
+                                gauge_layer[1] (their mean displacement along z over their
+                                distance) */
+    int64_t gauge_layer[2];/**< the gauge's lattice layers (0 = the bottom layer): a quarter of
+                                the layers in from each end */
+    double bulk_factor;    /**< E1 / the bulk lattice's modulus (see above) */
+    double size_factor;    /**< factor / bulk_factor = area_ratio x surface_factor x end_factor:
+                                the specimen's elastic compliance over the unbounded lattice's
+                                (the geometric size effect; 1 for an unbounded specimen). It
+                                does not depend on the magnitude of the contact parameters,
+                                only on the geometry in units of r, K_ms / K_mn and the
+                                platen model */
+    double area;           /**< nominal area pi (diameter/2)^2, m^2 */
+    double lattice_area;   /**< the lattice's cross-section: balls / layers x 4 r^2 (a site of
+                                a (001) layer holds 4 r^2 of it), m^2 */
+    double area_ratio;     /**< area / lattice_area */
+    double surface_factor; /**< see above */
+    double end_factor;     /**< see above */
+    double height;         /**< specimen height (top of the highest balls), m */
+    int64_t balls;         /**< mastic balls */
+    int64_t bonds;         /**< bonds made */
+    int64_t layers;        /**< lattice layers along z */
+    int64_t end_balls[2];  /**< balls of the bottom and of the top layer (the platen contacts) */
+    int64_t surface_balls; /**< balls with one of their 12 lattice neighbours outside the
+                                cylinder's radius (the lateral surface) */
+    int64_t steps;         /**< DEM steps */
+    double wall_seconds;   /**< wall-clock time of the run, s */
+} adem_creep_elastic_result;
+
+/**
+ * Runs the elastic stage of adem_creep_test_calibrate() alone on the specimen of `def` (the
+ * contact parameters of def->micro, or converted from def->macro; their Maxwell springs
+ * only: C_m = K_k = INFINITY; run until the platen strain changes by less than 1e-5
+ * relative over a wave period) and splits its elastic factor into its pieces (see
+ * adem_creep_elastic_result).
+ *
+ * Bulk factor. Under a uniform strain every ball of an unbounded FCC lattice stays in
+ * equilibrium without rotating (each site is a centre of symmetry), so its moduli follow
+ * from the bond springs: with k_n, k_s the normal and shear springs of a bond of length
+ * d = 2r and b = k_s / k_n, C11 = sqrt(2) (k_n + k_s) / d and C12 = sqrt(2) (k_n - k_s) / (2 d),
+ * and the modulus along a cube axis is E = (C11 - C12)(C11 + 2 C12) / (C11 + C12)
+ * = 2 sqrt(2) k_n (1 + 3b) / ((3 + b) d); bulk_factor = E1 / E with the Maxwell springs.
+ * With the Liu/Dai/You conversion (k_n = E1 d, b = 1 / (2 (1 + nu))) it is
+ * (3 + b) / (2 sqrt(2) (1 + 3b)), 0.564 at nu = 0.35.
+ *
+ * @return ADEM_OK; ADEM_ERR_NULL; ADEM_ERR_UNINIT; ADEM_ERR_INVALID (as adem_creep_test_run;
+ *         also fewer than 3 layers); ADEM_ERR_NOMEM; ADEM_ERR_UNSTABLE; ADEM_ERR_CALLBACK;
+ *         ADEM_ERR_NOT_CONVERGED (no steady strain in 200 wave periods)
+ */
+ADEM_API adem_status adem_creep_test_elastic_run(adem_creep_elastic_result *out,
+                                                 const adem_creep_test_def *def,
+                                                 adem_creep_progress_fn progress, void *user);
+
+/**
+ * Predicts the contact parameters with which the specimen of `def` follows the macro creep
+ * curve, from a calibration on another specimen (adem_creep_test_calibrate): `*out` =
+ * cal->micro_bulk x (def->ball_radius / cal->ball_radius) x the size factor of def's
+ * specimen, and `*lambda` = cal->lambda x cal->height / the height of def's specimen, the
+ * time scaling to run it at. The calibration's fields read are micro_bulk, ball_radius,
+ * lambda and height only (a caller may fill a zeroed struct with saved values).
+ *
+ * Why it predicts. Every contact of the specimen, the platen contacts included, has the same
+ * Burger's time function (the corrections scale the normal and shear parameters of an
+ * element together), so by the correspondence principle the quasi-static creep compliance of
+ * any specimen of the lattice is that of the unbounded lattice times the specimen's elastic
+ * size factor, which an elastic run of def's specimen measures (adem_creep_test_elastic_run
+ * with the radius-scaled bulk parameters; `*size_factor` gets it). The ball radius enters as
+ * the conversion's length: every contact parameter of a lattice of given moduli is
+ * proportional to the ball diameter (as in adem_burgers_micro_from_macro). The fit-and-rescale
+ * also absorbs the inertial lag of the calibration run, which lasts about a wave period of
+ * the specimen times lambda; at the same moduli the wave period is proportional to the
+ * height, so `*lambda` keeps that lag, in physical time, the calibration's (at the
+ * calibration's own lambda a cylinder of 4 times the volume misses the macro curve by 3.1 %
+ * at t = 6 s, by 0.9 % at the scaled lambda: tests/bench/README.md, "Creep calibration").
+ * The ball radius alone changes neither.
+ *
+ * @param out          receives the predicted parameters, physical (zeroed on failure)
+ * @param lambda       receives the time scaling to run def's specimen at (may be NULL)
+ * @param size_factor  receives the size factor of def's specimen (may be NULL)
+ * @param def          the specimen and test (its `micro` and `lambda` are not used)
+ * @param cal          the calibration (micro_bulk: all eight parameters, K_m > 0 finite, K_k
+ *                     > 0 or INFINITY, C_m > 0 or INFINITY, C_k >= 0 finite; ball_radius,
+ *                     height > 0 finite; lambda finite >= 1)
+ * @return as adem_creep_test_elastic_run(); ADEM_ERR_NULL for a NULL `cal`; ADEM_ERR_INVALID
+ *         for a field of `cal` out of range
+ */
+ADEM_API adem_status adem_creep_test_micro_predict(adem_burgers_micro *out, double *lambda,
+                                                   double *size_factor,
+                                                   const adem_creep_test_def *def,
+                                                   const adem_creep_calibration *cal,
+                                                   adem_creep_progress_fn progress, void *user);
 
 #ifdef __cplusplus
 }

@@ -64,7 +64,8 @@ static int micro_is_zero(const adem_burgers_micro *m)
            m->C_ms == 0 && m->K_ks == 0 && m->C_ks == 0;
 }
 
-static adem_status check_micro(const adem_burgers_micro *m, const char *fn)
+/* `what` names the parameters in the message: "def->micro" or the argument's name */
+static adem_status check_micro(const adem_burgers_micro *m, const char *fn, const char *what)
 {
     const double v[8] = {m->K_mn, m->C_mn, m->K_kn, m->C_kn, m->K_ms, m->C_ms, m->K_ks, m->C_ks};
     static const char *name[8] = {"K_mn", "C_mn", "K_kn", "C_kn", "K_ms", "C_ms", "K_ks", "C_ks"};
@@ -75,9 +76,9 @@ static adem_status check_micro(const adem_burgers_micro *m, const char *fn)
                                    : (v[k] > 0.0 && !isnan(v[k]) && (may_be_inf || isfinite(v[k])));
         if (!ok)
             return adem_fail(ADEM_ERR_INVALID,
-                             "%s: def->micro.%s = %g is out of range (springs "
+                             "%s: %s.%s = %g is out of range (springs "
                              "> 0, K_k may be INFINITY; C_m > 0 or INFINITY; C_k >= 0)",
-                             fn, name[k], v[k]);
+                             fn, what, name[k], v[k]);
     }
     return ADEM_OK;
 }
@@ -124,7 +125,7 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
     if (!(isfinite(def->nu) && def->nu > -1.0 && def->nu < 0.5))
         return adem_fail(ADEM_ERR_INVALID, "%s: def->nu = %g must be in (-1, 0.5)", fn, def->nu);
     if (!micro_is_zero(&def->micro)) {
-        adem_status st = check_micro(&def->micro, fn);
+        adem_status st = check_micro(&def->micro, fn, "def->micro");
         if (st) return st;
     }
     if (def->wall_model != ADEM_CREEP_WALL_BURGERS && def->wall_model != ADEM_CREEP_WALL_LINEAR)
@@ -227,6 +228,7 @@ typedef struct run_spec {
     int elastic;              /* 1: Maxwell springs only, run until steady */
     adem_creep_stage stage;
     int run;
+    adem_creep_elastic_result *el; /* elastic run: its pieces (may be NULL) */
 } run_spec;
 
 typedef struct run_ctx {
@@ -285,6 +287,85 @@ static adem_status make_burgers(adem_contact_model **out, const adem_burgers_mic
     bd.friction = friction;
     bd.tension_mode = ADEM_TENSION_BONDED;
     return adem_contact_model_burgers_create(out, &bd);
+}
+
+/* E1 / the modulus along a cube axis of the unbounded FCC lattice of bonds k_n = K_mn,
+ * k_s = K_ms of length 2r (experiment.h, adem_creep_test_elastic_run). */
+static double bulk_factor(const adem_creep_test_def *def, const adem_burgers_micro *m)
+{
+    const double d = 2.0 * def->ball_radius, b = m->K_ms / m->K_mn;
+    return def->macro.E1 * d * (3.0 + b) / (2.0 * sqrt(2.0) * m->K_mn * (1.0 + 3.0 * b));
+}
+
+/* Is the lattice site at (x, y) outside the cylinder of ball centres (lattice())? */
+static int site_outside(const adem_creep_test_def *def, double x, double y)
+{
+    const double r = def->ball_radius, R = 0.5 * def->diameter - r, tol = 1e-9 * r;
+    return x * x + y * y > R * R + tol * R;
+}
+
+/* The pieces of the elastic factor from the steady state of the elastic run (world `w`, its
+ * nb balls from `first`, created at `pos`): per-layer mean displacements, the lattice's
+ * cross-section, the end and surface counts. */
+static adem_status elastic_pieces(const adem_creep_test_def *def, const adem_burgers_micro *m,
+                                  adem_world *w, int64_t first, const double *pos, size_t nb,
+                                  double eps, double height, adem_creep_elastic_result *el)
+{
+    const double r = def->ball_radius, h = sqrt(2.0) * r, R = 0.5 * def->diameter;
+    long nk = 0;
+    for (size_t i = 0; i < nb; ++i) {
+        long k = lround((pos[3 * i + 2] - r) / h);
+        if (k > nk) nk = k;
+    }
+    if (nk < 2)
+        return adem_fail(ADEM_ERR_INVALID, "the cylinder %g x %g m has %ld layers of balls of "
+                                           "radius %g m (the gauge needs at least 3)",
+                         def->diameter, def->height, nk + 1, r);
+    double *x = malloc(3 * nb * sizeof *x), *uz = calloc((size_t)nk + 1, sizeof *uz);
+    int64_t *cnt = calloc((size_t)nk + 1, sizeof *cnt);
+    adem_status st = ADEM_OK;
+    if (!x || !uz || !cnt) {
+        st = adem_fail(ADEM_ERR_NOMEM, "out of memory for %zu balls", nb);
+        goto done;
+    }
+    if ((st = adem_world_get_state(w, ADEM_STATE_POSITION, first, (int64_t)nb, x, 3 * nb)))
+        goto done;
+    int64_t surface = 0;
+    /* the 12 nearest neighbours of a site, in lattice steps h: (+-1, +-1, 0) and its turns */
+    static const int nbr[12][3] = {{1, 1, 0},  {1, -1, 0},  {-1, 1, 0},  {-1, -1, 0},
+                                   {1, 0, 1},  {1, 0, -1},  {-1, 0, 1},  {-1, 0, -1},
+                                   {0, 1, 1},  {0, 1, -1},  {0, -1, 1},  {0, -1, -1}};
+    for (size_t i = 0; i < nb; ++i) {
+        long k = lround((pos[3 * i + 2] - r) / h);
+        uz[k] += x[3 * i + 2] - pos[3 * i + 2];
+        cnt[k]++;
+        for (int q = 0; q < 12; ++q)
+            if (site_outside(def, pos[3 * i] + nbr[q][0] * h, pos[3 * i + 1] + nbr[q][1] * h)) {
+                ++surface;
+                break;
+            }
+    }
+    const long k1 = nk / 4, k2 = nk - k1;
+    const double eg = -(uz[k2] / (double)cnt[k2] - uz[k1] / (double)cnt[k1]) / ((double)(k2 - k1) * h);
+    el->strain = eps;
+    el->factor = def->macro.E1 * eps / def->stress;
+    el->gauge_strain = eg;
+    el->gauge_layer[0] = k1, el->gauge_layer[1] = k2;
+    el->bulk_factor = bulk_factor(def, m);
+    el->size_factor = el->factor / el->bulk_factor;
+    el->area = PI * R * R;
+    el->lattice_area = (double)nb / (double)(nk + 1) * 4.0 * r * r;
+    el->area_ratio = el->area / el->lattice_area;
+    el->surface_factor = def->macro.E1 * eg / def->stress / (el->bulk_factor * el->area_ratio);
+    el->end_factor = eps / eg;
+    el->height = height;
+    el->balls = (int64_t)nb;
+    el->layers = nk + 1;
+    el->end_balls[0] = cnt[0], el->end_balls[1] = cnt[nk];
+    el->surface_balls = surface;
+done:
+    free(x), free(uz), free(cnt);
+    return st;
 }
 
 #define TRY(call)                                                                                  \
@@ -421,6 +502,7 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
             goto done;
         }
         *elastic_strain = eps;
+        if (spec->el) TRY(elastic_pieces(def, &m, w, first, pos, nb, eps, height, spec->el));
     } else {
         c.duration = def->duration;
         c.every = (int64_t)(def->duration / lambda / dt / 50.0) + 1;
@@ -453,6 +535,13 @@ static adem_status run_dem(const adem_creep_test_def *def, const run_spec *spec,
                 }
             }
         }
+    }
+    if (spec->el) {
+        adem_world_stats ws;
+        adem_world_get_stats(w, &ws);
+        spec->el->bonds = nbond;
+        spec->el->steps = ws.steps;
+        spec->el->wall_seconds = wall_clock() - c.t0_wall;
     }
     if (out) {
         adem_world_stats ws;
@@ -670,13 +759,77 @@ adem_status adem_creep_test_calibrate(adem_creep_calibration *out, const adem_cr
     for (int k = 0; k < 4; ++k)
         out->scale[k] = f[k];
     out->micro_corrected = scaled(&m0, f);
+    out->size_factor = f_el / bulk_factor(def, &m0);
+    const double gb[4] = {1.0 / out->size_factor, 1.0 / out->size_factor, 1.0 / out->size_factor,
+                          1.0 / out->size_factor};
+    out->micro_bulk = scaled(&out->micro_corrected, gb);
+    out->ball_radius = def->ball_radius;
+    out->lambda = def->lambda;
     spec.micro = out->micro_corrected;
     spec.stage = ADEM_CREEP_STAGE_CREEP;
     spec.run = run++;
     if ((st = creep_run(def, &spec, &out->after, progress, user))) goto fail;
     if (fit_curve(def, &out->after, &fr) == ADEM_OK) out->fit_after = fr.params;
+    out->height = out->after.height;
     return ADEM_OK;
 fail:
     adem_creep_calibration_free(out);
     return adem_fail_in(st, __func__);
+}
+
+adem_status adem_creep_test_elastic_run(adem_creep_elastic_result *out,
+                                        const adem_creep_test_def *def,
+                                        adem_creep_progress_fn progress, void *user)
+{
+    ADEM_CHECK_NULL(out);
+    memset(out, 0, sizeof *out);
+    ADEM_CHECK_NULL(def);
+    adem_status st = check_def(def, __func__);
+    if (st) return st;
+    run_spec es = {.elastic = 1, .stage = ADEM_CREEP_STAGE_ELASTIC, .run = 0, .el = out};
+    if ((st = initial_micro(def, &es.micro))) return adem_fail_in(st, __func__);
+    double eps = 0.0;
+    st = run_dem(def, &es, NULL, 0, NULL, &eps, progress, user);
+    if (st) memset(out, 0, sizeof *out);
+    return adem_fail_in(st, __func__);
+}
+
+adem_status adem_creep_test_micro_predict(adem_burgers_micro *out, double *lambda,
+                                          double *size_factor, const adem_creep_test_def *def,
+                                          const adem_creep_calibration *cal,
+                                          adem_creep_progress_fn progress, void *user)
+{
+    ADEM_CHECK_NULL(out);
+    memset(out, 0, sizeof *out);
+    if (lambda) *lambda = NAN;
+    if (size_factor) *size_factor = NAN;
+    ADEM_CHECK_NULL(def);
+    ADEM_CHECK_NULL(cal);
+    adem_status st = check_def(def, __func__);
+    if (st) return st;
+    if ((st = check_micro(&cal->micro_bulk, __func__, "cal->micro_bulk"))) return st;
+    if (!adem_pos(cal->ball_radius) || !adem_pos(cal->height))
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: cal->ball_radius = %g m and cal->height = %g m must be finite and "
+                         "> 0",
+                         __func__, cal->ball_radius, cal->height);
+    if (!(isfinite(cal->lambda) && cal->lambda >= 1.0))
+        return adem_fail(ADEM_ERR_INVALID, "%s: cal->lambda = %g must be finite and >= 1",
+                         __func__, cal->lambda);
+    /* the conversion's length: the same moduli on balls of def's radius */
+    const double L = def->ball_radius / cal->ball_radius, lf[4] = {L, L, L, L};
+    adem_burgers_micro m = scaled(&cal->micro_bulk, lf);
+    if ((st = check_micro(&m, __func__, "cal->micro_bulk x def->ball_radius / cal->ball_radius")))
+        return st;
+    adem_creep_elastic_result el;
+    memset(&el, 0, sizeof el);
+    run_spec es = {.micro = m, .elastic = 1, .stage = ADEM_CREEP_STAGE_ELASTIC, .el = &el};
+    double eps = 0.0;
+    if ((st = run_dem(def, &es, NULL, 0, NULL, &eps, progress, user)))
+        return adem_fail_in(st, __func__);
+    const double g[4] = {el.size_factor, el.size_factor, el.size_factor, el.size_factor};
+    *out = scaled(&m, g);
+    if (lambda) *lambda = fmax(1.0, cal->lambda * cal->height / el.height);
+    if (size_factor) *size_factor = el.size_factor;
+    return ADEM_OK;
 }

@@ -664,6 +664,236 @@ START_TEST(test_creep_output_callback)
 }
 END_TEST
 
+/* ---- the size effect and the prediction of other specimens ------------------------------ */
+
+/* The closed form of adem_creep_test_elastic_run's bulk factor, checked on the lattice itself:
+ * a block of the creep test's FCC lattice (cube axes along x, y, z, bond length d = 2r),
+ * every ball held and moved along the affine field of uniaxial stress along z (eps_zz =
+ * -1e-4, eps_xx = eps_yy = nu 1e-4 with nu = (1 - b) / (3 + b)) over 100 steps, normal and
+ * shear springs k_n, k_s = b k_n. Then an interior ball is in equilibrium, a top-layer ball
+ * carries sigma_zz 4 r^2 (a (001) layer holds a site per 4 r^2) with sigma_zz = E eps_zz and
+ * E = 2 sqrt(2) k_n (1 + 3b) / ((3 + b) d), and a ball of an x face carries no x force
+ * (sigma_xx = 0: that is what fixes nu). Tolerance 1e-3: the bonds turn by O(eps) and the
+ * incremental shear springs see the geometry change at O(eps) of the force. */
+START_TEST(test_fcc_bulk_modulus)
+{
+    const double r = 5e-4, h = sqrt(2.0) * r, kn = 1e5, b = 1.0 / 2.7, ks = b * kn;
+    const int N = 10; /* sites (i, j, k) in [0, N)^3 with i + j + k even */
+    const double E = 2.0 * sqrt(2.0) * kn * (1.0 + 3.0 * b) / ((3.0 + b) * 2.0 * r);
+    const double nu = (1.0 - b) / (3.0 + b);
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    wd.gravity[2] = 0.0, wd.threads = 1;
+    for (int q = 0; q < 3; ++q)
+        wd.lo[q] = -0.005, wd.hi[q] = 0.015;
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    adem_material_def md;
+    adem_material_def_init(&md);
+    int32_t mat;
+    ADEM_OK_OR_FAIL(adem_world_add_material(w, &md, &mat));
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    bd.K_mn = kn, bd.C_mn = INFINITY, bd.K_kn = INFINITY, bd.C_kn = 0.0;
+    bd.K_ms = ks, bd.C_ms = INFINITY, bd.K_ks = INFINITY, bd.C_ks = 0.0;
+    adem_contact_model *m;
+    ADEM_OK_OR_FAIL(adem_contact_model_burgers_create(&m, &bd));
+    ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, mat, mat, m));
+    adem_contact_model_destroy(m);
+    int idx[N * N * N][3];
+    double x[3 * N * N * N], rad[N * N * N];
+    int n = 0;
+    for (int k = 0; k < N; ++k)
+        for (int j = 0; j < N; ++j)
+            for (int i = 0; i < N; ++i) {
+                if ((i + j + k) % 2) continue;
+                idx[n][0] = i, idx[n][1] = j, idx[n][2] = k;
+                x[3 * n] = i * h, x[3 * n + 1] = j * h, x[3 * n + 2] = k * h, rad[n] = r;
+                ++n;
+            }
+    int64_t first, nb = 0;
+    ADEM_OK_OR_FAIL(adem_world_add_balls(w, mat, (size_t)n, x, rad, &first));
+    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, mat, mat, 1e-9, &nb));
+    const double ezz = -1e-4, exx = -nu * ezz, T = 1e-3;
+    const int steps = 100;
+    double *v = calloc(3 * (size_t)n, sizeof *v), *f = calloc(3 * (size_t)n, sizeof *f);
+    ck_assert_ptr_nonnull(v);
+    ck_assert_ptr_nonnull(f);
+    for (int q = 0; q < n; ++q) {
+        v[3 * q] = exx / T * x[3 * q], v[3 * q + 1] = exx / T * x[3 * q + 1];
+        v[3 * q + 2] = ezz / T * x[3 * q + 2];
+        ADEM_OK_OR_FAIL(adem_world_set_fixed(w, first + q, 1));
+    }
+    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, first, n, v));
+    adem_integrator_def id;
+    adem_integrator_def_init(&id);
+    id.dt = T / steps;
+    adem_integrator *it;
+    ADEM_OK_OR_FAIL(adem_integrator_create(&it, w, &id));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, steps, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_FORCE, first, n, f, 3 * (size_t)n));
+    const double want = -E * ezz * 4.0 * r * r;
+    double worst_top = 0.0, worst_side = 0.0, worst_inside = 0.0;
+    int tops = 0;
+    for (int q = 0; q < n; ++q) {
+        int inner_xy = idx[q][0] >= 2 && idx[q][0] < N - 2 && idx[q][1] >= 2 && idx[q][1] < N - 2;
+        int inner_z = idx[q][2] >= 2 && idx[q][2] < N - 2;
+        if (idx[q][2] == N - 1 && inner_xy) {
+            worst_top = fmax(worst_top, fabs(f[3 * q + 2] / want - 1.0));
+            worst_side = fmax(worst_side, hypot(f[3 * q], f[3 * q + 1]) / want);
+            ++tops;
+        }
+        if (idx[q][0] == N - 1 && inner_z && idx[q][1] >= 2 && idx[q][1] < N - 2)
+            worst_side = fmax(worst_side, fabs(f[3 * q]) / want);
+        if (inner_xy && inner_z)
+            worst_inside = fmax(worst_inside, hypot(hypot(f[3 * q], f[3 * q + 1]), f[3 * q + 2]) /
+                                                  want);
+    }
+    fprintf(stderr,
+            "analysis: FCC bulk modulus: %d balls, %lld bonds; top-layer traction within %.2e "
+            "of sigma_zz 4 r^2 (%d balls), side / interior forces %.2e / %.2e of it\n",
+            n, (long long)nb, worst_top, tops, worst_side, worst_inside);
+    ck_assert_int_gt(tops, 10);
+    ck_assert_msg(worst_top < 1e-3, "top-layer traction off by %.3e relative", worst_top);
+    ck_assert_msg(worst_side < 1e-3, "side / lateral traction %.3e of the axial one", worst_side);
+    ck_assert_msg(worst_inside < 1e-3, "interior force %.3e of the axial traction", worst_inside);
+    /* the creep test's bulk factor is E1 / E for its contacts */
+    adem_creep_test_def d;
+    adem_creep_test_def_init(&d);
+    d.diameter = 0.008, d.height = 0.008, d.ball_radius = r, d.threads = 1;
+    d.micro = elastic_micro(kn, ks);
+    adem_creep_elastic_result el;
+    ADEM_OK_OR_FAIL(adem_creep_test_elastic_run(&el, &d, NULL, NULL));
+    ADEM_ASSERT_REL(el.bulk_factor, d.macro.E1 / E, 1e-12, "the closed form");
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+    free(v), free(f);
+}
+END_TEST
+
+START_TEST(test_creep_size_factor)
+{
+    /* The elastic run's pieces: their product is the elastic factor; the counts are those of
+     * the independent lattice (lattice_make); the factor is that of the calibration's
+     * elastic run; the geometry in units of r is all that matters: radius 2.5 mm instead of
+     * 1 mm at the same D / d, H / d gives the same factors to the 1e-5 steady-state test of
+     * the run (masses and stiffnesses change, the statics do not); every spring times 4
+     * leaves the size factor alone and quarters the strain (to the geometric nonlinearity). The size factor of this 10 x 15
+     * mm cylinder (D / d = 5; tests/bench/README.md, "Creep calibration": 2.53, falling to
+     * 1.19 at D / d = 28) lies far above 1 and above that of a larger one. */
+    adem_creep_test_def d;
+    adem_creep_test_def_init(&d);
+    d.diameter = 0.010, d.height = 0.015, d.threads = 1;
+    adem_creep_elastic_result a, b, c, e;
+    ADEM_OK_OR_FAIL(adem_creep_test_elastic_run(&a, &d, NULL, NULL));
+    lattice L;
+    lattice_make(&L, d.diameter, d.height, d.ball_radius);
+    ck_assert_int_eq(a.balls, (int64_t)L.n);
+    ck_assert_int_eq(a.bonds, (int64_t)L.nb);
+    lattice_free(&L);
+    ADEM_ASSERT_REL(a.bulk_factor * a.area_ratio * a.surface_factor * a.end_factor, a.factor,
+                    1e-12, "the pieces multiply to the factor");
+    ADEM_ASSERT_REL(a.size_factor * a.bulk_factor, a.factor, 1e-12, "size factor");
+    ADEM_ASSERT_REL(a.bulk_factor, (3.0 + 1.0 / 2.7) / (2.0 * sqrt(2.0) * (1.0 + 3.0 / 2.7)),
+                    1e-12, "Liu/Dai/You at nu = 0.35");
+    ADEM_ASSERT_REL(a.area, PI * 0.005 * 0.005, 1e-12, "nominal area");
+    ADEM_ASSERT_REL(a.lattice_area * (double)a.layers, (double)a.balls * 4e-6, 1e-12,
+                    "4 r^2 a site of a layer");
+    ck_assert_int_eq(a.end_balls[0] + a.end_balls[1] > 0, 1);
+    ck_assert(a.surface_balls > 0 && a.surface_balls < a.balls);
+    ck_assert(a.gauge_layer[0] > 0 && a.gauge_layer[1] < a.layers - 1);
+    ck_assert(a.surface_factor > 1.0 && a.end_factor > 1.0);
+    adem_creep_calibration cal;
+    adem_creep_test_def q = d;
+    q.duration = 10.0, q.n_output = 4, q.error_from = 1.0, q.lambda = 4000.0;
+    q.correction = ADEM_CREEP_CORRECT_ELASTIC;
+    ADEM_OK_OR_FAIL(adem_creep_test_calibrate(&cal, &q, NULL, NULL));
+    ck_assert(cal.elastic_factor == a.factor && cal.elastic_strain == a.strain);
+    ck_assert(cal.size_factor == a.size_factor);
+    ck_assert(cal.ball_radius == q.ball_radius && cal.lambda == q.lambda);
+    ck_assert(cal.height == cal.after.height && cal.height == a.height);
+    ADEM_ASSERT_REL(cal.micro_bulk.C_kn * cal.size_factor, cal.micro_corrected.C_kn, 1e-14,
+                    "micro_bulk = micro_corrected / size factor");
+    adem_creep_calibration_free(&cal);
+    adem_creep_test_def d2 = d;
+    d2.ball_radius = 2.5e-3, d2.diameter = 0.025, d2.height = 0.0375;
+    ADEM_OK_OR_FAIL(adem_creep_test_elastic_run(&b, &d2, NULL, NULL));
+    ck_assert_int_eq(b.balls, a.balls);
+    ADEM_ASSERT_REL(b.factor, a.factor, 1e-4, "scale invariance");
+    ADEM_ASSERT_REL(b.surface_factor, a.surface_factor, 1e-4, "scale invariance");
+    ADEM_ASSERT_REL(b.end_factor, a.end_factor, 1e-4, "scale invariance");
+    adem_creep_test_def d3 = d;
+    d3.micro = elastic_micro(4e5, 4e5 / 2.7); /* 4 x the Liu/Dai/You springs */
+    ADEM_OK_OR_FAIL(adem_creep_test_elastic_run(&c, &d3, NULL, NULL));
+    /* to the geometric nonlinearity, O(strain): 1.9e-3 against 4.7e-4 here */
+    ADEM_ASSERT_REL(c.size_factor, a.size_factor, 2e-3, "independent of the magnitude");
+    ADEM_ASSERT_REL(c.strain, 0.25 * a.strain, 2e-3, "linear");
+    adem_creep_test_def d4 = d;
+    d4.diameter = 0.016, d4.height = 0.024;
+    ADEM_OK_OR_FAIL(adem_creep_test_elastic_run(&e, &d4, NULL, NULL));
+    fprintf(stderr,
+            "analysis: size factor, D/d 5: %.4f (area %.4f surface %.4f ends %.4f), radius x "
+            "2.5: %.6f / %.6f; D/d 8: %.4f; bulk factor %.4f\n",
+            a.size_factor, a.area_ratio, a.surface_factor, a.end_factor, b.factor, a.factor,
+            e.size_factor, a.bulk_factor);
+    ck_assert(a.size_factor > 2.0 && e.size_factor < a.size_factor && e.size_factor > 1.0);
+}
+END_TEST
+
+START_TEST(test_creep_size_prediction)
+{
+    /* The calibration on one cylinder predicts others (issue 14 item 4, on a short test): fit
+     * and rescale on 10 x 15 mm (D / d = 5), then adem_creep_test_micro_predict from its bulk
+     * parameters for a cylinder of twice its volume and for balls of 0.75 mm in the same
+     * cylinder (D / d = 6.7), each run at the predicted lambda (the calibration's x its
+     * height / the specimen's); each must follow the macro curve within 3 % over t >= 5 s. The
+     * corrected parameters carried over unchanged (times the radius ratio: the conversion's
+     * length) miss by far more: this is what the size factor is for. The long test (1800 s,
+     * 2 and 4 times the volume of the creep example's cylinder) is bench-creep-transfer. */
+    adem_creep_test_def d;
+    adem_creep_test_def_init(&d);
+    d.diameter = 0.010, d.height = 0.015;
+    d.macro = MASTIC;
+    d.duration = 60.0, d.lambda = 4000.0, d.n_output = 16, d.error_from = 5.0;
+    d.threads = 1;
+    adem_creep_calibration cal;
+    ADEM_OK_OR_FAIL(adem_creep_test_calibrate(&cal, &d, NULL, NULL));
+    ck_assert_msg(cal.after.max_rel_error <= 0.02, "in sample: %.4f", cal.after.max_rel_error);
+    for (int c = 0; c < 2; ++c) {
+        adem_creep_test_def e = d;
+        if (c == 0)
+            e.diameter *= cbrt(2.0), e.height *= cbrt(2.0);
+        else
+            e.ball_radius = 0.75e-3;
+        const double L = e.ball_radius / d.ball_radius;
+        e.micro = cal.micro_corrected;
+        double *v = &e.micro.K_mn;
+        for (int k = 0; k < 8; ++k)
+            v[k] *= L;
+        adem_creep_result same, pred;
+        ADEM_OK_OR_FAIL(adem_creep_test_run(&same, &e, NULL, NULL));
+        double g = 0.0, lambda = 0.0;
+        ADEM_OK_OR_FAIL(adem_creep_test_micro_predict(&e.micro, &lambda, &g, &e, &cal, NULL,
+                                                      NULL));
+        ADEM_ASSERT_REL(e.micro.K_mn, cal.micro_bulk.K_mn * L * g, 1e-14, "bulk x L x size");
+        ADEM_ASSERT_REL(lambda, d.lambda * cal.height / same.height, 1e-14, "lambda x H");
+        e.lambda = lambda;
+        ADEM_OK_OR_FAIL(adem_creep_test_run(&pred, &e, NULL, NULL));
+        fprintf(stderr,
+                "analysis: size prediction, %s (%lld balls, size factor %.4f against %.4f): "
+                "max error %.4f predicted, %.4f with the calibration's parameters\n",
+                c == 0 ? "2 x volume" : "r = 0.75 mm", (long long)pred.balls, g,
+                cal.size_factor, pred.max_rel_error, same.max_rel_error);
+        ck_assert_msg(pred.max_rel_error <= 0.03, "predicted: max error %.4f > 3 %%",
+                      pred.max_rel_error);
+        ck_assert_msg(same.max_rel_error > 0.05, "carried over: %.4f", same.max_rel_error);
+        adem_creep_result_free(&same);
+        adem_creep_result_free(&pred);
+    }
+    adem_creep_calibration_free(&cal);
+}
+END_TEST
+
 /* ---- bad input --------------------------------------------------------------------------- */
 
 START_TEST(test_servo_bad_input)
@@ -844,6 +1074,9 @@ Suite *analysis_suite(void)
         {"time_scaling", test_time_scaling, 300},
         {"creep_threads_identical", test_creep_threads_identical, 300},
         {"creep_output_callback", test_creep_output_callback, 120},
+        {"fcc_bulk_modulus", test_fcc_bulk_modulus, 60},
+        {"creep_size_factor", test_creep_size_factor, 120},
+        {"creep_size_prediction", test_creep_size_prediction, 120},
         {"servo_bad_input", test_servo_bad_input, 30},
         {"creep_bad_input", test_creep_bad_input, 60},
     };

@@ -1267,19 +1267,48 @@ PROBE(p_creep_calibration_free)
     NOOP(adem_creep_calibration_free(NULL));
     END;
 }
-static int creep_cases(fx *f, int i, int *count, const char **what, int *cls, int *mode, int cal)
+/* which: 0 adem_creep_test_run, 1 _calibrate, 2 _elastic_run, 3 _micro_predict (the same
+ * def checks) */
+static int creep_cases(fx *f, int i, int *count, const char **what, int *cls, int *mode,
+                       int which)
 {
     BEGIN;
     adem_creep_result r;
     adem_creep_calibration c;
+    adem_creep_elastic_result e;
+    adem_burgers_micro m;
+    adem_creep_calibration k;
+    memset(&k, 0, sizeof k);
+    k.micro_bulk = (adem_burgers_micro){1e5, 1e7, 2.4e4, 3.6e5, 3.7e4, 3.7e6, 8.9e3, 1.3e5};
+    k.ball_radius = 1e-3, k.lambda = 1000, k.height = 0.1;
     adem_creep_test_def d, z;
     adem_creep_test_def_init(&d);
     memset(&z, 0, sizeof z);
     double ot[3] = {1, 2, 3};
-#define RUN(dd) (cal ? adem_creep_test_calibrate(&c, dd, NULL, NULL) : adem_creep_test_run(&r, dd, NULL, NULL))
-    S(K_NULL, cal ? adem_creep_test_calibrate(NULL, &d, NULL, NULL)
-                  : adem_creep_test_run(NULL, &d, NULL, NULL));
+#define RUN(dd)                                                                                    \
+    (which == 1   ? adem_creep_test_calibrate(&c, dd, NULL, NULL)                                  \
+     : which == 2 ? adem_creep_test_elastic_run(&e, dd, NULL, NULL)                                \
+     : which == 3 ? adem_creep_test_micro_predict(&m, NULL, NULL, dd, &k, NULL, NULL)              \
+                  : adem_creep_test_run(&r, dd, NULL, NULL))
+    S(K_NULL, which == 1   ? adem_creep_test_calibrate(NULL, &d, NULL, NULL)
+              : which == 2 ? adem_creep_test_elastic_run(NULL, &d, NULL, NULL)
+              : which == 3 ? adem_creep_test_micro_predict(NULL, NULL, NULL, &d, &k, NULL, NULL)
+                           : adem_creep_test_run(NULL, &d, NULL, NULL));
     S(K_NULL, RUN(NULL));
+    if (which == 3) {
+#define PRED(setup) (setup, adem_creep_test_micro_predict(&m, NULL, NULL, &d, &k, NULL, NULL))
+        S(K_NULL, adem_creep_test_micro_predict(&m, NULL, NULL, &d, NULL, NULL, NULL));
+        S(K_ZERO, PRED(k.ball_radius = 0));
+        S(K_NAN, PRED(k.height = NAN));
+        S(K_INF, PRED(k.ball_radius = INFINITY));
+        S(K_RANGE, PRED(k.lambda = 0.5));
+        S(K_NAN, PRED(k.lambda = NAN));
+        S(K_NEG, PRED(k.micro_bulk.K_ms = -1));
+        S(K_ZERO, PRED(k.micro_bulk.K_mn = 0));
+        S(K_NAN, PRED(k.micro_bulk.C_kn = NAN));
+        S(K_HUGE, PRED((k.micro_bulk.K_mn = 1e300, k.ball_radius = 1e-300)));
+#undef PRED
+    }
     S(K_UNINIT, RUN(&z));
     S(K_UNINIT, (d.version = ADEM_DEF_VERSION, RUN(&d)));
     S(K_ZERO, (d.ball_radius = 0, RUN(&d)));
@@ -1316,6 +1345,8 @@ static int creep_cases(fx *f, int i, int *count, const char **what, int *cls, in
 }
 PROBE(p_creep_test_run) { return creep_cases(f, i, count, what, cls, mode, 0); }
 PROBE(p_creep_test_calibrate) { return creep_cases(f, i, count, what, cls, mode, 1); }
+PROBE(p_creep_test_elastic_run) { return creep_cases(f, i, count, what, cls, mode, 2); }
+PROBE(p_creep_test_micro_predict) { return creep_cases(f, i, count, what, cls, mode, 3); }
 
 /* ================================================================ io.h */
 
@@ -2197,7 +2228,8 @@ static const probe_row rows[] = {
     R(experiment, fixture_servo_displacement), R(experiment, fixture_servo_wall),
     R(experiment, creep_test_def_init), R(experiment, creep_result_free),
     R(experiment, creep_test_run), R(experiment, creep_calibration_free),
-    R(experiment, creep_test_calibrate),
+    R(experiment, creep_test_calibrate), R(experiment, creep_test_elastic_run),
+    R(experiment, creep_test_micro_predict),
 
     R(io, io_checkpoint_write), R(io, io_checkpoint_restore), R(io, io_checkpoint_extra_get),
     R(io, snapshot_def_init), R(io, snapshot_create), R(io, snapshot_fixture_add),

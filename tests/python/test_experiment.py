@@ -178,3 +178,27 @@ def test_creep_test_bad_def_names_field(field, value, needle):
         adem.creep_test_run(no_such=1.0)
     with pytest.raises(TypeError, match="on_output"):  # the C callback is not bound
         adem.creep_test_run(on_output=1)
+
+
+def test_creep_elastic_run_and_prediction():
+    # the pieces multiply to the elastic factor; the bulk factor is the closed form of the FCC
+    # lattice (Liu/Dai/You at nu = 0.35: b = 1 / 2.7)
+    e = adem.creep_test_elastic_run(diameter=0.008, height=0.012, threads=1)
+    b = 1.0 / 2.7
+    assert e["bulk_factor"] == pytest.approx((3 + b) / (2 * math.sqrt(2) * (1 + 3 * b)), rel=1e-12)
+    assert e["factor"] == pytest.approx(e["bulk_factor"] * e["area_ratio"] * e["surface_factor"]
+                                        * e["end_factor"], rel=1e-12)
+    assert e["size_factor"] > 1 and len(e["end_balls"]) == 2 and e["balls"] > 0
+    # the prediction is bulk x the radius ratio x the specimen's size factor, at lambda x the
+    # calibration's height / the specimen's
+    cal = {"micro_bulk": [1e5, 1e7, 2.4e4, 3.6e5, 3.7e4, 3.7e6, 8.9e3, 1.3e5],
+           "ball_radius": 2e-3, "lambda": 1000.0, "height": 0.024}
+    m, lam, g = adem.creep_test_micro_predict(cal, diameter=0.008, height=0.012, threads=1)
+    # the same specimen: the same size factor up to the geometric nonlinearity, O(strain),
+    # and K_ms / K_mn = 0.37 instead of 1 / 2.7
+    assert g == pytest.approx(e["size_factor"], rel=5e-3)
+    assert m.C_kn == pytest.approx(3.6e5 * 0.5 * g, rel=1e-12)
+    assert lam == pytest.approx(1000.0 * 0.024 / e["height"], rel=1e-12)
+    with pytest.raises(adem.Error, match="cal->ball_radius = 0") as ei:
+        adem.creep_test_micro_predict(dict(cal, ball_radius=0.0), diameter=0.008, height=0.012)
+    assert ei.value.name == "ADEM_ERR_INVALID"

@@ -39,7 +39,8 @@ if has_material:
     from . import material  # noqa: F401
 
 from . import experiment  # noqa: F401
-from .experiment import (Servo, creep_test_calibrate, creep_test_run, experiment_missing,
+from .experiment import (Servo, creep_test_calibrate, creep_test_elastic_run,
+                         creep_test_micro_predict, creep_test_run, experiment_missing,
                          has_experiment)
 
 __all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel", "Cylinder",
@@ -47,8 +48,8 @@ __all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel"
            "UserFixture", "WALL_CONTACT_DTYPE", "World",
            "check_major", "has_material", "library_path", "library_version",
            "library_version_number", "material_missing", "status_name", "status_str"]
-__all__ += ["Servo", "creep_test_calibrate", "creep_test_run", "experiment_missing",
-            "has_experiment"]
+__all__ += ["Servo", "creep_test_calibrate", "creep_test_elastic_run", "creep_test_micro_predict",
+            "creep_test_run", "experiment_missing", "has_experiment"]
 
 from . import wheel_tracking  # noqa: F401
 from .wheel_tracking import Wheel, WheelTracking, has_wheel_tracking

@@ -74,13 +74,23 @@ class CreepCalibration(S._Struct):
                 ("elastic_factor", _d), ("elastic_strain", _d), ("scale", _d * 4),
                 ("fit_before", S.BurgersParams), ("fit_after", S.BurgersParams),
                 ("fit_used", _i), ("iterations", _i), ("before", CreepResult),
-                ("after", CreepResult)]
+                ("after", CreepResult), ("size_factor", _d), ("micro_bulk", S.BurgersMicro),
+                ("ball_radius", _d), ("lambda", _d), ("height", _d)]
+
+
+class CreepElasticResult(S._Struct):
+    _fields_ = [("strain", _d), ("factor", _d), ("gauge_strain", _d), ("gauge_layer", _i64 * 2),
+                ("bulk_factor", _d), ("size_factor", _d), ("area", _d), ("lattice_area", _d),
+                ("area_ratio", _d), ("surface_factor", _d), ("end_factor", _d), ("height", _d),
+                ("balls", _i64), ("bonds", _i64), ("layers", _i64), ("end_balls", _i64 * 2),
+                ("surface_balls", _i64), ("steps", _i64), ("wall_seconds", _d)]
 
 
 # The C name of every struct mirrored here, for a layout test.
 C_NAMES = {ServoDef: "adem_servo_def", CreepTestDef: "adem_creep_test_def",
            CreepProgress: "adem_creep_progress", CreepResult: "adem_creep_result",
-           CreepCalibration: "adem_creep_calibration"}
+           CreepCalibration: "adem_creep_calibration",
+           CreepElasticResult: "adem_creep_elastic_result"}
 
 PROGRESS_FN = ctypes.CFUNCTYPE(_i, _ptr(CreepProgress), _vp)
 
@@ -101,6 +111,11 @@ _PROTOS = {
     "adem_creep_calibration_free": (None, [_ptr(CreepCalibration)]),
     "adem_creep_test_calibrate": (_i, [_ptr(CreepCalibration), _ptr(CreepTestDef),
                                        PROGRESS_FN, _vp]),
+    "adem_creep_test_elastic_run": (_i, [_ptr(CreepElasticResult), _ptr(CreepTestDef),
+                                         PROGRESS_FN, _vp]),
+    "adem_creep_test_micro_predict": (_i, [_ptr(S.BurgersMicro), _cd_p, _cd_p,
+                                           _ptr(CreepTestDef), _ptr(CreepCalibration),
+                                           PROGRESS_FN, _vp]),
 }
 
 experiment_missing = _bind(_PROTOS)
@@ -415,7 +430,9 @@ def creep_test_calibrate(progress=None, **fields):
     creep_test_run(). Returns a dict: micro_initial, micro_corrected (BurgersMicro),
     elastic_factor, elastic_strain, scale (4 factors: Maxwell spring, Maxwell dashpot, Kelvin
     spring, Kelvin dashpot), fit_before, fit_after (BurgersParams), fit_used (bool),
-    iterations, before and after (dicts as creep_test_run() returns)."""
+    iterations, before and after (dicts as creep_test_run() returns), size_factor,
+    micro_bulk (the corrected parameters of the unbounded lattice), ball_radius, lambda and
+    height (what creep_test_micro_predict() reads)."""
     c = CreepCalibration()
     try:
         _run(lib.adem_creep_test_calibrate, c, fields, progress)
@@ -429,12 +446,55 @@ def creep_test_calibrate(progress=None, **fields):
                 "scale": np.array(c.scale), "fit_before": S.BurgersParams(*c.fit_before),
                 "fit_after": S.BurgersParams(*c.fit_after), "fit_used": bool(c.fit_used),
                 "iterations": c.iterations, "before": _result(c.before),
-                "after": _result(c.after)}
+                "after": _result(c.after), "size_factor": c.size_factor,
+                "micro_bulk": micro(c.micro_bulk), "ball_radius": c.ball_radius,
+                "lambda": getattr(c, "lambda"), "height": c.height}
     finally:
         if not experiment_missing:
             lib.adem_creep_calibration_free(ctypes.byref(c))
 
 
-__all__ = ["CORRECTIONS", "CreepCalibration", "CreepProgress", "CreepResult", "CreepTestDef",
-           "SERVO_MODES", "STAGES", "Servo", "ServoDef", "WALL_MODELS", "creep_test_calibrate",
-           "creep_test_run", "experiment_missing", "has_experiment"]
+def creep_test_elastic_run(progress=None, **fields):
+    """The elastic stage of the calibration alone (adem_creep_test_elastic_run; experimental):
+    keywords and progress as creep_test_run(). Returns a dict of adem_creep_elastic_result:
+    strain, factor (the elastic factor), gauge_strain, gauge_layer, bulk_factor, size_factor,
+    area, lattice_area, area_ratio, surface_factor, end_factor (factor = bulk_factor x
+    area_ratio x surface_factor x end_factor), height, balls, bonds, layers, end_balls,
+    surface_balls, steps, wall_seconds."""
+    e = CreepElasticResult()
+    _run(lib.adem_creep_test_elastic_run, e, fields, progress)
+    return e.as_dict()
+
+
+def creep_test_micro_predict(cal, progress=None, **fields):
+    """The contact parameters with which the specimen of the keyword fields follows the macro
+    curve, predicted from a calibration on another specimen (adem_creep_test_micro_predict;
+    experimental). ``cal``: the dict of creep_test_calibrate(), or any mapping with its keys
+    micro_bulk (BurgersMicro, dict or 8-sequence), ball_radius, lambda and height. Returns
+    (micro, lambda_, size_factor): a BurgersMicro, the time scaling to run the specimen at
+    and its size factor."""
+    _require_lib()
+    c = CreepCalibration()
+    c.micro_bulk = _creep_def({"micro": cal["micro_bulk"]})[0].micro
+    c.ball_radius, c.height = float(cal["ball_radius"]), float(cal["height"])
+    setattr(c, "lambda", float(cal["lambda"]))
+    d, keep = _creep_def(fields)
+    pending = []
+    fp = _progress_fn(progress, pending)
+    out, lam, g = S.BurgersMicro(), ctypes.c_double(0.0), ctypes.c_double(0.0)
+    lib.adem_clear_error()
+    st = lib.adem_creep_test_micro_predict(ctypes.byref(out), ctypes.byref(lam), ctypes.byref(g),
+                                           ctypes.byref(d), ctypes.byref(c), fp, None)
+    msg = lib.adem_last_error().decode(errors="replace") if st else ""
+    del keep
+    if pending:
+        raise pending[0]
+    if st:
+        raise Error(st, msg)
+    return S.BurgersMicro(*[getattr(out, k) for k in _MICRO_FIELDS]), lam.value, g.value
+
+
+__all__ = ["CORRECTIONS", "CreepCalibration", "CreepElasticResult", "CreepProgress",
+           "CreepResult", "CreepTestDef", "SERVO_MODES", "STAGES", "Servo", "ServoDef",
+           "WALL_MODELS", "creep_test_calibrate", "creep_test_elastic_run",
+           "creep_test_micro_predict", "creep_test_run", "experiment_missing", "has_experiment"]
