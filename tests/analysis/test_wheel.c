@@ -372,6 +372,34 @@ END_TEST
 
 /* ---- the 3-D option ------------------------------------------------------------------------ */
 
+/* Runs the test's one pass: it settles and holds the mean load within 0.5 %. */
+static adem_wheel_tracking_pass one_pass_settles(adem_wheel_tracking *wt, const char *what)
+{
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
+    adem_wheel_tracking_pass P[1];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
+    ck_assert_int_eq(n, 1);
+    ck_assert_msg(P[0].settlement > 0.0, "%s settles: %g m", what, P[0].settlement);
+    ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "%s: mean load error %g", what,
+                  P[0].load_error_mean);
+    return P[0];
+}
+
+/* No body's centre leaves lo - margin < y < hi + margin. */
+static void bodies_inside_y(adem_wheel_tracking *wt, double lo, double hi, double margin)
+{
+    adem_world *w;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+    int64_t nb = adem_world_body_count(w);
+    double *x = malloc(3 * (size_t)nb * sizeof *x);
+    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
+    for (int64_t k = 0; k < nb; ++k)
+        ck_assert_msg(x[3 * k + 1] > lo - margin && x[3 * k + 1] < hi + margin,
+                      "body %lld left the y range: y = %g", (long long)k, x[3 * k + 1]);
+    free(x);
+}
+
 START_TEST(test_slab_mode)
 {
     /* the same small box with its 3-D mastic, run as a slab in its mould (bottom, ends, sides):
@@ -396,24 +424,98 @@ START_TEST(test_slab_mode)
     ck_assert_int_eq(I.plane_mode, 0);
     ck_assert_msg(I.wheel_load == d.wheel.load, "slab: the full load (%g N)", I.wheel_load);
     ck_assert_msg(I.bonds > 0, "slab bonded");
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(wt, 0, NULL, NULL));
-    adem_wheel_tracking_pass P[1];
-    size_t n = 0;
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 1, &n, wt));
-    ck_assert_int_eq(n, 1);
-    ck_assert_msg(P[0].settlement > 0.0, "slab settles: %g m", P[0].settlement);
-    ck_assert_msg(fabs(P[0].load_error_mean) < 5e-3, "slab: mean load error %g",
-                  P[0].load_error_mean);
-    adem_world *w;
-    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
-    int64_t nb = adem_world_body_count(w);
-    double *x = malloc(3 * (size_t)nb * sizeof *x);
-    ADEM_OK_OR_FAIL(adem_world_get_state(w, ADEM_STATE_POSITION, 0, nb, x, 3 * (size_t)nb));
-    for (int64_t k = 0; k < nb; ++k)
-        ck_assert_msg(x[3 * k + 1] > I.lo[1] - 1e-3 && x[3 * k + 1] < I.hi[1] + 1e-3,
-                      "body %lld left the mould's sides: y = %g", (long long)k, x[3 * k + 1]);
-    free(x);
+    one_pass_settles(wt, "slab");
+    bodies_inside_y(wt, I.lo[1], I.hi[1], 1e-3);
     adem_wheel_tracking_destroy(wt);
+    adem_specimen_destroy(src);
+}
+END_TEST
+
+START_TEST(test_rubber_fit_centre)
+{
+    /* the rubber tuned within half a patch of the centre (where the gauge reads) instead of
+     * over the travel: the fit's own patch is the target there to a fraction of the surface
+     * spacing (a staircase over 23 positions), and the stiffness is another one */
+    adem_specimen *src = small_box();
+    double k[2], patch[2], sd[2];
+    for (int m = 0; m < 2; ++m) {
+        adem_wheel_tracking_def d;
+        small_def(&d, src, 1);
+        d.rubber_fit = m ? ADEM_RUBBER_FIT_CENTRE : ADEM_RUBBER_FIT_PATH;
+        adem_wheel_tracking *wt;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+        adem_wheel_tracking_info I;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+        k[m] = I.wheel_stiffness, patch[m] = I.rubber_patch_mean, sd[m] = I.rubber_patch_sd;
+        ck_assert_msg(fabs(I.rubber_patch_mean - d.patch_length) <= 0.25 * I.surface_spacing,
+                      "fit %d: patch %g m against %g (spacing %g)", m, I.rubber_patch_mean,
+                      d.patch_length, I.surface_spacing);
+        adem_wheel_tracking_destroy(wt);
+    }
+    printf("rubber fit: path k %.1f N/m (patch %.2f +- %.2f mm), centre k %.1f N/m (%.2f +- "
+           "%.2f mm)\n",
+           k[0], 1e3 * patch[0], 1e3 * sd[0], k[1], 1e3 * patch[1], 1e3 * sd[1]);
+    ck_assert_msg(k[0] != k[1], "the centre's fit is its own");
+    adem_wheel_tracking_def d;
+    small_def(&d, src, 1);
+    d.rubber_fit = (adem_rubber_fit)7;
+    adem_wheel_tracking *bad = NULL;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&bad, &d), ADEM_ERR_INVALID, "def->rubber_fit");
+    adem_specimen_destroy(src);
+}
+END_TEST
+
+START_TEST(test_slice_mode)
+{
+    /* the small box cut into an 8 mm slice between frictionless side walls: the load per
+     * thickness, no plane mode, the side walls push only along y (their reactions have no x or
+     * z part: normal springs without friction), the slab settles under the wheel, no body leaves
+     * the slice, and 1 and 2 threads give the same state bit for bit */
+    adem_specimen *src = small_box();
+    uint64_t hash[2] = {0, 0};
+    for (int run = 0; run < 2; ++run) {
+        adem_wheel_tracking_def d;
+        small_def(&d, src, run + 1);
+        d.specimen = ADEM_WHEEL_TRACKING_SLICE;
+        d.slice_thickness = 0.008;
+        d.passes = 1;
+        adem_wheel_tracking *wt;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+        adem_wheel_tracking_info I;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I, wt));
+        ck_assert_int_eq(I.plane_mode, 0);
+        ADEM_ASSERT_REL(I.thickness, 0.008, 1e-12, "slice thickness");
+        ADEM_ASSERT_REL(I.wheel_load, d.wheel.load * 0.008 / d.wheel.width, 1e-12,
+                        "load per thickness");
+        ck_assert_msg(I.lattice_factor == 1.0, "3-D mastic: no lattice factor");
+        adem_fixture *m[5];
+        size_t nm = 0;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_mould_get(m, 5, &nm, wt));
+        ck_assert_int_eq(nm, 5);
+        adem_wheel_tracking_pass P = one_pass_settles(wt, "slice");
+        double Fs = 0.0;
+        for (int k = 3; k < 5; ++k) {
+            double F[3];
+            ADEM_OK_OR_FAIL(adem_fixture_wall_force(m[k], 0, F));
+            ck_assert_msg(fabs(F[0]) + fabs(F[2]) <= 1e-12 * (fabs(F[1]) + 1e-30),
+                          "side wall %d: tangential reaction (%g, %g) against %g N normal", k,
+                          F[0], F[2], F[1]);
+            Fs += fabs(F[1]);
+        }
+        ck_assert_msg(Fs > 0.0, "the side walls hold the slice (%g N)", Fs);
+        bodies_inside_y(wt, I.lo[1], I.hi[1], 0.0);
+        adem_world *w;
+        ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&w, NULL, NULL, wt));
+        hash[run] = adem_world_state_hash(w);
+        if (run == 0)
+            printf("slice mode: %lld bodies, %lld spheres, %lld bonds, settlement %.4f mm after a "
+                   "pass, side walls %.3f N\n",
+                   (long long)I.bodies, (long long)I.spheres, (long long)I.bonds,
+                   1e3 * P.settlement, Fs);
+        adem_wheel_tracking_destroy(wt);
+    }
+    ck_assert_msg(hash[0] == hash[1], "1 and 2 threads differ: %016llx %016llx",
+                  (unsigned long long)hash[0], (unsigned long long)hash[1]);
     adem_specimen_destroy(src);
 }
 END_TEST
@@ -812,6 +914,8 @@ Suite *wheel_suite(void)
                  {"ds", test_ds},
                  {"small_section", test_small_section},
                  {"slab_mode", test_slab_mode},
+                 {"slice_mode", test_slice_mode},
+                 {"rubber_fit_centre", test_rubber_fit_centre},
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},
