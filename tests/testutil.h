@@ -36,4 +36,8 @@
 
 int adem_test_contains(const char *hay, const char *needle);
 
+/* Adds a material to `w` whose self-contact is the Burger's model reduced to its Maxwell
+ * springs (normal kn, shear ks: C_m = K_k = INFINITY, C_k = 0), a linear elastic bond. */
+int32_t adem_test_elastic_material(adem_world *w, double kn, double ks);
+
 #endif

@@ -20,7 +20,8 @@
  *                       hundred balls gain nothing from more; --full: 0 = OpenMP's default)
  *     --out PREFIX      output files PREFIX.csv, PREFIX_fit.csv, PREFIX.h5, PREFIX.png and
  *                       PREFIX_burgers.txt (the corrected contact parameters with their
- *                       lambda, for adem-wheel-tracking --burgers; default creep_calibration)
+ *                       lambda, for adem-wheel-tracking --burgers, and the bulk ones with
+ *                       the specimen's size factor; default creep_calibration)
  *     --snapshot-every N  also PREFIX_snapshots.h5 + PREFIX_snapshots.xdmf (io.h snapshots,
  *                       for ParaView): the DEM specimen of the creep run with the corrected
  *                       parameters at every N-th of its 40 output times (N, 2N, ...),
@@ -177,6 +178,7 @@ static int write_h5(const char *path, const adem_creep_data *data, const double 
         H5Gclose(g);
     }
     h5_attr(f, "elastic_factor", cal->elastic_factor);
+    h5_attr(f, "size_factor", cal->size_factor);
     H5Fclose(f);
     return bad ? -1 : 0;
 }
@@ -351,6 +353,12 @@ int main(int argc, char **argv)
            cal.fit_before.E1, cal.fit_before.eta1, cal.fit_before.E2, cal.fit_before.eta2,
            cal.fit_after.E1, cal.fit_after.eta1, cal.fit_after.E2, cal.fit_after.eta2);
     print_micro("corrected contact parameters:", &cal.micro_corrected);
+    printf("size factor of this specimen (its elastic compliance over the unbounded lattice's): "
+           "%.4f\n",
+           cal.size_factor);
+    print_micro("bulk contact parameters (corrected / size factor: the unbounded lattice; for "
+                "another specimen, adem_creep_test_micro_predict):",
+                &cal.micro_bulk);
     printf("\nDEM vs macro error (t >= %g s): before correction max %.2f %% RMS %.2f %%; after "
            "max %.2f %% RMS %.2f %%\n",
            td.error_from, 100.0 * cal.before.max_rel_error, 100.0 * cal.before.rms_rel_error,
@@ -404,14 +412,19 @@ int main(int argc, char **argv)
         perror(bpath);
         return 1;
     }
-    const adem_burgers_micro *mc = &cal.micro_corrected;
+    const adem_burgers_micro *mc = &cal.micro_corrected, *mb = &cal.micro_bulk;
     fprintf(fo,
             "# corrected Burger's contact parameters (N/m, N s/m; physical, before the time "
             "scaling) of mastic balls of radius %g m on the creep test's FCC lattice\n"
             "K_mn %.10g\nC_mn %.10g\nK_kn %.10g\nC_kn %.10g\nK_ms %.10g\nC_ms %.10g\nK_ks %.10g\n"
-            "C_ks %.10g\nlambda %.10g\nball_radius %.10g\n",
+            "C_ks %.10g\nlambda %.10g\nball_radius %.10g\n"
+            "# the same for the unbounded lattice (corrected / the specimen's size factor), and\n"
+            "# the calibration specimen's size factor and height, m (adem_creep_test_micro_predict)\n"
+            "bulk_K_mn %.10g\nbulk_C_mn %.10g\nbulk_K_kn %.10g\nbulk_C_kn %.10g\nbulk_K_ms %.10g\n"
+            "bulk_C_ms %.10g\nbulk_K_ks %.10g\nbulk_C_ks %.10g\nsize_factor %.10g\nheight %.10g\n",
             r, mc->K_mn, mc->C_mn, mc->K_kn, mc->C_kn, mc->K_ms, mc->C_ms, mc->K_ks, mc->C_ks,
-            lambda, r);
+            lambda, r, mb->K_mn, mb->C_mn, mb->K_kn, mb->C_kn, mb->K_ms, mb->C_ms, mb->K_ks,
+            mb->C_ks, cal.size_factor, cal.height);
     fclose(fo);
     printf("\nwrote %s, %s, %s, %s\n", path, fitpath, h5path, bpath);
     if (snapshot_every > 0)

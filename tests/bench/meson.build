@@ -49,10 +49,12 @@ bench_bonds = executable('bench-bonds', 'bench_bonds.c', include_directories : [
   link_with : adem_lib.get_static_lib(), dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-bonds', bench_bonds, args : ['1'], timeout : 1800, suite : 'bench')
 
-# The corrected contact parameters of the creep calibration on a specimen of another size
-# (out-of-sample error against the macro curve; ~1 min).
+# The creep calibration's parameters on specimens of other sizes and ball radii, carried over
+# and predicted by the size factor (out-of-sample error against the macro curve), and the
+# size study of the elastic factor (--study, --invariance).
 bench_creep_transfer = executable('bench-creep-transfer', 'bench_creep_transfer.c',
-  include_directories : pub_inc, link_with : adem_lib.get_static_lib(),
+  include_directories : [pub_inc, example_util_inc],
+  link_with : [adem_lib.get_static_lib(), example_util],
   dependencies : [m_dep, omp_dep, sundials_dep, hdf5_dep])
 benchmark('bench-creep-transfer', bench_creep_transfer, timeout : 1200, suite : 'bench')
 

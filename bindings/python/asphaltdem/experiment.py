@@ -379,13 +379,14 @@ def _result(r):
     return out
 
 
-def _run(cfn, out, kw, progress):
+def _run(cfn, out, kw, progress, outs=(), ins=()):
+    """cfn(out, *outs, def, *ins, progress, NULL) with the def of the keywords `kw`."""
     _require_lib()
     d, keep = _creep_def(kw)
     pending = []
     fp = _progress_fn(progress, pending)  # kept alive by `fp` during the call
     lib.adem_clear_error()
-    st = cfn(ctypes.byref(out), ctypes.byref(d), fp, None)
+    st = cfn(ctypes.byref(out), *outs, ctypes.byref(d), *ins, fp, None)
     msg = lib.adem_last_error().decode(errors="replace") if st else ""
     del keep
     if pending:
@@ -478,19 +479,9 @@ def creep_test_micro_predict(cal, progress=None, **fields):
     c.micro_bulk = _creep_def({"micro": cal["micro_bulk"]})[0].micro
     c.ball_radius, c.height = float(cal["ball_radius"]), float(cal["height"])
     setattr(c, "lambda", float(cal["lambda"]))
-    d, keep = _creep_def(fields)
-    pending = []
-    fp = _progress_fn(progress, pending)
     out, lam, g = S.BurgersMicro(), ctypes.c_double(0.0), ctypes.c_double(0.0)
-    lib.adem_clear_error()
-    st = lib.adem_creep_test_micro_predict(ctypes.byref(out), ctypes.byref(lam), ctypes.byref(g),
-                                           ctypes.byref(d), ctypes.byref(c), fp, None)
-    msg = lib.adem_last_error().decode(errors="replace") if st else ""
-    del keep
-    if pending:
-        raise pending[0]
-    if st:
-        raise Error(st, msg)
+    _run(lib.adem_creep_test_micro_predict, out, fields, progress,
+         outs=(ctypes.byref(lam), ctypes.byref(g)), ins=(ctypes.byref(c),))
     return S.BurgersMicro(*[getattr(out, k) for k in _MICRO_FIELDS]), lam.value, g.value
 
 
