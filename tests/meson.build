@@ -56,7 +56,7 @@ if cli_py.found()
   cli_specs = [[adem_bench, '--n=1e3x'], [bench_creep, '--duration=nan'],
                [bench_io, '--n=-5'], [bench_wheel, '--passes=2.5'],
                [bench_plane, '--threads=x'], [bench_specimen, '--seed=x'],
-               [host_probe, '--threads=0']]
+               [host_probe, '--threads=0'], [bench_creep_transfer, '--scale=x']]
   if get_option('examples')
     cli_specs += [[settle_exe, '--n=12x'], [creep_exe, '--lambda=abc'],
                   [wheel_exe, '--passes=1.5'], [custom_exe, '--load=x']]
