@@ -547,6 +547,17 @@ static double fine_cell(const adem_broadphase *bp, const adem_store *s, double s
     return cut >= 2.0 * h ? h : 0.0;
 }
 
+/* The cell of a sphere along one axis of n cells: floor(t) clamped to [0, n), t the distance
+ * from the grid's low end in cells. The clamp is made in double, before the cast: along an
+ * axis where every centre has the same coordinate (a plane section, a single sphere) the
+ * extent and the cell size are 0 and t is 0/0 = NaN, which lands in cell 0 (casting a NaN
+ * to an integer is undefined). */
+static inline long cell_index(double t, int n)
+{
+    t = floor(t);
+    return t >= 1.0 ? (t < (double)n ? (long)t : n - 1) : 0;
+}
+
 static inline int floor_div(int q, int n) { return q >= 0 ? q / n : -((n - 1 - q) / n); }
 
 /* Distance from x to the interval [c, c + h] (0 inside). */
@@ -585,9 +596,9 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
     int nf[3];
     double hk[3];
     for (int k = 0; k < 3; ++k) {
-        double len = sc->hi[k] - sc->lo[k];
-        nf[k] = len > hf ? (int)(len / hf) : 1;
-        if (nf[k] > 1000000) nf[k] = 1000000;
+        /* (the ratio in double: spheres far apart would overflow an int) */
+        double len = sc->hi[k] - sc->lo[k], q = len / hf;
+        nf[k] = !(len > hf) ? 1 : q >= 1000000.0 ? 1000000 : (int)q;
     }
     while ((size_t)nf[0] * nf[1] * nf[2] > 4 * ns + 64)
         for (int k = 0; k < 3; ++k)
@@ -606,8 +617,7 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
         for (int k = 0; k < 3; ++k) {
             double xk = s->x[3 * i + k];
             if (cfg->periodic[k]) xk -= floor((xk - sc->lo[k]) / bp->plen[k]) * bp->plen[k];
-            long c = (long)floor((xk - sc->lo[k]) / hk[k]);
-            q[k] = (size_t)(c < 0 ? 0 : c >= nf[k] ? nf[k] - 1 : c);
+            q[k] = (size_t)cell_index((xk - sc->lo[k]) / hk[k], nf[k]);
         }
         fcell[i] = (q[2] * nf[1] + q[1]) * nf[0] + q[0];
     }
@@ -658,8 +668,13 @@ static int fine_search(const search_ctx *sc, double hf, int threads)
             }
             for (int k = 0; k < 3; ++k) {
                 /* (an axis of one cell: all its spheres in it; the extent may be 0, the
-                 * spheres of a plane section) */
-                int n = nf[k] == 1 && !cfg->periodic[k] ? 0 : (int)ceil(R / hk[k]);
+                 * spheres of a plane section. The reach in cells in double: a sphere many
+                 * cells across would overflow an int; nf + 1 cells reach every cell, and on a
+                 * periodic axis R <= the period, so there it is never more than nf + 1) */
+                double reach = ceil(R / hk[k]);
+                int n = nf[k] == 1 && !cfg->periodic[k] ? 0
+                        : reach < (double)nf[k] + 1.0   ? (int)reach
+                                                        : nf[k] + 1;
                 lo[k] = cu[k] - n, hi[k] = cu[k] + n;
                 if (!cfg->periodic[k]) {
                     if (lo[k] < 0) lo[k] = 0;
@@ -1162,10 +1177,7 @@ adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                 double im = floor((xk - lo[k]) / bp->plen[k]);
                 xk -= im * bp->plen[k];
             }
-            long q = (long)floor((xk - lo[k]) / csz[k]);
-            if (q < 0) q = 0;
-            if (q >= nc[k]) q = nc[k] - 1;
-            ci[k] = (size_t)q;
+            ci[k] = (size_t)cell_index((xk - lo[k]) / csz[k], nc[k]);
         }
         cell_of[i] = (ci[2] * nc[1] + ci[1]) * nc[0] + ci[0];
     }
@@ -1867,6 +1879,19 @@ adem_status bp_ckpt_check(const ck_set *in, size_t ns, adem_contact_model *const
         (st = ck_get(in, "bp/ov", CK_F64, np, &a)) || (st = ck_finite(a)) ||
         (st = ck_get(in, "bp/pc", CK_F64, np, &a)))
         return st;
+    /* each law's own check of its states (a Burger's contact's flags) */
+    const ck_array *sa;
+    if ((st = ck_get(in, "bp/state", CK_F64, nstate, &sa))) return st;
+    const double *S = sa->data;
+    for (size_t b = 0, off = 0; b < key->n; ++b) {
+        const law_ops *ops = table[(K[b] / nmat) * capmat + K[b] % nmat]->ops;
+        for (int64_t k = 0; k < C[b]; ++k, off += ops->state_size)
+            if (ops->state_valid && !ops->state_valid(S + off))
+                return adem_fail(ADEM_ERR_FORMAT,
+                                 "checkpoint: dataset 'bp/state' holds a %s state at value %zu "
+                                 "that the law cannot have",
+                                 ops->name, off);
+    }
     if ((st = ck_get(in, "bp/x0", CK_F64, CK_ANY, &a))) return st;
     if (a->n != 0 && a->n != 3 * ns)
         return adem_fail(ADEM_ERR_FORMAT, "checkpoint: dataset 'bp/x0' has %zu values, want 0 "

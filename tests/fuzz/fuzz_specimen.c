@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fuzz_common.h"
+#include "specimen/specimen_impl.h"
 
 #ifndef FUZZ_STRUCTURE
 #define FUZZ_STRUCTURE 0
@@ -92,8 +93,10 @@ static void check(const adem_specimen *s)
     for (size_t i = 0; i < 2 * n; ++i)
         FZ_ASSERT(bb[i] >= 0 && bb[i] < na + nm, "bond body %lld", (long long)bb[i]);
     free(bb), free(bp), free(bt);
+    /* the statistics, as adem_specimen_stats_get computes them, with 4096 samples of the true
+     * volumetrics instead of its 1e6 (which take 16 s here) */
     adem_specimen_stats st;
-    FZ_ASSERT(adem_specimen_stats_get(s, &st) == ADEM_OK, "stats");
+    FZ_ASSERT(adem_spc_stats(s, 4096, &st) == ADEM_OK, "stats");
     adem_section_info si;
     FZ_ASSERT(adem_specimen_section_info(s, &si) == ADEM_OK, "section info");
     /* into a world: every sphere the file gives must pass the world's own checks */
@@ -104,8 +107,23 @@ static void check(const adem_specimen *s)
     FZ_ASSERT(adem_world_create(&w, &wd) == ADEM_OK, "world");
     adem_material_def md;
     adem_material_def_init(&md);
-    adem_world_add_material(w, &md, NULL);
-    adem_status as = adem_specimen_add_to_world((adem_specimen *)s, w, 0, 0, NULL);
+    adem_world_add_material(w, &md, NULL); /* 0: aggregates */
+    adem_world_add_material(w, &md, NULL); /* 1: mastic */
+    /* the models the bonds need (Burger's between mastic and anything) */
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    adem_burgers_def bd;
+    adem_burgers_def_init(&bd);
+    adem_contact_model *lin = NULL, *bur = NULL;
+    FZ_ASSERT(adem_contact_model_linear_create(&lin, &ld) == ADEM_OK &&
+                  adem_contact_model_burgers_create(&bur, &bd) == ADEM_OK,
+              "models");
+    adem_world_set_contact_model(w, 0, 0, lin);
+    adem_world_set_contact_model(w, 0, 1, bur);
+    adem_world_set_contact_model(w, 1, 1, bur);
+    adem_contact_model_destroy(lin);
+    adem_contact_model_destroy(bur);
+    adem_status as = adem_specimen_add_to_world((adem_specimen *)s, w, 0, 1, NULL);
     FZ_ASSERT(as == ADEM_OK || as == ADEM_ERR_INVALID || as == ADEM_ERR_NOMEM,
               "add_to_world: %s", adem_status_name(as));
     adem_world_destroy(w);

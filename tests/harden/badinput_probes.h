@@ -1549,6 +1549,7 @@ PROBE(p_specimen_generate)
     S(K_RANGE, GEN(d.mastic_relocate = -1));
     S(K_RANGE, GEN(d.bond_gap_ratio = 1));
     S(K_NEG, GEN(d.threads = -1));
+    S(K_HUGE, GEN(d.threads = 2147483647)); /* (an OpenMP team of 2^31 - 1: fuzz, round 3) */
     S(K_ZERO, GEN(d.clump_resolution = 0));
 #undef GEN
     END;
@@ -1765,6 +1766,7 @@ PROBE(p_specimen_compact)
     S(K_RANGE, (d.density_scaling = 2, adem_specimen_compact(SP(f), &d)));
     S(K_NEG, (d.dt = -1, adem_specimen_compact(SP(f), &d)));
     S(K_NEG, (d.threads = -1, adem_specimen_compact(SP(f), &d)));
+    S(K_HUGE, (d.threads = 2147483647, adem_specimen_compact(SP(f), &d)));
     END;
 }
 PROBE(p_specimen_section)
@@ -1793,6 +1795,49 @@ PROBE(p_specimen_section_info)
     adem_section_info s;
     S(K_NULL, adem_specimen_section_info(NULL, &s));
     S(K_NULL, adem_specimen_section_info(SEC(f), NULL));
+    END;
+}
+PROBE(p_slice_def_init)
+{
+    BEGIN;
+    NOOP(adem_slice_def_init(NULL));
+    END;
+}
+PROBE(p_specimen_slice_create)
+{
+    BEGIN;
+    adem_specimen *o = NULL;
+    adem_slice_def d, z;
+    adem_slice_def_init(&d);
+    memset(&z, 0, sizeof z);
+#define SLC(set) (set, adem_specimen_slice_create(&o, SP(f), &d))
+    S(K_NULL, adem_specimen_slice_create(NULL, SP(f), &d));
+    S(K_NULL, adem_specimen_slice_create(&o, NULL, &d));
+    S(K_NULL, adem_specimen_slice_create(&o, SP(f), NULL));
+    S(K_UNINIT, adem_specimen_slice_create(&o, SP(f), &z));
+    S(K_RANGE, SLC(d.normal_axis = 3));
+    S(K_NEG, SLC(d.normal_axis = -1));
+    S(K_INF, SLC(d.position = INFINITY));
+    S(K_HUGE, SLC(d.position = 1e300));
+    S(K_RANGE, SLC(d.position = 0.029));
+    S(K_NEG, SLC(d.thickness = -1));
+    S(K_ZERO, SLC(d.thickness = 0));
+    S(K_NAN, SLC(d.thickness = NAN));
+    S(K_HUGE, SLC(d.thickness = 1.0));
+    S(K_NEG, SLC(d.min_chip_volume = -1));
+    S(K_INF, SLC(d.min_chip_volume = INFINITY));
+    S(K_ORDER, adem_specimen_slice_create(&o, SEC(f), &d));
+    S(K_ORDER, adem_specimen_slice_create(&o, PSEC(f), &d));
+#undef SLC
+    END;
+}
+PROBE(p_specimen_slice_stats_get)
+{
+    BEGIN;
+    adem_slice_stats st;
+    S(K_NULL, adem_specimen_slice_stats_get(NULL, SP(f)));
+    S(K_NULL, adem_specimen_slice_stats_get(&st, NULL));
+    S(K_ORDER, adem_specimen_slice_stats_get(&st, SP(f)));
     END;
 }
 PROBE(p_plane_section_def_init)
@@ -1826,6 +1871,7 @@ PROBE(p_specimen_plane_section_create)
     S(K_ZERO, PSC(d.pebble_max = 0));
     S(K_NEG, PSC(d.min_chip_area = -1));
     S(K_NEG, PSC(d.threads = -1));
+    S(K_HUGE, PSC(d.threads = 2147483647));
     S(K_ORDER, adem_specimen_plane_section_create(&o, PSEC(f), &d));
 #undef PSC
     END;
@@ -2020,7 +2066,7 @@ PROBE(p_wheel_tracking_create)
     adem_wheel_tracking_def d, z;
     adem_wheel_tracking_def_init(&d);
     memset(&z, 0, sizeof z);
-    d.wheel.travel = 0.05, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
+    d.wheel.travel = 0.02, d.lambda = 1000.0, d.passes = 1, d.threads = 1;
 #define WTC(set) (d.source = WTSRC(f), set, adem_wheel_tracking_create(&o, &d))
     S(K_NULL, adem_wheel_tracking_create(NULL, &d));
     S(K_NULL, adem_wheel_tracking_create(&o, NULL));
@@ -2051,7 +2097,7 @@ PROBE(p_wheel_tracking_create)
     S(K_ZERO, WTC(d.safety = 0));
     S(K_RANGE, WTC(d.local_damping = 1.5));
     S(K_NEG, WTC(d.threads = -1));
-    S(K_ORDER, WTC(d.source = PSEC(f))); /* a plane section of another make-up is run as it is? */
+    S(K_HUGE, WTC(d.wheel.travel = 0.07)); /* longer than the 60 mm section */
 #undef WTC
     END;
 }
@@ -2114,6 +2160,15 @@ PROBE(p_wheel_tracking_specimen_get)
     const adem_specimen *s;
     S(K_NULL, adem_wheel_tracking_specimen_get(NULL, WT(f)));
     S(K_NULL, adem_wheel_tracking_specimen_get(&s, NULL));
+    END;
+}
+PROBE(p_wheel_tracking_mould_get)
+{
+    BEGIN;
+    adem_fixture *m[5];
+    size_t n;
+    S(K_NULL, adem_wheel_tracking_mould_get(m, 5, &n, NULL));
+    S(K_NULL, adem_wheel_tracking_mould_get(NULL, 5, &n, WT(f)));
     END;
 }
 PROBE(p_wheel_tracking_checkpoint_write)
@@ -2248,7 +2303,9 @@ static const probe_row rows[] = {
     R(specimen, compact_def_init), R(specimen, specimen_compact), R(specimen, specimen_section),
     R(specimen, specimen_section_info), R(specimen, plane_section_def_init),
     R(specimen, specimen_plane_section_create), R(specimen, specimen_plane_section_stats_get),
-    R(specimen, specimen_get_section_polygon), R(specimen, specimen_save),
+    R(specimen, specimen_get_section_polygon), R(specimen, slice_def_init),
+    R(specimen, specimen_slice_create), R(specimen, specimen_slice_stats_get),
+    R(specimen, specimen_save),
     R(specimen, specimen_load),
 
     R(wheel_tracking, wheel_def_init), R(wheel_tracking, fixture_wheel_create),
@@ -2259,7 +2316,8 @@ static const probe_row rows[] = {
     R(wheel_tracking, wheel_tracking_create), R(wheel_tracking, wheel_tracking_destroy),
     R(wheel_tracking, wheel_tracking_info_get), R(wheel_tracking, wheel_tracking_run),
     R(wheel_tracking, wheel_tracking_passes_get), R(wheel_tracking, wheel_tracking_ds_compute),
-    R(wheel_tracking, wheel_tracking_parts_get), R(wheel_tracking, wheel_tracking_specimen_get),
+    R(wheel_tracking, wheel_tracking_parts_get), R(wheel_tracking, wheel_tracking_mould_get),
+    R(wheel_tracking, wheel_tracking_specimen_get),
     R(wheel_tracking, wheel_tracking_checkpoint_write),
     R(wheel_tracking, wheel_tracking_checkpoint_restore),
     R(wheel_tracking, wheel_tracking_aggregates_get),
