@@ -78,7 +78,8 @@ static void usage(FILE *f)
         "  --seed N                 specimen seed (default 1)\n"
         "  --threads N              OpenMP threads (default 2)\n"
         "  --burgers FILE           contact parameters written by adem-creep-calibration\n"
-        "                           (PREFIX_burgers.txt, with its lambda)\n"
+        "                           (PREFIX_burgers.txt, with its lambda: its bulk_*\n"
+        "                           parameters, mapped onto the specimen's lattice)\n"
         "  --output-every K         aggregate/contact outputs every K passes (default 4)\n"
         "  --out DIR                output folder (default ./wheel_tracking_out)\n"
         "  --checkpoint-every S     keep DIR/checkpoint.h5 current every S wall seconds (default\n"
@@ -239,8 +240,11 @@ static int on_pass(adem_wheel_tracking *wt, const adem_wheel_tracking_pass *p, v
     return g_stop ? 1 : 0;
 }
 
-/* PREFIX_burgers.txt of adem-creep-calibration: "name value" lines (K_mn ... C_ks, lambda). */
-static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
+/* PREFIX_burgers.txt of adem-creep-calibration: "name value" lines (K_mn ... C_ks, lambda, and
+ * bulk_K_mn ... bulk_C_ks, the bulk lattice's, in files of this release). With the bulk ones
+ * present they are what the test gets (*bulk = 1): the others are those of the calibration's
+ * own small cylinder, stiffer by its size factor. */
+static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda, int *bulk)
 {
     FILE *f = fopen(path, "r");
     if (!f) {
@@ -248,8 +252,8 @@ static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
         return 1;
     }
     const char *names[8] = {"K_mn", "C_mn", "K_kn", "C_kn", "K_ms", "C_ms", "K_ks", "C_ks"};
-    double *v = &m->K_mn;
-    int got = 0, line_no = 0;
+    double *v = &m->K_mn, vb[8];
+    int got = 0, got_bulk = 0, line_no = 0;
     char line[512];
     *lambda = 0.0;
     while (fgets(line, sizeof line, f)) {
@@ -263,8 +267,11 @@ static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
             fclose(f);
             return 1;
         }
-        for (int k = 0; k < 8; ++k)
+        for (int k = 0; k < 8; ++k) {
             if (!strcmp(key, names[k])) v[k] = x, got |= 1 << k;
+            if (!strncmp(key, "bulk_", 5) && !strcmp(key + 5, names[k]))
+                vb[k] = x, got_bulk |= 1 << k;
+        }
         if (!strcmp(key, "lambda")) *lambda = x;
     }
     fclose(f);
@@ -275,6 +282,14 @@ static int read_burgers(const char *path, adem_burgers_micro *m, double *lambda)
                 path);
         return 1;
     }
+    *bulk = got_bulk == 0xff;
+    if (*bulk)
+        memcpy(v, vb, sizeof vb);
+    else
+        fprintf(stderr,
+                "adem-wheel-tracking: --burgers %s has no bulk_* parameters (a file of an older "
+                "release): its K_mn ... are its creep specimen's, used as they are\n",
+                path);
     return 0;
 }
 
@@ -534,7 +549,9 @@ int main(int argc, char **argv)
         d.minutes = minutes;
     else
         d.passes = DEFAULT_PASSES;
-    if (burgers && read_burgers(burgers, &d.micro, &d.micro_lambda)) return 2;
+    int bulk = 0;
+    if (burgers && read_burgers(burgers, &d.micro, &d.micro_lambda, &bulk)) return 2;
+    if (bulk) d.micro_basis = ADEM_MICRO_BULK;
     if (burgers && d.micro_lambda > 0.0 && lambda == 0.0 && accel == 0.0)
         d.lambda = d.micro_lambda; /* corrected parameters carry their lambda */
     if (mkdir(out_dir, 0777) && errno != EEXIST) {

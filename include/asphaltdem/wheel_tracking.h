@@ -196,7 +196,7 @@ ADEM_API adem_status adem_wheel_drive_eval(double *out_u, int64_t *out_pass,
 /* ---------------------------------------------------------------------------------------- */
 
 /** Version of adem_wheel_tracking_def (set by adem_wheel_tracking_def_init()). */
-#define ADEM_WHEEL_TRACKING_DEF_VERSION 0x57540002u
+#define ADEM_WHEEL_TRACKING_DEF_VERSION 0x57540003u
 
 /** What the test runs on. */
 typedef enum adem_wheel_tracking_specimen {
@@ -220,6 +220,17 @@ typedef enum adem_rubber_fit {
      *  rut depth is sampled */
     ADEM_RUBBER_FIT_CENTRE = 1
 } adem_rubber_fit;
+
+/** What adem_wheel_tracking_def.micro gives (when it is not all zero). */
+typedef enum adem_micro_basis {
+    /** the contact parameters to use as they are (default) */
+    ADEM_MICRO_AS_GIVEN = 0,
+    /** the parameters of the unbounded FCC lattice (adem_creep_calibration.micro_bulk: what
+     *  a creep calibration's correction gives once its specimen's size factor is taken out):
+     *  the test maps them onto its own lattice, times 1 in 3-D (SLICE, SLAB) and times the
+     *  ratio of the section's lattice factor to the FCC one in SECTION (see below) */
+    ADEM_MICRO_BULK = 1
+} adem_micro_basis;
 
 /**
  * Definition of a virtual wheel tracking test; fill with adem_wheel_tracking_def_init(),
@@ -249,9 +260,15 @@ typedef enum adem_rubber_fit {
  * to the plane-strain modulus of the macro model (0.809 at nu = 0.35); every parameter is
  * multiplied by f, so the lattice's creep compliance is the macro one by the correspondence
  * principle in that loading (its Poisson's ratio, 0.19 against 0.54 in plane strain, cannot
- * match: its shear modulus is 0.77 times the macro one then). In 3-D (SLAB) f = 1 unless
- * `micro` is given (use the corrected parameters of adem_creep_test_calibrate, with their
- * `micro_lambda`).
+ * match: its shear modulus is 0.77 times the macro one then). In 3-D (SLICE, SLAB) the mastic
+ * is an FCC lattice, and f = 1 / (E d / k_n) of the unbounded FCC lattice,
+ * E d / k_n = 2 sqrt(2) (1 + 3b) / (3 + b), so f = 0.564 at b = 1 / 2.7: its Young's modulus is
+ * E. A creep calibration's corrected parameters (adem_creep_calibration.micro) are those of
+ * its finite specimen, stiffer than the bulk lattice's by its size_factor (2.39 for the
+ * creep example's cylinder): give its micro_bulk with `micro_basis` = ADEM_MICRO_BULK (and
+ * its lambda as `micro_lambda`), and the test maps them onto its lattice: unchanged in 3-D,
+ * times f_section / f_FCC (1.43 at b = 1 / 2.7, nu = 0.35) on the section's monolayer, so
+ * that the calibration's own refinement of Liu/Dai/You's parameters carries over.
  *
  * Acceleration. `lambda` (time scaling) divides every dashpot and multiplies the wheel's speed,
  * so that lab time = simulated time x lambda; `density_scale` f multiplies every density (and
@@ -299,6 +316,7 @@ typedef struct adem_wheel_tracking_def {
                                     time scaling); all zero (default) = from `macro` (above) */
     double micro_lambda;       /**< the lambda `micro` was corrected at (0 = not corrected,
                                     default): the test then refuses another lambda */
+    adem_micro_basis micro_basis; /**< what `micro` gives; default ADEM_MICRO_AS_GIVEN */
     /* ---- aggregates */
     double aggregate_stiffness;       /**< k_n of aggregate contacts, N/m; 0 (default) =
                                            aggregate_stiffness_ratio x K_mn */

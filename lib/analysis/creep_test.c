@@ -178,8 +178,9 @@ static adem_status check_def(const adem_creep_test_def *def, const char *fn)
                          "%s: def->error_from = %g s must be >= 0 and before "
                          "the last output time %g s",
                          fn, def->error_from, t_last);
-    if (def->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn, def->threads);
+    if (def->threads < 0 || def->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", fn,
+                         def->threads, ADEM_WORLD_MAX_THREADS);
     if (def->correction != ADEM_CREEP_CORRECT_ELASTIC && def->correction != ADEM_CREEP_CORRECT_FIT)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->correction = %d is not a known method", fn,
                          (int)def->correction);

@@ -124,6 +124,10 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                          "%s: def->micro was corrected at lambda = %g (def->micro_lambda) and "
                          "carries it: run at def->lambda = %g, or give uncorrected parameters",
                          fn, d->micro_lambda, d->lambda);
+    if (d->micro_basis != ADEM_MICRO_AS_GIVEN && d->micro_basis != ADEM_MICRO_BULK)
+        return adem_fail(ADEM_ERR_INVALID,
+                         "%s: def->micro_basis = %d is not an adem_micro_basis", fn,
+                         (int)d->micro_basis);
     if (d->rubber_fit != ADEM_RUBBER_FIT_PATH && d->rubber_fit != ADEM_RUBBER_FIT_CENTRE)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->rubber_fit = %d is not an adem_rubber_fit",
                          fn, (int)d->rubber_fit);
@@ -138,8 +142,9 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
     if (d->raise_light_bodies != 0 && d->raise_light_bodies != 1)
         return adem_fail(ADEM_ERR_INVALID, "%s: def->raise_light_bodies = %d must be 0 or 1", fn,
                          d->raise_light_bodies);
-    if (d->threads < 0)
-        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be >= 0", fn, d->threads);
+    if (d->threads < 0 || d->threads > ADEM_WORLD_MAX_THREADS)
+        return adem_fail(ADEM_ERR_INVALID, "%s: def->threads = %d must be in 0..%d", fn,
+                         d->threads, ADEM_WORLD_MAX_THREADS);
     adem_status st = wheel_def_check(&d->wheel, fn, "def->wheel.");
     if (st) return st;
     const double *bm = &d->micro.K_mn;
@@ -163,6 +168,12 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
 /* In-plane modulus of a hexagonal monolayer of springs k_n, k_s = b k_n per unit length over
  * k_n: 2 sqrt(3) (1 + b) / (3 + b) (uniform strain, every bond carries it affinely). */
 static double hex_modulus_factor(double b) { return 2.0 * sqrt(3.0) * (1.0 + b) / (3.0 + b); }
+
+/* Young's modulus of the unbounded FCC lattice of contacts k_n, k_s = b k_n between balls of
+ * diameter d, over k_n / d: E d / k_n = 2 sqrt(2) (1 + 3b) / (3 + b) (the closed form that
+ * adem_creep_test_elastic_run's bulk_factor uses, checked on the lattice by
+ * test_fcc_bulk_modulus). */
+static double fcc_modulus_factor(double b) { return 2.0 * sqrt(2.0) * (1.0 + 3.0 * b) / (3.0 + b); }
 
 static void micro_scale(adem_burgers_micro *m, double f)
 {
@@ -503,12 +514,22 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
     /* ---- contact parameters */
     adem_burgers_micro mm = d->micro;
     I->lattice_factor = 1.0;
-    if (mm.K_mn == 0.0) {
-        TRY(adem_burgers_micro_from_macro(&mm, &d->macro, 2.0 * rm, d->nu));
+    if (mm.K_mn != 0.0 && d->micro_basis == ADEM_MICRO_BULK) {
+        /* the bulk FCC lattice's parameters onto this test's lattice */
+        double b = mm.K_ms / mm.K_mn;
         if (section) {
-            double b = mm.K_ms / mm.K_mn;
-            I->lattice_factor = (1.0 / (1.0 - d->nu * d->nu)) / hex_modulus_factor(b);
+            I->lattice_factor =
+                (1.0 / (1.0 - d->nu * d->nu)) / hex_modulus_factor(b) * fcc_modulus_factor(b);
+            micro_scale(&mm, I->lattice_factor);
         }
+    } else if (mm.K_mn == 0.0) {
+        TRY(adem_burgers_micro_from_macro(&mm, &d->macro, 2.0 * rm, d->nu));
+        double b = mm.K_ms / mm.K_mn;
+        /* Liu/Dai/You's K = E L (L = 2 r) times the lattice's own modulus factor: the
+         * monolayer's plane-strain modulus in the section, the bulk FCC lattice's Young's
+         * modulus in 3-D (SLICE, SLAB: 0.564 at b = 1/2.7) */
+        I->lattice_factor = section ? (1.0 / (1.0 - d->nu * d->nu)) / hex_modulus_factor(b)
+                                    : 1.0 / fcc_modulus_factor(b);
         micro_scale(&mm, I->lattice_factor);
     }
     I->micro = mm;

@@ -465,6 +465,51 @@ START_TEST(test_rubber_fit_centre)
 }
 END_TEST
 
+START_TEST(test_micro_basis)
+{
+    /* micro_basis = ADEM_MICRO_BULK: parameters of the bulk FCC lattice (a creep calibration's
+     * micro_bulk) mapped onto the run's lattice. Given Liu/Dai/You's parameters over the FCC
+     * factor (the bulk lattice's own, exactly), the section must get what it makes by itself
+     * from the macro model (LDY x its monolayer's factor) and the slice the given ones (what
+     * it makes by itself too); as given, the section would run the FCC ones unchanged. */
+    adem_specimen *src = small_box();
+    adem_wheel_tracking_def d;
+    small_def(&d, src, 1);
+    adem_wheel_tracking *wt;
+    adem_wheel_tracking_info I0, I1, I2;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I0, wt));
+    adem_wheel_tracking_destroy(wt);
+    double b = I0.micro.K_ms / I0.micro.K_mn, f_fcc = (3.0 + b) / (2.0 * sqrt(2.0) * (1.0 + 3.0 * b));
+    adem_burgers_micro bulk = I0.micro;
+    double *v = &bulk.K_mn;
+    for (int k = 0; k < 8; ++k)
+        v[k] *= f_fcc / I0.lattice_factor;
+    d.micro = bulk;
+    d.micro_basis = ADEM_MICRO_BULK;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I1, wt));
+    adem_wheel_tracking_destroy(wt);
+    ADEM_ASSERT_REL(I1.lattice_factor, I0.lattice_factor / f_fcc, 1e-12, "section: f_hex / f_fcc");
+    ADEM_ASSERT_REL(I1.lattice_factor, 0.8091 / 0.5644, 1e-3, "1.43 at b = 1/2.7, nu = 0.35");
+    const double *a = &I0.micro.K_mn, *c = &I1.micro.K_mn;
+    for (int k = 0; k < 8; ++k)
+        ADEM_ASSERT_REL(c[k], a[k], 1e-12, "section: the bulk parameters mapped");
+    d.specimen = ADEM_WHEEL_TRACKING_SLICE;
+    d.slice_thickness = 0.008;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&wt, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&I2, wt));
+    adem_wheel_tracking_destroy(wt);
+    ck_assert_msg(I2.lattice_factor == 1.0, "3-D: the bulk parameters as they are");
+    c = &I2.micro.K_mn;
+    for (int k = 0; k < 8; ++k)
+        ADEM_ASSERT_REL(c[k], v[k], 1e-15, "slice: the bulk parameters");
+    d.micro_basis = (adem_micro_basis)7;
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_create(&wt, &d), ADEM_ERR_INVALID, "def->micro_basis");
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 START_TEST(test_slice_mode)
 {
     /* the small box cut into an 8 mm slice between frictionless side walls: the load per
@@ -487,7 +532,12 @@ START_TEST(test_slice_mode)
         ADEM_ASSERT_REL(I.thickness, 0.008, 1e-12, "slice thickness");
         ADEM_ASSERT_REL(I.wheel_load, d.wheel.load * 0.008 / d.wheel.width, 1e-12,
                         "load per thickness");
-        ck_assert_msg(I.lattice_factor == 1.0, "3-D mastic: no lattice factor");
+        /* 3-D mastic: the bulk FCC lattice's factor (E d / k_n = 2 sqrt 2 (1 + 3b) / (3 + b),
+         * checked against the DEM by test_fcc_bulk_modulus) */
+        double bb = I.micro.K_ms / I.micro.K_mn;
+        ADEM_ASSERT_REL(I.lattice_factor, (3.0 + bb) / (2.0 * sqrt(2.0) * (1.0 + 3.0 * bb)),
+                        1e-12, "the slice's lattice factor");
+        ADEM_ASSERT_REL(I.lattice_factor, 0.5644, 1e-3, "0.564 at b = 1 / 2.7");
         adem_fixture *m[5];
         size_t nm = 0;
         ADEM_OK_OR_FAIL(adem_wheel_tracking_mould_get(m, 5, &nm, wt));
@@ -905,6 +955,7 @@ Suite *wheel_suite(void)
                  {"slab_mode", test_slab_mode},
                  {"slice_mode", test_slice_mode},
                  {"rubber_fit_centre", test_rubber_fit_centre},
+                 {"micro_basis", test_micro_basis},
                  {"checkpoint_restart", test_checkpoint_restart},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},

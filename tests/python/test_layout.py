@@ -40,7 +40,7 @@ ADEM_DEF_VERSION = 0x41440001
 # Definition structs with a version tag of their own (wheel_tracking.h).
 TAGGED_DEF_INITS = [
     (S.WheelDef, "adem_wheel_def_init", 0x57480001),
-    (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540002),
+    (S.WheelTrackingDef, "adem_wheel_tracking_def_init", 0x57540003),
     (S.SnapshotDef, "adem_snapshot_def_init", 0x534E0001),
     (SP.SliceDef, "adem_slice_def_init", 0x534C0001),
 ]

@@ -52,6 +52,10 @@ def test_tracking_defaults_are_the_c_ones():
         WT.tracking_def(wheel={"radious": 1})
     with pytest.raises(ValueError, match="specimen"):
         WT.tracking_def(specimen="disc")
+    assert WT.tracking_def()[0].micro_basis == 0
+    assert WT.tracking_def(micro_basis="bulk")[0].micro_basis == 1
+    with pytest.raises(ValueError, match="micro_basis"):
+        WT.tracking_def(micro_basis="fcc")
 
 
 # ---------------------------------------------------------------- drive law, DS

@@ -38,6 +38,7 @@ ADEM_WT_CONTACT_TYPES = 5
 DRIVES = {"constant": 0, "crank": 1}
 SPECIMENS = {"section": 0, "slab": 1, "slice": 2}
 RUBBER_FITS = {"path": 0, "centre": 1}
+MICRO_BASES = {"as_given": 0, "bulk": 1}
 #: adem_wheel_tracking_contact_type -> name
 CONTACT_TYPES = {0: "agg-agg", 1: "agg-mastic", 2: "mastic-mastic", 3: "wheel", 4: "mould"}
 
@@ -471,6 +472,8 @@ def tracking_def(**fields):
             d.specimen = _choice(SPECIMENS, v, "specimen")
         elif name == "rubber_fit":
             d.rubber_fit = _choice(RUBBER_FITS, v, "rubber_fit")
+        elif name == "micro_basis":
+            d.micro_basis = _choice(MICRO_BASES, v, "micro_basis")
         elif name == "source":
             if not isinstance(v, Specimen):
                 raise TypeError("source must be an asphaltdem.Specimen or None, got %s"
@@ -505,7 +508,8 @@ class WheelTracking(Handle):
     0.06 m, section_thickness 0 m, slice_thickness 0.01 m, min_chip_area 0.5e-6 m^2, seed 1,
     macro {E1: 50e6, eta1: 5e9, E2: 12e6, eta2: 180e6} (a dict of the fields to change, a
     BurgersParams or a 4-sequence), nu 0.35, micro all zero (from macro; a dict, BurgersMicro
-    or 8-sequence), micro_lambda 0, aggregate_stiffness 0 N/m, aggregate_stiffness_ratio 100,
+    or 8-sequence), micro_lambda 0, micro_basis 'as_given' ('bulk': micro is a creep
+    calibration's micro_bulk, mapped onto the test's lattice), aggregate_stiffness 0 N/m, aggregate_stiffness_ratio 100,
     aggregate_friction 0.5, wheel {adem_wheel_def fields to change} (the study's wheel),
     patch_length 0.022 m, rubber_fit 'path' ('centre'), wheel_friction 0.5, mould_friction
     0.5, minutes 60, passes 0, passes_per_minute 42, lambda_ 50, density_scale 1,
@@ -573,6 +577,8 @@ class WheelTracking(Handle):
                                                                   out["specimen"])
         out["rubber_fit"] = {v: k for k, v in RUBBER_FITS.items()}.get(out["rubber_fit"],
                                                                       out["rubber_fit"])
+        out["micro_basis"] = {v: k for k, v in MICRO_BASES.items()}.get(out["micro_basis"],
+                                                                        out["micro_basis"])
         out["wheel"] = _definition_dict(self._def.wheel)
         return out
 
