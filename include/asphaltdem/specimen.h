@@ -587,6 +587,15 @@ ADEM_API void adem_compact_def_init(adem_compact_def *def);
  * the mastic is (re)filled, air voids deleted and bonds found with the specimen's def, and a
  * loose specimen becomes a complete one. Fails with ADEM_ERR_NOT_CONVERGED if the step budget
  * ends first (the specimen is unchanged), or with the engine's status.
+ *
+ * Limitation: the engine's contacts are the clumps' pebbles, and a pebble cover leaves the
+ * polyhedra's corners out, so corners come to lie inside neighbouring aggregates, unlike
+ * generated placement (at most 0.05 mm): measured on a 24 x 24 x 20 mm box compacted from
+ * 1.3 times its height, the deepest corner is 0.85 mm with the default 24 pebbles, 1.55 mm
+ * with 6 (max_polyhedron_penetration in the stats reports it). Pushing the aggregates apart
+ * afterwards does not help: the compacted skeleton is jammed at the mould height (tried:
+ * translations and turns over 500 sweeps leave 0.33 mm, with new pebble overlaps of 0.04 mm).
+ * Use the default placement where the polyhedra must not interpenetrate.
  */
 ADEM_API adem_status adem_specimen_compact(adem_specimen *spec, const adem_compact_def *def);
 

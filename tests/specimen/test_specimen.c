@@ -1468,10 +1468,10 @@ START_TEST(test_compact)
     ADEM_OK_OR_FAIL(adem_specimen_stats_get(s, &st));
     printf("specimen compaction 24x24x20 mm from 1.3 H: %lld steps, aggregate fraction %.4f "
            "(target %.4f), overlap %.3g m, mould excess %.3g m, air voids %.3f %%, %lld mastic "
-           "balls\n",
+           "balls, deepest polyhedron corner %.3g m\n",
            (long long)st.compaction_steps, st.aggregate_fraction, st.aggregate_fraction_target,
            st.max_aggregate_overlap, st.max_mould_excess, st.air_voids_pct,
-           (long long)st.mastic_balls);
+           (long long)st.mastic_balls, st.max_polyhedron_penetration);
     ck_assert_int_gt(st.compaction_steps, 0);
     /* Soft contacts (kn = 2e5 N/m) under the platen: overlaps of microns; 0.05 mm (a sixth
      * of the smallest pebble radius) bounds them. */
