@@ -42,6 +42,12 @@ const char *fz_dir(void)
             abort();
         }
         atexit(remove_dir);
+        /* libhdf5 callocs its metadata cache (megabytes) at every file open; its free lists
+         * give blocks larger than their limits back at once, and ASan's allocator maps and
+         * unmaps each one: page faults and zeroing were 60 % of a checkpoint input's time.
+         * Without limits the lists keep the block for the next open (the readers run the
+         * same code). */
+        H5set_free_list_limits(-1, -1, -1, -1, -1, -1);
     }
     return dir_;
 }
