@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "analysis/lattice.h"
 #include "core/core.h"
 
 #define PI 3.14159265358979323846
@@ -295,7 +296,7 @@ static adem_status make_burgers(adem_contact_model **out, const adem_burgers_mic
 static double bulk_factor(const adem_creep_test_def *def, const adem_burgers_micro *m)
 {
     const double d = 2.0 * def->ball_radius, b = m->K_ms / m->K_mn;
-    return def->macro.E1 * d * (3.0 + b) / (2.0 * sqrt(2.0) * m->K_mn * (1.0 + 3.0 * b));
+    return def->macro.E1 * d / (m->K_mn * adem_fcc_modulus_factor(b));
 }
 
 /* Is the lattice site at (x, y) outside the cylinder of ball centres (lattice())? */

@@ -10,6 +10,7 @@
 #include "core/core.h"
 #include "core/omp.h"
 #include "core/vec.h"
+#include "analysis/lattice.h"
 #include "analysis/rubber.h"
 #include "fixture/wheel_check.h"
 
@@ -164,16 +165,6 @@ static adem_status check_def(const adem_wheel_tracking_def *d, const char *fn)
                                  fn, k, bm[k]);
     return ADEM_OK;
 }
-
-/* In-plane modulus of a hexagonal monolayer of springs k_n, k_s = b k_n per unit length over
- * k_n: 2 sqrt(3) (1 + b) / (3 + b) (uniform strain, every bond carries it affinely). */
-static double hex_modulus_factor(double b) { return 2.0 * sqrt(3.0) * (1.0 + b) / (3.0 + b); }
-
-/* Young's modulus of the unbounded FCC lattice of contacts k_n, k_s = b k_n between balls of
- * diameter d, over k_n / d: E d / k_n = 2 sqrt(2) (1 + 3b) / (3 + b) (the closed form that
- * adem_creep_test_elastic_run's bulk_factor uses, checked on the lattice by
- * test_fcc_bulk_modulus). */
-static double fcc_modulus_factor(double b) { return 2.0 * sqrt(2.0) * (1.0 + 3.0 * b) / (3.0 + b); }
 
 static void micro_scale(adem_burgers_micro *m, double f)
 {
@@ -512,26 +503,23 @@ adem_status adem_wheel_tracking_create(adem_wheel_tracking **out,
         TRY(adem_world_add_material(w, &md, &wt->mat_side));
     }
     /* ---- contact parameters */
+    /* The lattice's own factor f over Liu/Dai/You's K = E L (L = 2 r): the monolayer's
+     * plane-strain modulus in the section, the bulk FCC lattice's Young's modulus in 3-D
+     * (SLICE, SLAB: 0.564 at b = 1/2.7). It applies to the parameters made from `macro`;
+     * given bulk FCC parameters (ADEM_MICRO_BULK) carry the FCC one already, so the section
+     * takes f times it and 3-D nothing; parameters as given take nothing. */
     adem_burgers_micro mm = d->micro;
-    I->lattice_factor = 1.0;
-    if (mm.K_mn != 0.0 && d->micro_basis == ADEM_MICRO_BULK) {
-        /* the bulk FCC lattice's parameters onto this test's lattice */
-        double b = mm.K_ms / mm.K_mn;
-        if (section) {
-            I->lattice_factor =
-                (1.0 / (1.0 - d->nu * d->nu)) / hex_modulus_factor(b) * fcc_modulus_factor(b);
-            micro_scale(&mm, I->lattice_factor);
-        }
-    } else if (mm.K_mn == 0.0) {
-        TRY(adem_burgers_micro_from_macro(&mm, &d->macro, 2.0 * rm, d->nu));
-        double b = mm.K_ms / mm.K_mn;
-        /* Liu/Dai/You's K = E L (L = 2 r) times the lattice's own modulus factor: the
-         * monolayer's plane-strain modulus in the section, the bulk FCC lattice's Young's
-         * modulus in 3-D (SLICE, SLAB: 0.564 at b = 1/2.7) */
-        I->lattice_factor = section ? (1.0 / (1.0 - d->nu * d->nu)) / hex_modulus_factor(b)
-                                    : 1.0 / fcc_modulus_factor(b);
-        micro_scale(&mm, I->lattice_factor);
-    }
+    const int given = mm.K_mn != 0.0;
+    if (!given) TRY(adem_burgers_micro_from_macro(&mm, &d->macro, 2.0 * rm, d->nu));
+    const double b = mm.K_ms / mm.K_mn;
+    const double f_section = (1.0 / (1.0 - d->nu * d->nu)) / adem_hex_modulus_factor(b);
+    if (!given)
+        I->lattice_factor = section ? f_section : 1.0 / adem_fcc_modulus_factor(b);
+    else if (d->micro_basis == ADEM_MICRO_BULK && section)
+        I->lattice_factor = f_section * adem_fcc_modulus_factor(b);
+    else
+        I->lattice_factor = 1.0;
+    micro_scale(&mm, I->lattice_factor);
     I->micro = mm;
     double ka = d->aggregate_stiffness > 0.0 ? d->aggregate_stiffness
                                              : d->aggregate_stiffness_ratio * mm.K_mn;

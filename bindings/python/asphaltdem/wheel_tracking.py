@@ -148,6 +148,11 @@ def _choice(table, value, what):
     return int(value)  # an unknown integer goes to C, which names it
 
 
+def _choice_name(table, value):
+    """The name of a C enum value in `table` (the value itself if it has none)."""
+    return next((k for k, v in table.items() if v == value), value)
+
+
 _WHEEL_VECS = ("centre", "axis", "direction")
 _WHEEL_INTS = ("rolling", "material")
 
@@ -573,12 +578,9 @@ class WheelTracking(Handle):
         out = self._def.as_dict()
         out.pop("version")
         out["source"] = self._source
-        out["specimen"] = {v: k for k, v in SPECIMENS.items()}.get(out["specimen"],
-                                                                  out["specimen"])
-        out["rubber_fit"] = {v: k for k, v in RUBBER_FITS.items()}.get(out["rubber_fit"],
-                                                                      out["rubber_fit"])
-        out["micro_basis"] = {v: k for k, v in MICRO_BASES.items()}.get(out["micro_basis"],
-                                                                        out["micro_basis"])
+        for name, table in (("specimen", SPECIMENS), ("rubber_fit", RUBBER_FITS),
+                            ("micro_basis", MICRO_BASES)):
+            out[name] = _choice_name(table, out[name])
         out["wheel"] = _definition_dict(self._def.wheel)
         return out
 
