@@ -195,6 +195,66 @@ ADEM_API adem_status adem_world_bonds_add(int64_t *out_count, adem_world *world,
 ADEM_API adem_status adem_world_bond_counts(const adem_world *world, int64_t *out_intact,
                                             int64_t *out_broken);
 
+/* ---------------------------------------------------------------- contact history (experimental)
+ * Experimental: the layout of a law's state may grow in a minor release (its width is in
+ * each record). */
+
+/** Most doubles of history a law keeps per contact (adem_contact_state.state). */
+#define ADEM_CONTACT_STATE_MAX 16
+
+/**
+ * The history of one sphere-sphere contact between steps: what a run carries from step to
+ * step besides the bodies' positions and velocities, and what a driver reads, extrapolates
+ * and writes back (cycle jumping) or moves into another world.
+ *
+ * Layout of `state` by law (vectors in the world frame, rotated into the contact's tangent
+ * plane at every step):
+ * - ADEM_LAW_LINEAR, 3 doubles: the tangential spring's force on side 2 (N).
+ * - ADEM_LAW_BURGERS, 10 doubles: [0] flags (a bit set held as a double: 1 bonded, 2 the bond
+ *   broke, 4 touched once (ADEM_TENSION_ALL)), [1] the overlap of the last step (m), [2] the
+ *   normal force F_n (N, > 0 in compression), [3] the Kelvin normal displacement u_kn (m),
+ *   [4..6] the shear elements' force F_s (N; side 2 gets -F_s), [7..9] the Kelvin shear
+ *   displacement u_ks (m). The
+ *   Maxwell dashpots' displacements follow from them: u_dashpot = u - F / K_m - u_k.
+ */
+typedef struct adem_contact_state {
+    int64_t sphere[2];      /**< the spheres' stable ids (adem_world_spheres_get's numbering),
+                                 sphere[0] < sphere[1] */
+    int32_t image[3];       /**< periodic image of sphere[1]: the periods added to its
+                                 position along x, y, z (0 0 0 without periodic bounds) */
+    adem_contact_law law;   /**< the law of the pair's model */
+    int32_t width;          /**< doubles of `state` in use (3 linear, 10 Burger's) */
+    double state[ADEM_CONTACT_STATE_MAX]; /**< the law's history; unused doubles are 0 */
+} adem_contact_state;
+
+/**
+ * Copies the history of every listed sphere-sphere contact that has one (a state that is not
+ * all zero: the pairs in contact and the bonds, intact, broken or apart) into `out`
+ * (capacity `cap`), sorted by sphere[0], then sphere[1] (then image); `*count` gets their
+ * number. With out == NULL only counts. ADEM_ERR_CAPACITY if cap is smaller (nothing is
+ * written). Until the contact list is built (the first step, or adem_world_bond_contacts)
+ * the count is 0. Sphere-wall contacts are not included: their history (the linear law's
+ * tangential spring) lives in the fixtures.
+ */
+ADEM_API adem_status adem_world_contact_states_get(adem_contact_state *out, size_t cap,
+                                                   size_t *count, const adem_world *world);
+
+/**
+ * Writes the histories `in[0 .. n)` into the contact list: each record goes to the listed
+ * pair (sphere[0], sphere[1], image). Records whose pair is not in the list are skipped:
+ * `*out_matched` (may be NULL) gets the number written. The list is the one of the last
+ * step; after adem_world_set_state moved bodies it is still that one, and the next rebuild
+ * carries the written histories to the pairs that remain. A value equal to the present one
+ * changes nothing (a world given back its own histories runs on bit-identically); otherwise
+ * the next step evaluates the forces afresh from the new histories.
+ * Every record is checked before any is written: ADEM_ERR_NULL; ADEM_ERR_RANGE (a sphere id
+ * that is no sphere, sphere[0] >= sphere[1], an image beyond -1024 .. 1023 periods); ADEM_ERR_INVALID (a law or width other than the
+ * listed pair's, a value that is not finite, unused doubles not zero, Burger's flags that the
+ * law cannot hold, a pair given twice); each message names the record and the value.
+ */
+ADEM_API adem_status adem_world_contact_states_set(size_t *out_matched, adem_world *world,
+                                                   const adem_contact_state *in, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1015,6 +1015,7 @@ int bp_valid(const adem_broadphase *bp) { return bp->valid; }
 int64_t bp_bonds_added(const adem_broadphase *bp) { return bp->pend_added; }
 
 int64_t bp_tag_pack(const int T[3]) { return tag_pack(T[0], T[1], T[2]); }
+void bp_tag_unpack(int64_t tag, int T[3]) { tag_unpack(tag, &T[0], &T[1], &T[2]); }
 
 adem_status bp_update(adem_broadphase *bp, adem_store *s, const bp_config *cfg,
                       double extra_travel, double bound2, int *rebuilt, double *exact2)
@@ -1758,6 +1759,27 @@ void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken)
         }
     }
     *intact = a, *broken = z + bp->broken_gone;
+}
+
+double *bp_pair_state(const adem_broadphase *bp, const adem_store *s, size_t c, pair_key *key,
+                      const law_ops **ops)
+{
+    int b = 0;
+    while (b + 1 < bp->nbk && c >= bp->bk[b].off + bp->bk[b].n) ++b;
+    const bp_bucket *B = &bp->bk[b];
+    *ops = B->model->ops;
+    key->a = s->sid[bp->pi[c]], key->b = s->sid[bp->pj[c]], key->tag = bp->tag[c];
+    if (key->a > key->b) { /* (the owner has the lower id; kept for any order) */
+        int64_t t = key->a;
+        key->a = key->b, key->b = t;
+    }
+    size_t ss = B->model->ops->state_size;
+    return ss ? B->state + ss * (c - B->off) : NULL;
+}
+
+void bp_pair_state_changed(adem_broadphase *bp, size_t c)
+{
+    if (bp->kst[c] == 0.0) bp->kst[c] = -1.0;
 }
 
 /* ------------------------------------------------------------------ checkpoints */

@@ -22,6 +22,7 @@
 #define ADEM_BROADPHASE_H
 
 #include "contact/law.h"
+#include "core/pairmap.h"
 #include "core/part.h"
 #include "core/split.h"
 #include "io/ckset.h"
@@ -119,6 +120,10 @@ adem_status bp_queue_bonds(adem_broadphase *bp, const int64_t *sid_pairs, const 
 int bp_valid(const adem_broadphase *bp);
 /* The tag of the periodic image (T0, T1, T2) (periods added to side 2's position). */
 int64_t bp_tag_pack(const int T[3]);
+/* Its inverse. */
+void bp_tag_unpack(int64_t tag, int T[3]);
+/* Periods of an image that a tag can hold: [-BP_TAG_MAX - 1, BP_TAG_MAX]. */
+#define BP_TAG_MAX 1023
 
 /* The search of the last rebuild (GRID or FINE; AUTO before the first). */
 bp_search_mode bp_search_used(const adem_broadphase *bp);
@@ -142,6 +147,16 @@ void bp_visit(const adem_broadphase *bp, bp_visit_fn fn, void *user);
 adem_status bp_bond(adem_broadphase *bp, const adem_store *s, int32_t ma, int32_t mb,
                     double gap, int64_t *count);
 void bp_bond_counts(const adem_broadphase *bp, int64_t *intact, int64_t *broken);
+
+/* The history of pair c of the list (c < bp_pairs): its key (the two stable sphere ids, the
+ * lower first, and the image tag) in *key, its law in *ops, and a pointer to its state
+ * (ops->state_size doubles; NULL for a law without history). A caller that writes the state
+ * calls bp_pair_state_changed(c) afterwards. */
+double *bp_pair_state(const adem_broadphase *bp, const adem_store *s, size_t c, pair_key *key,
+                      const law_ops **ops);
+/* Makes the next evaluation and rebuild see a state written through bp_pair_state: a pair
+ * that did not act (kst 0, "state zero") is marked as one with history (kst -1). */
+void bp_pair_state_changed(adem_broadphase *bp, size_t c);
 
 /* Checkpoints (io/ckset.h, group "bp/"): the list in its order, each pair's history and its
  * last outputs, the reference positions and the counters; the buckets are named by the

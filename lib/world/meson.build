@@ -1,1 +1,2 @@
-adem_sources += files('store.c', 'world.c', 'clump_mass.c', 'step.c', 'world_ckpt.c')
+adem_sources += files('store.c', 'world.c', 'clump_mass.c', 'step.c', 'world_ckpt.c',
+                     'contact_state.c')

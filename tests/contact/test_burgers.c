@@ -1447,6 +1447,292 @@ START_TEST(test_bond_linear_without_pairs)
 }
 END_TEST
 
+/* ------------------------------------------------------------ 3. contact histories */
+
+/* The creep of test_engine_bond_creep moved into a fresh world at t1: positions and
+ * velocities by adem_world_set_state, the bond's history by adem_world_contact_states_set.
+ * The moved run must go on as the original (same arithmetic: the forces of the moved state
+ * are those the history holds) and so follow the creep curve; without the history (a fresh
+ * bond at the crept distance) it would spring back. */
+START_TEST(test_contact_state_transplant)
+{
+    const double R = 1e-3, dt = 1e-6, t1 = 0.02, t2 = 0.03;
+    adem_burgers_def def;
+    adem_burgers_def_init(&def);
+    def.K_mn = 1e5, def.C_mn = 2e3, def.K_kn = 1e4, def.C_kn = 100;
+    pull_run ra = {.F0 = 1.0, .Tr = 5e-3}, rb = {.F0 = 1.0, .Tr = 0.0}, rc = rb;
+    adem_world *wa = pair_world(&def, R, 0.0, 0.0, &ra.id1, &ra.id2);
+    ADEM_OK_OR_FAIL(adem_fixture_user_create(&ra.fx, wa, pull_fn, &ra));
+    adem_integrator *ia = mk_integrator(wa, dt);
+    const double x0 = get_x(wa, ra.id2, ADEM_STATE_POSITION);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, lround(t1 / dt), NULL, NULL));
+    adem_contact_state cs[4];
+    size_t n = 99;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &n, wa));
+    ck_assert_uint_eq(n, 1);
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 4, &n, wa));
+    ck_assert_uint_eq(n, 1);
+    ck_assert_int_eq(cs[0].law, ADEM_LAW_BURGERS);
+    ck_assert_int_eq(cs[0].width, 10);
+    ck_assert(cs[0].sphere[0] == 0 && cs[0].sphere[1] == 1);
+    ck_assert(cs[0].image[0] == 0 && cs[0].image[1] == 0 && cs[0].image[2] == 0);
+    ck_assert(cs[0].state[0] == 1.0); /* bonded, intact */
+    /* the history is the creep's: F_n = -F0 (tension), u_kn on the Kelvin curve */
+    const bg_ref p = ref_normal(&def);
+    const double tau_k = def.C_kn / def.K_kn;
+    ck_assert_msg(fabs(cs[0].state[2] + ra.F0) < 1e-4 * ra.F0, "F_n %g", cs[0].state[2]);
+    double ukn_ref = -creep_rh(&(bg_ref){INFINITY, INFINITY, p.kk, p.ck}, ra.F0, ra.Tr, t1);
+    ck_assert_msg(fabs(cs[0].state[3] - ukn_ref) < 1e-4 * fabs(ukn_ref), "u_kn %g, creep %g",
+                  cs[0].state[3], ukn_ref);
+    double xa[3], va[3];
+    ADEM_OK_OR_FAIL(adem_world_get_state(wa, ADEM_STATE_POSITION, ra.id2, 1, xa, 3));
+    ADEM_OK_OR_FAIL(adem_world_get_state(wa, ADEM_STATE_VELOCITY, ra.id2, 1, va, 3));
+    /* B: the state moved over; C: the bodies only */
+    adem_world *wb = pair_world(&def, R, 0.0, 0.0, &rb.id1, &rb.id2);
+    adem_world *wc = pair_world(&def, R, 0.0, 0.0, &rc.id1, &rc.id2);
+    adem_world *both[2] = {wb, wc};
+    for (int k = 0; k < 2; ++k) {
+        ADEM_OK_OR_FAIL(adem_world_set_state(both[k], ADEM_STATE_POSITION, 1, 1, xa));
+        ADEM_OK_OR_FAIL(adem_world_set_state(both[k], ADEM_STATE_VELOCITY, 1, 1, va));
+    }
+    size_t matched = 99;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, wb, cs, 1));
+    ck_assert_uint_eq(matched, 1);
+    ADEM_OK_OR_FAIL(adem_fixture_user_create(&rb.fx, wb, pull_fn, &rb));
+    ADEM_OK_OR_FAIL(adem_fixture_user_create(&rc.fx, wc, pull_fn, &rc));
+    adem_integrator *ib = mk_integrator(wb, dt), *ic = mk_integrator(wc, dt);
+    const int64_t n2 = lround((t2 - t1) / dt);
+    double worst = 0.0, worst_c = 0.0, worst_qs = 0.0;
+    for (int64_t k = 1; k <= n2; ++k) {
+        ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 1, NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_integrator_run_steps(ib, 1, NULL, NULL));
+        ADEM_OK_OR_FAIL(adem_integrator_run_steps(ic, 1, NULL, NULL));
+        double ua = get_x(wa, ra.id2, ADEM_STATE_POSITION) - x0;
+        double ub = get_x(wb, rb.id2, ADEM_STATE_POSITION) - x0;
+        double uc = get_x(wc, rc.id2, ADEM_STATE_POSITION) - x0;
+        double uqs = creep_rh(&p, ra.F0, ra.Tr, t1 + k * dt);
+        worst = fmax(worst, fabs(ub - ua) / ua);
+        worst_c = fmax(worst_c, fabs(uc - ua) / ua);
+        worst_qs = fmax(worst_qs, fabs(ub - uqs) / uqs);
+    }
+    REPORT("contact-state transplant at t1 = %g s over %g s: moved run vs original %.3e, vs "
+           "creep curve %.3e; bodies only %.3e (tau_k %g s)\n",
+           t1, t2 - t1, worst, worst_qs, worst_c, tau_k);
+    /* the same steps on the same numbers: equal to rounding (they are in fact equal) */
+    ck_assert_msg(worst < 1e-12, "moved run %g from the original", worst);
+    /* the creep curve to the engine's accuracy (test_engine_bond_creep: 1e-5) */
+    ck_assert_msg(worst_qs < 1e-5, "moved run %g from the creep curve", worst_qs);
+    /* without its history the bond starts unloaded at the crept distance: the ball is
+     * pulled on from there, so its displacement is off by the whole elastic and Kelvin parts
+     * (F0 / K_m + u_kn ~ 0.2 of u at t1) */
+    ck_assert_msg(worst_c > 0.05, "bodies only %g: the history made no difference", worst_c);
+    adem_integrator_destroy(ia), adem_integrator_destroy(ib), adem_integrator_destroy(ic);
+    adem_world_destroy(wa), adem_world_destroy(wb), adem_world_destroy(wc);
+}
+END_TEST
+
+/* A periodic ring of bonded balls along x: the bond across the boundary carries its image. */
+START_TEST(test_contact_state_periodic)
+{
+    const double R = 1e-3, h = 1.98 * R;
+    const int nb = 6;
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    wd.gravity[2] = 0.0;
+    wd.threads = 1;
+    wd.hi[0] = nb * h;
+    wd.periodic[0] = 1;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    int32_t m = mk_material(w, 2650.0);
+    adem_burgers_def def;
+    adem_burgers_def_init(&def);
+    set_model(w, m, m, &def);
+    for (int i = 0; i < nb; ++i) {
+        const double x[3] = {(i + 0.5) * h, 0.5, 0.5}, v[3] = {0, 0, 1e-3 * (i % 2)};
+        int64_t id = -1;
+        ADEM_OK_OR_FAIL(adem_world_add_ball(w, m, x, R, &id));
+        ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, id, 1, v));
+    }
+    int64_t bonds = 0;
+    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, m, m, 0.0, &bonds));
+    ck_assert_int_eq(bonds, nb);
+    adem_integrator *it = mk_integrator(w, 2e-7);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(it, 100, NULL, NULL));
+    adem_contact_state cs[8];
+    size_t n = 0, matched = 0;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 8, &n, w));
+    ck_assert_uint_eq(n, (size_t)nb);
+    size_t across = n;
+    for (size_t q = 0; q < n; ++q) {
+        int img = cs[q].image[0] != 0 || cs[q].image[1] != 0 || cs[q].image[2] != 0;
+        if (img) {
+            ck_assert_uint_eq(across, n); /* one bond crosses */
+            across = q;
+        }
+    }
+    ck_assert_msg(across < n, "no bond across the periodic boundary");
+    ck_assert(cs[across].sphere[0] == 0 && cs[across].sphere[1] == nb - 1);
+    ck_assert(abs(cs[across].image[0]) == 1 && cs[across].image[1] == 0 &&
+              cs[across].image[2] == 0);
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, w, cs, n));
+    ck_assert_uint_eq(matched, n);
+    cs[across].image[0] = 0; /* the pair without its image is not listed */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, w, cs, n));
+    ck_assert_uint_eq(matched, n - 1);
+    cs[across].image[0] = 1024;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, w, cs, n), ADEM_ERR_RANGE,
+                      "image[0] = 1024");
+    adem_integrator_destroy(it);
+    adem_world_destroy(w);
+}
+END_TEST
+
+/* A small bonded cluster (Burger's bonds) on a plane under gravity, with a lid of fixed balls
+ * sliding across it (linear contacts with the cluster and the plane). */
+static adem_world *cluster_world(adem_integrator **it)
+{
+    adem_world_def wd;
+    adem_world_def_init(&wd);
+    wd.gravity[2] = -9.81;
+    wd.threads = 1;
+    adem_world *w = NULL;
+    ADEM_OK_OR_FAIL(adem_world_create(&w, &wd));
+    /* m: bonded mastic (Burger's); top: a linear top layer (with m too); the plane linear */
+    int32_t m = mk_material(w, 2650.0), top = mk_material(w, 2650.0), wall = mk_material(w, 1);
+    adem_burgers_def def;
+    adem_burgers_def_init(&def);
+    set_model(w, m, m, &def);
+    adem_linear_def ld;
+    adem_linear_def_init(&ld);
+    ld.damping = 0.3;
+    adem_contact_model *lm = NULL;
+    ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm, &ld));
+    const int32_t lin[][2] = {{m, top}, {top, top}, {m, wall}, {top, wall}};
+    for (int q = 0; q < 4; ++q)
+        ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, lin[q][0], lin[q][1], lm));
+    adem_contact_model_destroy(lm);
+    const double R = 1e-3;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 3; ++k) {
+                double x[3] = {0.5 + 1.98 * R * i, 0.5 + 1.98 * R * j + 0.2 * R * (k % 2),
+                               0.5 + R + 1.98 * R * k};
+                int64_t id = -1;
+                ADEM_OK_OR_FAIL(adem_world_add_ball(w, k == 2 ? top : m, x, R, &id));
+                if (k == 2) { /* a lid slid across the cluster: its linear springs load */
+                    const double v[3] = {1e-3, 0, 0};
+                    ADEM_OK_OR_FAIL(adem_world_set_fixed(w, id, 1));
+                    ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, id, 1, v));
+                }
+            }
+    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, m, m, 0.0, NULL));
+    adem_plane_def pd;
+    adem_plane_def_init(&pd);
+    pd.material = wall;
+    pd.point[0] = pd.point[1] = pd.point[2] = 0.5;
+    pd.normal[0] = pd.normal[1] = 0.0, pd.normal[2] = 1.0;
+    adem_fixture *pl = NULL;
+    ADEM_OK_OR_FAIL(adem_fixture_plane_create(&pl, w, &pd));
+    *it = mk_integrator(w, 2e-7);
+    return w;
+}
+
+START_TEST(test_contact_state_round_trip)
+{
+    adem_integrator *ia, *ib;
+    adem_world *wa = cluster_world(&ia), *wb = cluster_world(&ib);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 300, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ib, 300, NULL, NULL));
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &n, wa));
+    int64_t bonds = 0, broken = 0;
+    ADEM_OK_OR_FAIL(adem_world_bond_counts(wa, &bonds, &broken));
+    ck_assert_msg(n >= (size_t)bonds && bonds > 30, "%zu histories, %lld bonds", n,
+                  (long long)bonds);
+    adem_contact_state *cs = malloc((2 * n + 1) * sizeof *cs);
+    size_t m = 0;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_get(cs, n - 1, &m, wa), ADEM_ERR_CAPACITY,
+                      "cap");
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 2 * n, &m, wa));
+    ck_assert_uint_eq(m, n);
+    for (size_t q = 1; q < n; ++q) /* sorted by pair */
+        ck_assert(cs[q - 1].sphere[0] < cs[q].sphere[0] ||
+                  (cs[q - 1].sphere[0] == cs[q].sphere[0] &&
+                   cs[q - 1].sphere[1] < cs[q].sphere[1]));
+    /* given back unchanged: the run goes on bit-identically to its twin */
+    size_t matched = 0;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, wa, cs, n));
+    ck_assert_uint_eq(matched, n);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 300, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ib, 300, NULL, NULL));
+    ck_assert_msg(adem_world_state_hash(wa) == adem_world_state_hash(wb),
+                  "a world given back its own histories left its twin's path");
+    /* a changed history is read back as written and changes the run */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 2 * n, &m, wa));
+    adem_contact_state one = cs[n / 2];
+    one.state[2] += 1e-3; /* F_n */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, wa, &one, 1));
+    ck_assert_uint_eq(matched, 1);
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 2 * n, &m, wa));
+    ck_assert(memcmp(cs[n / 2].state, one.state, sizeof one.state) == 0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 1, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ib, 1, NULL, NULL));
+    ck_assert(adem_world_state_hash(wa) != adem_world_state_hash(wb));
+    /* a record whose pair is not listed is skipped and counted out */
+    adem_contact_state far = cs[0];
+    far.sphere[0] = 0, far.sphere[1] = 47; /* opposite corners of the cluster */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_set(&matched, wa, &far, 1));
+    ck_assert_uint_eq(matched, 0);
+    int laws[2] = {0, 0};
+    for (size_t q = 0; q < n; ++q) laws[cs[q].law == ADEM_LAW_BURGERS]++;
+    ck_assert_msg(laws[0] > 0 && laws[1] > 0, "%d linear and %d Burger's histories", laws[0],
+                  laws[1]);
+    /* bad input: nothing is written */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 2 * n, &m, wa));
+    adem_contact_state *before = malloc((2 * n + 1) * sizeof *before);
+    memcpy(before, cs, m * sizeof *cs);
+    int ib1 = 0; /* a Burger's record, for the law's own check */
+    while (cs[ib1].law != ADEM_LAW_BURGERS) ++ib1;
+    adem_contact_state bad[2] = {cs[0], cs[1]};
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, NULL, bad, 1), ADEM_ERR_NULL,
+                      "world");
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, NULL, 1), ADEM_ERR_NULL, "in");
+    ADEM_ASSERT_FAILS(adem_world_contact_states_get(cs, n, NULL, wa), ADEM_ERR_NULL, "count");
+    bad[1].sphere[1] = 48;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_RANGE,
+                      "in[1].sphere[1] = 48");
+    bad[1] = cs[1], bad[1].sphere[0] = bad[1].sphere[1];
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_RANGE,
+                      "lower id");
+    bad[1] = cs[1], bad[1].state[3] = NAN;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "in[1].state[3] = nan");
+    bad[1] = cs[1], bad[1].state[12] = 1.0;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "beyond its width");
+    bad[1] = cs[ib1], bad[1].law = ADEM_LAW_LINEAR, bad[1].width = 3;
+    memset(bad[1].state + 3, 0, 7 * sizeof(double));
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "burgers law");
+    bad[1] = cs[ib1], bad[1].state[0] = 9.0;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "cannot have");
+    bad[1] = cs[0];
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "in[0] and in[1]");
+    bad[1] = cs[1], bad[1].width = 40;
+    ADEM_ASSERT_FAILS(adem_world_contact_states_set(&matched, wa, bad, 2), ADEM_ERR_INVALID,
+                      "width = 40");
+    /* the failed calls changed nothing */
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cs, 2 * n, &m, wa));
+    ck_assert(memcmp(cs, before, m * sizeof *cs) == 0);
+    free(cs), free(before);
+    adem_integrator_destroy(ia), adem_integrator_destroy(ib);
+    adem_world_destroy(wa), adem_world_destroy(wb);
+}
+END_TEST
+
 Suite *burgers_suite(void)
 {
     Suite *s = suite_create("burgers");
@@ -1474,6 +1760,9 @@ Suite *burgers_suite(void)
         {"bad_model_input", test_bad_model_input},
         {"bad_bond_input", test_bad_bond_input},
         {"bond_linear_without_pairs", test_bond_linear_without_pairs},
+        {"contact_state_transplant", test_contact_state_transplant},
+        {"contact_state_round_trip", test_contact_state_round_trip},
+        {"contact_state_periodic", test_contact_state_periodic},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);

@@ -499,6 +499,39 @@ PROBE(p_world_bonds_add)
     S(K_ORDER, adem_world_bonds_add(&n, W(f), ids, 1)); /* a linear model on the pair */
     END;
 }
+PROBE(p_world_contact_states_get)
+{
+    BEGIN;
+    adem_contact_state c[4];
+    size_t n;
+    S(K_NULL, adem_world_contact_states_get(c, 4, NULL, W(f)));
+    S(K_NULL, adem_world_contact_states_get(c, 4, &n, NULL));
+    END;
+}
+PROBE(p_world_contact_states_set)
+{
+    BEGIN;
+    adem_contact_state c[2];
+    memset(c, 0, sizeof c);
+    c[0].sphere[0] = 0, c[0].sphere[1] = 1, c[0].law = ADEM_LAW_LINEAR, c[0].width = 3;
+    c[1] = c[0], c[1].sphere[1] = 2;
+    size_t n;
+    S(K_NULL, adem_world_contact_states_set(&n, NULL, c, 2));
+    S(K_NULL, adem_world_contact_states_set(&n, W(f), NULL, 2));
+    S(K_SIZE, adem_world_contact_states_set(&n, W(f), c, OVER));
+    S(K_NAN, (c[1].state[1] = NAN, adem_world_contact_states_set(&n, W(f), c, 2)));
+    S(K_INF, (c[1].state[1] = INFINITY, adem_world_contact_states_set(&n, W(f), c, 2)));
+    c[1].state[1] = 0.0;
+    S(K_RANGE, (c[1].sphere[1] = 1000000, adem_world_contact_states_set(&n, W(f), c, 2)));
+    S(K_NEG, (c[1].sphere[0] = -1, adem_world_contact_states_set(&n, W(f), c, 2)));
+    S(K_ORDER, (c[1].sphere[0] = 3, c[1].sphere[1] = 2,
+                adem_world_contact_states_set(&n, W(f), c, 2)));
+    S(K_RANGE, (c[1].sphere[0] = 1, c[1].image[2] = 5000,
+                adem_world_contact_states_set(&n, W(f), c, 2)));
+    S(K_HUGE, (c[1].image[2] = 0, c[1].width = 1 << 30,
+               adem_world_contact_states_set(&n, W(f), c, 2)));
+    END;
+}
 PROBE(p_world_contact_law_get)
 {
     BEGIN;
@@ -2250,6 +2283,7 @@ static const probe_row rows[] = {
     R(contact, world_set_contact_model), R(contact, burgers_def_init),
     R(contact, contact_model_burgers_create), R(contact, world_bond_contacts),
     R(contact, world_bond_counts), R(contact, world_bonds_add), R(contact, world_contact_law_get),
+    R(contact, world_contact_states_get), R(contact, world_contact_states_set),
 
     R(integrator, integrator_def_init), R(integrator, integrator_create),
     R(integrator, integrator_destroy), R(integrator, integrator_run_steps),

@@ -675,3 +675,37 @@ def test_plane_mode_and_density_scaling_raise():
         adem.Integrator(w, dt=1e-6, density_scaling="some")
     assert adem.Integrator(w).definition["plane_axis"] == -1
     w.close()
+
+
+def test_contact_states_move_a_creep_into_another_world():
+    """The bond's history read from one world and written into a fresh one: the creep goes on
+    there step for step (the C test contact_state_transplant checks it against the curve)."""
+    def pair():
+        w = ball_world(gravity=(0, 0, 0), lo=(-0.01,) * 3, hi=(0.01,) * 3)
+        m = w.add_material(2650)
+        w.set_contact_model(m, m, adem.BurgersModel(K_mn=1e5, C_mn=2e3, K_kn=1e4, C_kn=100))
+        R = 1e-3
+        w.add_balls(m, [(-R, 0, 0), (R, 0, 0)], R)
+        w.set_fixed(0, True)
+        assert w.bond_contacts(m, m, 1e-9) == 1
+        w.set_external_force(1, (0.5, 0, 0))
+        return w, adem.Integrator(w, dt=1e-6)
+    wa, ia = pair()
+    assert len(wa.contact_states()) == 1  # the bond, before the first step
+    ia.run_steps(3000)
+    cs = wa.contact_states()
+    assert cs.dtype == adem.CONTACT_STATE_DTYPE and cs.shape == (1,)
+    assert tuple(cs["sphere"][0]) == (0, 1) and tuple(cs["image"][0]) == (0, 0, 0)
+    assert cs["law"][0] == 1 and cs["width"][0] == 10 and cs["state"][0][0] == 1.0
+    assert cs["state"][0][2] < 0  # the bond is in tension
+    wb, ib = pair()
+    for f in ("position", "velocity"):
+        wb.set(f, wa.get(f))
+    assert wb.set_contact_states(cs) == 1
+    ia.run_steps(500)
+    ib.run_steps(500)
+    assert wa.state_hash() == wb.state_hash()
+    bad = cs.copy()
+    bad["state"][0][3] = np.nan
+    with pytest.raises(adem.Error, match=r"in\[0\]\.state\[3\]"):
+        wb.set_contact_states(bad)

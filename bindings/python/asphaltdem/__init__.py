@@ -29,7 +29,7 @@ from .contact import BurgersModel, ContactModel, LinearModel
 from .fixture import WALL_CONTACT_DTYPE, Box, Cylinder, Fixture, Plane, UserFixture
 from .integrator import Integrator
 from .specimen import Specimen
-from .world import CONTACT_DTYPE, FIELDS, World
+from .world import CONTACT_DTYPE, CONTACT_STATE_DTYPE, FIELDS, World
 
 __version__ = library_version
 
@@ -43,8 +43,8 @@ from .experiment import (Servo, creep_test_calibrate, creep_test_elastic_run,
                          creep_test_micro_predict, creep_test_run, experiment_missing,
                          has_experiment)
 
-__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "ClosedError", "ContactModel", "Cylinder",
-           "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "Specimen",
+__all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "CONTACT_STATE_DTYPE", "ClosedError",
+           "ContactModel", "Cylinder", "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "Specimen",
            "UserFixture", "WALL_CONTACT_DTYPE", "World",
            "check_major", "has_material", "library_path", "library_version",
            "library_version_number", "material_missing", "status_name", "status_str"]

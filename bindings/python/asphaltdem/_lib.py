@@ -248,6 +248,8 @@ _PROTOS = {
     "adem_burgers_def_init": (None, [_ptr(S.BurgersDef)]),
     "adem_contact_model_burgers_create": (_i, [c_void_pp, _ptr(S.BurgersDef)]),
     "adem_world_bond_contacts": (_i, [_vp, _i32, _i32, _d, c_int64_p]),
+    "adem_world_contact_states_get": (_i, [_vp, _sz, c_size_t_p, _vp]),
+    "adem_world_contact_states_set": (_i, [c_size_t_p, _vp, _vp, _sz]),
     "adem_world_bond_counts": (_i, [_vp, c_int64_p, c_int64_p]),
     "adem_world_bonds_add": (_i, [c_int64_p, _vp, c_int64_p, _sz]),
     "adem_world_contact_law_get": (_i, [ctypes.POINTER(ctypes.c_int), _vp, _i32, _i32]),

@@ -72,6 +72,14 @@ class ContactInfo(_Struct):
 
 # ---------------------------------------------------------------- contact.h
 
+CONTACT_STATE_MAX = 16  # ADEM_CONTACT_STATE_MAX
+
+
+class ContactState(_Struct):
+    _fields_ = [("sphere", _i64 * 2), ("image", _i32 * 3), ("law", _i), ("width", _i32),
+                ("state", _d * CONTACT_STATE_MAX)]
+
+
 class LinearDef(_Struct):
     _fields_ = [("version", _u32), ("stiffness_mode", _i), ("kn", _d), ("ks", _d),
                 ("emod", _d), ("kratio", _d), ("friction", _d), ("damping_mode", _i),
@@ -256,7 +264,7 @@ C_NAMES = {
     SnapshotDef: "adem_snapshot_def", IoExtra: "adem_io_extra",
     WorldDef: "adem_world_def", MaterialDef: "adem_material_def", ClumpDef: "adem_clump_def",
     MassProps: "adem_mass_props", WorldStats: "adem_world_stats",
-    ContactInfo: "adem_contact_info", LinearDef: "adem_linear_def",
+    ContactInfo: "adem_contact_info", ContactState: "adem_contact_state", LinearDef: "adem_linear_def",
     BurgersDef: "adem_burgers_def", PlaneDef: "adem_plane_def",
     CylinderDef: "adem_cylinder_def", WallContactInfo: "adem_wall_contact_info",
     IntegratorDef: "adem_integrator_def", BurgersParams: "adem_burgers_params",

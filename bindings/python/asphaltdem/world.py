@@ -31,6 +31,18 @@ for _name, _t in S.ContactInfo._fields_:
 if CONTACT_DTYPE.itemsize != ctypes.sizeof(S.ContactInfo):
     raise ImportError("asphaltdem: contact record size mismatch")
 
+#: One contact's history (adem_contact_state): the two stable sphere ids (lower first), the
+#: periodic image of the second, the law (0 linear, 1 Burger's), the width in use and the
+#: state (see contact.h for each law's layout).
+CONTACT_STATE_DTYPE = np.dtype([("sphere", np.int64, (2,)), ("image", np.int32, (3,)),
+                                ("law", np.int32), ("width", np.int32),
+                                ("state", np.float64, (S.CONTACT_STATE_MAX,))], align=True)
+for _name, _t in S.ContactState._fields_:
+    if CONTACT_STATE_DTYPE.fields[_name][1] != getattr(S.ContactState, _name).offset:
+        raise ImportError("asphaltdem: contact state layout mismatch at field %r" % _name)
+if CONTACT_STATE_DTYPE.itemsize != ctypes.sizeof(S.ContactState):
+    raise ImportError("asphaltdem: contact state size mismatch")
+
 
 def input_array(a, shape, what):
     """A float64 C-contiguous view of `a` (a copy only when `a` is not one already).
@@ -344,6 +356,34 @@ class World(Handle):
         if as_dict:
             return {name: arr[name] for name in CONTACT_DTYPE.names}
         return arr
+
+    def contact_states(self):
+        """The history of every listed sphere-sphere contact that has one, as a numpy
+        structured array of CONTACT_STATE_DTYPE sorted by sphere pair (experimental:
+        adem_world_contact_states_get). Burger's state columns: flags, overlap of the last
+        step, F_n, u_kn, F_s (3), u_ks (3)."""
+        ptr = self._require()
+        n = ctypes.c_size_t()
+        call(lib.adem_world_contact_states_get, None, 0, ctypes.byref(n), ptr)
+        arr = np.zeros(n.value, dtype=CONTACT_STATE_DTYPE)
+        if n.value:
+            call(lib.adem_world_contact_states_get, arr.ctypes.data, arr.shape[0],
+                 ctypes.byref(n), ptr)
+        return arr
+
+    def set_contact_states(self, states):
+        """Writes histories (an array of CONTACT_STATE_DTYPE, e.g. from contact_states())
+        into the contact list; returns how many found their pair (experimental:
+        adem_world_contact_states_set)."""
+        ptr = self._require()
+        arr = np.ascontiguousarray(states, dtype=CONTACT_STATE_DTYPE)
+        if arr.ndim != 1:
+            raise ValueError("World.set_contact_states: states must be a 1-D array, got shape "
+                             "%s" % (arr.shape,))
+        matched = ctypes.c_size_t()
+        call(lib.adem_world_contact_states_set, ctypes.byref(matched), ptr,
+             arr.ctypes.data if arr.shape[0] else None, arr.shape[0])
+        return matched.value
 
     def set_contact_model(self, mat_a, mat_b, model):
         """Assigns a copy of `model` (a ContactModel, or None to remove) to the material pair."""
