@@ -87,6 +87,9 @@ static void usage(FILE *f)
         "  --resume FILE            go on from a checkpoint (give the options of the first run;\n"
         "                           --passes N or --minutes M is the total to reach); the CSV\n"
         "                           files in DIR continue where the checkpoint stopped\n"
+        "  --resume-acceleration A0 the checkpoint was written at acceleration A0 (lambda\n"
+        "                           A0 / sqrt f, the other options as now): its state goes on at\n"
+        "                           this run's acceleration (experimental)\n"
         "  --snapshot-every N       DIR/snapshots.h5 + .xdmf for ParaView (spheres, contacts, the\n"
         "                           wheel and the mould) at the start and every N passes\n"
         "                           (default 0: none; a resumed run starts a new series)\n"
@@ -356,7 +359,7 @@ int main(int argc, char **argv)
     d.threads = 2;
     const char *out_dir = "wheel_tracking_out", *spec_file = NULL, *burgers = NULL, *resume = NULL;
     double ckpt_every = 300.0;
-    double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0;
+    double minutes = 0.0, accel = 0.0, lambda = 0.0, fscale = 0.0, resume_accel = 0.0;
     long long passes = 0, snap_every = 0;
     int every = 4, quiet = 0, plots = 1;
     enum {
@@ -381,7 +384,8 @@ int main(int argc, char **argv)
         O_SNAP,
         O_NOPLOT,
         O_SLICET,
-        O_RFIT
+        O_RFIT,
+        O_RACC
     };
     static const struct option opts[] = {{"specimen", required_argument, 0, O_SPEC},
                                          {"specimen-file", required_argument, 0, O_SPECF},
@@ -405,6 +409,7 @@ int main(int argc, char **argv)
                                          {"no-plot", no_argument, 0, O_NOPLOT},
                                          {"slice-thickness", required_argument, 0, O_SLICET},
                                          {"rubber-fit", required_argument, 0, O_RFIT},
+                                         {"resume-acceleration", required_argument, 0, O_RACC},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     int o;
@@ -507,6 +512,9 @@ int main(int argc, char **argv)
         case O_RESUME:
             resume = optarg;
             break;
+        case O_RACC:
+            DBL("resume-acceleration", 1e-9, 1e6, resume_accel);
+            break;
         case O_CKPT:
             DBL("checkpoint-every", 0.0, 1e9, ckpt_every);
             break;
@@ -554,6 +562,10 @@ int main(int argc, char **argv)
     if (bulk) d.micro_basis = ADEM_MICRO_BULK;
     if (burgers && d.micro_lambda > 0.0 && lambda == 0.0 && accel == 0.0)
         d.lambda = d.micro_lambda; /* corrected parameters carry their lambda */
+    if (resume_accel > 0.0 && !resume) {
+        fprintf(stderr, "adem-wheel-tracking: --resume-acceleration needs --resume FILE\n");
+        return 2;
+    }
     if (mkdir(out_dir, 0777) && errno != EEXIST) {
         fprintf(stderr, "adem-wheel-tracking: --out %s: %s\n", out_dir, strerror(errno));
         return 1;
@@ -656,12 +668,31 @@ int main(int argc, char **argv)
     snprintf(c.ckpt, sizeof c.ckpt, "%s/checkpoint.h5", out_dir);
     c.ckpt_every = ckpt_every > 0.0 ? ckpt_every : 300.0;
     int append = 0;
-    if (resume) {
+    if (resume && resume_accel > 0.0) {
+        /* the checkpoint into a test of its own acceleration (on the specimen this one runs),
+         * then its state into this one */
+        adem_wheel_tracking_def d0 = d;
+        const adem_specimen *sp = NULL;
+        CHECK(adem_wheel_tracking_specimen_get(&sp, wt));
+        d0.source = sp;
+        d0.lambda = resume_accel / sqrt(d.density_scale);
+        adem_wheel_tracking *w0;
+        CHECK(adem_wheel_tracking_create(&w0, &d0));
+        CHECK(adem_wheel_tracking_checkpoint_restore(w0, resume));
+        CHECK(adem_wheel_tracking_state_transfer(wt, w0));
+        adem_wheel_tracking_destroy(w0);
+    } else if (resume) {
         CHECK(adem_wheel_tracking_checkpoint_restore(wt, resume));
+    }
+    if (resume) {
         size_t done = 0;
         CHECK(adem_wheel_tracking_passes_get(NULL, 0, &done, wt));
         c.first_pass = (int64_t)done;
-        printf("resumed from %s after pass %zu\n", resume, done);
+        if (resume_accel > 0.0)
+            printf("resumed from %s (acceleration %.4g) after pass %zu; going on at acceleration "
+                   "%.4g\n", resume, resume_accel, done, info.acceleration);
+        else
+            printf("resumed from %s after pass %zu\n", resume, done);
         fflush(stdout);
         const char *files[] = {"rut.csv", "aggregates.csv", "aggregate_stats.csv", "contacts.csv",
                                "force_chains.csv"};
@@ -771,6 +802,9 @@ int main(int argc, char **argv)
             "  \"dt_s\": %.6e,\n  \"steps_per_pass\": %lld,\n",
             info.lambda, info.density_scale, info.acceleration, info.dt,
             (long long)info.steps_per_pass);
+    if (resume_accel > 0.0)
+        fprintf(js, "  \"resumed_from\": {\"pass\": %lld, \"acceleration\": %.6g},\n",
+                (long long)c.first_pass, resume_accel);
     fprintf(js, "  \"mass_added_fraction\": %.6g,\n  \"mass_max_factor\": %.6g,\n",
             info.mass_added_fraction, info.mass_max_factor);
     fprintf(js,

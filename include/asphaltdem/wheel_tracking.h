@@ -493,6 +493,28 @@ ADEM_API adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_track
 ADEM_API adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt,
                                                             const char *path);
 
+/**
+ * Experimental: moves the state of `src` into `dst`, a test just created from the same
+ * specimen and protocol at another time scaling (lambda or the step may differ; the density
+ * scale must not), so that a run goes on at another acceleration from where `src` stands:
+ * after a checkpoint of one acceleration (restore it into a test of that one first), or to
+ * change the acceleration along a run. Call it between passes. What moves:
+ * - the world (adem_world_state_copy): bodies, with their velocities times
+ *   lambda_dst / lambda_src (quasi-static flow runs lambda times faster), the contacts with
+ *   their histories (the Burger's forces and Kelvin displacements, bonds intact or broken; the
+ *   walls' tangential springs), the step count and the clock;
+ * - the wheel: its position, its clock at the end of the passes done on dst's schedule, the
+ *   servo's integral speed times lambda_dst / lambda_src, the crossings;
+ * - the pass results so far and the rut reference (the first crossing), so that
+ *   adem_wheel_tracking_run continues the numbering and the rut curve.
+ * With the same definition, `dst` then runs on bit-identically to `src`.
+ * ADEM_ERR_NULL; ADEM_ERR_STATE if `dst` has run or `src` has not completed a pass, if the
+ * two differ in bodies, aggregates or protocol (passes per minute, load, travel), or from
+ * adem_world_state_copy (densities, laws, fixtures; the message names what differs).
+ */
+ADEM_API adem_status adem_wheel_tracking_state_transfer(adem_wheel_tracking *dst,
+                                                        const adem_wheel_tracking *src);
+
 /* ---------------------------------------------------------------- micromechanics */
 
 /** Kinematics of one coarse aggregate since the start. */

@@ -309,6 +309,36 @@ typedef struct adem_contact_info {
 ADEM_API adem_status adem_world_get_contacts(const adem_world *world, adem_contact_info *out,
                                              size_t cap, size_t *count);
 
+/* ---------------------------------------------------------------- state copy (experimental)
+ * Experimental: what is copied may grow with the engine's state. */
+
+/**
+ * Copies the whole state of `src` into `dst`, a world of the same make-up (the same bodies,
+ * spheres, materials with their densities, fixtures and walls, made in the same order; contact
+ * models of the same laws, whose parameters may differ): the bodies' positions and
+ * orientations, their velocities and angular velocities and the walls' times
+ * `velocity_factor`, the forces of the last step, the contact list with every contact's
+ * history (sphere-sphere and sphere-wall), the step count and the clock. With the same models
+ * and a factor of 1, `dst` then runs on bit-identically to `src` (under the same integrator
+ * settings). Where the models differ (a run's time scaling changed: the Burger's dashpots
+ * over lambda, velocity_factor = lambda_dst / lambda_src), the next step rebuilds the contact
+ * lists with dst's models, carrying every history over. User fixtures keep their own state
+ * (a wheel's: adem_fixture_wheel_state_set). ADEM_ERR_NULL; ADEM_ERR_INVALID for dst == src or
+ * a factor that is not finite and > 0; ADEM_ERR_STATE naming what differs (counts, densities,
+ * laws, fixtures) or for a src that became unstable; ADEM_ERR_NOMEM; dst is unchanged after
+ * any error.
+ */
+ADEM_API adem_status adem_world_state_copy(adem_world *dst, const adem_world *src,
+                                           double velocity_factor);
+
+/**
+ * Sets the world's clock to `time` (s, finite, >= 0): for a driver that moves a run onto
+ * another schedule (after adem_world_state_copy at another time scaling). Nothing else
+ * changes; fixtures that follow the clock (a wheel's drive) must be set after it
+ * (adem_fixture_wheel_state_set). ADEM_ERR_NULL, ADEM_ERR_INVALID naming the value.
+ */
+ADEM_API adem_status adem_world_time_set(adem_world *world, double time);
+
 #ifdef __cplusplus
 }
 #endif

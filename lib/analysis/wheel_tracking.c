@@ -38,6 +38,9 @@ struct adem_wheel_tracking {
     adem_wheel_tracking_pass *res;
     size_t nres, capres;
     double h_first;
+    /* world steps before this test's schedule began: nonzero after a state transfer
+     * (adem_wheel_tracking_state_transfer), whose world has its own step count */
+    int64_t step_base;
     /* the crossing seen by the step callback */
     int64_t crossings_seen;
     double patch_cross;
@@ -775,7 +778,7 @@ static adem_status record_pass(adem_wheel_tracking *wt, double wall)
     adem_world_stats ws;
     if ((st = adem_world_get_stats(wt->world, &ws))) return st;
     r->ke_ratio = ws.pe_elastic > 0.0 ? (ws.ke_trans + ws.ke_rot) / ws.pe_elastic : NAN;
-    r->steps = ws.steps;
+    r->steps = ws.steps - wt->step_base;
     r->wall_seconds = wall;
     wt->nres++;
     return ADEM_OK;
@@ -794,7 +797,8 @@ adem_status adem_wheel_tracking_run(adem_wheel_tracking *wt, int64_t passes,
         double t0 = adem_omp_time();
         adem_world_stats ws;
         if ((st = adem_world_get_stats(wt->world, &ws))) return st;
-        int64_t end = wt->delay_steps + ((int64_t)wt->nres + 1) * wt->info.steps_per_pass;
+        int64_t end =
+            wt->step_base + wt->delay_steps + ((int64_t)wt->nres + 1) * wt->info.steps_per_pass;
         if ((st = adem_integrator_run_steps(wt->it, end - ws.steps, on_step, wt))) return st;
         if ((st = record_pass(wt, adem_omp_time() - t0))) return st;
         if (fn && fn(wt, &wt->res[wt->nres - 1], user))
@@ -911,12 +915,13 @@ adem_status adem_wheel_tracking_checkpoint_write(const adem_wheel_tracking *wt, 
         s.position[0],    s.position[1],         s.position[2],       s.clock,
         s.servo_integral, (double)s.passes_done, (double)s.crossings, s.crossing_height,
         s.crossing_time,  s.crossing_load,       (double)s.contacts,  0.0};
-    double tv[4] = {wt->h_first, (double)wt->crossings_seen, wt->patch_cross, (double)wt->nres};
+    double tv[5] = {wt->h_first, (double)wt->crossings_seen, wt->patch_cross, (double)wt->nres,
+                    (double)wt->step_base};
     double *rv = malloc((wt->nres ? wt->nres : 1) * PASS_FIELDS * sizeof *rv);
     if (!rv) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", __func__);
     for (size_t k = 0; k < wt->nres; ++k)
         pass_pack(&wt->res[k], rv + PASS_FIELDS * k);
-    adem_io_extra ex[3] = {{"wheel_tracking_state", tv, 4},
+    adem_io_extra ex[3] = {{"wheel_tracking_state", tv, 5},
                            {"wheel_state", wv, WHEEL_FIELDS},
                            {"wheel_tracking_passes", rv, wt->nres * PASS_FIELDS}};
     st = adem_io_checkpoint_write(path, wt->world, wt->it, ex, 3);
@@ -946,10 +951,18 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
                          "%s: the test has run %zu passes already: restore into a new one",
                          __func__, wt->nres);
     /* everything read and checked before anything changes */
-    double tv[4], wv[WHEEL_FIELDS];
-    adem_status st = extra_exact(tv, 4, path, "wheel_tracking_state");
+    /* the test's state: 4 values, or 5 with the step base (written since the transfers) */
+    double tv[5] = {0, 0, 0, 0, 0}, wv[WHEEL_FIELDS];
+    size_t ntv = 0;
+    adem_status st = adem_io_checkpoint_extra_get(tv, 5, &ntv, path, "wheel_tracking_state");
+    if (!st && ntv != 4 && ntv != 5)
+        st = adem_fail(ADEM_ERR_FORMAT, "%s: %s: extra 'wheel_tracking_state' has %zu values, "
+                       "expected 4 or 5", __func__, path, ntv);
     if (!st) st = extra_exact(wv, WHEEL_FIELDS, path, "wheel_state");
     if (st) return adem_fail_in(st, __func__);
+    if (!(fabs(tv[4]) <= 1e18 && tv[4] == floor(tv[4])))
+        return adem_fail(ADEM_ERR_FORMAT, "%s: %s: step base %g is not a whole number of steps",
+                         __func__, path, tv[4]);
     for (int k = 0; k < WHEEL_FIELDS; ++k)
         if (!isfinite(wv[k]) && !(k >= 7 && k <= 9))
             return adem_fail(ADEM_ERR_FORMAT, "%s: %s: wheel_state[%d] = %g is not finite",
@@ -996,6 +1009,99 @@ adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking *wt, cons
     free(wt->res);
     wt->res = res, wt->nres = wt->capres = np;
     wt->h_first = tv[0], wt->crossings_seen = (int64_t)tv[1], wt->patch_cross = tv[2];
+    wt->step_base = (int64_t)tv[4];
+    return ADEM_OK;
+}
+
+/* ---------------------------------------------------------------- state transfer */
+
+#define XFN "adem_wheel_tracking_state_transfer"
+
+static int differs_rel(double a, double b) { return !(fabs(a - b) <= 1e-12 * fabs(b)); }
+
+/* The make-up both tests must share. */
+static adem_status transfer_check(const adem_wheel_tracking *dst, const adem_wheel_tracking *src)
+{
+    if (dst->nres > 0)
+        return adem_fail(ADEM_ERR_STATE, "%s: dst has run %zu passes already: transfer into a "
+                         "new test", XFN, dst->nres);
+    if (src->nres == 0)
+        return adem_fail(ADEM_ERR_STATE, "%s: src has not completed a pass", XFN);
+    adem_world_stats a, b;
+    adem_status st = adem_world_get_stats(dst->world, &a);
+    if (!st) st = adem_world_get_stats(src->world, &b);
+    if (st) return st;
+    if (a.steps != 0)
+        return adem_fail(ADEM_ERR_STATE, "%s: dst's world has taken %lld steps: transfer into a "
+                         "new test", XFN, (long long)a.steps);
+    if (a.bodies != b.bodies || a.spheres != b.spheres || dst->n_agg != src->n_agg ||
+        dst->first_id != src->first_id)
+        return adem_fail(ADEM_ERR_STATE, "%s: dst has %lld bodies, %lld spheres and %lld "
+                         "aggregates, src %lld, %lld and %lld: not the same specimen", XFN,
+                         (long long)a.bodies, (long long)a.spheres, (long long)dst->n_agg,
+                         (long long)b.bodies, (long long)b.spheres, (long long)src->n_agg);
+    if (memcmp(dst->agg_x0, src->agg_x0, 3 * (size_t)src->n_agg * sizeof(double)))
+        return adem_fail(ADEM_ERR_STATE, "%s: the aggregates of dst and src start at other "
+                         "places: not the same specimen", XFN);
+    if (differs_rel(dst->def.passes_per_minute, src->def.passes_per_minute) ||
+        differs_rel(dst->load, src->load) || differs_rel(dst->travel, src->travel))
+        return adem_fail(ADEM_ERR_STATE, "%s: the protocols differ (passes per minute %g and %g, "
+                         "load %g and %g N, travel %g and %g m)", XFN,
+                         dst->def.passes_per_minute, src->def.passes_per_minute, dst->load,
+                         src->load, dst->travel, src->travel);
+    return ADEM_OK;
+}
+
+adem_status adem_wheel_tracking_state_transfer(adem_wheel_tracking *dst,
+                                               const adem_wheel_tracking *src)
+{
+    ADEM_CHECK_NULL(dst);
+    ADEM_CHECK_NULL(src);
+    adem_status st = transfer_check(dst, src);
+    if (st) return st;
+    const double r = dst->def.lambda / src->def.lambda; /* velocities: dst's over src's */
+    adem_wheel_state ws;
+    adem_wheel_tracking_pass *res = malloc(src->nres * sizeof *res);
+    if (!res) return adem_fail(ADEM_ERR_NOMEM, "%s: out of memory", XFN);
+    memcpy(res, src->res, src->nres * sizeof *res);
+    adem_world_stats sstat, dstat;
+    if ((st = adem_fixture_wheel_state_get(&ws, src->wheel)) ||
+        (st = adem_world_get_stats(src->world, &sstat)) ||
+        /* the world: bodies, contacts with their histories, walls (the wheel's cylinder) */
+        (st = adem_world_state_copy(dst->world, src->world, r)) ||
+        (st = adem_world_get_stats(dst->world, &dstat))) {
+        free(res);
+        return adem_fail_in(st, XFN);
+    }
+    /* the wheel's drive and servo on dst's schedule: the end of the passes done */
+    const int64_t n = (int64_t)src->nres;
+    /* (the same schedule: the clock as it is, so that the run goes on bit-identically) */
+    adem_wheel_tracking_info Is;
+    if ((st = adem_wheel_tracking_info_get(&Is, src))) {
+        free(res);
+        return adem_fail_in(st, XFN);
+    }
+    if (!(r == 1.0 && Is.dt == dst->info.dt && src->delay_steps == dst->delay_steps)) {
+        /* dst's schedule, on a clock that starts with the wheel's (so that its checkpoints
+         * give the clock back exactly, as a run's from the start do) */
+        ws.clock = dst->start_delay + (double)n * dst->pass_time;
+        if ((st = adem_world_time_set(dst->world, ws.clock))) {
+            free(res);
+            return adem_fail_in(st, XFN);
+        }
+        if (isfinite(ws.crossing_time))
+            ws.crossing_time = ws.clock - (sstat.time - ws.crossing_time) / r;
+    }
+    ws.servo_integral *= r;
+    if ((st = adem_fixture_wheel_state_set(dst->wheel, &ws))) {
+        free(res);
+        return adem_fail_in(st, XFN);
+    }
+    free(dst->res);
+    dst->res = res, dst->nres = dst->capres = src->nres;
+    dst->h_first = src->h_first, dst->crossings_seen = src->crossings_seen;
+    dst->patch_cross = src->patch_cross;
+    dst->step_base = dstat.steps - (dst->delay_steps + n * dst->info.steps_per_pass);
     return ADEM_OK;
 }
 

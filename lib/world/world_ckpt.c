@@ -114,7 +114,10 @@ static adem_status get_range(const ck_set *in, const char *name, size_t n, int64
 
 static int differs(double a, double b) { return !(fabs(a - b) <= 1e-12 * fabs(b)); }
 
-adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
+/* same_params: the contact models must equal the checkpoint's (else only their laws); *equal
+ * (may be NULL) gets whether they all do. */
+static adem_status ckpt_check(const adem_world *w, const ck_set *in, int same_params,
+                              int *equal)
 {
     const adem_store *s = &w->s;
     const size_t ns = s->ns, nc = s->nc, nb = s->nb, nm = (size_t)w->nmat;
@@ -140,12 +143,17 @@ adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
     const int64_t *law = ck_i64(in, "world/model_law", nm * nm, &st),
                   *hash = ck_i64(in, "world/model_hash", nm * nm, &st);
     if (st) return st;
+    int all_equal = 1;
     for (size_t p = 0; p < nm * nm; ++p) {
         const adem_contact_model *m = w->table[(p / nm) * (size_t)w->capmat + p % nm];
-        if (law[p] != (m ? (int64_t)m->ops->law : -1) || (m && hash[p] != model_hash(m)))
+        int same = !m || hash[p] == model_hash(m);
+        all_equal &= same;
+        if (law[p] != (m ? (int64_t)m->ops->law : -1) || (same_params && !same))
             return adem_fail(ADEM_ERR_STATE, "%s: the contact model of materials (%zu, %zu) "
-                             "differs from the checkpoint's", FN, p / nm, p % nm);
+                             "differs from the checkpoint's%s", FN, p / nm, p % nm,
+                             same_params ? "" : " in its law");
     }
+    if (equal) *equal = all_equal;
     /* 2. spheres: the same spheres (by stable id), in the stored order */
     static const char *const v3[] = {"world/x", "world/v", "world/w", "world/f", "world/t"};
     for (int k = 0; k < 5; ++k)
@@ -256,6 +264,16 @@ adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
         (st = fs_ckpt_check(w->fs, in, ns, SID, MAT, w->table, w->capmat)))
         return st;
     return ADEM_OK;
+}
+
+adem_status world_ckpt_check(const adem_world *w, const ck_set *in)
+{
+    return ckpt_check(w, in, 1, NULL);
+}
+
+adem_status world_ckpt_check_laws(const adem_world *w, const ck_set *in, int *equal)
+{
+    return ckpt_check(w, in, 0, equal);
 }
 
 adem_status world_ckpt_load(adem_world *w, const ck_set *in)

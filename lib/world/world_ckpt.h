@@ -17,6 +17,11 @@ adem_status world_ckpt_save(const adem_world *w, ck_set *out);
  * nothing. ADEM_ERR_STATE names what differs, ADEM_ERR_FORMAT the bad dataset. */
 adem_status world_ckpt_check(const adem_world *w, const ck_set *in);
 
+/* As world_ckpt_check, but the contact models need only have the checkpoint's laws (their
+ * parameters may differ: a copy of the state into a world of another time scaling); *equal
+ * gets whether every model equals the checkpoint's. */
+adem_status world_ckpt_check_laws(const adem_world *w, const ck_set *in, int *equal);
+
 /* Installs a checked set: first makes room everywhere (failing, out of memory, before any
  * change), then copies. */
 adem_status world_ckpt_load(adem_world *w, const ck_set *in);

@@ -630,6 +630,136 @@ START_TEST(test_checkpoint_restart)
 }
 END_TEST
 
+static double pass_rut(adem_wheel_tracking *wt, int k)
+{
+    adem_wheel_tracking_pass P[8];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 8, &n, wt));
+    ck_assert_msg(k < (int)n, "pass %d of %zu", k + 1, n);
+    return P[k].rut;
+}
+
+START_TEST(test_state_transfer)
+{
+    /* A: 4 passes at lambda 1000. B: 2 passes, its state moved into C (lambda 1000) and D
+     * (lambda 500), which run passes 3 and 4. */
+    adem_specimen *src = small_box();
+    adem_wheel_tracking_def d;
+    adem_wheel_tracking *a, *b, *c, *dd;
+    small_def(&d, src, 1);
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&a, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(a, 4, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&b, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&c, &d));
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_state_transfer(c, b), ADEM_ERR_STATE,
+                      "not completed a pass");
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(b, 2, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_state_transfer(c, b));
+    d.lambda = 500.0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&dd, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_state_transfer(dd, b));
+    /* what moved: velocities times 500 / 1000 (exactly: one product), the wheel on D's
+     * schedule, the pass records */
+    adem_world *wb, *wd;
+    adem_fixture *fb, *fd;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wb, &fb, NULL, b));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wd, &fd, NULL, dd));
+    const int64_t nb = adem_world_body_count(wb);
+    double *vb = malloc(3 * (size_t)nb * sizeof *vb), *vd = malloc(3 * (size_t)nb * sizeof *vd);
+    ADEM_OK_OR_FAIL(adem_world_get_state(wb, ADEM_STATE_VELOCITY, 0, nb, vb, 3 * (size_t)nb));
+    ADEM_OK_OR_FAIL(adem_world_get_state(wd, ADEM_STATE_VELOCITY, 0, nb, vd, 3 * (size_t)nb));
+    for (int64_t q = 0; q < 3 * nb; ++q)
+        ck_assert_msg(vd[q] == vb[q] * 0.5, "velocity %lld: %g vs %g", (long long)q, vd[q],
+                      vb[q]);
+    ADEM_OK_OR_FAIL(adem_world_get_state(wb, ADEM_STATE_POSITION, 0, nb, vb, 3 * (size_t)nb));
+    ADEM_OK_OR_FAIL(adem_world_get_state(wd, ADEM_STATE_POSITION, 0, nb, vd, 3 * (size_t)nb));
+    ck_assert(memcmp(vb, vd, 3 * (size_t)nb * sizeof *vb) == 0);
+    free(vb), free(vd);
+    size_t hb = 0, hd = 0;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &hb, wb));
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &hd, wd));
+    ck_assert_msg(hb == hd && hb > 0, "%zu histories moved into %zu", hb, hd);
+    adem_wheel_state sb, sd;
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&sb, fb));
+    ADEM_OK_OR_FAIL(adem_fixture_wheel_state_get(&sd, fd));
+    adem_wheel_tracking_info Ib, Id;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&Ib, b));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_info_get(&Id, dd));
+    /* (twice B's clock but for the start delays, each rounded up to whole steps) */
+    ck_assert_msg(fabs(sd.clock - 2.0 * sb.clock) <= 2.0 * (Id.dt + Ib.dt), "clock %g vs %g",
+                  sd.clock, sb.clock);
+    ck_assert(sd.passes_done == 2 && sd.crossings == sb.crossings);
+    ck_assert(sd.servo_integral == 0.5 * sb.servo_integral);
+    ck_assert(memcmp(sd.position, sb.position, sizeof sd.position) == 0);
+    ck_assert(pass_rut(dd, 1) == pass_rut(b, 1));
+    /* on from there: passes 3 and 4 */
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(c, 4, NULL, NULL));
+    const char *ck = "wheel_transfer_test.h5";
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(dd, 3, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_checkpoint_write(dd, ck));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(dd, 4, NULL, NULL));
+    adem_wheel_tracking_pass P[4];
+    size_t n = 0;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_passes_get(P, 4, &n, dd));
+    ck_assert_int_eq(n, 4);
+    ck_assert(P[2].pass == 3 && P[3].pass == 4);
+    /* D's passes take its own steps */
+    ck_assert_int_eq(P[3].steps - P[2].steps, Id.steps_per_pass);
+    double ra[2] = {pass_rut(a, 2) - pass_rut(a, 1), pass_rut(a, 3) - pass_rut(a, 2)};
+    double rc[2] = {pass_rut(c, 2) - pass_rut(c, 1), pass_rut(c, 3) - pass_rut(c, 2)};
+    double rd[2] = {P[2].rut - P[1].rut, P[3].rut - P[2].rut};
+    fprintf(stderr, "state transfer after pass 2: rut increments of passes 3, 4: uninterrupted %.4f %.4f "
+           "mm, moved at lambda 1000 %.4f %.4f, at lambda 500 %.4f %.4f; rut at 4: %.4f / %.4f / "
+           "%.4f mm\n", 1e3 * ra[0], 1e3 * ra[1], 1e3 * rc[0], 1e3 * rc[1], 1e3 * rd[0],
+           1e3 * rd[1], 1e3 * pass_rut(a, 3), 1e3 * pass_rut(c, 3), 1e3 * P[3].rut);
+    /* the same definition: on bit-identically */
+    adem_world *wa, *wc;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wa, NULL, NULL, a));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wc, NULL, NULL, c));
+    ck_assert_msg(adem_world_state_hash(wa) == adem_world_state_hash(wc),
+                  "moved at the same lambda: not bit-identical to the uninterrupted run");
+    const double rut4 = pass_rut(a, 3);
+    ck_assert(pass_rut(c, 3) == rut4);
+    /* the slower run ruts on from B's state (its first pass settles by more: the state of
+     * lambda 1000 held by inertia and damping that lambda 500 has not; tests/bench/README.md
+     * measures it on the study's section) */
+    ck_assert_msg(P[2].rut > P[1].rut && P[3].rut > P[2].rut,
+                  "lambda 500 from B: rut %g, %g, %g at passes 2-4", P[1].rut, P[2].rut,
+                  P[3].rut);
+    /* a checkpoint of the moved run restores with its schedule */
+    adem_wheel_tracking *e;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&e, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_checkpoint_restore(e, ck));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(e, 4, NULL, NULL));
+    adem_world *we;
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&we, NULL, NULL, e));
+    ck_assert_msg(adem_world_state_hash(we) == adem_world_state_hash(wd),
+                  "the moved run's checkpoint did not go on bit-identically");
+    remove(ck);
+    /* refused: a test that has run, NULL, another specimen */
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_state_transfer(c, b), ADEM_ERR_STATE, "dst has run");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_state_transfer(NULL, b), ADEM_ERR_NULL, "dst");
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_state_transfer(c, NULL), ADEM_ERR_NULL, "src");
+    adem_specimen_def sdf;
+    adem_specimen_def_init(&sdf);
+    sdf.mould = ADEM_MOULD_BOX;
+    sdf.mould_size[0] = 0.1, sdf.mould_size[1] = 0.04, sdf.mould_size[2] = 0.03;
+    sdf.fill_mastic = 0, sdf.seed = 8, sdf.threads = 1;
+    adem_specimen *other = NULL;
+    ADEM_OK_OR_FAIL(adem_specimen_generate(&other, &sdf));
+    adem_wheel_tracking *f;
+    small_def(&d, other, 1);
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&f, &d));
+    ADEM_ASSERT_FAILS(adem_wheel_tracking_state_transfer(f, b), ADEM_ERR_STATE, "specimen");
+    adem_wheel_tracking_destroy(f);
+    adem_specimen_destroy(other);
+    adem_wheel_tracking_destroy(e);
+    adem_wheel_tracking_destroy(a), adem_wheel_tracking_destroy(b);
+    adem_wheel_tracking_destroy(c), adem_wheel_tracking_destroy(dd);
+    adem_specimen_destroy(src);
+}
+END_TEST
+
 /* ---- bad input --------------------------------------------------------------------------- */
 
 START_TEST(test_bad_input)
@@ -957,6 +1087,7 @@ Suite *wheel_suite(void)
                  {"rubber_fit_centre", test_rubber_fit_centre},
                  {"micro_basis", test_micro_basis},
                  {"checkpoint_restart", test_checkpoint_restart},
+        {"state_transfer", test_state_transfer},
                  {"bad_input", test_bad_input},
                  {"rubber_fit_closed_form", test_rubber_fit_closed_form},
                  {"rubber_fit_dem", test_rubber_fit_dem},

@@ -1590,7 +1590,15 @@ END_TEST
 
 /* A small bonded cluster (Burger's bonds) on a plane under gravity, with a lid of fixed balls
  * sliding across it (linear contacts with the cluster and the plane). */
+static adem_world *cluster_world_ex(adem_integrator **it, double viscosity_factor, int law);
+
 static adem_world *cluster_world(adem_integrator **it)
+{
+    return cluster_world_ex(it, 1.0, 1);
+}
+
+/* viscosity_factor scales the Burger's dashpots; law 0 puts a linear model on the mastic. */
+static adem_world *cluster_world_ex(adem_integrator **it, double viscosity_factor, int law)
 {
     adem_world_def wd;
     adem_world_def_init(&wd);
@@ -1602,10 +1610,19 @@ static adem_world *cluster_world(adem_integrator **it)
     int32_t m = mk_material(w, 2650.0), top = mk_material(w, 2650.0), wall = mk_material(w, 1);
     adem_burgers_def def;
     adem_burgers_def_init(&def);
-    set_model(w, m, m, &def);
+    def.C_mn *= viscosity_factor, def.C_kn *= viscosity_factor;
+    def.C_ms *= viscosity_factor, def.C_ks *= viscosity_factor;
     adem_linear_def ld;
     adem_linear_def_init(&ld);
     ld.damping = 0.3;
+    if (law) {
+        set_model(w, m, m, &def);
+    } else {
+        adem_contact_model *lm0 = NULL;
+        ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm0, &ld));
+        ADEM_OK_OR_FAIL(adem_world_set_contact_model(w, m, m, lm0));
+        adem_contact_model_destroy(lm0);
+    }
     adem_contact_model *lm = NULL;
     ADEM_OK_OR_FAIL(adem_contact_model_linear_create(&lm, &ld));
     const int32_t lin[][2] = {{m, top}, {top, top}, {m, wall}, {top, wall}};
@@ -1626,7 +1643,7 @@ static adem_world *cluster_world(adem_integrator **it)
                     ADEM_OK_OR_FAIL(adem_world_set_state(w, ADEM_STATE_VELOCITY, id, 1, v));
                 }
             }
-    ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, m, m, 0.0, NULL));
+    if (law) ADEM_OK_OR_FAIL(adem_world_bond_contacts(w, m, m, 0.0, NULL));
     adem_plane_def pd;
     adem_plane_def_init(&pd);
     pd.material = wall;
@@ -1733,6 +1750,72 @@ START_TEST(test_contact_state_round_trip)
 }
 END_TEST
 
+/* adem_world_state_copy: the same models go on bit-identically; other dashpots (a time
+ * scaling) take the histories and the scaled velocities; other make-ups are refused. */
+START_TEST(test_world_state_copy)
+{
+    adem_integrator *ia, *ib, *ic, *id;
+    adem_world *wa = cluster_world(&ia), *wb = cluster_world(&ib);
+    adem_world *wc = cluster_world_ex(&ic, 2.0, 1), *wd = cluster_world_ex(&id, 1.0, 0);
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 400, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_world_state_copy(wb, wa, 1.0));
+    ck_assert(adem_world_state_hash(wa) == adem_world_state_hash(wb));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ia, 300, NULL, NULL));
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ib, 300, NULL, NULL));
+    ck_assert_msg(adem_world_state_hash(wa) == adem_world_state_hash(wb),
+                  "the copy did not go on bit-identically");
+    adem_world_stats sa, sc;
+    ADEM_OK_OR_FAIL(adem_world_get_stats(wa, &sa));
+    /* twice the dashpots at half the speed */
+    ADEM_OK_OR_FAIL(adem_world_state_copy(wc, wa, 0.5));
+    ADEM_OK_OR_FAIL(adem_world_get_stats(wc, &sc));
+    ck_assert(sc.steps == sa.steps && sc.time == sa.time);
+    const int64_t nb = adem_world_body_count(wa);
+    double *va = malloc(3 * (size_t)nb * sizeof *va), *vc = malloc(3 * (size_t)nb * sizeof *vc);
+    ADEM_OK_OR_FAIL(adem_world_get_state(wa, ADEM_STATE_VELOCITY, 0, nb, va, 3 * (size_t)nb));
+    ADEM_OK_OR_FAIL(adem_world_get_state(wc, ADEM_STATE_VELOCITY, 0, nb, vc, 3 * (size_t)nb));
+    for (int64_t q = 0; q < 3 * nb; ++q) ck_assert(vc[q] == 0.5 * va[q]);
+    size_t na = 0, nc = 0;
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &na, wa));
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(NULL, 0, &nc, wc));
+    ck_assert_uint_eq(na, nc);
+    adem_contact_state *ca = malloc((na + 1) * sizeof *ca), *cc = malloc((na + 1) * sizeof *cc);
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(ca, na, &na, wa));
+    ADEM_OK_OR_FAIL(adem_world_contact_states_get(cc, na, &nc, wc));
+    ck_assert(memcmp(ca, cc, na * sizeof *ca) == 0);
+    /* it steps on with its own models (the lists rebuilt, the histories kept) */
+    ADEM_OK_OR_FAIL(adem_integrator_run_steps(ic, 10, NULL, NULL));
+    int64_t bonds_a = 0, bonds_c = 0, br = 0;
+    ADEM_OK_OR_FAIL(adem_world_bond_counts(wa, &bonds_a, &br));
+    ADEM_OK_OR_FAIL(adem_world_bond_counts(wc, &bonds_c, &br));
+    ck_assert_int_eq(bonds_a, bonds_c);
+    /* refused, dst unchanged */
+    uint64_t hd = adem_world_state_hash(wd);
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wd, wa, 1.0), ADEM_ERR_STATE, "law");
+    ck_assert(adem_world_state_hash(wd) == hd);
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wa, wa, 1.0), ADEM_ERR_INVALID, "same world");
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wb, wa, 0.0), ADEM_ERR_INVALID, "velocity_factor");
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wb, wa, NAN), ADEM_ERR_INVALID, "velocity_factor");
+    ADEM_ASSERT_FAILS(adem_world_state_copy(NULL, wa, 1.0), ADEM_ERR_NULL, "dst");
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wb, NULL, 1.0), ADEM_ERR_NULL, "src");
+    const double p[3] = {0.7, 0.7, 0.7};
+    ADEM_OK_OR_FAIL(adem_world_add_ball(wd, 0, p, 1e-3, NULL));
+    ADEM_ASSERT_FAILS(adem_world_state_copy(wd, wa, 1.0), ADEM_ERR_STATE, "bodies");
+    /* the clock */
+    ADEM_OK_OR_FAIL(adem_world_time_set(wb, 1.5));
+    adem_world_stats sb;
+    ADEM_OK_OR_FAIL(adem_world_get_stats(wb, &sb));
+    ck_assert(sb.time == 1.5);
+    ADEM_ASSERT_FAILS(adem_world_time_set(wb, -1.0), ADEM_ERR_INVALID, "time = -1");
+    ADEM_ASSERT_FAILS(adem_world_time_set(wb, INFINITY), ADEM_ERR_INVALID, "time = inf");
+    ADEM_ASSERT_FAILS(adem_world_time_set(NULL, 0.0), ADEM_ERR_NULL, "world");
+    free(va), free(vc), free(ca), free(cc);
+    adem_integrator *its[] = {ia, ib, ic, id};
+    adem_world *ws[] = {wa, wb, wc, wd};
+    for (int k = 0; k < 4; ++k) adem_integrator_destroy(its[k]), adem_world_destroy(ws[k]);
+}
+END_TEST
+
 Suite *burgers_suite(void)
 {
     Suite *s = suite_create("burgers");
@@ -1763,6 +1846,7 @@ Suite *burgers_suite(void)
         {"contact_state_transplant", test_contact_state_transplant},
         {"contact_state_round_trip", test_contact_state_round_trip},
         {"contact_state_periodic", test_contact_state_periodic},
+        {"world_state_copy", test_world_state_copy},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         TCase *tc = tcase_create(cases[i].name);

@@ -359,6 +359,27 @@ PROBE(p_world_state_hash)
     V(K_NULL, adem_world_state_hash(NULL) == 0xCBF29CE484222325ull);
     END;
 }
+PROBE(p_world_state_copy)
+{
+    BEGIN;
+    S(K_NULL, adem_world_state_copy(NULL, W(f), 1.0));
+    S(K_NULL, adem_world_state_copy(W(f), NULL, 1.0));
+    S(K_ORDER, adem_world_state_copy(W(f), W(f), 1.0));
+    S(K_ZERO, adem_world_state_copy(W(f), W(f), 0.0));
+    S(K_NAN, adem_world_state_copy(W(f), W(f), NAN));
+    S(K_NEG, adem_world_state_copy(W(f), W(f), -1.0));
+    S(K_INF, adem_world_state_copy(W(f), W(f), INFINITY));
+    END;
+}
+PROBE(p_world_time_set)
+{
+    BEGIN;
+    S(K_NULL, adem_world_time_set(NULL, 0.0));
+    S(K_NAN, adem_world_time_set(W(f), NAN));
+    S(K_INF, adem_world_time_set(W(f), INFINITY));
+    S(K_NEG, adem_world_time_set(W(f), -1.0));
+    END;
+}
 PROBE(p_world_get_contacts)
 {
     BEGIN;
@@ -2224,6 +2245,14 @@ PROBE(p_wheel_tracking_checkpoint_restore)
     S(K_ORDER, adem_wheel_tracking_checkpoint_restore(WT(f), SPFILE(f)));
     END;
 }
+PROBE(p_wheel_tracking_state_transfer)
+{
+    BEGIN;
+    S(K_NULL, adem_wheel_tracking_state_transfer(NULL, WT(f)));
+    S(K_NULL, adem_wheel_tracking_state_transfer(WT(f), NULL));
+    S(K_ORDER, adem_wheel_tracking_state_transfer(WT(f), WT(f))); /* no pass run */
+    END;
+}
 PROBE(p_wheel_tracking_aggregates_get)
 {
     BEGIN;
@@ -2277,6 +2306,7 @@ static const probe_row rows[] = {
     R(world, world_spheres_get), R(world, world_set_state), R(world, world_set_external_force),
     R(world, world_set_fixed), R(world, world_get_stats), R(world, world_get_timings),
     R(world, world_reset_timings), R(world, world_state_hash), R(world, world_get_contacts),
+    R(world, world_state_copy), R(world, world_time_set),
 
     R(contact, linear_def_init), R(contact, contact_model_linear_create),
     R(contact, contact_model_destroy), R(contact, contact_model_law),
@@ -2354,6 +2384,7 @@ static const probe_row rows[] = {
     R(wheel_tracking, wheel_tracking_specimen_get),
     R(wheel_tracking, wheel_tracking_checkpoint_write),
     R(wheel_tracking, wheel_tracking_checkpoint_restore),
+    R(wheel_tracking, wheel_tracking_state_transfer),
     R(wheel_tracking, wheel_tracking_aggregates_get),
     R(wheel_tracking, wheel_tracking_contacts_get), R(wheel_tracking, wheel_tracking_chains_get),
 };

@@ -375,3 +375,26 @@ def test_checkpoint_restart_is_bit_identical(small_box, tmp_path):
         assert (c.passes()["rut"] == ruts).all()
         with pytest.raises(adem.Error, match="restore into a new one"):
             c.checkpoint_restore(path)
+
+
+def test_state_transfer_goes_on_at_another_lambda(small_box):
+    # 1 pass at lambda 1000 moved into a test of the same lambda (on bit-identically) and into
+    # one of lambda 500 (on from there: the pass numbering and the rut curve continue)
+    with small(small_box) as a:
+        a.run()
+        want = a.state_hash()
+    with small(small_box) as b, small(small_box) as c, \
+            adem.WheelTracking(source=small_box, lambda_=500.0, threads=1, passes=2,
+                               wheel={"travel": 0.05}) as d:
+        b.run(passes=1)
+        with pytest.raises(TypeError, match="src must be a WheelTracking"):
+            c.state_transfer("b")
+        c.state_transfer(b)
+        d.state_transfer(b)
+        c.run()
+        assert c.state_hash() == want
+        d.run()
+        p = d.passes()
+        assert list(p["pass"]) == [1, 2] and p["rut"][1] > p["rut"][0]
+        with pytest.raises(adem.Error, match="dst has run"):
+            d.state_transfer(b)

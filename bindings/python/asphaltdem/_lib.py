@@ -238,6 +238,8 @@ _PROTOS = {
     "adem_world_get_timings": (_i, [_vp, _ptr(S.WorldTimings)]),
     "adem_world_reset_timings": (_i, [_vp]),
     "adem_world_state_hash": (_u64, [_vp]),
+    "adem_world_state_copy": (_i, [_vp, _vp, _d]),
+    "adem_world_time_set": (_i, [_vp, _d]),
     "adem_world_get_contacts": (_i, [_vp, _vp, _sz, c_size_t_p]),
     # contact.h
     "adem_linear_def_init": (None, [_ptr(S.LinearDef)]),

@@ -64,6 +64,7 @@ _PROTOS = {
     "adem_wheel_tracking_specimen_get": (_i, [_vpp, _vp]),
     "adem_wheel_tracking_checkpoint_write": (_i, [_vp, ctypes.c_char_p]),
     "adem_wheel_tracking_checkpoint_restore": (_i, [_vp, ctypes.c_char_p]),
+    "adem_wheel_tracking_state_transfer": (_i, [_vp, _vp]),
     "adem_fixture_wheel_load_set": (_i, [_vp, _d]),
     "adem_wheel_tracking_aggregates_get": (_i, [_vp, _sz, _ptr(_sz), _vp]),
     "adem_wheel_tracking_contacts_get": (_i, [_ptr(S.WheelTrackingContacts), _sz, _ptr(_i64),
@@ -732,6 +733,16 @@ class WheelTracking(Handle):
         """Restores a checkpoint into this test, which must be new and built from the same
         definition: run() then continues bit-identically (adem_wheel_tracking_checkpoint_restore)."""
         call(lib.adem_wheel_tracking_checkpoint_restore, self._require(), os.fsencode(path))
+
+    def state_transfer(self, src):
+        """Moves the state of `src` (a WheelTracking of the same specimen and protocol that has
+        run passes) into this new test, which may have another lambda: run() then goes on at
+        this test's acceleration from where `src` stands (experimental:
+        adem_wheel_tracking_state_transfer)."""
+        if not isinstance(src, WheelTracking):
+            raise TypeError("WheelTracking.state_transfer: src must be a WheelTracking, got %s"
+                            % type(src).__name__)
+        call(lib.adem_wheel_tracking_state_transfer, self._require(), src._require())
 
     def specimen_save(self, path):
         """Saves the specimen the test runs (the plane section in SECTION) to an HDF5 file

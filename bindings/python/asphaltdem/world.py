@@ -330,6 +330,17 @@ class World(Handle):
             call(lib.adem_world_reset_timings, self._require())
         return t.as_dict()
 
+    def state_copy(self, src, velocity_factor=1.0):
+        """Copies the whole state of `src`, a World of the same make-up, into this one, the
+        velocities times `velocity_factor` (experimental: adem_world_state_copy)."""
+        if not isinstance(src, World):
+            raise TypeError("World.state_copy: src must be a World, got %s" % type(src).__name__)
+        call(lib.adem_world_state_copy, self._require(), src._require(), float(velocity_factor))
+
+    def set_time(self, time):
+        """Sets the world's clock, s (experimental: adem_world_time_set)."""
+        call(lib.adem_world_time_set, self._require(), float(time))
+
     def state_hash(self):
         """FNV-1a hash of the exact bits of the state (equal hashes: bit-identical states)."""
         return int(lib.adem_world_state_hash(self._require()))
