@@ -305,7 +305,8 @@ static FILE *open_out(const char *dir, const char *name, const char *head, int a
         fprintf(stderr, "adem-wheel-tracking: %s: %s\n", path, strerror(errno));
         exit(1);
     }
-    if (!append) fprintf(f, "%s\n", head);
+    /* a new file gets its header, also when a resumed run appends (into another DIR) */
+    if (!append || ftell(f) == 0) fprintf(f, "%s\n", head);
     return f;
 }
 

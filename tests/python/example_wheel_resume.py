@@ -1,7 +1,8 @@
 """meson test `example-wheel-resume` (suite python): the IO issue's acceptance of
 adem-wheel-tracking's restart. On the default section at lambda 1000 (a pass is ~550 steps):
 run A makes 4 passes; run B makes 2 passes on A's specimen file and stops; run C resumes B's
-DIR/checkpoint.h5 to 4 passes in all. C must print the state hash of A in summary.json and
+DIR/checkpoint.h5 to 4 passes in all; run D takes B's checkpoint on at lambda 500
+(--resume-acceleration 1000) to pass 4. C must print the state hash of A in summary.json and
 continue rut.csv (and the other series) so that B's DIR holds A's rows bit for bit (the
 per-aggregate and contact series also hold B's last pass, 2, which it wrote as it ended).
 
@@ -38,6 +39,9 @@ def main():
         run(exe, ["--passes", "2", "--specimen-file", spec, "--out", b])
         if json.loads(read(os.path.join(b, "summary.json")))["protocol"]["passes"] != 2:
             raise SystemExit("run B did not stop at 2 passes")
+        ck2 = os.path.join(d, "b_pass2.h5")
+        with open(os.path.join(b, "checkpoint.h5"), "rb") as src, open(ck2, "wb") as dst:
+            dst.write(src.read())
         out = run(exe, ["--passes", "4", "--specimen-file", spec, "--out", b,
                         "--resume", os.path.join(b, "checkpoint.h5")])
         sa = json.loads(read(os.path.join(a, "summary.json")))
@@ -73,6 +77,24 @@ def main():
         if "resum" not in out.lower():
             print("the resumed run does not say it resumed")
             ok = False
+        # D: B's checkpoint (lambda 1000, pass 2) goes on at lambda 500 to pass 4
+        dd = os.path.join(d, "d")
+        out = run(exe, ["--passes", "4", "--specimen-file", spec, "--out", dd, "--lambda", "500",
+                        "--resume", ck2, "--resume-acceleration", "1000"])
+        sd = json.loads(read(os.path.join(dd, "summary.json")))
+        rows = [r.split(",") for r in read(os.path.join(dd, "rut.csv")).splitlines()[1:]]
+        if sd.get("resumed_from") != {"pass": 2, "acceleration": 1000} or sd["lambda"] != 500:
+            print("run D's summary: resumed_from %s, lambda %s" % (sd.get("resumed_from"),
+                                                                   sd["lambda"]))
+            ok = False
+        if [r[0] for r in rows] != ["3", "4"] or not float(rows[1][2]) > float(rows[0][2]) > 0:
+            print("run D's rut.csv: %s" % rows)
+            ok = False
+        if "going on at acceleration 500" not in out:
+            print("run D does not say at which acceleration it goes on")
+            ok = False
+        print("2 passes at lambda 1000, then 2 at lambda 500: rut %s, %s mm" % (rows[0][2],
+                                                                              rows[-1][2]))
         return 0 if ok else 1
 
 
