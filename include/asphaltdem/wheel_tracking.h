@@ -507,7 +507,14 @@ ADEM_API adem_status adem_wheel_tracking_checkpoint_restore(adem_wheel_tracking 
  *   servo's integral speed times lambda_dst / lambda_src, the crossings;
  * - the pass results so far and the rut reference (the first crossing), so that
  *   adem_wheel_tracking_run continues the numbering and the rut curve.
- * With the same definition, `dst` then runs on bit-identically to `src`.
+ * With the same definition, `dst` then runs on bit-identically to `src`. At another lambda
+ * the rut gauge keeps src's zero (its first full-load crossing), but the wheel's dent under
+ * load depends on the acceleration (the surface's inertia holds the rolling wheel up, more at
+ * a higher one): the first pass after the move reads the difference as rut, and a move back
+ * gives it back (test_wheel's small section at lambda 1000: 0.09 mm deeper at lambda 500 in
+ * the same state; the default section: 0.24 mm from A = 200 to 100, the settlement 0.008 mm).
+ * Rates and d60 - d45 (DS) over passes after the move do not see it; d60 does
+ * (tests/bench/README.md, "Changing the acceleration along a run").
  * ADEM_ERR_NULL; ADEM_ERR_STATE if `dst` has run or `src` has not completed a pass, if the
  * two differ in bodies, aggregates or protocol (passes per minute, load, travel), or from
  * adem_world_state_copy (densities, laws, fixtures; the message names what differs).

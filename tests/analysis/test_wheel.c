@@ -720,9 +720,8 @@ START_TEST(test_state_transfer)
                   "moved at the same lambda: not bit-identical to the uninterrupted run");
     const double rut4 = pass_rut(a, 3);
     ck_assert(pass_rut(c, 3) == rut4);
-    /* the slower run ruts on from B's state (its first pass settles by more: the state of
-     * lambda 1000 held by inertia and damping that lambda 500 has not; tests/bench/README.md
-     * measures it on the study's section) */
+    /* the slower run ruts on from B's state (its first pass reads the deeper dent of the
+     * slower wheel as rut: the gauge's zero is B's, wheel_tracking.h) */
     ck_assert_msg(P[2].rut > P[1].rut && P[3].rut > P[2].rut,
                   "lambda 500 from B: rut %g, %g, %g at passes 2-4", P[1].rut, P[2].rut,
                   P[3].rut);
