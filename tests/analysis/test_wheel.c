@@ -697,6 +697,13 @@ START_TEST(test_state_transfer)
     const char *ck = "wheel_transfer_test.h5";
     ADEM_OK_OR_FAIL(adem_wheel_tracking_run(dd, 3, NULL, NULL));
     ADEM_OK_OR_FAIL(adem_wheel_tracking_checkpoint_write(dd, ck));
+    /* G: D's state after pass 3 back at lambda 1000 for pass 4 */
+    adem_wheel_tracking *g;
+    small_def(&d, src, 1);
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&g, &d));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_state_transfer(g, dd));
+    ADEM_OK_OR_FAIL(adem_wheel_tracking_run(g, 4, NULL, NULL));
+    d.lambda = 500.0;
     ADEM_OK_OR_FAIL(adem_wheel_tracking_run(dd, 4, NULL, NULL));
     adem_wheel_tracking_pass P[4];
     size_t n = 0;
@@ -725,6 +732,14 @@ START_TEST(test_state_transfer)
     ck_assert_msg(P[2].rut > P[1].rut && P[3].rut > P[2].rut,
                   "lambda 500 from B: rut %g, %g, %g at passes 2-4", P[1].rut, P[2].rut,
                   P[3].rut);
+    /* and the dent is the acceleration's, not the state's: back at lambda 1000 the gauge
+     * reads about A's rut again (measured: 0.1208 against 0.1113 mm after a pass at lambda
+     * 500 that read 0.091 mm more than A's pass 3) */
+    const double jump = P[2].rut - pass_rut(a, 2), back = pass_rut(g, 3) - pass_rut(a, 3);
+    fprintf(stderr, "state transfer: lambda 500 reads %.4f mm more than lambda 1000 at pass 3; "
+            "back at lambda 1000, pass 4 reads %.4f mm more\n", 1e3 * jump, 1e3 * back);
+    ck_assert_msg(jump > 0.0 && fabs(back) < 0.25 * jump, "dent %g m, back %g m", jump, back);
+    adem_wheel_tracking_destroy(g);
     /* a checkpoint of the moved run restores with its schedule */
     adem_wheel_tracking *e;
     ADEM_OK_OR_FAIL(adem_wheel_tracking_create(&e, &d));
