@@ -214,8 +214,8 @@ ADEM_API adem_status adem_world_bond_counts(const adem_world *world, int64_t *ou
  *   broke, 4 touched once (ADEM_TENSION_ALL)), [1] the overlap of the last step (m), [2] the
  *   normal force F_n (N, > 0 in compression), [3] the Kelvin normal displacement u_kn (m),
  *   [4..6] the shear elements' force F_s (N; side 2 gets -F_s), [7..9] the Kelvin shear
- *   displacement u_ks (m). The
- *   Maxwell dashpots' displacements follow from them: u_dashpot = u - F / K_m - u_k.
+ *   displacement u_ks (m). The Maxwell dashpots' displacements follow from them:
+ *   u_dashpot = u - F / K_m - u_k.
  */
 typedef struct adem_contact_state {
     int64_t sphere[2];      /**< the spheres' stable ids (adem_world_spheres_get's numbering),
@@ -248,9 +248,10 @@ ADEM_API adem_status adem_world_contact_states_get(adem_contact_state *out, size
  * changes nothing (a world given back its own histories runs on bit-identically); otherwise
  * the next step evaluates the forces afresh from the new histories.
  * Every record is checked before any is written: ADEM_ERR_NULL; ADEM_ERR_RANGE (a sphere id
- * that is no sphere, sphere[0] >= sphere[1], an image beyond -1024 .. 1023 periods); ADEM_ERR_INVALID (a law or width other than the
- * listed pair's, a value that is not finite, unused doubles not zero, Burger's flags that the
- * law cannot hold, a pair given twice); each message names the record and the value.
+ * that is no sphere, sphere[0] >= sphere[1], an image beyond -1024 .. 1023 periods);
+ * ADEM_ERR_INVALID (a law or width other than the listed pair's, a value that is not finite,
+ * unused doubles not zero, Burger's flags that the law cannot hold, a pair given twice); each
+ * message names the record and the value.
  */
 ADEM_API adem_status adem_world_contact_states_set(size_t *out_matched, adem_world *world,
                                                    const adem_contact_state *in, size_t n);

@@ -1073,17 +1073,12 @@ adem_status adem_wheel_tracking_state_transfer(adem_wheel_tracking *dst,
         free(res);
         return adem_fail_in(st, XFN);
     }
-    /* the wheel's drive and servo on dst's schedule: the end of the passes done */
+    /* the wheel's drive and servo on dst's schedule, the end of the passes done (on the same
+     * schedule the clock stays as it is, so that the run goes on bit-identically) */
     const int64_t n = (int64_t)src->nres;
-    /* (the same schedule: the clock as it is, so that the run goes on bit-identically) */
-    adem_wheel_tracking_info Is;
-    if ((st = adem_wheel_tracking_info_get(&Is, src))) {
-        free(res);
-        return adem_fail_in(st, XFN);
-    }
-    if (!(r == 1.0 && Is.dt == dst->info.dt && src->delay_steps == dst->delay_steps)) {
-        /* dst's schedule, on a clock that starts with the wheel's (so that its checkpoints
-         * give the clock back exactly, as a run's from the start do) */
+    if (!(r == 1.0 && src->info.dt == dst->info.dt && src->delay_steps == dst->delay_steps)) {
+        /* on a clock that starts with the wheel's (so that dst's checkpoints give the clock
+         * back exactly, as a run's from the start do) */
         ws.clock = dst->start_delay + (double)n * dst->pass_time;
         if ((st = adem_world_time_set(dst->world, ws.clock))) {
             free(res);

@@ -715,10 +715,11 @@ START_TEST(test_state_transfer)
     double ra[2] = {pass_rut(a, 2) - pass_rut(a, 1), pass_rut(a, 3) - pass_rut(a, 2)};
     double rc[2] = {pass_rut(c, 2) - pass_rut(c, 1), pass_rut(c, 3) - pass_rut(c, 2)};
     double rd[2] = {P[2].rut - P[1].rut, P[3].rut - P[2].rut};
-    fprintf(stderr, "state transfer after pass 2: rut increments of passes 3, 4: uninterrupted %.4f %.4f "
-           "mm, moved at lambda 1000 %.4f %.4f, at lambda 500 %.4f %.4f; rut at 4: %.4f / %.4f / "
-           "%.4f mm\n", 1e3 * ra[0], 1e3 * ra[1], 1e3 * rc[0], 1e3 * rc[1], 1e3 * rd[0],
-           1e3 * rd[1], 1e3 * pass_rut(a, 3), 1e3 * pass_rut(c, 3), 1e3 * P[3].rut);
+    fprintf(stderr, "state transfer after pass 2: rut increments of passes 3, 4: uninterrupted "
+            "%.4f %.4f mm, moved at lambda 1000 %.4f %.4f, at lambda 500 %.4f %.4f; rut at 4: "
+            "%.4f / %.4f / %.4f mm\n", 1e3 * ra[0], 1e3 * ra[1], 1e3 * rc[0], 1e3 * rc[1],
+            1e3 * rd[0], 1e3 * rd[1], 1e3 * pass_rut(a, 3), 1e3 * pass_rut(c, 3),
+            1e3 * P[3].rut);
     /* the same definition: on bit-identically */
     adem_world *wa, *wc;
     ADEM_OK_OR_FAIL(adem_wheel_tracking_parts_get(&wa, NULL, NULL, a));

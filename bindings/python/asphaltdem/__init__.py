@@ -44,7 +44,8 @@ from .experiment import (Servo, creep_test_calibrate, creep_test_elastic_run,
                          has_experiment)
 
 __all__ = ["Box", "BurgersModel", "CONTACT_DTYPE", "CONTACT_STATE_DTYPE", "ClosedError",
-           "ContactModel", "Cylinder", "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture", "Integrator", "LinearModel", "Plane", "Specimen",
+           "ContactModel", "Cylinder", "EXPECTED_MAJOR", "Error", "FIELDS", "Fixture",
+           "Integrator", "LinearModel", "Plane", "Specimen",
            "UserFixture", "WALL_CONTACT_DTYPE", "World",
            "check_major", "has_material", "library_path", "library_version",
            "library_version_number", "material_missing", "status_name", "status_str"]
